@@ -1,0 +1,6 @@
+# One target per layer; each folder's CMakeLists says what it may link.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(gl)
+add_subdirectory(platform)
+add_subdirectory(cli)

@@ -1,0 +1,43 @@
+// The height field h(u, v) of DESIGN.md "Units and spaces": W x H texels in [0, 1], texel (i, j) is
+// column i, row j (row 0 = the file's top row, v grows down), centred at ((i + .5)/W, (j + .5)/H),
+// bilinear between texel centres, wrapped by `repeat` or clamped like GL_CLAMP_TO_EDGE.
+// Pure data + sampling; no file or GL access.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <optional>
+#include <vector>
+
+namespace plab {
+
+enum class Wrap : uint8_t { Repeat, Clamp };
+const char* wrapName(Wrap wrap);
+std::optional<Wrap> wrapFromName(std::string_view name);
+
+class HeightMap {
+public:
+    HeightMap() = default;
+    // `texels` is row-major, width * height values in [0, 1].
+    HeightMap(int width, int height, std::vector<float> texels);
+
+    int width() const { return mWidth; }
+    int height() const { return mHeight; }
+    bool empty() const { return mTexels.empty(); }
+    const std::vector<float>& texels() const { return mTexels; }
+    std::vector<float>& texels() { return mTexels; }
+
+    // Texel (i, j) with the indices wrapped (repeat) or clamped (clamp); any int is valid.
+    float texel(int64_t i, int64_t j, Wrap wrap) const;
+    // h(u, v) in double precision: the reference the exact hit and the tests use.
+    double sample(double u, double v, Wrap wrap) const;
+    // FNV-1a over size and texel bits: the cache key of derived structures.
+    uint64_t contentHash() const;
+
+private:
+    int mWidth = 0;
+    int mHeight = 0;
+    std::vector<float> mTexels;
+};
+
+}  // namespace plab

@@ -1,0 +1,46 @@
+// The documented ranges of every user-facing number (DESIGN.md "Out-of-range input"). One table
+// read by the preset reader (error, exit 2), the command line, the UI sliders and the core's own
+// clamps, so no caller can push a technique outside what its shader and CPU twin are proven for.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace plab {
+
+struct ParamRange {
+    const char* key;  // JSON / command-line spelling
+    double min;
+    double max;
+    bool contains(double v) const { return std::isfinite(v) && v >= min && v <= max; }
+    // Non-finite input maps to `fallback` (itself clamped): clamping NaN must not yield NaN.
+    double clamp(double v, double fallback) const {
+        return std::isfinite(v) ? std::clamp(v, min, max) : std::clamp(fallback, min, max);
+    }
+};
+
+// Hard cap on every loop in every technique, CPU and GLSL alike (shaders/techniques/common.glsl
+// repeats it as PLAB_MAX_STEPS_CAP; a test checks they match).
+inline constexpr int kMaxStepsCap = 256;
+inline constexpr int kMaxRefineCap = 32;
+
+inline constexpr ParamRange kHeightScaleRange{"height_scale", 0.0, 10.0};  // uv units
+inline constexpr ParamRange kReferencePlaneRange{"reference_plane", 0.0, 1.0};
+inline constexpr ParamRange kMinStepsRange{"min_steps", 1, kMaxStepsCap};
+inline constexpr ParamRange kMaxStepsRange{"max_steps", 1, kMaxStepsCap};
+inline constexpr ParamRange kRefineStepsRange{"refine_steps", 0, kMaxRefineCap};
+
+inline constexpr ParamRange kMapSizeRange{"size", 1, 4096};  // texels per side, generators
+inline constexpr ParamRange kRenderSizeRange{"size", 1, 8192};  // pixels per side
+inline constexpr ParamRange kElevationRange{"elevation_deg", -90.0, 90.0};
+inline constexpr ParamRange kAzimuthRange{"azimuth_deg", -360.0, 360.0};
+inline constexpr ParamRange kDistanceRange{"distance", 0.05, 1000.0};
+inline constexpr ParamRange kFovRange{"fov_deg", 1.0, 170.0};
+inline constexpr ParamRange kOrthoHeightRange{"ortho_height", 1e-3, 1000.0};
+inline constexpr ParamRange kUvScaleRange{"uv_scale", 1e-3, 65536.0};
+inline constexpr ParamRange kUvOffsetRange{"uv_offset", -1e6, 1e6};
+inline constexpr ParamRange kSegmentsRange{"segments", 3, 1024};
+inline constexpr ParamRange kUnitRange{"", 0.0, 1.0};
+inline constexpr ParamRange kIntensityRange{"intensity", 0.0, 100.0};
+
+}  // namespace plab

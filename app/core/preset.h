@@ -1,0 +1,95 @@
+// A preset: everything needed to reproduce one frame (DESIGN.md "Presets"). Plain data with the
+// documented defaults; reading and writing JSON lives in io/preset_io (nlohmann-json), so the
+// core stays GLM + std. Paths here are already resolved (absolute or relative to the cwd).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/generators.h"
+#include "core/heightmap.h"
+#include "core/technique.h"
+
+namespace plab {
+
+inline constexpr int kPresetVersion = 1;
+
+struct HeightMapSource {
+    std::optional<std::string> file;  // resolved path; when absent, `generator` is used
+    int channel = 0;                  // channel index in the file
+    bool normalize = false;           // rescale float files to [0, 1] instead of refusing them
+    GeneratorSpec generator;
+};
+
+struct AlbedoSource {
+    // "derived": a colour ramp of the height map with a fine grid, so parallax shows unlit.
+    // "constant": `color`. Or a file.
+    std::string generator = "derived";
+    std::optional<std::string> file;
+    glm::vec3 color{0.8f, 0.8f, 0.8f};
+};
+
+struct Light {
+    glm::vec3 direction{0.4f, 0.5f, 0.75f};  // world space, from the surface toward the light
+    glm::vec3 color{1.0f, 1.0f, 1.0f};
+    float intensity = 1.0f;
+    float ambient = 0.2f;
+};
+
+enum class MeshKind { Plane, Sphere };
+const char* meshName(MeshKind kind);
+std::optional<MeshKind> meshFromName(std::string_view name);
+
+struct MeshSettings {
+    MeshKind kind = MeshKind::Plane;
+    glm::vec2 uvScale{1.0f, 1.0f};   // repeats of the map across the mesh
+    glm::vec2 uvOffset{0.0f, 0.0f};  // added to every uv (huge-uv tests)
+    int segments = 64;               // sphere: longitude segments (latitude = half)
+};
+
+enum class Projection { Perspective, Orthographic };
+
+struct Camera {
+    // Orbit camera about `target`: azimuth about world +Z (0 deg looks along +Y), elevation
+    // above the XY plane; the plane mesh lies in XY with its normal +Z.
+    float azimuthDeg = 30.0f;
+    float elevationDeg = 45.0f;
+    float distance = 2.5f;
+    glm::vec3 target{0.0f, 0.0f, 0.0f};
+    Projection projection = Projection::Perspective;
+    float fovDeg = 45.0f;       // vertical, perspective
+    float orthoHeight = 1.2f;   // world units visible vertically, orthographic
+};
+
+struct CheckBlock {
+    std::string reference;  // resolved path of the reference PNG
+    std::string renderer;   // GL_RENDERER it was made on (replay says when it differs)
+    // A pixel fails when any channel differs by more than failThreshold (0..1); the preset
+    // fails when more than maxFailFraction of pixels fail or any differs by more than maxError.
+    double failThreshold = 0.02;
+    double maxFailFraction = 0.001;
+    double maxError = 0.25;
+};
+
+struct Preset {
+    std::string path;  // the file it came from (for messages and relative paths); may be empty
+    std::string description;
+    TechniqueSettings technique;
+    HeightMapSource heightMap;
+    AlbedoSource albedo;
+    Wrap wrap = Wrap::Repeat;
+    std::vector<std::string> effects{"lighting"};
+    std::optional<Light> light = Light{};
+    MeshSettings mesh;
+    Camera camera;
+    glm::ivec2 renderSize{384, 384};
+    glm::vec3 background{0.1f, 0.1f, 0.12f};
+    std::optional<CheckBlock> check;
+};
+
+}  // namespace plab

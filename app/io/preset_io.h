@@ -1,0 +1,29 @@
+// Presets to and from JSON files (DESIGN.md "Presets"): versioned, every key but the version
+// optional with its documented default, unknown keys and bad values refused with the file and JSON
+// path named, paths resolved relative to the preset, saves atomic (temporary file + rename).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "core/preset.h"
+
+namespace plab {
+
+// One line: "<file>: <json path>: <what is wrong>" (or "<file>: <what>" for whole-file problems).
+struct PresetError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Reads and validates a preset file; relative paths inside are resolved against its directory and
+// files it names must exist and be readable.
+Preset loadPreset(const std::string& path);
+// Same, from text; `path` names it in messages and anchors relative paths.
+Preset parsePreset(const std::string& jsonText, const std::string& path);
+// Serialises every field (defaults included) with paths relative to `path`'s directory.
+std::string presetToJson(const Preset& preset, const std::string& path);
+// Writes presetToJson to a temporary file beside `path`, then renames it over `path`: a failed
+// save leaves the old file untouched. Throws PresetError.
+void savePreset(const Preset& preset, const std::string& path);
+
+}  // namespace plab

@@ -1,0 +1,16 @@
+// One entry point for every technique. In GLSL `technique` is the variant's compile-time constant
+// (PLAB_TECHNIQUE), so the branches fold away; the C++ twin passes it at run time.
+#include "techniques/common.glsl"
+#include "techniques/parallax.glsl"
+#include "techniques/march.glsl"
+
+vec2 plabRunTechnique(int technique, vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+    steps = 0;
+    if (technique == PLAB_TECH_PARALLAX) return plabParallax(To, E, p, steps);
+    if (technique == PLAB_TECH_OFFSET_LIMITED) return plabOffsetLimited(To, E, p, steps);
+    if (technique == PLAB_TECH_STEEP) return plabSteep(To, E, p, steps);
+    if (technique == PLAB_TECH_POM) return plabPom(To, E, p, steps);
+    if (technique == PLAB_TECH_RELIEF) return plabRelief(To, E, p, steps);
+    if (technique == PLAB_TECH_SECANT) return plabSecant(To, E, p, steps);
+    return plabFlat(To);
+}

@@ -1,0 +1,24 @@
+# Test tiers (STYLE.md): pure core (no context, fast), io (files), gl (an OSMesa context on
+# llvmpipe), cli (the plab binary end to end: replay, exit codes). Each tier is one GoogleTest
+# executable over the *_test.cpp files of its folder, so adding a test needs no edit here.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(plab_test_tier tier)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(plab_${tier}_tests ${sources})
+  target_link_libraries(plab_${tier}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_options(plab_${tier}_tests PRIVATE ${PLAB_WARNINGS} -Wno-conversion)
+  target_compile_definitions(plab_${tier}_tests PRIVATE
+    PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  target_include_directories(plab_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(plab_${tier}_tests TEST_PREFIX "${tier}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${tier})
+endfunction()
+
+plab_test_tier(core plab_core)
+plab_test_tier(io plab_io plab_core)
+plab_test_tier(gl plab_gl plab_platform plab_io plab_core)
