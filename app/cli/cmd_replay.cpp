@@ -1,0 +1,114 @@
+// `plab replay [PRESET...] [--out DIR] [--update]`: renders each preset and compares it with the
+// reference image named by its check block, within that block's tolerances (OpenImageIO compare).
+// On a mismatch writes <out>/<name>.actual.png and .diff.png and prints their paths; exit 1.
+// `--update` (re)writes the references and records the renderer string in each preset.
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "cli/common.h"
+#include "io/image_io.h"
+#include "io/preset_io.h"
+
+namespace plab::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct ReplayOptions {
+    std::vector<std::string> presets;
+    std::string out;
+    bool update = false;
+};
+
+std::vector<std::string> defaultPresets() {
+    fs::path dir = fs::is_directory("presets") ? fs::path("presets") : fs::path(PLAB_SOURCE_DIR) / "presets";
+    std::vector<std::string> files;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw UsageError(fmt::format("{}: no presets (*.json) to replay", dir.string()));
+    return files;
+}
+
+int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
+    const std::vector<std::string> presets = o.presets.empty() ? defaultPresets() : o.presets;
+    // Load every preset first: a bad one is an input error (exit 2) before any rendering.
+    std::vector<LoadedScene> scenes;
+    for (const auto& path : presets) scenes.push_back(loadScene(path));
+    Headless gl(global);
+    const std::string renderer = gl.renderer.rendererName();
+    const fs::path outDir = o.out.empty() ? fs::path(buildOutputDir()) / "replay" : fs::path(o.out);
+    int mismatches = 0;
+    for (size_t k = 0; k < scenes.size(); ++k) {
+        LoadedScene& scene = scenes[k];
+        const std::string name = fs::path(presets[k]).stem().string();
+        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+        gl.renderer.render();
+        const Image actual = rgbOf(gl.renderer.readback(false).color);
+
+        if (o.update) {
+            CheckBlock check = scene.preset.check.value_or(CheckBlock{});
+            if (check.reference.empty())
+                check.reference = (fs::path(presets[k]).parent_path() / (name + ".png")).string();
+            check.renderer = renderer;
+            writePng8(actual, check.reference);
+            if (!scene.preset.check || scene.preset.check->renderer != renderer) {
+                scene.preset.check = check;
+                savePreset(scene.preset, presets[k]);
+            }
+            fmt::print("updated {:<22} -> {}\n", name, check.reference);
+            continue;
+        }
+        if (!scene.preset.check) {
+            fmt::print("FAIL {:<22} has no check block (run `plab replay --update {}`)\n", name, presets[k]);
+            ++mismatches;
+            continue;
+        }
+        const CheckBlock& check = *scene.preset.check;
+        std::error_code ec;
+        if (!fs::is_regular_file(check.reference, ec)) {
+            fmt::print("FAIL {:<22} reference {} is missing (run `plab replay --update {}`)\n", name,
+                       check.reference, presets[k]);
+            ++mismatches;
+            continue;
+        }
+        const Image reference = readImage(check.reference);
+        const ImageComparison c = compareImages(actual, reference, check.failThreshold);
+        const bool pass = !c.sizeMismatch && c.failFraction <= check.maxFailFraction && c.maxError <= check.maxError;
+        const std::string numbers =
+            c.sizeMismatch
+                ? fmt::format("size {}x{} vs reference {}x{}", actual.width, actual.height, reference.width,
+                              reference.height)
+                : fmt::format("mean {:.5f} max {:.4f} (<= {}) failing {} px = {:.4f}% (<= {}% over {})",
+                              c.meanError, c.maxError, check.maxError, c.failCount, 100.0 * c.failFraction,
+                              100.0 * check.maxFailFraction, check.failThreshold);
+        fmt::print("{} {:<22} {}\n", pass ? "ok  " : "FAIL", name, numbers);
+        if (!check.renderer.empty() && check.renderer != renderer)
+            fmt::print("     note: reference made on \"{}\", this is \"{}\"\n", check.renderer, renderer);
+        if (!pass) {
+            ++mismatches;
+            const fs::path actualPath = outDir / (name + ".actual.png");
+            const fs::path diffPath = outDir / (name + ".diff.png");
+            writePng8(actual, actualPath.string());
+            writePng8(diffImage(actual, reference), diffPath.string());
+            fmt::print("     actual: {}\n     diff:   {}\n     expected: {}\n", actualPath.string(),
+                       diffPath.string(), check.reference);
+        }
+    }
+    if (!o.update)
+        fmt::print("{} of {} presets match their references\n", scenes.size() - size_t(mismatches), scenes.size());
+    return mismatches ? kExitMismatch : kExitOk;
+}
+}  // namespace
+
+void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode) {
+    auto opts = std::make_shared<ReplayOptions>();
+    CLI::App* sub = app.add_subcommand("replay", "Render presets and compare them with their reference images");
+    sub->add_option("presets", opts->presets, "Preset files (default: every presets/*.json)");
+    sub->add_option("--out", opts->out, "Where actual and diff images go on a mismatch (default: build/replay)");
+    sub->add_flag("--update", opts->update, "Rewrite the reference images (and record the renderer)");
+    sub->callback([opts, &global, &exitCode] { exitCode = runReplay(*opts, global); });
+}
+
+}  // namespace plab::cli

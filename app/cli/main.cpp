@@ -1,0 +1,62 @@
+// plab: the command line. The only place that wires core, io, gl and platform together; each
+// command lives in its own cmd_*.cpp. Errors: one line on stderr; exit 2 for bad input.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "cli/common.h"
+#include "gl/shader_source.h"
+#include "io/image_io.h"
+#include "io/preset_io.h"
+
+int main(int argc, char** argv) {
+    using namespace plab::cli;
+    CLI::App app{"Parallax Lab: a shader playground and reference for parallax mapping techniques", "plab"};
+    app.require_subcommand(0, 1);
+    GlobalOptions global;
+    app.add_option("--shaders", global.shaders, "Shader directory (default: $PLAB_SHADERS, the source tree's)");
+    int exitCode = kExitOk;
+    registerEdit(app, global, exitCode);
+    registerRender(app, global, exitCode);
+    registerReplay(app, global, exitCode);
+    try {
+        // `plab [PRESET] [options]` is `plab edit [PRESET] [options]`.
+        std::vector<std::string> args(argv + 1, argv + argc);
+        const bool help = !args.empty() && (args[0] == "-h" || args[0] == "--help");
+        const std::vector<std::string> commands{"edit", "render", "replay"};
+        const bool named = !args.empty() && std::find(commands.begin(), commands.end(), args[0]) != commands.end();
+        if (!help && !named && (args.empty() || args[0].rfind("--shaders", 0) != 0)) args.insert(args.begin(), "edit");
+        std::reverse(args.begin(), args.end());  // CLI11 takes the vector last-argument-first
+        app.parse(args);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        fmt::print(stderr, "plab: {}\n", e.what());
+        return kExitBadInput;
+    } catch (const plab::PresetError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return kExitBadInput;
+    } catch (const plab::ImageError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return kExitBadInput;
+    } catch (const UsageError& e) {
+        fmt::print(stderr, "plab: {}\n", e.what());
+        return kExitBadInput;
+    } catch (const plab::ShaderSourceError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return kExitBadInput;
+    } catch (const plab::ContextError& e) {
+        fmt::print(stderr, "plab: {}\n", e.what());
+        return kExitFailure;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "plab: {}\n", e.what());
+        return kExitFailure;
+    }
+    return exitCode;
+}

@@ -1,0 +1,14 @@
+// Names of the preset enums (the JSON spellings).
+#include "core/preset.h"
+
+namespace plab {
+
+const char* meshName(MeshKind kind) { return kind == MeshKind::Plane ? "plane" : "sphere"; }
+
+std::optional<MeshKind> meshFromName(std::string_view name) {
+    if (name == "plane") return MeshKind::Plane;
+    if (name == "sphere") return MeshKind::Sphere;
+    return std::nullopt;
+}
+
+}  // namespace plab

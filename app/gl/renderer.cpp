@@ -1,0 +1,236 @@
+// [SECTION] helpers: textures, readback     [SECTION] scene upload     [SECTION] frame
+#include "gl/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <glm/glm.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/camera.h"
+#include "core/generators.h"
+
+namespace plab {
+
+// [SECTION] helpers ------------------------------------------------------------------------------
+namespace {
+
+void checkGl(const char* where) {
+    if (GLenum err = glGetError(); err != GL_NO_ERROR)
+        throw std::runtime_error(fmt::format("GL error 0x{:x} in {}", unsigned(err), where));
+}
+
+GLuint makeTexture(const Image& image, GLenum internalFormat, Wrap wrap, bool mipmaps) {
+    static const GLenum formats[] = {0, GL_RED, GL_RG, GL_RGB, GL_RGBA};
+    GLuint tex = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+    const GLsizei levels =
+        mipmaps ? GLsizei(std::floor(std::log2(std::max(image.width, image.height)))) + 1 : 1;
+    glTextureStorage2D(tex, levels, internalFormat, image.width, image.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Image rows are top-first and so is texel row j = v * H: upload as is, v = 0 at row 0.
+    glTextureSubImage2D(tex, 0, 0, 0, image.width, image.height, formats[image.channels], GL_FLOAT,
+                        image.pixels.data());
+    const GLint wrapMode = wrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_S, wrapMode);
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_T, wrapMode);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    if (mipmaps) glGenerateTextureMipmap(tex);
+    checkGl("texture upload");
+    return tex;
+}
+
+Image readTexture(GLuint fbo, GLenum attachment, glm::ivec2 size, GLenum format, int channels) {
+    Image image(size.x, size.y, channels);
+    std::vector<float> rows(image.pixels.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    if (attachment != GL_DEPTH_ATTACHMENT) glReadBuffer(attachment);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, size.x, size.y, format, GL_FLOAT, rows.data());
+    checkGl("readback");
+    // GL's row 0 is the bottom one; images are top-first.
+    const size_t stride = size_t(size.x) * channels;
+    for (int y = 0; y < size.y; ++y)
+        std::copy_n(rows.begin() + ptrdiff_t(size_t(size.y - 1 - y) * stride), stride,
+                    image.pixels.begin() + ptrdiff_t(size_t(y) * stride));
+    return image;
+}
+
+void deleteTexture(GLuint& tex) {
+    if (tex) glDeleteTextures(1, &tex);
+    tex = 0;
+}
+
+}  // namespace
+
+Renderer::Renderer(std::string shaderDir) : mShaderDir(std::move(shaderDir)) {}
+
+Renderer::~Renderer() {
+    releaseScene();
+    deleteTexture(mColorTex);
+    deleteTexture(mUvToTex);
+    deleteTexture(mEyeStepsTex);
+    deleteTexture(mDepthTex);
+    if (mFbo) glDeleteFramebuffers(1, &mFbo);
+}
+
+std::string Renderer::rendererName() const {
+    const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return s ? s : "unknown";
+}
+
+const Program& Renderer::programFor(const ShaderVariant& variant) {
+    if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
+    const ExpandedSource vs = expandShader(mShaderDir, "parallax.vert", variant.defines());
+    const ExpandedSource fs = expandShader(mShaderDir, "parallax.frag", variant.defines());
+    ProgramBuild build = ProgramBuild::build(vs, fs);
+    if (!build.program.valid())
+        throw std::runtime_error(fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log()));
+    return mPrograms.emplace(variant.key(), std::move(build.program)).first->second;
+}
+
+// [SECTION] scene upload -------------------------------------------------------------------------
+void Renderer::releaseScene() {
+    deleteTexture(mHeightTex);
+    deleteTexture(mAlbedoTex);
+    deleteTexture(mGradientTex);
+    if (mVao) glDeleteVertexArrays(1, &mVao);
+    if (mVbo) glDeleteBuffers(1, &mVbo);
+    if (mIbo) glDeleteBuffers(1, &mIbo);
+    mVao = mVbo = mIbo = 0;
+}
+
+void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo) {
+    releaseScene();
+    Image height(heightMap.width(), heightMap.height(), 1);
+    height.pixels = heightMap.texels();
+    mHeightTex = makeTexture(height, GL_R32F, preset.wrap, false);
+    mAlbedoTex = makeTexture(albedo, GL_RGB32F, preset.wrap, true);
+    mGradientTex = makeTexture(heightGradient(heightMap, preset.wrap), GL_RG32F, preset.wrap, false);
+
+    const Mesh mesh = makeMesh(preset.mesh);
+    glCreateVertexArrays(1, &mVao);
+    glCreateBuffers(1, &mVbo);
+    glCreateBuffers(1, &mIbo);
+    glNamedBufferStorage(mVbo, GLsizeiptr(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(), 0);
+    glNamedBufferStorage(mIbo, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)), mesh.indices.data(), 0);
+    glVertexArrayVertexBuffer(mVao, 0, mVbo, 0, sizeof(Vertex));
+    glVertexArrayElementBuffer(mVao, mIbo);
+    struct Attr { GLuint loc; GLint n; size_t offset; };
+    const Attr attrs[] = {{0, 3, offsetof(Vertex, position)}, {1, 3, offsetof(Vertex, normal)},
+                          {2, 2, offsetof(Vertex, uv)},       {3, 4, offsetof(Vertex, tangent)},
+                          {4, 3, offsetof(Vertex, bitangent)}};
+    for (const Attr& a : attrs) {
+        glEnableVertexArrayAttrib(mVao, a.loc);
+        glVertexArrayAttribFormat(mVao, a.loc, a.n, GL_FLOAT, GL_FALSE, GLuint(a.offset));
+        glVertexArrayAttribBinding(mVao, a.loc, 0);
+    }
+    mIndexCount = GLsizei(mesh.indices.size());
+    checkGl("mesh upload");
+    setView(preset);
+}
+
+void Renderer::setView(const Preset& preset) {
+    mPreset = preset;
+    mVariant = variantForPreset(preset);
+    mProgram = &programFor(mVariant);
+}
+
+void Renderer::ensureFramebuffer(glm::ivec2 size) {
+    if (mFbo && size == mFbSize) return;
+    deleteTexture(mColorTex);
+    deleteTexture(mUvToTex);
+    deleteTexture(mEyeStepsTex);
+    deleteTexture(mDepthTex);
+    if (mFbo) glDeleteFramebuffers(1, &mFbo);
+    auto target = [&](GLenum format) {
+        GLuint tex = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+        glTextureStorage2D(tex, 1, format, size.x, size.y);
+        return tex;
+    };
+    mColorTex = target(GL_RGBA8);
+    mUvToTex = target(GL_RGBA32F);
+    mEyeStepsTex = target(GL_RGBA32F);
+    mDepthTex = target(GL_DEPTH_COMPONENT32F);
+    glCreateFramebuffers(1, &mFbo);
+    glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT0, mColorTex, 0);
+    glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT1, mUvToTex, 0);
+    glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT2, mEyeStepsTex, 0);
+    glNamedFramebufferTexture(mFbo, GL_DEPTH_ATTACHMENT, mDepthTex, 0);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glNamedFramebufferDrawBuffers(mFbo, 3, buffers);
+    if (glCheckNamedFramebufferStatus(mFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("offscreen framebuffer incomplete");
+    mFbSize = size;
+    checkGl("framebuffer");
+}
+
+// [SECTION] frame --------------------------------------------------------------------------------
+void Renderer::render(bool finish) {
+    if (!mProgram || !mVao) throw std::logic_error("Renderer::render before setScene");
+    const glm::ivec2 size = mPreset.renderSize;
+    ensureFramebuffer(size);
+    glBindFramebuffer(GL_FRAMEBUFFER, mFbo);
+    glViewport(0, 0, size.x, size.y);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    const glm::vec4 bg(mPreset.background, 1.0f);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const glm::vec4 none(nan);
+    glClearNamedFramebufferfv(mFbo, GL_COLOR, 0, glm::value_ptr(bg));
+    glClearNamedFramebufferfv(mFbo, GL_COLOR, 1, glm::value_ptr(none));
+    glClearNamedFramebufferfv(mFbo, GL_COLOR, 2, glm::value_ptr(none));
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
+
+    const GLuint p = mProgram->id();
+    glUseProgram(p);
+    const CameraFrame cam = cameraFrame(mPreset.camera, float(size.x) / float(size.y));
+    const TechniqueSettings t = mPreset.technique.sanitized();
+    glUniformMatrix4fv(mProgram->uniform("uViewProjection"), 1, GL_FALSE, glm::value_ptr(cam.viewProjection));
+    glUniform1f(mProgram->uniform("uParams.heightScale"), t.heightScale);
+    glUniform1f(mProgram->uniform("uParams.referencePlane"), t.referencePlane);
+    glUniform1i(mProgram->uniform("uParams.minSteps"), t.minSteps);
+    glUniform1i(mProgram->uniform("uParams.maxSteps"), t.maxSteps);
+    glUniform1i(mProgram->uniform("uParams.refineSteps"), t.refineSteps);
+    glUniform3fv(mProgram->uniform("uEyePosition"), 1, glm::value_ptr(cam.eye));
+    const glm::vec3 toEye = -cam.forward;
+    glUniform3fv(mProgram->uniform("uViewToEye"), 1, glm::value_ptr(toEye));
+    glUniform1i(mProgram->uniform("uOrthographic"), mPreset.camera.projection == Projection::Orthographic);
+    const Light light = mPreset.light.value_or(Light{});
+    const glm::vec3 lightDir = glm::length(light.direction) > 0.0f ? glm::normalize(light.direction)
+                                                                   : glm::vec3(0.0f, 0.0f, 1.0f);
+    const glm::vec3 lightColor = light.color * light.intensity;
+    glUniform3fv(mProgram->uniform("uLightDirection"), 1, glm::value_ptr(lightDir));
+    glUniform3fv(mProgram->uniform("uLightColor"), 1, glm::value_ptr(lightColor));
+    glUniform1f(mProgram->uniform("uAmbient"), light.ambient);
+    glBindTextureUnit(0, mHeightTex);
+    glBindTextureUnit(1, mAlbedoTex);
+    glBindTextureUnit(2, mGradientTex);
+    glBindVertexArray(mVao);
+    glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+    checkGl("draw");
+    if (finish) glFinish();
+}
+
+RenderTargets Renderer::readback(bool debugTargets) const {
+    RenderTargets out;
+    out.color = readTexture(mFbo, GL_COLOR_ATTACHMENT0, mFbSize, GL_RGBA, 4);
+    if (debugTargets) {
+        out.uvTo = readTexture(mFbo, GL_COLOR_ATTACHMENT1, mFbSize, GL_RGBA, 4);
+        out.eyeSteps = readTexture(mFbo, GL_COLOR_ATTACHMENT2, mFbSize, GL_RGBA, 4);
+        out.depth = readTexture(mFbo, GL_DEPTH_ATTACHMENT, mFbSize, GL_DEPTH_COMPONENT, 1);
+    }
+    return out;
+}
+
+}  // namespace plab

@@ -1,0 +1,69 @@
+// The renderer: a preset's scene (height map, albedo, mesh, camera, light, technique variant) drawn
+// into its own framebuffer (colour + the float debug targets), read back as core images. Needs a
+// current GL 4.5 core context (OSMesa or a window); owns every GL object it makes.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <glad/gl.h>
+
+#include "core/heightmap.h"
+#include "core/image.h"
+#include "core/mesh.h"
+#include "core/preset.h"
+#include "core/variant.h"
+#include "gl/program.h"
+
+namespace plab {
+
+struct RenderTargets {
+    Image color;      // RGBA in [0, 1], sRGB-encoded (what the PNG holds); row 0 = top
+    Image uvTo;       // technique uv (x, y), fragment To (z, w); background pixels hold NaN
+    Image eyeSteps;   // texture-space E (x, y, z), steps (w); background pixels hold NaN
+    Image depth;      // window-space depth (1 channel); 1 = background
+};
+
+class Renderer {
+public:
+    explicit Renderer(std::string shaderDir);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Uploads the maps and mesh and selects the program variant. Throws std::runtime_error with
+    // the compiler messages (file:line) when the variant does not build.
+    void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo);
+    // Changes only what needs no upload (technique parameters, camera, light, render size).
+    void setView(const Preset& preset);
+
+    // Draws one frame into the offscreen framebuffer (preset.renderSize). Returns after glFinish
+    // when `finish`, for timing.
+    void render(bool finish = false);
+    RenderTargets readback(bool debugTargets = true) const;
+
+    std::string rendererName() const;  // GL_RENDERER
+    const ShaderVariant& variant() const { return mVariant; }
+    const std::string& shaderDir() const { return mShaderDir; }
+
+private:
+    const Program& programFor(const ShaderVariant& variant);
+    void ensureFramebuffer(glm::ivec2 size);
+    void releaseScene();
+
+    std::string mShaderDir;
+    Preset mPreset;
+    ShaderVariant mVariant;
+    std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key()
+    const Program* mProgram = nullptr;
+
+    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0;
+    GLuint mVao = 0, mVbo = 0, mIbo = 0;
+    GLsizei mIndexCount = 0;
+    GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mDepthTex = 0;
+    glm::ivec2 mFbSize{0, 0};
+};
+
+}  // namespace plab
