@@ -18,12 +18,14 @@ struct PresetError : std::runtime_error {
 // Reads and validates a preset file; relative paths inside are resolved against its directory and
 // files it names must exist and be readable.
 Preset loadPreset(const std::string& path);
-// Same, from text; `path` names it in messages and anchors relative paths.
-Preset parsePreset(const std::string& jsonText, const std::string& path);
-// Serialises every field (defaults included) with paths relative to `path`'s directory.
+// Same, from text; `path` names it in messages and anchors relative paths. With `checkFiles`
+// false, files the preset names need not exist (tools that only inspect a preset; save's check).
+Preset parsePreset(const std::string& jsonText, const std::string& path, bool checkFiles = true);
+// Serialises every field (defaults included, stable key order) with paths relative to `path`'s
+// directory. Does not validate; non-finite numbers come out as null.
 std::string presetToJson(const Preset& preset, const std::string& path);
 // Writes presetToJson to a temporary file beside `path`, then renames it over `path`: a failed
-// save leaves the old file untouched. Throws PresetError.
+// save leaves the old file untouched. Refuses (PresetError) a preset that would not load again.
 void savePreset(const Preset& preset, const std::string& path);
 
 }  // namespace plab
