@@ -32,7 +32,9 @@ constexpr uint32_t kPrime3 = 3266489917u;
 constexpr uint32_t kPrime4 = 668265263u;
 constexpr uint32_t kPrime5 = 374761393u;
 
-constexpr uint32_t rotl(uint32_t x, int r) { return (x << r) | (x >> (32 - r)); }
+constexpr uint32_t rotl(uint32_t x, int r) {
+    return (x << r) | (x >> (32 - r));
+}
 
 // xxHash32-style mix of two lattice coordinates and a seed; unsigned arithmetic wraps, so the
 // result is the same on every compiler and standard library.
@@ -59,7 +61,9 @@ int64_t wrapIndex(int64_t i, int64_t n) {
     return r < 0 ? r + n : r;
 }
 
-uint32_t toSeed(double v) { return uint32_t(int64_t(v)); }
+uint32_t toSeed(double v) {
+    return uint32_t(int64_t(v));
+}
 
 std::string formatNumber(double v) {
     if (std::isnan(v)) return "nan";
@@ -70,7 +74,9 @@ std::string formatNumber(double v) {
     return out.str();
 }
 
-double smoothQuintic(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+double smoothQuintic(double t) {
+    return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 //-------------------------------------------------------------------------------------------------
 // [SECTION] Generators: one function of (params, u, v) each
@@ -151,14 +157,15 @@ double steps(const Context& c, double u, double v) {
 }
 
 // Periodic 2D gradient (Perlin) noise with a lattice of period x period cells per tile.
+constexpr double kDiagonal = 0.70710678118654752;
 constexpr std::array<std::array<double, 2>, 8> kGradients = {{{1.0, 0.0},
                                                               {-1.0, 0.0},
                                                               {0.0, 1.0},
                                                               {0.0, -1.0},
-                                                              {0.70710678118654752, 0.70710678118654752},
-                                                              {-0.70710678118654752, 0.70710678118654752},
-                                                              {0.70710678118654752, -0.70710678118654752},
-                                                              {-0.70710678118654752, -0.70710678118654752}}};
+                                                              {kDiagonal, kDiagonal},
+                                                              {-kDiagonal, kDiagonal},
+                                                              {kDiagonal, -kDiagonal},
+                                                              {-kDiagonal, -kDiagonal}}};
 
 double gradientNoise(double x, double y, int64_t period, uint32_t seed) {
     const double x0 = std::floor(x), y0 = std::floor(y);
@@ -186,8 +193,8 @@ double noise(const Context& c, double u, double v) {
     double sum = 0.0, amplitude = 1.0, total = 0.0;
     for (int o = 0; o < octaves; ++o) {
         const int64_t period = frequency << o;
-        sum += amplitude * gradientNoise(u * double(period), v * double(period), period,
-                                         seed + uint32_t(o) * kPrime1);
+        sum += amplitude *
+               gradientNoise(u * double(period), v * double(period), period, seed + uint32_t(o) * kPrime1);
         total += amplitude;
         amplitude *= gain;
     }
@@ -202,7 +209,9 @@ double spikes(const Context& c, double u, double v) {
     return hash01(uint32_t(i), uint32_t(j), toSeed(c.p[2])) < c.p[0] ? c.p[1] : 0.0;
 }
 
-double constant(const Context& c, double, double) { return c.p[0]; }
+double constant(const Context& c, double, double) {
+    return c.p[0];
+}
 
 //-------------------------------------------------------------------------------------------------
 // [SECTION] Tables and validation
@@ -221,10 +230,11 @@ const std::vector<Entry>& entries() {
     static const std::vector<Entry> kEntries = {
         {{"bricks",
           "running-bond bricks with mortar, bevelled edges and a hashed height per brick",
-          {{"rows", 8, 1, 64, "brick rows per tile", true},
+          {{"rows", 8, 1, 64, "brick rows per tile (even keeps the running bond across the tile edge)", true},
            {"columns", 4, 1, 64, "bricks per row per tile", true},
            {"mortar", 0.08, 0, 0.4, "mortar width, fraction of a brick's height", false},
-           {"bevel", 0.1, 0, 0.5, "width of the edge ramp, fraction of a brick's height (0 = vertical)", false},
+           {"bevel", 0.1, 0, 0.5, "width of the edge ramp, fraction of a brick's height (0 = vertical)",
+            false},
            {"variation", 0.2, 0, 1, "brick tops lie in [1 - variation, 1], by hash", false},
            {"seed", 0, 0, kSeedMax, "seed of the per-brick variation", true}}},
          bricks},
@@ -308,7 +318,8 @@ Resolved resolve(const GeneratorSpec& spec) {
         const std::string name = "parameter \"" + key + "\": " + formatNumber(value);
         if (!std::isfinite(value)) fail(spec.name, name + " is not a finite number");
         if (value < it->min || value > it->max)
-            fail(spec.name, name + " is outside [" + formatNumber(it->min) + ", " + formatNumber(it->max) + "]");
+            fail(spec.name,
+                 name + " is outside [" + formatNumber(it->min) + ", " + formatNumber(it->max) + "]");
         if (it->integer && value != std::floor(value)) fail(spec.name, name + " is not a whole number");
     }
     for (size_t k = 0; k < params.size(); ++k) {
@@ -344,7 +355,9 @@ std::string generatorNameList() {
     return list;
 }
 
-void validateGeneratorSpec(const GeneratorSpec& spec) { (void)resolve(spec); }
+void validateGeneratorSpec(const GeneratorSpec& spec) {
+    (void)resolve(spec);
+}
 
 double generatorHeightAt(const GeneratorSpec& spec, double u, double v) {
     const Resolved r = resolve(spec);
@@ -374,7 +387,9 @@ HeightMap generateHeightMap(const GeneratorSpec& spec) {
 namespace {
 
 // Texel i of an n-texel axis is on a grid line when its span [i/n, (i+1)/n) holds a multiple of 1/8.
-bool onGridLine(int i, int n) { return n >= 16 && (int64_t(i) * 8) % n < 8; }
+bool onGridLine(int i, int n) {
+    return n >= 16 && (int64_t(i) * 8) % n < 8;
+}
 
 }  // namespace
 
@@ -382,9 +397,8 @@ Image deriveAlbedo(const HeightMap& map) {
     struct Stop {
         float h, r, g, b;
     };
-    constexpr std::array<Stop, 3> kRamp = {{{0.0f, 0.16f, 0.09f, 0.05f},
-                                            {0.5f, 0.60f, 0.42f, 0.27f},
-                                            {1.0f, 0.93f, 0.90f, 0.83f}}};
+    constexpr std::array<Stop, 3> kRamp = {
+        {{0.0f, 0.16f, 0.09f, 0.05f}, {0.5f, 0.60f, 0.42f, 0.27f}, {1.0f, 0.93f, 0.90f, 0.83f}}};
     constexpr float kLineFactor = 0.8f;
     Image out(map.width(), map.height(), 3);
     for (int j = 0; j < map.height(); ++j) {
@@ -392,7 +406,8 @@ Image deriveAlbedo(const HeightMap& map) {
             const float h = std::clamp(map.texel(i, j, Wrap::Clamp), 0.0f, 1.0f);
             const size_t k = h < kRamp[1].h ? 0 : 1;
             const float t = (h - kRamp[k].h) / (kRamp[k + 1].h - kRamp[k].h);
-            const float line = (onGridLine(i, map.width()) || onGridLine(j, map.height())) ? kLineFactor : 1.0f;
+            const float line =
+                (onGridLine(i, map.width()) || onGridLine(j, map.height())) ? kLineFactor : 1.0f;
             out.at(i, j, 0) = line * (kRamp[k].r + t * (kRamp[k + 1].r - kRamp[k].r));
             out.at(i, j, 1) = line * (kRamp[k].g + t * (kRamp[k + 1].g - kRamp[k].g));
             out.at(i, j, 2) = line * (kRamp[k].b + t * (kRamp[k + 1].b - kRamp[k].b));
@@ -421,10 +436,10 @@ Image heightGradient(const HeightMap& map, Wrap wrap) {
     for (int j = 0; j < h; ++j) {
         for (int i = 0; i < w; ++i) {
             const double here = map.texel(i, j, wrap);
-            out.at(i, j, 0) = float(
-                axisDerivative(map.texel(i - 1, j, wrap), here, map.texel(i + 1, j, wrap), i, w, wrap));
-            out.at(i, j, 1) = float(
-                axisDerivative(map.texel(i, j - 1, wrap), here, map.texel(i, j + 1, wrap), j, h, wrap));
+            out.at(i, j, 0) =
+                float(axisDerivative(map.texel(i - 1, j, wrap), here, map.texel(i + 1, j, wrap), i, w, wrap));
+            out.at(i, j, 1) =
+                float(axisDerivative(map.texel(i, j - 1, wrap), here, map.texel(i, j + 1, wrap), j, h, wrap));
         }
     }
     return out;

@@ -16,7 +16,7 @@ namespace plab {
 
 struct GeneratorSpec {
     std::string name = "bumps";
-    int width = 256;   // texels; core/limits.h kMapSizeRange
+    int width = 256;  // texels; core/limits.h kMapSizeRange
     int height = 256;
     std::map<std::string, double> params;  // keys from the generator's table; missing = default
 };

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "core/limits.h"
@@ -23,12 +22,15 @@ struct Sanitized {
 
 Sanitized sanitize(const MeshSettings& s) {
     const MeshSettings d;
-    return {{kUvScaleRange.clamp(s.uvScale.x, d.uvScale.x), kUvScaleRange.clamp(s.uvScale.y, d.uvScale.y)},
-            {kUvOffsetRange.clamp(s.uvOffset.x, d.uvOffset.x), kUvOffsetRange.clamp(s.uvOffset.y, d.uvOffset.y)},
-            int(kSegmentsRange.clamp(s.segments, d.segments))};
+    return {
+        {kUvScaleRange.clamp(s.uvScale.x, d.uvScale.x), kUvScaleRange.clamp(s.uvScale.y, d.uvScale.y)},
+        {kUvOffsetRange.clamp(s.uvOffset.x, d.uvOffset.x), kUvOffsetRange.clamp(s.uvOffset.y, d.uvOffset.y)},
+        int(kSegmentsRange.clamp(s.segments, d.segments))};
 }
 
-float signOf(double x) { return x < 0.0 ? -1.0f : 1.0f; }
+float signOf(double x) {
+    return x < 0.0 ? -1.0f : 1.0f;
+}
 
 // A vertex from base uv (in [0, 1] over the mesh) and the derivatives with respect to base uv;
 // the mesh's uv = base * uvScale + uvOffset, so d/du = d/dbase / uvScale.
@@ -94,7 +96,8 @@ Mesh makeSphere(const MeshSettings& settings) {
             const double baseU = (i + (pole ? 0.5 : 0.0)) / segments;
             const double baseV = double(j) / rings;
             const double phi = 2.0 * kPi * baseU, theta = kPi * baseV;
-            const double st = pole ? 0.0 : std::sin(theta), ct = pole ? (j == 0 ? 1.0 : -1.0) : std::cos(theta);
+            const double st = pole ? 0.0 : std::sin(theta),
+                         ct = pole ? (j == 0 ? 1.0 : -1.0) : std::cos(theta);
             const glm::dvec3 p(st * std::cos(phi), st * std::sin(phi), ct);
             const glm::dvec3 east(-std::sin(phi), std::cos(phi), 0.0);
             const double dUlength = 2.0 * kPi * (pole ? ringSin : st);
@@ -123,8 +126,10 @@ Mesh makeSphere(const MeshSettings& settings) {
 
 Mesh makeMesh(const MeshSettings& settings) {
     switch (settings.kind) {
-    case MeshKind::Sphere: return makeSphere(settings);
-    case MeshKind::Plane: break;
+        case MeshKind::Sphere:
+            return makeSphere(settings);
+        case MeshKind::Plane:
+            break;
     }
     return makePlane(settings);
 }
@@ -136,13 +141,15 @@ Mesh makeMesh(const MeshSettings& settings) {
 glm::vec3 toTextureSpace(glm::vec3 dPdu, glm::vec3 dPdv, glm::vec3 normal, glm::vec3 worldVector) {
     const glm::dvec3 t(dPdu), b(dPdv), n(normal), e(worldVector);
     const double lu = glm::length(t), lv = glm::length(b), ln = glm::length(n), le = glm::length(e);
-    if (!std::isfinite(lu * lv * ln * le) || !(lu > 0.0 && lv > 0.0 && ln > 0.0 && le > 0.0)) return glm::vec3(0.0f);
+    if (!std::isfinite(lu * lv * ln * le) || !(lu > 0.0 && lv > 0.0 && ln > 0.0 && le > 0.0))
+        return glm::vec3(0.0f);
     const double scale = std::sqrt(lu * lv);
     const glm::dvec3 nScaled = n * (scale / ln);
     const glm::dvec3 c0 = glm::cross(b, nScaled), c1 = glm::cross(nScaled, t), c2 = glm::cross(t, b);
     const double det = glm::dot(t, c0);
     if (!(std::abs(det) > 1e-6 * lu * lv * scale)) return glm::vec3(0.0f);
-    const glm::dvec3 x = glm::dvec3(glm::dot(c0, e), glm::dot(c1, e), glm::dot(c2, e)) * (det < 0.0 ? -1.0 : 1.0);
+    const glm::dvec3 x =
+        glm::dvec3(glm::dot(c0, e), glm::dot(c1, e), glm::dot(c2, e)) * (det < 0.0 ? -1.0 : 1.0);
     const double len = glm::length(x);
     if (!(len > 0.0) || !std::isfinite(len)) return glm::vec3(0.0f);
     return glm::vec3(x / len);

@@ -3,11 +3,10 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <vector>
 
 #include "core/preset.h"
 
@@ -27,10 +26,18 @@ struct Mesh {
     std::vector<uint32_t> indices;  // triangles, counter-clockwise seen from outside
 };
 
+// Both meshes clamp uvScale, uvOffset and segments to core/limits.h (NaN -> the default). With u to
+// the right and v down seen from outside, their frames are left-handed: tangent.w = -1.
+
 // Plane: 2 x 2 world units in z = 0 centred at the origin, normal +Z; u grows along +X and v along
-// -Y (v grows down the image, so the map reads upright seen from +Z with +Y up).
+// -Y (v grows down the image, so the map reads upright seen from +Z with +Y up). A grid of
+// segments x segments quads; dP/du = (2 / uvScale.x, 0, 0), dP/dv = (0, -2 / uvScale.y, 0).
 Mesh makePlane(const MeshSettings& settings);
 // Sphere of radius 1 at the origin: u = longitude / 2pi, v = colatitude / pi (v = 0 at +Z).
+// `segments` longitude segments, max(2, segments / 2) latitude bands, the seam at u = 0 / 1
+// duplicated. Each pole has one vertex per segment at the segment's mid-longitude; there dP/du
+// (analytically zero) is its limit direction scaled to its length on the adjacent ring, so the
+// pole triangles keep a usable frame that matches their own uv -> position map.
 Mesh makeSphere(const MeshSettings& settings);
 Mesh makeMesh(const MeshSettings& settings);
 

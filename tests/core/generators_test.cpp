@@ -73,7 +73,8 @@ class GeneratorRange : public testing::TestWithParam<ParamCase> {};
 
 TEST_P(GeneratorRange, StaysInUnitIntervalAtEverySize) {
     const ParamCase& c = GetParam();
-    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {7, 3}, {3, 7}, {100, 37}, {256, 256}}) {
+    for (const auto& [w, h] :
+         std::vector<std::pair<int, int>>{{1, 1}, {7, 3}, {3, 7}, {100, 37}, {256, 256}}) {
         SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
         const HeightMap map = generateHeightMap(spec(c.generator, w, h, c.params));
         ASSERT_EQ(map.width(), w);
@@ -114,8 +115,8 @@ TEST(GeneratorRange, EveryDocumentedGeneratorExists) {
             EXPECT_NO_THROW(generateHeightMap(spec(info.name, 4, 4, {{p.key, p.max}})));
         }
     }
-    EXPECT_EQ(names, (std::set<std::string>{"bricks", "bumps", "sine", "pyramids", "pillars", "steps", "noise",
-                                            "spikes", "constant"}));
+    EXPECT_EQ(names, (std::set<std::string>{"bricks", "bumps", "sine", "pyramids", "pillars", "steps",
+                                            "noise", "spikes", "constant"}));
     EXPECT_EQ(findGenerator("nope"), nullptr);
 }
 
@@ -227,27 +228,33 @@ TEST_P(GeneratorCellShift, ShiftByOneCellWithWraparoundIsTheSameMap) {
     int differ = 0;
     for (int j = 0; j < kSize; ++j)
         for (int i = 0; i < kSize; ++i)
-            if (std::abs(map.texel(i + du, j + dv, Wrap::Repeat) - map.texel(i, j, Wrap::Repeat)) > 1e-5f) ++differ;
+            if (std::abs(map.texel(i + du, j + dv, Wrap::Repeat) - map.texel(i, j, Wrap::Repeat)) > 1e-5f)
+                ++differ;
     EXPECT_EQ(differ, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Generator, GeneratorCellShift,
-    testing::Values(ShiftCase{"pillars", "pillars", {{"count", 8}, {"width", 0.12}}, 8, 8},
-                    ShiftCase{"bumps", "bumps", {{"count", 6}}, 6, 6},
-                    ShiftCase{"pyramids", "pyramids", {{"count", 5}}, 5, 5},
-                    // Running bond: one brick along u, two rows along v.
-                    ShiftCase{"bricks_sharp", "bricks", {{"rows", 6}, {"columns", 4}, {"bevel", 0}, {"variation", 0}}, 4, 3},
-                    ShiftCase{"sine", "sine", {{"frequency_u", 4}, {"frequency_v", 3}}, 4, 3}),
+    testing::Values(
+        ShiftCase{"pillars", "pillars", {{"count", 8}, {"width", 0.12}}, 8, 8},
+        ShiftCase{"bumps", "bumps", {{"count", 6}}, 6, 6},
+        ShiftCase{"pyramids", "pyramids", {{"count", 5}}, 5, 5},
+        // Running bond: one brick along u, two rows along v.
+        ShiftCase{
+            "bricks_sharp", "bricks", {{"rows", 6}, {"columns", 4}, {"bevel", 0}, {"variation", 0}}, 4, 3},
+        ShiftCase{"sine", "sine", {{"frequency_u", 4}, {"frequency_v", 3}}, 4, 3}),
     caseName<ShiftCase>);
 
 TEST(GeneratorTiling, StepsRiseOneTerracePerStepAndFallOnlyAtTheSeam) {
     // The staircase's one intended discontinuity besides its terraces is the fall at the tile edge.
     for (int direction = 0; direction < 2; ++direction) {
         SCOPED_TRACE(direction);
-        const HeightMap map = generateHeightMap(spec("steps", 60, 45, {{"count", 5}, {"direction", direction}}));
+        const HeightMap map =
+            generateHeightMap(spec("steps", 60, 45, {{"count", 5}, {"direction", direction}}));
         const int n = direction == 0 ? map.width() : map.height();
-        auto at = [&](int k) { return direction == 0 ? map.texel(k, 7, Wrap::Repeat) : map.texel(7, k, Wrap::Repeat); };
+        auto at = [&](int k) {
+            return direction == 0 ? map.texel(k, 7, Wrap::Repeat) : map.texel(7, k, Wrap::Repeat);
+        };
         int rises = 0;
         for (int k = 1; k < n; ++k) {
             const float d = at(k) - at(k - 1);
@@ -314,27 +321,29 @@ TEST_P(GeneratorBadParams, RefusedWithOneLineNamingIt) {
 
 INSTANTIATE_TEST_SUITE_P(
     Generator, GeneratorBadParams,
-    testing::Values(
-        BadCase{"out_of_range", spec("bricks", 8, 8, {{"mortar", 0.9}}),
-                "generator \"bricks\": parameter \"mortar\": 0.9 is outside [0, 0.4]"},
-        BadCase{"below_range", spec("bumps", 8, 8, {{"radius", 0.01}}),
-                "generator \"bumps\": parameter \"radius\": 0.01 is outside [0.05, 0.5]"},
-        BadCase{"unknown_key", spec("sine", 8, 8, {{"frequency", 2}}),
-                "generator \"sine\": unknown parameter \"frequency\" (known: frequency_u, frequency_v, amplitude)"},
-        BadCase{"nan", spec("noise", 8, 8, {{"gain", std::nan("")}}),
-                "generator \"noise\": parameter \"gain\": nan is not a finite number"},
-        BadCase{"infinite", spec("constant", 8, 8, {{"value", -INFINITY}}),
-                "generator \"constant\": parameter \"value\": -inf is not a finite number"},
-        BadCase{"fractional_count", spec("sine", 8, 8, {{"frequency_u", 2.5}}),
-                "generator \"sine\": parameter \"frequency_u\": 2.5 is not a whole number"},
-        BadCase{"fractional_seed", spec("spikes", 8, 8, {{"seed", 0.5}}),
-                "generator \"spikes\": parameter \"seed\": 0.5 is not a whole number"},
-        BadCase{"zero_width", spec("pyramids", 0, 8), "generator \"pyramids\": size 0x8 is outside [1, 4096] texels per side"},
-        BadCase{"huge_height", spec("steps", 8, 5000),
-                "generator \"steps\": size 8x5000 is outside [1, 4096] texels per side"},
-        BadCase{"unknown_generator", spec("marble", 8, 8),
-                "unknown generator \"marble\" (known: bricks, bumps, sine, pyramids, pillars, steps, noise, spikes, "
-                "constant)"}),
+    testing::Values(BadCase{"out_of_range", spec("bricks", 8, 8, {{"mortar", 0.9}}),
+                            "generator \"bricks\": parameter \"mortar\": 0.9 is outside [0, 0.4]"},
+                    BadCase{"below_range", spec("bumps", 8, 8, {{"radius", 0.01}}),
+                            "generator \"bumps\": parameter \"radius\": 0.01 is outside [0.05, 0.5]"},
+                    BadCase{"unknown_key", spec("sine", 8, 8, {{"frequency", 2}}),
+                            "generator \"sine\": unknown parameter \"frequency\" (known: frequency_u, "
+                            "frequency_v, amplitude)"},
+                    BadCase{"nan", spec("noise", 8, 8, {{"gain", std::nan("")}}),
+                            "generator \"noise\": parameter \"gain\": nan is not a finite number"},
+                    BadCase{"infinite", spec("constant", 8, 8, {{"value", -INFINITY}}),
+                            "generator \"constant\": parameter \"value\": -inf is not a finite number"},
+                    BadCase{"fractional_count", spec("sine", 8, 8, {{"frequency_u", 2.5}}),
+                            "generator \"sine\": parameter \"frequency_u\": 2.5 is not a whole number"},
+                    BadCase{"fractional_seed", spec("spikes", 8, 8, {{"seed", 0.5}}),
+                            "generator \"spikes\": parameter \"seed\": 0.5 is not a whole number"},
+                    BadCase{"zero_width", spec("pyramids", 0, 8),
+                            "generator \"pyramids\": size 0x8 is outside [1, 4096] texels per side"},
+                    BadCase{"huge_height", spec("steps", 8, 5000),
+                            "generator \"steps\": size 8x5000 is outside [1, 4096] texels per side"},
+                    BadCase{"unknown_generator", spec("marble", 8, 8),
+                            "unknown generator \"marble\" (known: bricks, bumps, sine, pyramids, pillars, "
+                            "steps, noise, spikes, "
+                            "constant)"}),
     caseName<BadCase>);
 
 //-------------------------------------------------------------------------------------------------
@@ -375,7 +384,8 @@ TEST(GeneratorAlbedo, RampByHeightWithGridLinesEveryEighth) {
 TEST(GeneratorGradient, CentralDifferencesPerUvUnit) {
     // sin(2 pi 2 u): dh/du = 0.5 * 2 pi 2 cos(2 pi 2 u) * amplitude; central differences with
     // 128 texels are within 0.2% of that (the error of the difference is ~(2 pi 2 / 128)^2 / 6).
-    const GeneratorSpec s = spec("sine", 128, 32, {{"frequency_u", 2}, {"frequency_v", 0}, {"amplitude", 0.5}});
+    const GeneratorSpec s =
+        spec("sine", 128, 32, {{"frequency_u", 2}, {"frequency_v", 0}, {"amplitude", 0.5}});
     const HeightMap map = generateHeightMap(s);
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp}) {
         const Image g = heightGradient(map, wrap);

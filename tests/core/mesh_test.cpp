@@ -6,12 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
-#include <vector>
-
 #include <glm/geometric.hpp>
 #include <glm/mat2x2.hpp>
 #include <glm/mat3x3.hpp>
+#include <string>
+#include <vector>
 
 namespace plab {
 namespace {
@@ -180,11 +179,12 @@ TEST(MeshSphere, LayoutSeamPolesAndUv) {
     for (int i = 0; i < segments; ++i) {
         for (int j : {0, rings}) {
             const Vertex& p = mesh.vertices[size_t(j) * (segments + 1) + size_t(i)];
-            EXPECT_NEAR(p.uv.x, (i + 0.5f) / segments * 2.0f, 1e-6f);
+            EXPECT_NEAR(p.uv.x, (float(i) + 0.5f) / float(segments) * 2.0f, 1e-6f);
             EXPECT_EQ(p.normal.z, j == 0 ? 1.0f : -1.0f);
             EXPECT_NEAR(glm::length(glm::vec3(p.tangent)), ringLength, 1e-5f);
             EXPECT_NEAR(glm::length(p.bitangent), float(M_PI), 1e-5f);
-            EXPECT_NE(toTextureSpace(glm::vec3(p.tangent), p.bitangent, p.normal, {0.3f, 0.2f, 0.9f}), glm::vec3(0));
+            EXPECT_NE(toTextureSpace(glm::vec3(p.tangent), p.bitangent, p.normal, {0.3f, 0.2f, 0.9f}),
+                      glm::vec3(0));
         }
     }
     // dP/dv per uv unit: pi / uvScale.y everywhere; dP/du: 2 pi sin(colatitude) / uvScale.x.
@@ -237,13 +237,19 @@ INSTANTIATE_TEST_SUITE_P(
         // Mirrored (the plane's left-handed frame, v down): the bitangent part flips.
         SpaceCase{"mirrored", {1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {0.3f, 0.4f, 0.5f}, {0.3f, -0.4f, 0.5f}},
         // Uniform scale (uvScale 4 on the plane) changes nothing after normalising.
-        SpaceCase{"uniform_scale", {0.5f, 0, 0}, {0, 0.5f, 0}, {0, 0, 1}, {0.3f, -0.4f, 0.8f}, {0.3f, -0.4f, 0.8f}},
+        SpaceCase{
+            "uniform_scale", {0.5f, 0, 0}, {0, 0.5f, 0}, {0, 0, 1}, {0.3f, -0.4f, 0.8f}, {0.3f, -0.4f, 0.8f}},
         // dP/du twice as long: [T, B, N sqrt(2)]^-1 e = (ex / 2, ey, ez / sqrt 2).
         SpaceCase{"stretched_u", {2, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.6f, 0, 0.8f}, {0.3f, 0, 0.8f / kS2}},
         // A non-unit normal is normalised first.
         SpaceCase{"long_normal", {1, 0, 0}, {0, 1, 0}, {0, 0, 7}, {0, 0.6f, 0.8f}, {0, 0.6f, 0.8f}},
         // Seen from behind: E.z < 0 survives.
         SpaceCase{"back_face", {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.1f, 0, -1}, {0.1f, 0, -1}},
+        // The threshold is relative: a tiny but square frame (uvScale 65536 on the plane) is fine,
+        // a huge frame whose partials are 1e-7 rad from parallel is degenerate.
+        SpaceCase{
+            "tiny_frame", {3e-5f, 0, 0}, {0, -3e-5f, 0}, {0, 0, 1}, {0.3f, 0.4f, 0.5f}, {0.3f, -0.4f, 0.5f}},
+        SpaceCase{"huge_nearly_parallel", {1000, 0, 0}, {1000, 1e-4f, 0}, {0, 0, 1}, {0, 0, 1}, {0, 0, 0}},
         // Degenerate: parallel or zero partials, zero normal, zero or non-finite vector.
         SpaceCase{"parallel", {1, 0, 0}, {2, 0, 0}, {0, 0, 1}, {0, 0, 1}, {0, 0, 0}},
         SpaceCase{"nearly_parallel", {1, 0, 0}, {1, 1e-7f, 0}, {0, 0, 1}, {0, 0, 1}, {0, 0, 0}},
@@ -262,7 +268,8 @@ TEST(TextureSpaceRay, StretchedUvFollowsTheWorldRay) {
     // sqrt(|dP/du| |dP/dv|) in texture units (DESIGN.md). E must give the same uv per unit height:
     // E.xy / E.z = (e.x / 2, -e.y) * sqrt(2) / e.z, and be unit length.
     const glm::vec3 t(2, 0, 0), b(0, -1, 0), n(0, 0, 1);
-    for (const glm::vec3& world : {glm::vec3(0.6f, 0.0f, 0.8f), glm::vec3(-0.3f, 0.5f, 0.2f), glm::vec3(0, 0, 1)}) {
+    for (const glm::vec3& world :
+         {glm::vec3(0.6f, 0.0f, 0.8f), glm::vec3(-0.3f, 0.5f, 0.2f), glm::vec3(0, 0, 1)}) {
         SCOPED_TRACE(world.x);
         const glm::vec3 e = glm::normalize(world);
         const glm::vec3 eye = toTextureSpace(t, b, n, world);
