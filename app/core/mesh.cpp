@@ -50,11 +50,10 @@ Vertex makeVertex(const Sanitized& s, glm::dvec2 base, glm::dvec3 p, glm::dvec3 
 // Triangles of a (columns x rows) grid of quads whose vertex (i, j) is at index j * (columns + 1)
 // + i, i along u and j along v. With u to the right and v down (seen from the front), the order
 // below is counter-clockwise seen from the front.
-void addQuad(Mesh& mesh, uint32_t columns, uint32_t i, uint32_t j, bool first = true, bool second = true) {
+void addQuad(Mesh& mesh, uint32_t columns, uint32_t i, uint32_t j) {
     const uint32_t stride = columns + 1;
     const uint32_t i00 = j * stride + i, i10 = i00 + 1, i01 = i00 + stride, i11 = i01 + 1;
-    if (first) mesh.indices.insert(mesh.indices.end(), {i01, i11, i10});
-    if (second) mesh.indices.insert(mesh.indices.end(), {i01, i10, i00});
+    mesh.indices.insert(mesh.indices.end(), {i01, i11, i10, i01, i10, i00});
 }
 
 }  // namespace
@@ -105,22 +104,21 @@ Mesh makeSphere(const MeshSettings& settings) {
             mesh.vertices.push_back(makeVertex(s, {baseU, baseV}, p, p, dUlength * east, dPdBaseV));
         }
     }
-    for (int j = 0; j < rings; ++j)
-        for (int i = 0; i < segments; ++i)
-            // A band at a pole keeps the one triangle of its quad that is not degenerate, with the
-            // segment's pole vertex: addQuad's first at the top, its second at the bottom.
+    // A band at a pole keeps, of each quad, the one triangle that is not degenerate, with the
+    // segment's pole vertex; the order is addQuad's, so winding stays counter-clockwise.
+    const auto stride = uint32_t(segments + 1);
+    for (int j = 0; j < rings; ++j) {
+        for (int i = 0; i < segments; ++i) {
+            const auto a = uint32_t(j) * stride + uint32_t(i), b = a + 1;  // vertices (i, j), (i+1, j)
             if (j == 0) {
-                const auto stride = uint32_t(segments + 1);
-                const auto top = uint32_t(i), a = stride + uint32_t(i), b = a + 1;
-                mesh.indices.insert(mesh.indices.end(), {a, b, top});
+                mesh.indices.insert(mesh.indices.end(), {a + stride, b + stride, a});  // a: pole i
             } else if (j == rings - 1) {
-                const auto stride = uint32_t(segments + 1);
-                const auto a = uint32_t(j) * stride + uint32_t(i), b = a + 1;
-                const auto bottom = uint32_t(j + 1) * stride + uint32_t(i);
-                mesh.indices.insert(mesh.indices.end(), {bottom, b, a});
+                mesh.indices.insert(mesh.indices.end(), {a + stride, b, a});  // a + stride: pole i
             } else {
                 addQuad(mesh, uint32_t(segments), uint32_t(i), uint32_t(j));
             }
+        }
+    }
     return mesh;
 }
 
