@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Parallax Lab builds, tests and runs with (as root, or via sudo),
+# skipping the apt calls when they are all present already. Sourced by scripts/run and scripts/test.
+set -euo pipefail
+PLAB_PACKAGES=(
+  cmake ninja-build g++ pkg-config git
+  libglm-dev libosmesa6-dev libglfw3-dev libimgui-dev libstb-dev python3-glad
+  libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
+  xvfb xauth fonts-dejavu-core
+)
+missing=()
+for p in "${PLAB_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "plab: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

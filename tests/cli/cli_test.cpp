@@ -1,0 +1,134 @@
+// The plab binary end to end: every preset replays against its reference; a perturbed preset fails
+// replay and leaves actual and diff images; bad input exits 2 with one line naming what is wrong.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CommandResult {
+    int status = -1;
+    std::string out;  // stdout and stderr
+};
+
+CommandResult run(const std::string& args) {
+    const std::string cmd = std::string(PLAB_EXE) + " " + args + " 2>&1";
+    CommandResult r;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "cli" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string presetsDir() { return std::string(PLAB_SOURCE_DIR) + "/presets"; }
+
+TEST(Cli, EveryPresetReplaysAgainstItsReference) {
+    const CommandResult r = run("replay " + presetsDir() + "/*.json --out " + scratch("replay-all").string());
+    std::printf("%s", r.out.c_str());
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.out.find("FAIL"), std::string::npos);
+}
+
+TEST(Cli, PerturbedPresetFailsReplayAndLeavesDiffImages) {
+    const fs::path dir = scratch("perturbed");
+    // default.json with the height scale doubled, still checked against default.png.
+    std::ifstream in(presetsDir() + "/default.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const std::string from = "\"height_scale\": 0.06", to = "\"height_scale\": 0.12";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+    const std::string ref = "\"reference\": \"default.png\"";
+    ASSERT_NE(text.find(ref), std::string::npos);
+    text.replace(text.find(ref), ref.size(), "\"reference\": \"" + presetsDir() + "/default.png\"");
+    std::ofstream(dir / "perturbed.json") << text;
+
+    const CommandResult r = run("replay " + (dir / "perturbed.json").string() + " --out " + (dir / "out").string());
+    std::printf("%s", r.out.c_str());
+    EXPECT_EQ(r.status, 1) << r.out;
+    EXPECT_NE(r.out.find("FAIL"), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "out" / "perturbed.actual.png"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "perturbed.diff.png"));
+    EXPECT_NE(r.out.find((dir / "out" / "perturbed.diff.png").string()), std::string::npos) << "diff path printed";
+}
+
+TEST(Cli, RenderWritesThePng) {
+    const fs::path out = scratch("render") / "default.png";
+    const CommandResult r = run("render " + presetsDir() + "/default.json -o " + out.string() + " --size 64x48");
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_TRUE(fs::exists(out));
+    EXPECT_NE(r.out.find(out.string()), std::string::npos) << "prints where the picture went";
+}
+
+struct BadInput {
+    const char* name;
+    std::string args;
+    std::string expected;  // substring of the one-line message
+};
+
+class CliBadInput : public testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithOneLine) {
+    const CommandResult r = run(GetParam().args);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(GetParam().expected), std::string::npos) << r.out;
+    std::string trimmed = r.out;
+    while (!trimmed.empty() && trimmed.back() == '\n') trimmed.pop_back();
+    EXPECT_EQ(trimmed.find('\n'), std::string::npos) << "one line: " << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    testing::Values(BadInput{"missing_preset", "render /nonexistent/x.json -o /tmp/x.png", "/nonexistent/x.json"},
+                    BadInput{"render_without_output", "render " + presetsDir() + "/default.json", "--output"},
+                    BadInput{"bad_size", "render " + presetsDir() + "/default.json -o /tmp/x.png --size 12by4",
+                             "--size 12by4"},
+                    BadInput{"zero_size", "render " + presetsDir() + "/default.json -o /tmp/x.png --size 0x4",
+                             "--size 0x4"},
+                    BadInput{"unknown_command_option", "replay --frobnicate", "frobnicate"},
+                    BadInput{"bad_shader_dir", "--shaders /nonexistent render " + presetsDir() +
+                                                   "/default.json -o /tmp/x.png",
+                             "/nonexistent"}),
+    [](const testing::TestParamInfo<BadInput>& i) { return std::string(i.param.name); });
+
+TEST(Cli, HelpListsTheCommands) {
+    const CommandResult r = run("--help");
+    EXPECT_EQ(r.status, 0);
+    for (const char* cmd : {"render", "replay", "edit"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+    const CommandResult sub = run("render --help");
+    EXPECT_EQ(sub.status, 0);
+    EXPECT_NE(sub.out.find("--size"), std::string::npos);
+}
+
+TEST(Cli, EditWithoutDisplaySaysSoAndFails) {
+    const std::string cmd = "env -u DISPLAY " + std::string(PLAB_EXE) + " " + presetsDir() + "/default.json 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::array<char, 1024> buf{};
+    std::string out;
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    EXPECT_NE(WEXITSTATUS(status), 0);
+    EXPECT_NE(out.find("no display"), std::string::npos) << out;
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+// GPU/CPU agreement: for each technique over several scenes, the shader writes its uv with the
+// fragment's To and E beside it (float targets); the CPU twin (the same GLSL source compiled as
+// C++) runs on exactly those inputs and must land on the same uv.
+//
+// Tolerance: kTwinTolTexels = 1e-3 texels. Both sides fetch heights bilinearly in float (llvmpipe
+// filters R32F to ~1e-7); what remains is float rounding in the march arithmetic (GLSL on llvmpipe
+// may fuse multiply-adds and divides differently), a few ulps of uv = To + dir*z, measured at most 7e-5 texels on a
+// 64^2 map for the rays here. A pixel where the two sides took a different number of steps made a
+// comparison that flipped at a discontinuity of the technique (a layer boundary); those are counted
+// and reported separately and must stay rare (kMaxFlippedFraction).
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "core/generators.h"
+#include "core/technique.h"
+#include "gl_fixture.h"
+
+namespace plab::test {
+namespace {
+
+constexpr double kTwinTolTexels = 1e-3;
+constexpr double kMaxFlippedFraction = 0.01;
+
+struct TwinCase {
+    const char* name;
+    TechniqueKind technique;
+    const char* generator;
+    MeshKind mesh;
+    float elevationDeg;
+    float referencePlane;
+};
+
+std::string caseName(const testing::TestParamInfo<TwinCase>& info) { return info.param.name; }
+
+class TwinAgreement : public testing::TestWithParam<TwinCase> {};
+
+TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
+    const TwinCase& c = GetParam();
+    Preset preset = makePreset(c.technique, c.generator, c.mesh, c.elevationDeg, 0.06f, c.referencePlane);
+    const HeightMap map = generateHeightMap(preset.heightMap.generator);
+    Renderer& r = glRenderer();
+    r.setScene(preset, map, deriveAlbedo(map));
+    r.render();
+    const RenderTargets t = r.readback(true);
+
+    std::vector<double> errors;
+    int flipped = 0, covered = 0;
+    double worstFlip = 0.0;
+    for (int y = 0; y < t.uvTo.height; ++y)
+        for (int x = 0; x < t.uvTo.width; ++x) {
+            const float gx = t.uvTo.at(x, y, 0);
+            if (std::isnan(gx)) continue;  // background
+            ++covered;
+            const glm::vec2 gpuUv(gx, t.uvTo.at(x, y, 1));
+            const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
+            const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+            const int gpuSteps = int(t.eyeSteps.at(x, y, 3));
+            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E);
+            const double e = texelDistance(double(cpu.uv.x) - gpuUv.x, double(cpu.uv.y) - gpuUv.y, map.width(),
+                                           map.height());
+            ASSERT_TRUE(std::isfinite(e)) << "pixel " << x << "," << y;
+            if (cpu.steps != gpuSteps) {
+                ++flipped;
+                worstFlip = std::max(worstFlip, e);
+                continue;
+            }
+            errors.push_back(e);
+        }
+    ASSERT_GT(covered, t.uvTo.width * t.uvTo.height / 8) << "the mesh barely covers the image";
+    std::sort(errors.begin(), errors.end());
+    const double maxErr = errors.empty() ? 0.0 : errors.back();
+    const double p99 = errors.empty() ? 0.0 : errors[size_t(0.99 * double(errors.size() - 1))];
+    std::printf("[twin] %-28s pixels %6d  max %.2e  p99 %.2e texels  flipped %d (worst %.3f texels)\n", c.name,
+                covered, maxErr, p99, flipped, worstFlip);
+    EXPECT_LE(maxErr, kTwinTolTexels);
+    EXPECT_LE(double(flipped), kMaxFlippedFraction * covered);
+}
+
+const TwinCase kCases[] = {
+    {"flat_bricks_plane", TechniqueKind::Flat, "bricks", MeshKind::Plane, 40, 1},
+    {"parallax_bricks_plane", TechniqueKind::Parallax, "bricks", MeshKind::Plane, 40, 1},
+    {"parallax_noise_sphere", TechniqueKind::Parallax, "noise", MeshKind::Sphere, 30, 0},
+    {"offset_limited_bumps_plane", TechniqueKind::OffsetLimited, "bumps", MeshKind::Plane, 25, 0.5f},
+    {"offset_limited_noise_sphere", TechniqueKind::OffsetLimited, "noise", MeshKind::Sphere, 30, 1},
+    {"steep_bricks_plane", TechniqueKind::Steep, "bricks", MeshKind::Plane, 35, 1},
+    {"steep_noise_sphere", TechniqueKind::Steep, "noise", MeshKind::Sphere, 30, 0},
+    {"pom_bricks_plane", TechniqueKind::Pom, "bricks", MeshKind::Plane, 30, 1},
+    {"pom_pillars_plane", TechniqueKind::Pom, "pillars", MeshKind::Plane, 20, 1},
+    {"pom_noise_sphere", TechniqueKind::Pom, "noise", MeshKind::Sphere, 30, 0.5f},
+    {"relief_bumps_plane", TechniqueKind::Relief, "bumps", MeshKind::Plane, 25, 1},
+    {"relief_sine_sphere", TechniqueKind::Relief, "sine", MeshKind::Sphere, 30, 0},
+    {"secant_pyramids_plane", TechniqueKind::Secant, "pyramids", MeshKind::Plane, 25, 1},
+    {"secant_steps_sphere", TechniqueKind::Secant, "steps", MeshKind::Sphere, 30, 1},
+};
+INSTANTIATE_TEST_SUITE_P(Techniques, TwinAgreement, testing::ValuesIn(kCases), caseName);
+
+}  // namespace
+}  // namespace plab::test
