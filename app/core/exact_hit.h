@@ -31,17 +31,29 @@ struct ExactHit {
 
 struct ExactHitOptions {
     // Most patch tests + pyramid node visits before giving up (BudgetReached).
+    // One unit of work is one visit of a pyramid node (level >= 1) or one exact patch test
+    // (level 0); ExactHit::work reports the units spent and never exceeds the budget, so a ray
+    // needing exactly `workBudget` units still succeeds, and a budget <= 0 answers BudgetReached
+    // for every ray that needs a walk (s == 0 needs none). Each unit is O(1) time, so the budget
+    // bounds the time per ray. A smooth 1024^2 map costs about 3 units per crossed tile at
+    // E.z = 1e-3, a ray with no skippable space about 2 units per crossed patch.
+    // BudgetReached is also the answer, with work = 0, for a ray that would cross more than 2^52
+    // patches along an axis (|E.xy / E.z| * s * size > 2^52): its patch indices would leave the
+    // range where double holds them exactly, and no budget reaches that far anyway.
     int64_t workBudget = int64_t(1) << 26;
 };
 
 class ExactHitSolver {
 public:
     // Builds the max-height pyramid of `map` (its finest level holds the max of each bilinear
-    // patch's four corners). The map must outlive the solver.
+    // patch's four corners). The map must outlive the solver and must not be empty
+    // (std::invalid_argument otherwise). Texels are assumed in [0, 1] as HeightMap documents.
     ExactHitSolver(const HeightMap& map, Wrap wrap);
 
     // B for the fragment at To (uv) with texture-space eye vector E (normalised inside; E.z > 0
     // required), height scale s >= 0 and reference plane r in [0, 1]. s == 0 gives B = To.
+    // s and r are clamped to kHeightScaleRange / kReferencePlaneRange (core/limits.h); a
+    // non-finite To, E, s or r gives NotFrontFacing. Thread-safe (const, no mutable state).
     ExactHit intersect(glm::dvec2 To, glm::dvec3 eyeTS, double heightScale, double referencePlane,
                        const ExactHitOptions& options = {}) const;
 
@@ -52,6 +64,11 @@ private:
     const HeightMap* mMap;
     Wrap mWrap;
     // Implementation data (the pyramid): defined by exact_hit.cpp.
+    // Level 0 has one cell per bilinear patch: W x H under repeat (patch i spans texel centres i
+    // and i+1 mod W); (W+1) x (H+1) under clamp, where cell 0 stands for every patch left of the
+    // first texel centre and cell W for every patch right of the last (constant along that axis,
+    // so one cell covers the whole unbounded strip). Level k+1 is the 2x2 max of level k, odd
+    // sizes rounded up, down to a single cell holding the map's max.
     struct Level {
         int width = 0, height = 0;
         std::vector<float> maxHeight;
