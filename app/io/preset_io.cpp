@@ -11,6 +11,7 @@
 #include "io/preset_io.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -24,13 +25,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string_view>
 #include <system_error>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "core/limits.h"
 
@@ -60,14 +59,21 @@ constexpr std::array<std::string_view, 4> kChannelNames = {"r", "g", "b", "a"};
 std::string pointerToken(std::string_view key) {
     std::string out;
     for (char c : key) {
-        if (c == '~') out += "~0";
-        else if (c == '/') out += "~1";
-        else out += c;
+        if (c == '~')
+            out += "~0";
+        else if (c == '/')
+            out += "~1";
+        else
+            out += c;
     }
     return out;
 }
-std::string child(const std::string& ptr, std::string_view key) { return ptr + "/" + pointerToken(key); }
-std::string child(const std::string& ptr, size_t index) { return ptr + "/" + std::to_string(index); }
+std::string child(const std::string& ptr, std::string_view key) {
+    return ptr + "/" + pointerToken(key);
+}
+std::string child(const std::string& ptr, size_t index) {
+    return ptr + "/" + std::to_string(index);
+}
 
 // A JSON value as it would appear in the file, cut short for messages.
 std::string shown(const Json& v) {
@@ -117,7 +123,9 @@ std::string suggestion(std::string_view key, const std::vector<std::string>& kno
     return "";
 }
 
-std::string errnoText(int err) { return std::generic_category().message(err); }
+std::string errnoText(int err) {
+    return std::generic_category().message(err);
+}
 
 // ----------------------------------------------------------------------------------------------
 // [SECTION] Syntax: text to JSON, duplicate keys, line:column
@@ -150,20 +158,26 @@ public:
     bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
         using E = nlohmann::json::parse_event_t;
         switch (event) {
-        case E::object_start: mFrames.push_back({false, 0, {}, {}}); break;
-        case E::array_start: mFrames.push_back({true, 0, {}, {}}); break;
-        case E::key: {
-            Frame& f = mFrames.back();
-            f.key = parsed.get<std::string>();
-            if (!f.keys.insert(f.key).second) throw DuplicateKey{pointer()};
-            break;
-        }
-        case E::object_end:
-        case E::array_end:
-            mFrames.pop_back();
-            elementDone();
-            break;
-        case E::value: elementDone(); break;
+            case E::object_start:
+                mFrames.push_back({false, 0, {}, {}});
+                break;
+            case E::array_start:
+                mFrames.push_back({true, 0, {}, {}});
+                break;
+            case E::key: {
+                Frame& f = mFrames.back();
+                f.key = parsed.get<std::string>();
+                if (!f.keys.insert(f.key).second) throw DuplicateKey{pointer()};
+                break;
+            }
+            case E::object_end:
+            case E::array_end:
+                mFrames.pop_back();
+                elementDone();
+                break;
+            case E::value:
+                elementDone();
+                break;
         }
         return true;
     }
@@ -190,7 +204,8 @@ Json parseJsonText(const std::string& text, const std::string& file) {
     try {
         return Json::parse(text, DuplicateKeyCheck{});
     } catch (const DuplicateKey& d) {
-        throw PresetError(oneLine(fmt::format("{}: {}: duplicate key (each key may appear once)", file, d.pointer)));
+        throw PresetError(
+            oneLine(fmt::format("{}: {}: duplicate key (each key may appear once)", file, d.pointer)));
     } catch (const nlohmann::json::parse_error& e) {
         // what(): "[json.exception.parse_error.101] parse error at line 3, column 7: <detail>";
         // `byte` is the 1-based offset of the last character read.
@@ -198,10 +213,13 @@ Json parseJsonText(const std::string& text, const std::string& file) {
         const size_t at = detail.find(": ", detail.find("parse error"));
         if (at != std::string::npos) detail = detail.substr(at + 2);
         constexpr std::string_view kSyntax = "syntax error ";
-        if (detail.rfind(kSyntax, 0) == 0) detail = detail.substr(kSyntax.size());
-        else detail = ": " + detail;
+        if (detail.rfind(kSyntax, 0) == 0)
+            detail = detail.substr(kSyntax.size());
+        else
+            detail = ": " + detail;
         const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-        throw PresetError(oneLine(fmt::format("{}: {}: JSON syntax error {}", file, lineColumn(text, offset), detail)));
+        throw PresetError(
+            oneLine(fmt::format("{}: {}: JSON syntax error {}", file, lineColumn(text, offset), detail)));
     } catch (const nlohmann::json::out_of_range& e) {
         // 406: a number beyond double range (1e400). The lexer gives no position; the message
         // quotes the token, so find it in the text.
@@ -262,7 +280,8 @@ private:
     }
     double ranged(const Json& v, const std::string& ptr, const ParamRange& range) const {
         const double d = number(v, ptr);
-        if (!range.contains(d)) fail(ptr, fmt::format("{} is outside [{}, {}]", shown(v), range.min, range.max));
+        if (!range.contains(d))
+            fail(ptr, fmt::format("{} is outside [{}, {}]", shown(v), range.min, range.max));
         return d;
     }
     float rangedFloat(const Json& v, const std::string& ptr, const ParamRange& range) const {
@@ -273,7 +292,8 @@ private:
         if (!v.is_number()) fail(ptr, "expected an integer, got " + shown(v));
         const double d = v.get<double>();
         if (!std::isfinite(d) || std::floor(d) != d) fail(ptr, "expected an integer, got " + shown(v));
-        if (!range.contains(d)) fail(ptr, fmt::format("{} is outside [{}, {}]", shown(v), range.min, range.max));
+        if (!range.contains(d))
+            fail(ptr, fmt::format("{} is outside [{}, {}]", shown(v), range.min, range.max));
         return d;
     }
     // For ranges within int (steps, sizes, segments).
@@ -290,7 +310,8 @@ private:
     }
     // One of `names`; the message lists them.
     template <class Names>
-    std::string choice(const Json& v, const std::string& ptr, const Names& names, std::string_view what) const {
+    std::string choice(const Json& v, const std::string& ptr, const Names& names,
+                       std::string_view what) const {
         const std::string s = string(v, ptr);
         if (std::find(names.begin(), names.end(), s) == names.end())
             fail(ptr, fmt::format("unknown {} {} (known: {})", what, shown(v), joined(names)));
@@ -306,8 +327,8 @@ private:
             return out;
         }
         if (!v.is_array())
-            fail(ptr, fmt::format("expected an array of {} numbers{}, got {}", N, scalarAllowed ? " or a number" : "",
-                                  shown(v)));
+            fail(ptr, fmt::format("expected an array of {} numbers{}, got {}", N,
+                                  scalarAllowed ? " or a number" : "", shown(v)));
         if (v.size() != size_t(N)) fail(ptr, fmt::format("expected {} numbers, got {}", N, v.size()));
         for (int i = 0; i < N; ++i) out[i] = rangedFloat(v[size_t(i)], child(ptr, size_t(i)), range);
         return out;
@@ -338,7 +359,8 @@ private:
         const std::string path = fileName(v, ptr);
         if (!mCheckFiles) return path;
         std::error_code ec;
-        if (fs::is_directory(path, ec)) fail(ptr, fmt::format("cannot read \"{}\": {}", path, errnoText(EISDIR)));
+        if (fs::is_directory(path, ec))
+            fail(ptr, fmt::format("cannot read \"{}\": {}", path, errnoText(EISDIR)));
         std::FILE* f = std::fopen(path.c_str(), "rb");
         if (!f) fail(ptr, fmt::format("cannot read \"{}\": {}", path, errnoText(errno)));
         std::fclose(f);
@@ -369,15 +391,17 @@ private:
 void Reader::readVersion(const Json& root) const {
     const Json* v = find(root, "plab_preset");
     if (!v)
-        fail("", fmt::format("not a plab preset: the version key \"plab_preset\" is missing (this build reads "
-                             "{{\"plab_preset\": {}, ...}})",
-                             kPresetVersion));
-    if (!v->is_number() || !std::isfinite(v->get<double>()) || std::floor(v->get<double>()) != v->get<double>())
+        fail("",
+             fmt::format("not a plab preset: the version key \"plab_preset\" is missing (this build reads "
+                         "{{\"plab_preset\": {}, ...}})",
+                         kPresetVersion));
+    if (!v->is_number() || !std::isfinite(v->get<double>()) ||
+        std::floor(v->get<double>()) != v->get<double>())
         fail("/plab_preset", "expected an integer format version, got " + shown(*v));
     const double version = v->get<double>();
     if (version > kPresetVersion)
-        fail("", fmt::format("plab_preset {} is newer than this build understands ({}): update plab", shown(*v),
-                             kPresetVersion));
+        fail("", fmt::format("plab_preset {} is newer than this build understands ({}): update plab",
+                             shown(*v), kPresetVersion));
     if (version < 1)
         fail("", fmt::format("plab_preset {} is not a format version: versions start at 1 and no older "
                              "format exists",
@@ -385,10 +409,12 @@ void Reader::readVersion(const Json& root) const {
 }
 
 Preset Reader::read(const Json& root) {
-    if (!root.is_object()) fail("", "expected a JSON object {\"plab_preset\": 1, ...} at the top, got " + shown(root));
+    if (!root.is_object())
+        fail("", "expected a JSON object {\"plab_preset\": 1, ...} at the top, got " + shown(root));
     readVersion(root);
-    onlyKeys(root, "", {"plab_preset", "description", "technique", "height_map", "albedo", "wrap", "effects",
-                        "light", "mesh", "camera", "render", "check"});
+    onlyKeys(root, "",
+             {"plab_preset", "description", "technique", "height_map", "albedo", "wrap", "effects", "light",
+              "mesh", "camera", "render", "check"});
     Preset p;
     p.path = mFile;
     if (const Json* v = find(root, "description")) p.description = string(*v, "/description");
@@ -408,26 +434,32 @@ Preset Reader::read(const Json& root) {
     // With no "height_map" the default generator is used: its parameters are stored too.
     if (!p.heightMap.file && p.heightMap.generator.params.empty())
         if (const GeneratorInfo* info = findGenerator(p.heightMap.generator.name))
-            for (const GeneratorParamInfo& param : info->params) p.heightMap.generator.params[param.key] = param.defaultValue;
+            for (const GeneratorParamInfo& param : info->params)
+                p.heightMap.generator.params[param.key] = param.defaultValue;
     return p;
 }
 
 void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {"name", kHeightScaleRange.key, kReferencePlaneRange.key, kMinStepsRange.key,
-                      kMaxStepsRange.key, kRefineStepsRange.key});
+    onlyKeys(o, ptr,
+             {"name", kHeightScaleRange.key, kReferencePlaneRange.key, kMinStepsRange.key, kMaxStepsRange.key,
+              kRefineStepsRange.key});
     if (const Json* f = find(o, "name")) {
         const std::string name = string(*f, child(ptr, "name"));
         const auto kind = techniqueFromName(name);
-        if (!kind) fail(child(ptr, "name"), fmt::format("unknown technique {} (known: {})", shown(*f), techniqueNameList()));
+        if (!kind)
+            fail(child(ptr, "name"),
+                 fmt::format("unknown technique {} (known: {})", shown(*f), techniqueNameList()));
         t.kind = *kind;
     }
     if (const Json* f = find(o, kHeightScaleRange.key))
         t.heightScale = rangedFloat(*f, child(ptr, kHeightScaleRange.key), kHeightScaleRange);
     if (const Json* f = find(o, kReferencePlaneRange.key))
         t.referencePlane = rangedFloat(*f, child(ptr, kReferencePlaneRange.key), kReferencePlaneRange);
-    if (const Json* f = find(o, kMinStepsRange.key)) t.minSteps = integer(*f, child(ptr, kMinStepsRange.key), kMinStepsRange);
-    if (const Json* f = find(o, kMaxStepsRange.key)) t.maxSteps = integer(*f, child(ptr, kMaxStepsRange.key), kMaxStepsRange);
+    if (const Json* f = find(o, kMinStepsRange.key))
+        t.minSteps = integer(*f, child(ptr, kMinStepsRange.key), kMinStepsRange);
+    if (const Json* f = find(o, kMaxStepsRange.key))
+        t.maxSteps = integer(*f, child(ptr, kMaxStepsRange.key), kMaxStepsRange);
     if (const Json* f = find(o, kRefineStepsRange.key))
         t.refineSteps = integer(*f, child(ptr, kRefineStepsRange.key), kRefineStepsRange);
 }
@@ -450,7 +482,8 @@ void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSourc
             else if (c->is_number())
                 h.channel = integer(*c, cptr, kChannelRange);
             else
-                fail(cptr, "expected a channel index 0-3 or one of \"r\", \"g\", \"b\", \"a\", got " + shown(*c));
+                fail(cptr,
+                     "expected a channel index 0-3 or one of \"r\", \"g\", \"b\", \"a\", got " + shown(*c));
         }
         if (const Json* n = find(o, "normalize")) h.normalize = boolean(*n, child(ptr, "normalize"));
         return;
@@ -474,7 +507,8 @@ void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSourc
         double value = param.defaultValue;
         if (const Json* f = find(o, param.key)) {
             const ParamRange range{param.key, param.min, param.max};
-            value = param.integer ? whole(*f, child(ptr, param.key), range) : ranged(*f, child(ptr, param.key), range);
+            value = param.integer ? whole(*f, child(ptr, param.key), range)
+                                  : ranged(*f, child(ptr, param.key), range);
         }
         h.generator.params[param.key] = value;
     }
@@ -491,7 +525,8 @@ void Reader::readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) 
     const Json* file = find(o, "file");
     const Json* gen = find(o, "generator");
     if (file && gen) fail(ptr, "give either \"file\" or \"generator\", not both");
-    if (!file && !gen) fail(ptr, fmt::format("needs \"file\" or \"generator\" ({})", joined(kAlbedoGenerators)));
+    if (!file && !gen)
+        fail(ptr, fmt::format("needs \"file\" or \"generator\" ({})", joined(kAlbedoGenerators)));
     if (file) {
         onlyKeys(o, ptr, {"file"});
         a.file = readableFile(*file, child(ptr, "file"));
@@ -525,10 +560,12 @@ void Reader::readLight(const Json& v, const std::string& ptr, std::optional<Ligh
     Light l;
     if (const Json* f = find(o, kDirectionRange.key)) {
         l.direction = vec<3>(*f, child(ptr, kDirectionRange.key), kDirectionRange);
-        if (l.direction == glm::vec3(0.0f)) fail(child(ptr, kDirectionRange.key), "must not be zero (it is normalised)");
+        if (l.direction == glm::vec3(0.0f))
+            fail(child(ptr, kDirectionRange.key), "must not be zero (it is normalised)");
     }
     if (const Json* f = find(o, "color")) l.color = vec<3>(*f, child(ptr, "color"), kUnitRange);
-    if (const Json* f = find(o, kIntensityRange.key)) l.intensity = rangedFloat(*f, child(ptr, kIntensityRange.key), kIntensityRange);
+    if (const Json* f = find(o, kIntensityRange.key))
+        l.intensity = rangedFloat(*f, child(ptr, kIntensityRange.key), kIntensityRange);
     if (const Json* f = find(o, "ambient")) l.ambient = rangedFloat(*f, child(ptr, "ambient"), kUnitRange);
     light = l;
 }
@@ -540,28 +577,36 @@ void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) co
         const std::array<std::string_view, 2> names = {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)};
         m.kind = *meshFromName(choice(*f, child(ptr, "kind"), names, "mesh kind"));
     }
-    if (const Json* f = find(o, kUvScaleRange.key)) m.uvScale = vec<2>(*f, child(ptr, kUvScaleRange.key), kUvScaleRange, true);
+    if (const Json* f = find(o, kUvScaleRange.key))
+        m.uvScale = vec<2>(*f, child(ptr, kUvScaleRange.key), kUvScaleRange, true);
     if (const Json* f = find(o, kUvOffsetRange.key))
         m.uvOffset = vec<2>(*f, child(ptr, kUvOffsetRange.key), kUvOffsetRange, true);
-    if (const Json* f = find(o, kSegmentsRange.key)) m.segments = integer(*f, child(ptr, kSegmentsRange.key), kSegmentsRange);
+    if (const Json* f = find(o, kSegmentsRange.key))
+        m.segments = integer(*f, child(ptr, kSegmentsRange.key), kSegmentsRange);
 }
 
 constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {kAzimuthRange.key, kElevationRange.key, kDistanceRange.key, kTargetRange.key, "projection",
-                      kFovRange.key, kOrthoHeightRange.key});
-    if (const Json* f = find(o, kAzimuthRange.key)) c.azimuthDeg = rangedFloat(*f, child(ptr, kAzimuthRange.key), kAzimuthRange);
+    onlyKeys(o, ptr,
+             {kAzimuthRange.key, kElevationRange.key, kDistanceRange.key, kTargetRange.key, "projection",
+              kFovRange.key, kOrthoHeightRange.key});
+    if (const Json* f = find(o, kAzimuthRange.key))
+        c.azimuthDeg = rangedFloat(*f, child(ptr, kAzimuthRange.key), kAzimuthRange);
     if (const Json* f = find(o, kElevationRange.key))
         c.elevationDeg = rangedFloat(*f, child(ptr, kElevationRange.key), kElevationRange);
-    if (const Json* f = find(o, kDistanceRange.key)) c.distance = rangedFloat(*f, child(ptr, kDistanceRange.key), kDistanceRange);
-    if (const Json* f = find(o, kTargetRange.key)) c.target = vec<3>(*f, child(ptr, kTargetRange.key), kTargetRange);
+    if (const Json* f = find(o, kDistanceRange.key))
+        c.distance = rangedFloat(*f, child(ptr, kDistanceRange.key), kDistanceRange);
+    if (const Json* f = find(o, kTargetRange.key))
+        c.target = vec<3>(*f, child(ptr, kTargetRange.key), kTargetRange);
     if (const Json* f = find(o, "projection"))
-        c.projection = choice(*f, child(ptr, "projection"), kProjectionNames, "projection") == kProjectionNames[0]
-                           ? Projection::Perspective
-                           : Projection::Orthographic;
-    if (const Json* f = find(o, kFovRange.key)) c.fovDeg = rangedFloat(*f, child(ptr, kFovRange.key), kFovRange);
+        c.projection =
+            choice(*f, child(ptr, "projection"), kProjectionNames, "projection") == kProjectionNames[0]
+                ? Projection::Perspective
+                : Projection::Orthographic;
+    if (const Json* f = find(o, kFovRange.key))
+        c.fovDeg = rangedFloat(*f, child(ptr, kFovRange.key), kFovRange);
     if (const Json* f = find(o, kOrthoHeightRange.key))
         c.orthoHeight = rangedFloat(*f, child(ptr, kOrthoHeightRange.key), kOrthoHeightRange);
 }
@@ -569,8 +614,10 @@ void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const 
 void Reader::readRender(const Json& v, const std::string& ptr, Preset& p) const {
     const Json& o = object(v, ptr);
     onlyKeys(o, ptr, {kRenderSizeRange.key, "background"});
-    if (const Json* f = find(o, kRenderSizeRange.key)) p.renderSize = size(*f, child(ptr, kRenderSizeRange.key), kRenderSizeRange);
-    if (const Json* f = find(o, "background")) p.background = vec<3>(*f, child(ptr, "background"), kUnitRange);
+    if (const Json* f = find(o, kRenderSizeRange.key))
+        p.renderSize = size(*f, child(ptr, kRenderSizeRange.key), kRenderSizeRange);
+    if (const Json* f = find(o, "background"))
+        p.background = vec<3>(*f, child(ptr, "background"), kUnitRange);
 }
 
 void Reader::readCheck(const Json& v, const std::string& ptr, std::optional<CheckBlock>& check) const {
@@ -585,7 +632,8 @@ void Reader::readCheck(const Json& v, const std::string& ptr, std::optional<Chec
     if (!ref) fail(ptr, "needs \"reference\" (the reference image, relative to the preset)");
     c.reference = fileName(*ref, child(ptr, "reference"));  // may not exist yet: replay --update makes it
     if (const Json* f = find(o, "renderer")) c.renderer = string(*f, child(ptr, "renderer"));
-    if (const Json* f = find(o, "fail_threshold")) c.failThreshold = ranged(*f, child(ptr, "fail_threshold"), kUnitRange);
+    if (const Json* f = find(o, "fail_threshold"))
+        c.failThreshold = ranged(*f, child(ptr, "fail_threshold"), kUnitRange);
     if (const Json* f = find(o, "max_fail_fraction"))
         c.maxFailFraction = ranged(*f, child(ptr, "max_fail_fraction"), kUnitRange);
     if (const Json* f = find(o, "max_error")) c.maxError = ranged(*f, child(ptr, "max_error"), kUnitRange);
@@ -605,7 +653,9 @@ Json num(float f) {
     std::from_chars(buf, r.ptr, d);
     return std::isfinite(d) ? Json(d) : Json(nullptr);
 }
-Json num(double d) { return std::isfinite(d) ? Json(d) : Json(nullptr); }
+Json num(double d) {
+    return std::isfinite(d) ? Json(d) : Json(nullptr);
+}
 template <int N>
 Json vecJson(const glm::vec<N, float>& v) {
     Json a = Json::array();
@@ -732,7 +782,8 @@ void writeText(std::string& out, const Json& v, int indent) {
             out += ++i < v.size() ? ",\n" : "\n";
         }
         out += pad(indent) + "}";
-    } else if (v.is_array() && std::any_of(v.begin(), v.end(), [](const Json& e) { return e.is_structured(); })) {
+    } else if (v.is_array() &&
+               std::any_of(v.begin(), v.end(), [](const Json& e) { return e.is_structured(); })) {
         out += "[\n";
         for (size_t i = 0; i < v.size(); ++i) {
             out += pad(indent + 2);
@@ -772,13 +823,16 @@ bool writeAll(int fd, const std::string& text) {
 
 Preset loadPreset(const std::string& path) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(EISDIR))));
+    if (fs::is_directory(path, ec))
+        throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(EISDIR))));
     errno = 0;
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(errno ? errno : EIO))));
+    if (!in)
+        throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(errno ? errno : EIO))));
     std::ostringstream text;
     text << in.rdbuf();
-    if (in.bad()) throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(errno ? errno : EIO))));
+    if (in.bad())
+        throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(errno ? errno : EIO))));
     return parsePreset(text.str(), path);
 }
 
@@ -821,11 +875,13 @@ void savePreset(const Preset& preset, const std::string& path) {
     int fd = -1;
     for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
         const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-        tmp = dir / fmt::format(".{}.{}-{}-{}.tmp", target.filename().string(), ::getpid(), sCounter++, ticks);
+        tmp =
+            dir / fmt::format(".{}.{}-{}-{}.tmp", target.filename().string(), ::getpid(), sCounter++, ticks);
         fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd < 0 && errno != EEXIST) break;
     }
-    if (fd < 0) saveFailed(path, fmt::format("cannot create a temporary file in \"{}\"", dir.string()), errno);
+    if (fd < 0)
+        saveFailed(path, fmt::format("cannot create a temporary file in \"{}\"", dir.string()), errno);
 
     // Keep an existing file's permissions (a new one gets 0666 less the umask, as open gives).
     struct stat old {};

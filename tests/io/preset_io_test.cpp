@@ -9,12 +9,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/generators.h"
 
@@ -138,7 +137,9 @@ struct BadCase {
     std::string expected;
 };
 
-std::string v1(const std::string& rest) { return R"({"plab_preset": 1, )" + rest + "}"; }
+std::string v1(const std::string& rest) {
+    return R"({"plab_preset": 1, )" + rest + "}";
+}
 
 std::vector<BadCase> badCases() {
     std::vector<BadCase> cases = {
@@ -158,23 +159,31 @@ std::vector<BadCase> badCases() {
          "plab_preset 2 is newer than this build understands (1): update plab"},
         {"version_zero", R"({"plab_preset": 0})", "no older format exists"},
         {"version_negative", R"({"plab_preset": -3})", "plab_preset -3 is not a format version"},
-        {"version_string", R"({"plab_preset": "1"})", "/plab_preset: expected an integer format version, got \"1\""},
-        {"version_fraction", R"({"plab_preset": 1.5})", "/plab_preset: expected an integer format version, got 1.5"},
+        {"version_string", R"({"plab_preset": "1"})",
+         "/plab_preset: expected an integer format version, got \"1\""},
+        {"version_fraction", R"({"plab_preset": 1.5})",
+         "/plab_preset: expected an integer format version, got 1.5"},
         // Unknown keys, at every level.
-        {"unknown_top_key", v1(R"("colour": [1, 0, 0])"), "/colour: unknown key (known: plab_preset, description,"},
+        {"unknown_top_key", v1(R"("colour": [1, 0, 0])"),
+         "/colour: unknown key (known: plab_preset, description,"},
         {"unknown_key_escaped", v1(R"("a/b~c": 1)"), "/a~1b~0c: unknown key"},
         {"unknown_technique_key", v1(R"("technique": {"heightscale": 0.1})"),
          "/technique/heightscale: unknown key (known: name, height_scale, reference_plane, min_steps, "
          "max_steps, refine_steps); did you mean \"height_scale\"?"},
         {"unknown_camera_key", v1(R"("camera": {"fov": 40})"),
-         "/camera/fov: unknown key (known: azimuth_deg, elevation_deg, distance, target, projection, fov_deg, "
+         "/camera/fov: unknown key (known: azimuth_deg, elevation_deg, distance, target, projection, "
+         "fov_deg, "
          "ortho_height); did you mean \"fov_deg\"?"},
-        {"unknown_light_key", v1(R"("light": {"position": [0, 0, 1]})"), "/light/position: unknown key (known: "},
-        {"unknown_mesh_key", v1(R"("mesh": {"subdivisions": 4})"), "/mesh/subdivisions: unknown key (known: kind,"},
-        {"unknown_render_key", v1(R"("render": {"width": 4})"), "/render/width: unknown key (known: size, background)"},
+        {"unknown_light_key", v1(R"("light": {"position": [0, 0, 1]})"),
+         "/light/position: unknown key (known: "},
+        {"unknown_mesh_key", v1(R"("mesh": {"subdivisions": 4})"),
+         "/mesh/subdivisions: unknown key (known: kind,"},
+        {"unknown_render_key", v1(R"("render": {"width": 4})"),
+         "/render/width: unknown key (known: size, background)"},
         {"unknown_check_key", v1(R"("check": {"reference": "r.png", "tolerance": 0.1})"),
          "/check/tolerance: unknown key (known: reference,"},
-        {"unknown_albedo_key", v1(R"("albedo": {"generator": "derived", "tint": 1})"), "/albedo/tint: unknown key"},
+        {"unknown_albedo_key", v1(R"("albedo": {"generator": "derived", "tint": 1})"),
+         "/albedo/tint: unknown key"},
         {"unknown_height_file_key", v1(R"("height_map": {"file": "relief.png", "size": 4})"),
          "/height_map/size: unknown key (known: file, channel, normalize)"},
         {"channel_with_generator", v1(R"("height_map": {"generator": "bricks", "channel": 1})"),
@@ -196,33 +205,46 @@ std::vector<BadCase> badCases() {
         {"effect_number", v1(R"("effects": ["lighting", 3])"), "/effects/1: expected a string, got 3"},
         {"normalize_string", v1(R"("height_map": {"file": "relief.png", "normalize": "yes"})"),
          "/height_map/normalize: expected true or false, got \"yes\""},
-        {"direction_short", v1(R"("light": {"direction": [0, 1]})"), "/light/direction: expected 3 numbers, got 2"},
-        {"direction_scalar", v1(R"("light": {"direction": 1})"), "/light/direction: expected an array of 3 numbers"},
-        {"render_size_string", v1(R"("render": {"size": "512x512"})"), "/render/size: expected [width, height]"},
+        {"direction_short", v1(R"("light": {"direction": [0, 1]})"),
+         "/light/direction: expected 3 numbers, got 2"},
+        {"direction_scalar", v1(R"("light": {"direction": 1})"),
+         "/light/direction: expected an array of 3 numbers"},
+        {"render_size_string", v1(R"("render": {"size": "512x512"})"),
+         "/render/size: expected [width, height]"},
         {"light_string", v1(R"("light": "sun")"), "/light: expected an object, got \"sun\""},
         // Out of range.
         {"height_scale_negative", v1(R"("technique": {"height_scale": -1})"),
          "/technique/height_scale: -1 is outside [0, 10]"},
-        {"height_scale_huge", v1(R"("technique": {"height_scale": 1e308})"), "/technique/height_scale: 1e+308 is outside [0, 10]"},
+        {"height_scale_huge", v1(R"("technique": {"height_scale": 1e308})"),
+         "/technique/height_scale: 1e+308 is outside [0, 10]"},
         {"reference_plane_above", v1(R"("technique": {"reference_plane": 1.5})"),
          "/technique/reference_plane: 1.5 is outside [0, 1]"},
-        {"max_steps_over_cap", v1(R"("technique": {"max_steps": 300})"), "/technique/max_steps: 300 is outside [1, 256]"},
-        {"min_steps_zero", v1(R"("technique": {"min_steps": 0})"), "/technique/min_steps: 0 is outside [1, 256]"},
-        {"refine_steps_over_cap", v1(R"("technique": {"refine_steps": 33})"), "/technique/refine_steps: 33 is outside [0, 32]"},
-        {"light_zero_direction", v1(R"("light": {"direction": [0, 0, 0]})"), "/light/direction: must not be zero"},
+        {"max_steps_over_cap", v1(R"("technique": {"max_steps": 300})"),
+         "/technique/max_steps: 300 is outside [1, 256]"},
+        {"min_steps_zero", v1(R"("technique": {"min_steps": 0})"),
+         "/technique/min_steps: 0 is outside [1, 256]"},
+        {"refine_steps_over_cap", v1(R"("technique": {"refine_steps": 33})"),
+         "/technique/refine_steps: 33 is outside [0, 32]"},
+        {"light_zero_direction", v1(R"("light": {"direction": [0, 0, 0]})"),
+         "/light/direction: must not be zero"},
         {"light_direction_huge", v1(R"("light": {"direction": [1e300, 0, 1]})"),
          "/light/direction/0: 1e+300 is outside [-1000000, 1000000]"},
-        {"light_color_over_one", v1(R"("light": {"color": [1, 1.5, 1]})"), "/light/color/1: 1.5 is outside [0, 1]"},
-        {"light_intensity", v1(R"("light": {"intensity": 101})"), "/light/intensity: 101 is outside [0, 100]"},
+        {"light_color_over_one", v1(R"("light": {"color": [1, 1.5, 1]})"),
+         "/light/color/1: 1.5 is outside [0, 1]"},
+        {"light_intensity", v1(R"("light": {"intensity": 101})"),
+         "/light/intensity: 101 is outside [0, 100]"},
         {"ambient_negative", v1(R"("light": {"ambient": -0.1})"), "/light/ambient: -0.1 is outside [0, 1]"},
         {"segments_too_few", v1(R"("mesh": {"segments": 2})"), "/mesh/segments: 2 is outside [3, 1024]"},
         {"uv_scale_zero", v1(R"("mesh": {"uv_scale": 0})"), "/mesh/uv_scale: 0 is outside [0.001, 65536]"},
-        {"uv_offset_far", v1(R"("mesh": {"uv_offset": [0, 2e6]})"), "/mesh/uv_offset/1: 2000000.0 is outside"},
+        {"uv_offset_far", v1(R"("mesh": {"uv_offset": [0, 2e6]})"),
+         "/mesh/uv_offset/1: 2000000.0 is outside"},
         {"fov_too_wide", v1(R"("camera": {"fov_deg": 180})"), "/camera/fov_deg: 180 is outside [1, 170]"},
-        {"elevation_beyond_pole", v1(R"("camera": {"elevation_deg": 91})"), "/camera/elevation_deg: 91 is outside [-90, 90]"},
+        {"elevation_beyond_pole", v1(R"("camera": {"elevation_deg": 91})"),
+         "/camera/elevation_deg: 91 is outside [-90, 90]"},
         {"distance_zero", v1(R"("camera": {"distance": 0})"), "/camera/distance: 0 is outside [0.05, 1000]"},
         {"render_size_zero", v1(R"("render": {"size": [0, 10]})"), "/render/size/0: 0 is outside [1, 8192]"},
-        {"background_negative", v1(R"("render": {"background": [0, -1, 0]})"), "/render/background/1: -1 is outside [0, 1]"},
+        {"background_negative", v1(R"("render": {"background": [0, -1, 0]})"),
+         "/render/background/1: -1 is outside [0, 1]"},
         {"map_size_too_big", v1(R"("height_map": {"generator": "bumps", "size": 5000})"),
          "/height_map/size: 5000 is outside [1, 4096]"},
         {"channel_index", v1(R"("height_map": {"file": "relief.png", "channel": 4})"),
@@ -232,12 +254,16 @@ std::vector<BadCase> badCases() {
         // Bad names.
         {"unknown_technique", v1(R"("technique": {"name": "pomm"})"),
          "/technique/name: unknown technique \"pomm\" (known: flat, parallax, offset_limited, steep, pom,"},
-        {"unknown_wrap", v1(R"("wrap": "mirror")"), "/wrap: unknown wrap mode \"mirror\" (known: repeat, clamp)"},
-        {"unknown_effect", v1(R"("effects": ["shadows"])"), "/effects/0: unknown effect \"shadows\" (known: lighting,"},
+        {"unknown_wrap", v1(R"("wrap": "mirror")"),
+         "/wrap: unknown wrap mode \"mirror\" (known: repeat, clamp)"},
+        {"unknown_effect", v1(R"("effects": ["shadows"])"),
+         "/effects/0: unknown effect \"shadows\" (known: lighting,"},
         {"duplicate_effect", v1(R"("effects": ["lighting", "self_shadow", "lighting"])"),
          "/effects/2: effect \"lighting\" is listed twice"},
-        {"unknown_mesh", v1(R"("mesh": {"kind": "cube"})"), "/mesh/kind: unknown mesh kind \"cube\" (known: plane, sphere)"},
-        {"unknown_projection", v1(R"("camera": {"projection": "fisheye"})"), "/camera/projection: unknown projection"},
+        {"unknown_mesh", v1(R"("mesh": {"kind": "cube"})"),
+         "/mesh/kind: unknown mesh kind \"cube\" (known: plane, sphere)"},
+        {"unknown_projection", v1(R"("camera": {"projection": "fisheye"})"),
+         "/camera/projection: unknown projection"},
         {"unknown_generator", v1(R"("height_map": {"generator": "brick"})"),
          "/height_map/generator: unknown generator \"brick\" (known: bricks,"},
         {"unknown_albedo_generator", v1(R"("albedo": {"generator": "checker"})"),
@@ -248,15 +274,18 @@ std::vector<BadCase> badCases() {
         {"height_map_both", v1(R"("height_map": {"file": "relief.png", "generator": "bumps"})"),
          "/height_map: give either \"file\" or \"generator\", not both"},
         {"height_map_neither", v1(R"("height_map": {"channel": 0})"), "/height_map: needs \"file\""},
-        {"albedo_both", v1(R"("albedo": {"file": "albedo.png", "generator": "derived"})"), "/albedo: give either"},
-        {"check_without_reference", v1(R"("check": {"renderer": "llvmpipe"})"), "/check: needs \"reference\""},
+        {"albedo_both", v1(R"("albedo": {"file": "albedo.png", "generator": "derived"})"),
+         "/albedo: give either"},
+        {"check_without_reference", v1(R"("check": {"renderer": "llvmpipe"})"),
+         "/check: needs \"reference\""},
         {"empty_file_name", v1(R"("height_map": {"file": ""})"), "/height_map/file: expected a file name"},
         // Files the preset names (relative to its directory, which holds relief.png and albedo.png).
         {"missing_height_file", v1(R"("height_map": {"file": "nowhere.png"})"),
          "/height_map/file: cannot read \"@DIR@/nowhere.png\": No such file or directory"},
         {"missing_albedo_file", v1(R"("albedo": {"file": "maps/nowhere.png"})"),
          "/albedo/file: cannot read \"@DIR@/maps/nowhere.png\": No such file or directory"},
-        {"height_file_is_directory", v1(R"("height_map": {"file": "."})"), "/height_map/file: cannot read \"@DIR@/\": Is a directory"},
+        {"height_file_is_directory", v1(R"("height_map": {"file": "."})"),
+         "/height_map/file: cannot read \"@DIR@/\": Is a directory"},
     };
 
     // Generator parameters, from the generator's own table (so the case follows its ranges).
@@ -290,7 +319,8 @@ TEST_P(BadPreset, IsRefusedWithOneLineNamingFileAndPath) {
         expected.replace(at, 5, dir.lexically_normal().string());
 
     const std::string message = errorOf([&] { parsePreset(GetParam().json, file); });
-    EXPECT_NE(message.find(expected), std::string::npos) << "message: " << message << "\nexpected: " << expected;
+    EXPECT_NE(message.find(expected), std::string::npos)
+        << "message: " << message << "\nexpected: " << expected;
     EXPECT_EQ(message.rfind(file + ": ", 0), 0u) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 
@@ -454,7 +484,9 @@ TEST_P(PresetRoundTrip, ParseOfToJsonIsTheSame) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, PresetRoundTrip, ::testing::ValuesIn(kRoundTrips),
-                         [](const ::testing::TestParamInfo<RoundTripCase>& c) { return std::string(c.param.name); });
+                         [](const ::testing::TestParamInfo<RoundTripCase>& c) {
+                             return std::string(c.param.name);
+                         });
 
 TEST(PresetToJson, FloatsSetInCodeRoundTripExactlyAndReadShort) {
     const fs::path dir = testDir();
@@ -478,8 +510,9 @@ TEST(PresetToJson, WritesEveryKeyInAStableOrder) {
     const auto j = nlohmann::ordered_json::parse(text);
     std::vector<std::string> keys;
     for (const auto& item : j.items()) keys.push_back(item.key());
-    EXPECT_EQ(keys, (std::vector<std::string>{"plab_preset", "description", "technique", "height_map", "albedo",
-                                              "wrap", "effects", "light", "mesh", "camera", "render", "check"}));
+    EXPECT_EQ(keys,
+              (std::vector<std::string>{"plab_preset", "description", "technique", "height_map", "albedo",
+                                        "wrap", "effects", "light", "mesh", "camera", "render", "check"}));
     EXPECT_EQ(j["plab_preset"], 1);
     EXPECT_EQ(j["technique"].size(), 6u);
     EXPECT_EQ(j["light"].size(), 4u);
@@ -492,6 +525,25 @@ TEST(PresetToJson, WritesEveryKeyInAStableOrder) {
     EXPECT_EQ(j["height_map"].size(), 2u + findGenerator(p.heightMap.generator.name)->params.size());
     // Arrays of numbers stay on one line.
     EXPECT_NE(text.find("\"size\": [384, 384]"), std::string::npos) << text;
+}
+
+// The presets shipped in presets/ load, and survive a save to another directory unchanged.
+TEST(ShippedPresets, LoadAndRoundTrip) {
+    const fs::path dir = testDir();
+    size_t count = 0;
+    for (const auto& e : fs::directory_iterator(fs::path(PLAB_SOURCE_DIR) / "presets")) {
+        if (e.path().extension() != ".json") continue;
+        ++count;
+        SCOPED_TRACE(e.path().string());
+        const Preset p = loadPreset(e.path().string());
+        const fs::path copy = dir / "copies" / e.path().filename();
+        fs::create_directories(copy.parent_path());
+        savePreset(p, copy.string());
+        Preset q = loadPreset(copy.string());
+        q.path = p.path;
+        expectSamePreset(q, p);
+    }
+    EXPECT_GT(count, 0u) << "presets/default.json at least";
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -646,8 +698,9 @@ TEST(PresetSave, RefusesAPresetThatWouldNotLoadAndKeepsTheOldFile) {
     Preset p;
     p.technique.heightScale = std::numeric_limits<float>::quiet_NaN();
     std::string message = errorOf([&] { savePreset(p, target.string()); });
-    EXPECT_EQ(message, target.string() +
-                           ": not saved, the preset is invalid: /technique/height_scale: expected a number, got null");
+    EXPECT_EQ(message,
+              target.string() +
+                  ": not saved, the preset is invalid: /technique/height_scale: expected a number, got null");
     p = Preset{};
     p.heightMap.generator.params["no_such_param"] = 1.0;
     message = errorOf([&] { savePreset(p, target.string()); });
