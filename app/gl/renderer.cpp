@@ -84,11 +84,36 @@ std::string Renderer::rendererName() const {
     return s ? s : "unknown";
 }
 
-const Program& Renderer::programFor(const ShaderVariant& variant) {
-    if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
+ProgramBuild Renderer::buildVariant(const ShaderVariant& variant) {
     const ExpandedSource vs = expandShader(mShaderDir, "parallax.vert", variant.defines());
     const ExpandedSource fs = expandShader(mShaderDir, "parallax.frag", variant.defines());
-    ProgramBuild build = ProgramBuild::build(vs, fs);
+    mShaderFiles = vs.paths;
+    for (const auto& path : fs.paths)
+        if (!path.empty() && std::find(mShaderFiles.begin(), mShaderFiles.end(), path) == mShaderFiles.end())
+            mShaderFiles.push_back(path);
+    mShaderFiles.erase(std::remove(mShaderFiles.begin(), mShaderFiles.end(), std::string()), mShaderFiles.end());
+    return ProgramBuild::build(vs, fs);
+}
+
+Renderer::Reload Renderer::rebuildProgram() {
+    Reload reload;
+    try {
+        ProgramBuild build = buildVariant(mVariant);
+        reload.messages = std::move(build.messages);
+        reload.ok = build.program.valid();
+        if (reload.ok) {
+            mPrograms.clear();
+            mProgram = &mPrograms.emplace(mVariant.key(), std::move(build.program)).first->second;
+        }
+    } catch (const ShaderSourceError& e) {
+        reload.messages.push_back({"", 0, "error", e.what()});
+    }
+    return reload;
+}
+
+const Program& Renderer::programFor(const ShaderVariant& variant) {
+    if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
+    ProgramBuild build = buildVariant(variant);
     if (!build.program.valid())
         throw std::runtime_error(fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log()));
     return mPrograms.emplace(variant.key(), std::move(build.program)).first->second;

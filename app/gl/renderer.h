@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <glad/gl.h>
 
@@ -44,12 +45,27 @@ public:
     void render(bool finish = false);
     RenderTargets readback(bool debugTargets = true) const;
 
+    // Hot reload: rebuilds the current variant from disk. On success the new program replaces the
+    // old one (and every other cached variant is dropped, to be rebuilt on use); on failure the
+    // last good program keeps drawing. Returns the build with its file:line messages.
+    struct Reload {
+        bool ok = false;
+        std::vector<CompileMessage> messages;
+    };
+    Reload rebuildProgram();
+    // Every shader file the current variant was built from (absolute paths), for file watching.
+    const std::vector<std::string>& shaderFiles() const { return mShaderFiles; }
+
+    GLuint framebuffer() const { return mFbo; }  // colour attachment 0 is the picture
+    glm::ivec2 framebufferSize() const { return mFbSize; }
+
     std::string rendererName() const;  // GL_RENDERER
     const ShaderVariant& variant() const { return mVariant; }
     const std::string& shaderDir() const { return mShaderDir; }
 
 private:
     const Program& programFor(const ShaderVariant& variant);
+    ProgramBuild buildVariant(const ShaderVariant& variant);
     void ensureFramebuffer(glm::ivec2 size);
     void releaseScene();
 
@@ -58,6 +74,7 @@ private:
     ShaderVariant mVariant;
     std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key()
     const Program* mProgram = nullptr;
+    std::vector<std::string> mShaderFiles;
 
     GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0;
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
