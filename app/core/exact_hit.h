@@ -35,8 +35,8 @@ struct ExactHitOptions {
     // (level 0); ExactHit::work reports the units spent and never exceeds the budget, so a ray
     // needing exactly `workBudget` units still succeeds, and a budget <= 0 answers BudgetReached
     // for every ray that needs a walk (s == 0 needs none). Each unit is O(1) time, so the budget
-    // bounds the time per ray. A smooth 1024^2 map costs about 3 units per crossed tile at
-    // E.z = 1e-3, a ray with no skippable space about 2 units per crossed patch.
+    // bounds the time per ray (measured: ~100 units, ~2.5 us, per ray at E.z = 1e-3, s = 0.05 on a
+    // smooth 1024^2 map; where nothing can be skipped, about 2 units per crossed patch).
     // BudgetReached is also the answer, with work = 0, for a ray that would cross more than 2^52
     // patches along an axis (|E.xy / E.z| * s * size > 2^52): its patch indices would leave the
     // range where double holds them exactly, and no budget reaches that far anyway.

@@ -16,6 +16,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace plab {
@@ -109,9 +110,11 @@ struct Brute {
     }
     long double height(long double u, long double v) const {
         const long double x = u * map.width() - 0.5L, y = v * map.height() - 0.5L;
-        const long double xf = floorl(x), yf = floorl(y);
-        const long double fx = x - xf, fy = y - yf;
-        const auto i = (long long)xf, j = (long long)yf;
+        // floor, exact: the double cast only guesses (and avoids x87 rounding-mode switches).
+        long long i = (long long)(double)x, j = (long long)(double)y;
+        i -= x < (long double)i;
+        j -= y < (long double)j;
+        const long double fx = x - (long double)i, fy = y - (long double)j;
         const long double top = texel(i, j) + (texel(i + 1, j) - texel(i, j)) * fx;
         const long double bottom = texel(i, j + 1) + (texel(i + 1, j + 1) - texel(i, j + 1)) * fx;
         return top + (bottom - top) * fy;
@@ -138,11 +141,12 @@ struct Verdict {
 };
 
 // Marches the ray in long double from the top of the map (nothing can be hit above the highest
-// texel) down to the slab bottom with at least 1e5 steps (64 per crossed patch for long rays),
-// bisecting the first sign change to 1e-15 of s. Checks the solver's B: (1) on the ray, (2) on the
-// surface, |s*(h(B) - r) - zB| small, (3) no earlier crossing: no march sample above zB lies below
-// the relief by more than the same tolerance. A touch the march steps over is then accepted, a
-// crossing the solver missed is not.
+// texel) down to the slab bottom with at least 1e5 steps (64 per crossed patch for long rays);
+// a step that a Lipschitz bound cannot prove empty is bisected, down to 1e-15 of s, which finds
+// the first crossing even where the ray clips a peak thinner than a step. Checks the solver's B:
+// (1) on the ray, (2) on the surface, |s*(h(B) - r) - zB| within the rounding of double positions
+// of that magnitude, (3) no earlier crossing: no march sample above zB lies below the relief by
+// more than that, (4) the brute force's first crossing is within 1e-6 texels of B.
 Verdict verify(const HeightMap& map, Wrap wrap, const RayCase& c, const ExactHit& hit) {
     Verdict v;
     auto fail = [&v](std::string why) { v.ok = false; v.why += why + "; "; };
@@ -544,6 +548,15 @@ TEST(ExactHitLongRays, ClampStripsOutsideTheMapAreOneCell) {
     const glm::dvec2 uvB = To + zB * glm::dvec2(E.x / E.z, 0.0);
     EXPECT_LT(texelDistance(hit.uv, uvB, map), 1e-6);
     EXPECT_LT(hit.work, 100);
+    // Absurdly far outside, straight down: the edge column's bilinear in v (v = .4: y = .7).
+    const double hLeft = 0.7 * double(0.1f), hRight = 0.375;
+    for (const auto& [u, h] : {std::pair{1e15, hRight}, std::pair{-1e300, hLeft}, std::pair{1e300, hRight}}) {
+        const ExactHit down = solver.intersect({u, 0.4}, {0, 0, 1}, s, r);
+        ASSERT_TRUE(down.found());
+        EXPECT_NEAR(down.z, s * (h - r), 1e-15);
+        EXPECT_EQ(down.uv.x, u);
+        EXPECT_NEAR(down.uv.y, 0.4, 1e-15);
+    }
 }
 
 // To + N tiles under repeat walks the very same relative numbers: B moves by exactly N, up to
