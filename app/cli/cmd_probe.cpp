@@ -1,0 +1,135 @@
+// `plab probe PRESET (--pixel X,Y | --uv U,V --eye X,Y,Z) [--technique T]`: one fragment as JSON
+// (DESIGN.md "plab probe output"): the exact hit and each technique's uv, error, steps, samples.
+// --pixel renders the preset (as `plab render` does) and takes To and E from the shader's float
+// targets at that pixel, so the probe runs on exactly what the GPU saw.
+#include <cmath>
+#include <regex>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/common.h"
+#include "core/probe.h"
+
+namespace plab::cli {
+
+namespace {
+struct ProbeOptions {
+    std::string preset;
+    std::string pixel;
+    std::string uv;
+    std::string eye;
+    std::string technique;
+    std::string size;
+};
+
+std::vector<double> parseNumbers(const std::string& text, size_t count, const char* option) {
+    std::vector<double> values;
+    static const std::regex sep(R"(\s*,\s*)");
+    for (std::sregex_token_iterator it(text.begin(), text.end(), sep, -1), end; it != end; ++it) {
+        try {
+            size_t used = 0;
+            const std::string token = it->str();
+            values.push_back(std::stod(token, &used));
+            if (used != token.size()) throw std::invalid_argument(token);
+        } catch (const std::exception&) {
+            throw UsageError(fmt::format("{} {}: expected {} comma-separated numbers", option, text, count));
+        }
+    }
+    if (values.size() != count)
+        throw UsageError(fmt::format("{} {}: expected {} comma-separated numbers", option, text, count));
+    for (double v : values)
+        if (!std::isfinite(v)) throw UsageError(fmt::format("{} {}: values must be finite", option, text));
+    return values;
+}
+
+nlohmann::json nullable(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
+    const bool byPixel = !o.pixel.empty();
+    if (byPixel == (!o.uv.empty() || !o.eye.empty()))
+        throw UsageError("probe: give either --pixel X,Y or both --uv U,V and --eye X,Y,Z");
+    if (!byPixel && (o.uv.empty() || o.eye.empty())) throw UsageError("probe: --uv and --eye go together");
+    LoadedScene scene = loadScene(o.preset);
+    if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
+
+    std::vector<TechniqueKind> kinds;
+    if (!o.technique.empty()) {
+        const auto kind = techniqueFromName(o.technique);
+        if (!kind)
+            throw UsageError(fmt::format("--technique {}: unknown (known: {})", o.technique, techniqueNameList()));
+        kinds.push_back(*kind);
+    } else {
+        for (int k = 0; k < kTechniqueCount; ++k) kinds.push_back(TechniqueKind(k));
+    }
+
+    glm::vec2 To(0.0f);
+    glm::vec3 E(0.0f);
+    nlohmann::ordered_json out;
+    out["plab_probe"] = 1;
+    if (byPixel) {
+        const std::vector<double> p = parseNumbers(o.pixel, 2, "--pixel");
+        const glm::ivec2 size = scene.preset.renderSize;
+        if (p[0] != std::floor(p[0]) || p[1] != std::floor(p[1]) || p[0] < 0 || p[1] < 0 || p[0] >= size.x ||
+            p[1] >= size.y)
+            throw UsageError(fmt::format("--pixel {}: must be integers inside the {}x{} image", o.pixel, size.x, size.y));
+        Headless gl(global);
+        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+        gl.renderer.render();
+        const RenderTargets t = gl.renderer.readback(true);
+        const int x = int(p[0]), y = int(p[1]);
+        if (std::isnan(t.uvTo.at(x, y, 0)))
+            throw UsageError(fmt::format("--pixel {}: the background, no surface there", o.pixel));
+        To = {t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)};
+        E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};
+        out["pixel"] = {x, y};
+        out["gpu"] = {{"technique", techniqueName(scene.preset.technique.kind)},
+                      {"uv", {t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1)}},
+                      {"steps", int(t.eyeSteps.at(x, y, 3))}};
+    } else {
+        const std::vector<double> uv = parseNumbers(o.uv, 2, "--uv");
+        const std::vector<double> eye = parseNumbers(o.eye, 3, "--eye");
+        To = {float(uv[0]), float(uv[1])};
+        E = {float(eye[0]), float(eye[1]), float(eye[2])};
+    }
+
+    const ExactHitSolver solver(scene.heightMap, scene.preset.wrap);
+    const ProbeResult r = probeFragment(scene.preset.technique, solver, To, E, kinds);
+    out["to"] = {r.To.x, r.To.y};
+    out["eye"] = {r.eyeTS.x, r.eyeTS.y, r.eyeTS.z};
+    out["height_map"] = {scene.heightMap.width(), scene.heightMap.height()};
+    if (r.exact.found()) {
+        out["exact"] = {{"uv", {r.exact.uv.x, r.exact.uv.y}}, {"z", r.exact.z}};
+    } else {
+        out["exact"] = nullptr;
+        out["exact_status"] = r.exact.status == ExactStatus::BudgetReached ? "budget_reached" : "not_front_facing";
+    }
+    nlohmann::ordered_json techniques = nlohmann::ordered_json::object();
+    for (const ProbedTechnique& p : r.techniques) {
+        nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+        for (const auto& s : p.result.samples) samples.push_back({s.x, s.y, s.z});
+        techniques[techniqueName(p.kind)] = {{"uv", {p.result.uv.x, p.result.uv.y}},
+                                             {"error_texels", nullable(p.errorTexels)},
+                                             {"signed_error_texels", nullable(p.signedErrorTexels)},
+                                             {"steps", p.result.steps},
+                                             {"samples", samples}};
+    }
+    out["techniques"] = techniques;
+    fmt::print("{}\n", out.dump(2));
+    return kExitOk;
+}
+}  // namespace
+
+void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
+    auto opts = std::make_shared<ProbeOptions>();
+    CLI::App* sub = app.add_subcommand("probe", "One fragment as JSON: the exact hit and each technique's answer");
+    sub->add_option("preset", opts->preset, "Preset JSON file")->required();
+    sub->add_option("--pixel", opts->pixel, "X,Y: a pixel of the image `plab render` writes, (0,0) top left");
+    sub->add_option("--uv", opts->uv, "U,V: the fragment's To");
+    sub->add_option("--eye", opts->eye, "X,Y,Z: E in texture space (normalised inside)");
+    sub->add_option("--technique", opts->technique, "Only this technique (default: all)");
+    sub->add_option("--size", opts->size, "Render size for --pixel (default: the preset's)");
+    sub->callback([opts, &global, &exitCode] { exitCode = runProbe(*opts, global); });
+}
+
+}  // namespace plab::cli
