@@ -1,0 +1,445 @@
+// Dear ImGui panels of the editor. Sliders are bounded by core/limits.h (the preset reader's and
+// the core's ranges) and clamp typed-in values too (ImGuiSliderFlags_AlwaysClamp).
+// [SECTION] widgets   [SECTION] controls   [SECTION] dialogs   [SECTION] layout, viewport mouse
+#include "ui/panels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <glm/common.hpp>
+#include <imgui.h>
+
+#include "core/generators.h"
+#include "core/limits.h"
+#include "core/technique.h"
+
+namespace plab::ui {
+
+// [SECTION] widgets ------------------------------------------------------------------------------
+namespace {
+
+constexpr ImGuiSliderFlags kClamp = ImGuiSliderFlags_AlwaysClamp;
+
+bool sliderFloat(const char* label, float& value, const ParamRange& range, bool logarithmic = false,
+                 const char* format = "%.3f") {
+    float v = value;
+    const ImGuiSliderFlags flags = kClamp | (logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
+    if (!ImGui::SliderFloat(label, &v, float(range.min), float(range.max), format, flags)) return false;
+    value = float(range.clamp(v, value));
+    return true;
+}
+
+bool sliderInt(const char* label, int& value, const ParamRange& range, bool logarithmic = false) {
+    int v = value;
+    const ImGuiSliderFlags flags = kClamp | (logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
+    if (!ImGui::SliderInt(label, &v, int(range.min), int(range.max), "%d", flags)) return false;
+    value = int(range.clamp(v, value));
+    return true;
+}
+
+bool dragFloats(const char* label, float* values, int n, float speed, const ParamRange& range) {
+    float v[3] = {};
+    std::copy_n(values, n, v);
+    const float lo = float(range.min), hi = float(range.max);
+    const bool changed = n == 2 ? ImGui::DragFloat2(label, v, speed, lo, hi, "%.3f", kClamp)
+                                : ImGui::DragFloat3(label, v, speed, lo, hi, "%.3f", kClamp);
+    if (!changed) return false;
+    for (int i = 0; i < n; ++i) values[i] = float(range.clamp(v[i], values[i]));
+    return true;
+}
+
+template <typename T, typename NameOf>
+bool combo(const char* label, T& value, int count, NameOf nameOf) {
+    bool changed = false;
+    if (ImGui::BeginCombo(label, nameOf(value))) {
+        for (int i = 0; i < count; ++i) {
+            const T option = T(i);
+            if (ImGui::Selectable(nameOf(option), option == value) && option != value) {
+                value = option;
+                changed = true;
+            }
+        }
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
+// [SECTION] controls -----------------------------------------------------------------------------
+bool techniqueControls(TechniqueSettings& t) {
+    bool changed = combo("Technique", t.kind, kTechniqueCount, techniqueName);
+    changed |= sliderFloat("Height scale", t.heightScale, kHeightScaleRange, true, "%.4f");
+    changed |= sliderFloat("Reference plane", t.referencePlane, kReferencePlaneRange);
+    changed |= sliderInt("Min steps", t.minSteps, kMinStepsRange, true);
+    changed |= sliderInt("Max steps", t.maxSteps, kMaxStepsRange, true);
+    changed |= sliderInt("Refine steps", t.refineSteps, kRefineStepsRange);
+    return changed;
+}
+
+bool heightMapControls(HeightMapSource& h) {
+    bool changed = false;
+    if (h.file) {
+        ImGui::TextWrapped("File: %s", std::filesystem::path(*h.file).filename().string().c_str());
+        if (ImGui::Button("Use a generator instead")) {
+            h.file.reset();
+            changed = true;
+        }
+        return changed;
+    }
+    GeneratorSpec& g = h.generator;
+    if (ImGui::BeginCombo("Generator", g.name.c_str())) {
+        for (const GeneratorInfo& info : generators())
+            if (ImGui::Selectable(info.name, g.name == info.name) && g.name != info.name) {
+                g.name = info.name;
+                g.params.clear();  // keys differ between generators; missing = default
+                changed = true;
+            }
+        ImGui::EndCombo();
+    }
+    const GeneratorInfo* info = findGenerator(g.name);
+    if (!info) return changed;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", info->doc);
+    changed |= sliderInt("Map width", g.width, kMapSizeRange, true);
+    changed |= sliderInt("Map height", g.height, kMapSizeRange, true);
+    for (const GeneratorParamInfo& p : info->params) {
+        auto it = g.params.find(p.key);
+        double v = it != g.params.end() ? it->second : p.defaultValue;
+        const char* format = p.integer ? "%.0f" : "%.3f";
+        if (ImGui::SliderScalar(p.key, ImGuiDataType_Double, &v, &p.min, &p.max, format, kClamp)) {
+            v = std::clamp(p.integer ? std::round(v) : v, p.min, p.max);
+            g.params[p.key] = v;
+            changed = true;
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", p.doc);
+    }
+    if (ImGui::Button("Defaults")) {
+        g.params.clear();
+        changed = true;
+    }
+    return changed;
+}
+
+bool albedoControls(AlbedoSource& a) {
+    if (a.file) {
+        ImGui::TextWrapped("Albedo file: %s", std::filesystem::path(*a.file).filename().string().c_str());
+        if (!ImGui::Button("Derive from the height map")) return false;
+        a.file.reset();
+        a.generator = "derived";
+        return true;
+    }
+    bool changed = false;
+    static const char* const kAlbedoKinds[] = {"derived", "constant"};
+    int kind = a.generator == "constant" ? 1 : 0;
+    if (ImGui::Combo("Albedo", &kind, kAlbedoKinds, 2)) {
+        a.generator = kAlbedoKinds[kind];
+        changed = true;
+    }
+    if (kind == 1) changed |= ImGui::ColorEdit3("Albedo colour", &a.color.x);
+    return changed;
+}
+
+Changes meshControls(Preset& p) {
+    Changes c;
+    c.scene |= combo("Wrap", p.wrap, 2, wrapName);
+    c.scene |= combo("Mesh", p.mesh.kind, 2, meshName);
+    c.scene |= dragFloats("UV scale", &p.mesh.uvScale.x, 2, 0.01f, kUvScaleRange);
+    c.scene |= dragFloats("UV offset", &p.mesh.uvOffset.x, 2, 0.01f, kUvOffsetRange);
+    if (p.mesh.kind == MeshKind::Sphere) c.scene |= sliderInt("Segments", p.mesh.segments, kSegmentsRange, true);
+    return c;
+}
+
+bool lightControls(Preset& p) {
+    bool changed = false;
+    bool lighting = std::find(p.effects.begin(), p.effects.end(), "lighting") != p.effects.end();
+    if (ImGui::Checkbox("Lighting effect", &lighting)) {
+        if (lighting)
+            p.effects.push_back("lighting");
+        else
+            p.effects.erase(std::remove(p.effects.begin(), p.effects.end(), "lighting"), p.effects.end());
+        changed = true;
+    }
+    bool hasLight = p.light.has_value();
+    if (ImGui::Checkbox("Light", &hasLight)) {
+        p.light = hasLight ? std::optional<Light>(Light{}) : std::nullopt;
+        changed = true;
+    }
+    if (!p.light) return changed;
+    Light& l = *p.light;
+    glm::vec3 d = l.direction;
+    if (ImGui::SliderFloat3("Light direction", &d.x, -1.0f, 1.0f, "%.2f", kClamp) && d != glm::vec3(0.0f)) {
+        l.direction = d;  // a zero direction is refused by the preset reader: keep the last one
+        changed = true;
+    }
+    changed |= ImGui::ColorEdit3("Light colour", &l.color.x);
+    changed |= sliderFloat("Intensity", l.intensity, kIntensityRange, true);
+    changed |= sliderFloat("Ambient", l.ambient, kUnitRange);
+    return changed;
+}
+
+bool cameraControls(EditorState& state) {
+    Camera& c = state.preset.camera;
+    bool changed = sliderFloat("Azimuth", c.azimuthDeg, kAzimuthRange, false, "%.1f deg");
+    changed |= sliderFloat("Elevation", c.elevationDeg, kElevationRange, false, "%.1f deg");
+    changed |= sliderFloat("Distance", c.distance, kDistanceRange, true);
+    changed |= dragFloats("Target", &c.target.x, 3, 0.01f, ParamRange{"target", -1e6, 1e6});
+    static const char* const kProjections[] = {"perspective", "orthographic"};
+    int projection = int(c.projection);
+    if (ImGui::Combo("Projection", &projection, kProjections, 2)) {
+        c.projection = Projection(projection);
+        changed = true;
+    }
+    if (c.projection == Projection::Perspective)
+        changed |= sliderFloat("FOV", c.fovDeg, kFovRange, false, "%.1f deg");
+    else
+        changed |= sliderFloat("Ortho height", c.orthoHeight, kOrthoHeightRange, true);
+    changed |= ImGui::ColorEdit3("Background", &state.preset.background.x);
+    if (ImGui::Button("Reset view (Home)")) {
+        c = state.homeCamera;
+        changed = true;
+    }
+    return changed;
+}
+
+}  // namespace
+
+Changes drawControls(EditorState& state) {
+    Changes c;
+    Preset& p = state.preset;
+    if (ImGui::CollapsingHeader("Technique", ImGuiTreeNodeFlags_DefaultOpen)) c.view |= techniqueControls(p.technique);
+    if (ImGui::CollapsingHeader("Height map", ImGuiTreeNodeFlags_DefaultOpen)) {
+        c.maps |= heightMapControls(p.heightMap);
+        c.maps |= albedoControls(p.albedo);
+    }
+    if (ImGui::CollapsingHeader("Mesh and wrap")) c |= meshControls(p);
+    if (ImGui::CollapsingHeader("Light")) c.view |= lightControls(p);
+    if (ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) c.view |= cameraControls(state);
+    if (ImGui::CollapsingHeader("Shaders", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (ImGui::Button("Reload shaders (F5)")) state.requests.reload = true;
+        ImGui::SameLine();
+        if (state.shaders.ok)
+            ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1.0f), "ok (%d reloads)", state.shaders.reloads);
+        else
+            ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.4f, 1.0f), "build failed: stale");
+    }
+    return c;
+}
+
+std::vector<std::string> listPresets(const std::string& directory) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(directory, ec))
+        if (entry.path().extension() == ".json") names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// [SECTION] dialogs ------------------------------------------------------------------------------
+namespace {
+
+void copyPath(char (&buffer)[1024], const std::string& text) {
+    std::snprintf(buffer, sizeof buffer, "%s", text.c_str());
+}
+
+void browserWindow(EditorState& state, BrowserState& b) {
+    if (!b.open) return;
+    ImGui::SetNextWindowSize(ImVec2(460, 380), ImGuiCond_FirstUseEver);
+    if (!ImGui::Begin("Open preset", &b.open)) {
+        ImGui::End();
+        return;
+    }
+    ImGui::InputText("Path", b.path, sizeof b.path);
+    std::filesystem::path typed(b.path);
+    const std::string dir = std::filesystem::is_directory(typed) ? typed.string() : typed.parent_path().string();
+    if (dir != b.directory) {
+        b.directory = dir;
+        b.entries = listPresets(dir.empty() ? "." : dir);
+    }
+    ImGui::BeginChild("files", ImVec2(0, -ImGui::GetFrameHeightWithSpacing()), true);
+    for (const auto& name : b.entries) {
+        const std::string full = (std::filesystem::path(b.directory) / name).string();
+        if (ImGui::Selectable(name.c_str(), full == b.path, ImGuiSelectableFlags_AllowDoubleClick)) {
+            copyPath(b.path, full);
+            if (ImGui::IsMouseDoubleClicked(0)) {
+                state.requests.open = full;
+                b.open = false;
+            }
+        }
+    }
+    ImGui::EndChild();
+    if (ImGui::Button("Open")) {
+        state.requests.open = std::string(b.path);
+        b.open = false;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) b.open = false;
+    ImGui::End();
+}
+
+void saveAsWindow(EditorState& state, PanelState& panels) {
+    if (!panels.saveAsOpen) return;
+    ImGui::SetNextWindowSize(ImVec2(460, 0), ImGuiCond_FirstUseEver);
+    if (ImGui::Begin("Save preset as", &panels.saveAsOpen)) {
+        ImGui::InputText("Path", panels.saveAsPath, sizeof panels.saveAsPath);
+        if (ImGui::Button("Save")) {
+            state.requests.saveAs = std::string(panels.saveAsPath);
+            panels.saveAsOpen = false;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) panels.saveAsOpen = false;
+    }
+    ImGui::End();
+}
+
+void quitDialog(EditorState& state) {
+    if (state.showQuitDialog) {
+        ImGui::OpenPopup("Unsaved changes");
+        state.showQuitDialog = false;
+    }
+    if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+    ImGui::Text("%s has unsaved changes.", state.presetPath.empty() ? "The preset" : state.presetPath.c_str());
+    if (ImGui::Button("Save and quit")) {
+        state.requests.save = state.requests.quitNow = true;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Quit without saving")) {
+        state.requests.quitNow = true;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+}
+
+void menuBar(EditorState& state, PanelState& panels) {
+    if (!ImGui::BeginMainMenuBar()) return;
+    if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("Open...", "Ctrl+O")) {
+            panels.browser.open = true;
+            copyPath(panels.browser.path, state.presetPath);
+        }
+        if (ImGui::BeginMenu("Open recent", !state.recent.empty())) {
+            for (const auto& path : state.recent)
+                if (ImGui::MenuItem(path.c_str())) state.requests.open = path;
+            ImGui::EndMenu();
+        }
+        if (ImGui::MenuItem("Save", "Ctrl+S")) state.requests.save = true;
+        if (ImGui::MenuItem("Save as...")) {
+            panels.saveAsOpen = true;
+            copyPath(panels.saveAsPath, state.presetPath);
+        }
+        if (ImGui::MenuItem("Screenshot", "F12")) state.requests.screenshot = true;
+        ImGui::Separator();
+        if (ImGui::MenuItem("Quit", "Ctrl+Q")) state.requests.quit = true;
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Shaders")) {
+        if (ImGui::MenuItem("Reload", "F5")) state.requests.reload = true;
+        ImGui::EndMenu();
+    }
+    ImGui::TextDisabled("%s", state.statusLine.c_str());
+    ImGui::EndMainMenuBar();
+}
+
+void shaderLog(const EditorState& state, ImVec2 pos, ImVec2 size) {
+    ImGui::SetNextWindowPos(pos);
+    ImGui::SetNextWindowSize(size);
+    ImGui::Begin("Shader log", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    for (const LogMessage& m : state.shaders.messages) {
+        const ImVec4 colour = m.severity == "error" ? ImVec4(1.0f, 0.45f, 0.45f, 1.0f) : ImVec4(1.0f, 0.85f, 0.4f, 1.0f);
+        ImGui::PushStyleColor(ImGuiCol_Text, colour);
+        ImGui::TextWrapped("%s", formatLogMessage(m).c_str());
+        ImGui::PopStyleColor();
+    }
+    ImGui::End();
+}
+
+// [SECTION] layout, viewport mouse -----------------------------------------------------------------
+Changes viewportMouse(EditorState& state, int& dragButton, ImVec2 pos, ImVec2 size) {
+    ImGuiIO& io = ImGui::GetIO();
+    Changes c;
+    const bool hovered = !io.WantCaptureMouse && io.MousePos.x >= pos.x && io.MousePos.y >= pos.y &&
+                         io.MousePos.x < pos.x + size.x && io.MousePos.y < pos.y + size.y;
+    for (int b = 0; b < 3 && dragButton < 0; ++b)
+        if (hovered && ImGui::IsMouseClicked(b)) dragButton = b;
+    if (dragButton >= 0 && !io.MouseDown[dragButton]) dragButton = -1;
+    const glm::ivec2 viewport(int(size.x), int(size.y));
+    const glm::vec2 delta(io.MouseDelta.x, io.MouseDelta.y);
+    if (dragButton >= 0 && delta != glm::vec2(0.0f)) {
+        if (dragButton == 0)
+            orbitCamera(state.preset.camera, delta, viewport);
+        else
+            panCamera(state.preset.camera, delta, viewport);
+        c.view = true;
+    }
+    if (hovered && io.MouseWheel != 0.0f) {
+        zoomCamera(state.preset.camera, io.MouseWheel);
+        c.view = true;
+    }
+    return c;
+}
+
+}  // namespace
+
+Changes drawEditor(EditorState& state, PanelState& panels) {
+    ImGuiIO& io = ImGui::GetIO();
+    menuBar(state, panels);
+    const float top = ImGui::GetFrameHeight();  // the main menu bar
+    const ImVec2 display = io.DisplaySize;
+    const float sidebar = std::min(panels.sidebarWidth, display.x * 0.5f);
+
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(sidebar, display.y - top));
+    ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::PushItemWidth(-120.0f);
+    Changes c = drawControls(state);
+    ImGui::PopItemWidth();
+    ImGui::End();
+
+    const bool log = !state.shaders.messages.empty();
+    const float logHeight = log ? std::min(panels.logHeight, (display.y - top) * 0.5f) : 0.0f;
+    const ImVec2 viewPos(sidebar, top);
+    const ImVec2 viewSize(std::max(display.x - sidebar, 1.0f), std::max(display.y - top - logHeight, 1.0f));
+    if (log) shaderLog(state, ImVec2(sidebar, top + viewSize.y), ImVec2(viewSize.x, logHeight));
+
+    if (state.shaders.stale()) {
+        ImDrawList* fg = ImGui::GetForegroundDrawList();
+        const ImU32 red = IM_COL32(230, 60, 60, 255);
+        fg->AddRect(viewPos, ImVec2(viewPos.x + viewSize.x, viewPos.y + viewSize.y), red, 0.0f, 0, 4.0f);
+        fg->AddText(ImVec2(viewPos.x + 10, viewPos.y + 8), red, "STALE: the shaders do not build; last good program shown");
+    }
+    browserWindow(state, panels.browser);
+    saveAsWindow(state, panels);
+    quitDialog(state);
+    c |= viewportMouse(state, panels.dragButton, viewPos, viewSize);
+
+    const ImVec2 scale = io.DisplayFramebufferScale;
+    state.viewportPos = glm::ivec2(int(std::lround(viewPos.x * scale.x)), int(std::lround(viewPos.y * scale.y)));
+    state.viewportSize = glm::max(glm::ivec2(int(std::lround(viewSize.x * scale.x)), int(std::lround(viewSize.y * scale.y))),
+                                  glm::ivec2(1));
+    return c;
+}
+
+Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys) {
+    const ImGuiIO& io = ImGui::GetIO();
+    auto pressed = [](int key) { return key >= 0 && ImGui::IsKeyPressed(key, false); };
+    auto ctrl = [&](int key) { return io.KeyCtrl && !io.WantTextInput && pressed(key); };
+    Changes c;
+    if (pressed(keys.reload) || ctrl(keys.reloadAlt)) state.requests.reload = true;
+    if (pressed(keys.screenshot)) state.requests.screenshot = true;
+    if (ctrl(keys.save)) state.requests.save = true;
+    if (ctrl(keys.quit)) state.requests.quit = true;
+    if (ctrl(keys.open)) {
+        panels.browser.open = true;
+        copyPath(panels.browser.path, state.presetPath);
+    }
+    if (!io.WantTextInput && pressed(keys.resetView)) {
+        state.preset.camera = state.homeCamera;
+        c.view = true;
+    }
+    return c;
+}
+
+}  // namespace plab::ui

@@ -1,0 +1,55 @@
+// The editor's Dear ImGui panels: menu bar, controls (technique, height map, albedo, mesh, light,
+// camera), shader log, preset browser, quit dialog, and the viewport's mouse camera. They read and
+// change an EditorState only; the host draws the scene into the viewport rectangle they leave.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ui/editor_state.h"
+
+namespace plab::ui {
+
+struct BrowserState {
+    bool open = false;
+    char path[1024] = {};
+    std::string directory;                  // listed directory
+    std::vector<std::string> entries;       // *.json files there (names)
+};
+
+struct PanelState {
+    BrowserState browser;
+    bool saveAsOpen = false;
+    char saveAsPath[1024] = {};
+    float sidebarWidth = 340.0f;  // pixels
+    float logHeight = 170.0f;     // pixels, when the log has messages
+    int dragButton = -1;          // mouse button dragging in the viewport, -1 = none
+};
+
+// Native key codes (the platform's, e.g. GLFW_KEY_F5) of the editor's shortcuts; the host fills
+// them so this layer needs no window-system header.
+struct ShortcutKeys {
+    int reload = -1;      // F5 (and Ctrl + `reloadAlt`)
+    int reloadAlt = -1;   // R
+    int screenshot = -1;  // F12
+    int resetView = -1;   // Home
+    int save = -1;        // Ctrl + S
+    int open = -1;        // Ctrl + O
+    int quit = -1;        // Ctrl + Q
+};
+// Turns this frame's key presses into requests (call between NewFrame and Render). Letter
+// shortcuts need Ctrl and are ignored while a text field has the keyboard.
+Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys);
+
+// Draws every panel for this frame (between ImGui::NewFrame and ImGui::Render) and handles the
+// mouse over the viewport (left drag: orbit, right or middle drag: pan, wheel: zoom). Sets
+// state.viewportPos/Size; returns what the edits require of the renderer.
+Changes drawEditor(EditorState& state, PanelState& panels);
+
+// The controls alone (what drawEditor puts in the sidebar); exposed for reuse.
+Changes drawControls(EditorState& state);
+
+// Lists *.json files in `directory`, sorted; empty when it cannot be read.
+std::vector<std::string> listPresets(const std::string& directory);
+
+}  // namespace plab::ui
