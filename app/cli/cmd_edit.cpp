@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include <glad/gl.h>
@@ -292,7 +294,10 @@ void Editor::drawFrame(const std::string& capturePath) {
     glBlitNamedFramebuffer(mRenderer.framebuffer(), 0, 0, 0, src.x, src.y, pos.x, fb.y - pos.y - src.y,
                            pos.x + src.x, fb.y - pos.y, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (!capturePath.empty()) writeScreenshot(capturePath);
+    if (!capturePath.empty())
+        writeScreenshot(capturePath);
+    else if (mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty())
+        writeScreenshot(mOptions.screenshot);  // live runs: the first frame after each reload
     mWindow.swapBuffers();
 
     if (mPendingLog) {
@@ -403,7 +408,7 @@ int Editor::run() {
             if (last) quit = true;
             if (!ready) {
                 ready = true;
-                log(fmt::format("editor ready: watching {} files ({})", mWatchedFiles.size(),
+                log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
                                 mWatcher->polling() ? "polling" : "inotify"));
             }
         }
@@ -451,7 +456,9 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     CLI::App* sub = app.add_subcommand("edit", "The live editor (GLFW window; needs a display)");
     sub->add_option("preset", opts->preset, "Preset to open (default: presets/default.json)");
     sub->add_option("--frames", opts->frames, "Draw N frames (continuously), then exit");
-    sub->add_option("--screenshot", opts->screenshot, "With --frames: save the last frame (whole window) to this PNG");
+    sub->add_option("--screenshot", opts->screenshot,
+                    "Save the last frame (whole window) to this PNG; without --frames, the first frame after each "
+                    "shader reload");
     sub->add_option("--window", opts->window, "Window size WIDTHxHEIGHT (default 1280x720)");
     sub->add_option("--idle-test", opts->idleTestSeconds,
                     "Stay idle for SECONDS after start-up, print `frames drawn: N` (frames drawn meanwhile), exit");

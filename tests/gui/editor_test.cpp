@@ -1,0 +1,265 @@
+// The real editor under Xvfb (`xvfb-run`, a real X display): scripted frames and screenshots
+// (scene in the viewport as `plab render` draws it, panels beside it), no redraws while idle, and
+// hot reload (write-and-rename, in place, broken, fixed, a burst of 100 saves) seen in the pixels.
+// Without xvfb-run these tests fail: scripts/deps.sh installs xvfb and xauth.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "io/image_io.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+
+bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+
+struct CommandResult {
+    int status = -1;
+    std::string out;
+};
+
+CommandResult runShell(const std::string& cmd) {
+    CommandResult r;
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string preset(const char* name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
+
+struct Rect {
+    int x = 0, y = 0, w = 0, h = 0;
+};
+// From the editor's "screenshot PATH WxH viewport X,Y WxH" line.
+std::optional<Rect> viewportOf(const std::string& log) {
+    static const std::regex re(R"(viewport (\d+),(\d+) (\d+)x(\d+))");
+    std::smatch m;
+    if (!std::regex_search(log, m, re)) return std::nullopt;
+    return Rect{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4])};
+}
+
+plab::Image crop(const plab::Image& im, Rect r) {
+    plab::Image out(r.w, r.h, 3);
+    for (int y = 0; y < r.h; ++y)
+        for (int x = 0; x < r.w; ++x)
+            for (int c = 0; c < 3; ++c) out.at(x, y, c) = im.at(r.x + x, r.y + y, c);
+    return out;
+}
+
+double meanAbsDiff(const plab::Image& a, const plab::Image& b) {
+    double sum = 0.0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) sum += std::abs(a.pixels[i] - b.pixels[i]);
+    return sum / double(a.pixels.size());
+}
+
+double channelSpread(const plab::Image& im) {  // max - min over every channel value
+    const auto [lo, hi] = std::minmax_element(im.pixels.begin(), im.pixels.end());
+    return double(*hi - *lo);
+}
+
+TEST(Editor, XvfbIsInstalled) { ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh (xvfb, xauth)"; }
+
+TEST(Editor, ScreenshotHoldsTheRenderedSceneAndThePanels) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("screenshot");
+    const std::string shot = (dir / "editor.png").string();
+    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") +
+                                     " --window 1280x720 --frames 4 --log-reloads --screenshot " + shot);
+    ASSERT_EQ(r.status, 0) << r.out;
+    ASSERT_TRUE(fs::exists(shot)) << r.out;
+    const plab::Image im = plab::readImage(shot);
+    EXPECT_EQ(im.width, 1280);
+    EXPECT_EQ(im.height, 720);
+    const auto vp = viewportOf(r.out);
+    ASSERT_TRUE(vp) << r.out;
+    ASSERT_GT(vp->x, 0);  // the panels are left of the viewport
+    ASSERT_LE(vp->x + vp->w, im.width);
+    ASSERT_LE(vp->y + vp->h, im.height);
+
+    // The viewport is what `plab render` draws for the same preset at the viewport's size.
+    const std::string ref = (dir / "render.png").string();
+    const CommandResult render = runShell(std::string(PLAB_EXE) + " render " + preset("default.json") + " -o " +
+                                          ref + " --size " + std::to_string(vp->w) + "x" + std::to_string(vp->h));
+    ASSERT_EQ(render.status, 0) << render.out;
+    const plab::Image scene = plab::readImage(ref);
+    const plab::Image view = crop(im, *vp);
+    const plab::ImageComparison cmp = plab::compareImages(view, plab::readImage(ref), 0.02);
+    EXPECT_FALSE(cmp.sizeMismatch);
+    EXPECT_LE(cmp.failFraction, 0.001) << "viewport differs from plab render: mean " << cmp.meanError;
+    EXPECT_GT(channelSpread(view), 0.3);  // not a uniform background
+
+    // The panels: not the scene (compare the same columns of the headless render), and not blank.
+    const Rect panel{0, vp->y, std::min(vp->x, scene.width), std::min(vp->h, scene.height)};
+    const plab::Image panels = crop(im, panel);
+    EXPECT_GT(meanAbsDiff(panels, crop(scene, {0, 0, panel.w, panel.h})), 0.03);
+    EXPECT_GT(channelSpread(panels), 0.3);  // text and widgets
+}
+
+TEST(Editor, DrawsNothingWhileIdle) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") + " --idle-test 2");
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::smatch m;
+    static const std::regex re(R"(frames drawn: (\d+))");
+    ASSERT_TRUE(std::regex_search(r.out, m, re)) << r.out;
+    // A loop that redraws without a cause would draw dozens to thousands of frames in 2 s; an
+    // event-driven one draws none (a stray X event may cost a few).
+    EXPECT_LE(std::stoi(m[1]), 3) << r.out;
+}
+
+// A running editor whose stdout (the --log-reloads lines) is read line by line.
+class LiveEditor {
+public:
+    LiveEditor(const fs::path& shaders, const fs::path& shot) {
+        // `timeout` bounds a hung editor: reads then hit end of file and the test fails.
+        const std::string cmd = "timeout 300 " + std::string(kXvfb) + PLAB_EXE + " --shaders " + shaders.string() +
+                                " edit " + preset("default.json") + " --log-reloads --screenshot " +
+                                shot.string() + " 2>&1";
+        mPipe = popen(cmd.c_str(), "r");
+    }
+    ~LiveEditor() { close(); }
+    // Next line containing `what`, or "" at end of output.
+    std::string waitFor(const std::string& what) {
+        std::array<char, 4096> buf{};
+        while (mPipe && fgets(buf.data(), int(buf.size()), mPipe)) {
+            const std::string line = buf.data();
+            mLog += line;
+            static const std::regex pidRe(R"(pid=(\d+))");
+            std::smatch m;
+            if (mPid == 0 && std::regex_search(line, m, pidRe)) mPid = std::stoi(m[1]);
+            if (line.find(what) != std::string::npos) return line;
+        }
+        return "";
+    }
+    // SIGTERM, then the exit status (0 = it was still running and left cleanly).
+    int close() {
+        if (!mPipe) return mStatus;
+        if (mPid > 0) ::kill(mPid, SIGTERM);
+        std::array<char, 4096> buf{};
+        while (fgets(buf.data(), int(buf.size()), mPipe)) mLog += buf.data();
+        const int status = pclose(mPipe);
+        mPipe = nullptr;
+        mStatus = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        return mStatus;
+    }
+    const std::string& log() const { return mLog; }
+
+private:
+    FILE* mPipe = nullptr;
+    int mPid = 0;
+    int mStatus = -1;
+    std::string mLog;
+};
+
+std::string readText(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+void writeAndRename(const fs::path& p, const std::string& text) {
+    writeText(p.string() + ".tmp", text);
+    fs::rename(p.string() + ".tmp", p);
+}
+
+const char* const kShadeLine = "oColor = vec4(plabLinearToSrgb(color), 1.0f);";
+
+// parallax.frag with its output replaced by a constant colour.
+std::string solid(const std::string& frag, float r, float g, float b) {
+    std::string out = frag;
+    const size_t at = out.find(kShadeLine);
+    char line[128];
+    std::snprintf(line, sizeof line, "oColor = vec4(%.4ff, %.4ff, %.4ff, 1.0f);", r, g, b);
+    out.replace(at, std::strlen(kShadeLine), line);
+    return out;
+}
+
+// The colour at the centre of the viewport in the editor's latest screenshot.
+std::array<float, 3> centreColour(const fs::path& shot, const std::string& log) {
+    const plab::Image im = plab::readImage(shot.string());
+    const auto vp = viewportOf(log);
+    if (!vp) return {-1, -1, -1};
+    const int x = vp->x + vp->w / 2, y = vp->y + vp->h / 2;
+    return {im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2)};
+}
+
+bool near(std::array<float, 3> c, float r, float g, float b) {
+    return std::abs(c[0] - r) < 0.02f && std::abs(c[1] - g) < 0.02f && std::abs(c[2] - b) < 0.02f;
+}
+
+TEST(Editor, HotReloadsKeepsTheLastGoodProgramAndReportsTheErrorLine) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("reload");
+    const fs::path shaders = dir / "shaders", shot = dir / "shot.png";
+    fs::copy(fs::path(PLAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    const fs::path frag = shaders / "parallax.frag";
+    const std::string original = readText(frag);
+    ASSERT_NE(original.find(kShadeLine), std::string::npos) << "parallax.frag changed: update this test";
+
+    LiveEditor editor(shaders, shot);
+    ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+
+    writeAndRename(frag, solid(original, 1.0f, 0.0f, 1.0f));  // magenta, by write-and-rename
+    ASSERT_NE(editor.waitFor("reload ok"), "") << editor.log();
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+
+    // Broken, in place, at a known line: the error names it and magenta keeps drawing.
+    std::string broken = solid(original, 1.0f, 0.0f, 1.0f);
+    const size_t main = broken.find("void main() {");
+    const int mainLine = int(std::count(broken.begin(), broken.begin() + ptrdiff_t(main), '\n')) + 1;
+    broken.insert(broken.find('\n', main) + 1, "    this is not glsl;\n");
+    writeText(frag, broken);
+    ASSERT_NE(editor.waitFor("reload failed"), "") << editor.log();
+    const std::string error = editor.waitFor("reload error");
+    EXPECT_NE(error.find("parallax.frag:" + std::to_string(mainLine + 1) + ": error"), std::string::npos)
+        << error << editor.log();
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+
+    writeText(frag, solid(original, 0.0f, 1.0f, 1.0f));  // fixed, in place: cyan
+    ASSERT_NE(editor.waitFor("reload ok"), "") << editor.log();
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 0.0f, 1.0f, 1.0f)) << editor.log();
+
+    // 100 saves within about a second end with the last one on screen.
+    for (int i = 0; i < 100; ++i) {
+        writeAndRename(frag, solid(original, float(i) / 99.0f, 0.5f, 0.0f));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    bool last = false;
+    while (!last && editor.waitFor("reload ok") != "")
+        last = near(centreColour(shot, editor.log()), 1.0f, 0.5f, 0.0f);
+    EXPECT_TRUE(last) << editor.log();
+    EXPECT_EQ(editor.close(), 0) << editor.log();
+}
+
+}  // namespace
