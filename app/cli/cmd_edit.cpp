@@ -3,6 +3,7 @@
 // ui panels and the shader file watcher. Panels change a core state; GL work happens only here.
 // [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
 // [SECTION] editor: frame   [SECTION] editor: loop   [SECTION] registration
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -52,6 +53,7 @@ struct EditOptions {
     double idleTestSeconds = 0.0;
     bool logReloads = false;
     bool watchPolling = false;
+    bool spin = false;  // scripted orbit: the camera turns 1 degree a frame (frame timing)
 };
 
 std::string defaultPresetPath() {
@@ -274,6 +276,10 @@ void Editor::drawFrame(const std::string& capturePath) {
     ui::Changes changes = ui::drawEditor(mState, mPanels);
     changes |= ui::applyShortcuts(mState, mPanels, mKeys);
     if (mState.viewportSize != oldViewport) changes.view = true;
+    if (mOptions.spin) {
+        ui::orbitCamera(mState.preset.camera, {-float(mState.viewportSize.x) / 360.0f, 0.0f}, mState.viewportSize);
+        changes.view = true;
+    }
     applyChanges(changes);
     ImGui::Render();
 
@@ -377,6 +383,8 @@ int Editor::run() {
     bool ready = false;
     std::optional<Clock::time_point> idleStart;
     int idleFrames = 0;
+    std::vector<double> frameMs;  // scripted runs: wall time per frame (swap to swap)
+    Clock::time_point frameStart = Clock::now();
     while (!quit) {
         const bool scripted = mOptions.frames > 0;
         GlfwWindow::waitEvents(scripted || framesToDraw > 0 ? 0.0 : 0.25);
@@ -406,6 +414,8 @@ int Editor::run() {
             framesToDraw = std::max(framesToDraw - 1, 0);
             handleRequests(quit);
             if (last) quit = true;
+            if (scripted) frameMs.push_back(msBetween(frameStart, Clock::now()));
+            frameStart = Clock::now();
             if (!ready) {
                 ready = true;
                 log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
@@ -419,6 +429,13 @@ int Editor::run() {
                 break;
             }
         }
+    }
+    if (frameMs.size() > 2) {
+        frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
+        std::sort(frameMs.begin(), frameMs.end());
+        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} viewport {}x{}", frameMs.size(),
+                        frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], mState.viewportSize.x,
+                        mState.viewportSize.y));
     }
     return kExitOk;
 }
@@ -463,6 +480,7 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--idle-test", opts->idleTestSeconds,
                     "Stay idle for SECONDS after start-up, print `frames drawn: N` (frames drawn meanwhile), exit");
     sub->add_flag("--log-reloads", opts->logReloads, "Print shader reload events (steady-clock ns) to stdout");
+    sub->add_flag("--spin", opts->spin, "Turn the camera 1 degree a frame (with --frames: frame timing)");
     sub->add_flag("--watch-polling", opts->watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }
