@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/common.h"
+#include "core/limits.h"
 #include "core/probe.h"
 
 namespace plab::cli {
@@ -21,6 +22,7 @@ struct ProbeOptions {
     std::string eye;
     std::string technique;
     std::string size;
+    std::optional<int> maxSteps, minSteps, refineSteps;
 };
 
 std::vector<double> parseNumbers(const std::string& text, size_t count, const char* option) {
@@ -52,6 +54,9 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     if (!byPixel && (o.uv.empty() || o.eye.empty())) throw UsageError("probe: --uv and --eye go together");
     LoadedScene scene = loadScene(o.preset);
     if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
+    if (o.maxSteps) scene.preset.technique.maxSteps = *o.maxSteps;
+    if (o.minSteps) scene.preset.technique.minSteps = *o.minSteps;
+    if (o.refineSteps) scene.preset.technique.refineSteps = *o.refineSteps;
 
     std::vector<TechniqueKind> kinds;
     if (!o.technique.empty()) {
@@ -129,6 +134,12 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--eye", opts->eye, "X,Y,Z: E in texture space (normalised inside)");
     sub->add_option("--technique", opts->technique, "Only this technique (default: all)");
     sub->add_option("--size", opts->size, "Render size for --pixel (default: the preset's)");
+    sub->add_option("--max-steps", opts->maxSteps, "Override the preset's max_steps")
+        ->check(CLI::Range(int(kMaxStepsRange.min), int(kMaxStepsRange.max)));
+    sub->add_option("--min-steps", opts->minSteps, "Override the preset's min_steps")
+        ->check(CLI::Range(int(kMinStepsRange.min), int(kMinStepsRange.max)));
+    sub->add_option("--refine-steps", opts->refineSteps, "Override the preset's refine_steps")
+        ->check(CLI::Range(int(kRefineStepsRange.min), int(kRefineStepsRange.max)));
     sub->callback([opts, &global, &exitCode] { exitCode = runProbe(*opts, global); });
 }
 

@@ -1,7 +1,7 @@
 // `plab replay [PRESET...] [--out DIR] [--update]`: renders each preset and compares it with the
 // reference image named by its check block, within that block's tolerances (OpenImageIO compare).
 // On a mismatch writes <out>/<name>.actual.png and .diff.png and prints their paths; exit 1.
-// `--update` (re)writes the references and records the renderer string in each preset.
+// With no preset named, every *.json under presets/ (recursively). `--update` (re)writes the references and records the renderer string in each preset.
 #include <algorithm>
 #include <filesystem>
 
@@ -24,7 +24,7 @@ struct ReplayOptions {
 std::vector<std::string> defaultPresets() {
     fs::path dir = fs::is_directory("presets") ? fs::path("presets") : fs::path(PLAB_SOURCE_DIR) / "presets";
     std::vector<std::string> files;
-    for (const auto& entry : fs::directory_iterator(dir))
+    for (const auto& entry : fs::recursive_directory_iterator(dir))
         if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path().string());
     std::sort(files.begin(), files.end());
     if (files.empty()) throw UsageError(fmt::format("{}: no presets (*.json) to replay", dir.string()));
@@ -42,7 +42,10 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
     int mismatches = 0;
     for (size_t k = 0; k < scenes.size(); ++k) {
         LoadedScene& scene = scenes[k];
-        const std::string name = fs::path(presets[k]).stem().string();
+        // bench/smooth.json -> "bench-smooth": unique names for the actual/diff images.
+        std::string name = fs::path(presets[k]).stem().string();
+        if (const fs::path parent = fs::path(presets[k]).parent_path(); parent.filename() != "presets" && !parent.empty())
+            name = parent.filename().string() + "-" + name;
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
         gl.renderer.render();
         const Image actual = rgbOf(gl.renderer.readback(false).color);
@@ -50,7 +53,7 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
         if (o.update) {
             CheckBlock check = scene.preset.check.value_or(CheckBlock{});
             if (check.reference.empty())
-                check.reference = (fs::path(presets[k]).parent_path() / (name + ".png")).string();
+                check.reference = fs::path(presets[k]).replace_extension(".png").string();
             check.renderer = renderer;
             writePng8(actual, check.reference);
             if (!scene.preset.check || scene.preset.check->renderer != renderer) {

@@ -57,6 +57,7 @@ std::string buildOutputDir();
 void registerRender(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode);
 
 }  // namespace plab::cli

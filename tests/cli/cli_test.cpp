@@ -40,7 +40,7 @@ fs::path scratch(const std::string& name) {
 std::string presetsDir() { return std::string(PLAB_SOURCE_DIR) + "/presets"; }
 
 TEST(Cli, EveryPresetReplaysAgainstItsReference) {
-    const CommandResult r = run("replay " + presetsDir() + "/*.json --out " + scratch("replay-all").string());
+    const CommandResult r = run("replay --out " + scratch("replay-all").string());
     std::printf("%s", r.out.c_str());
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(r.out.find("FAIL"), std::string::npos);

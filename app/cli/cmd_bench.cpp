@@ -1,0 +1,386 @@
+// `plab bench [PRESET...] [--quick] [--json F] [--plot F.png] [--markdown F]`: the accuracy-versus-
+// time sweep. For each preset, technique, setting of its cost parameter and elevation, a plane seen
+// orthographically (E is the same at every pixel) is rendered through OSMesa: the time of N frames
+// (glFinish + steady clock: timer queries lie on llvmpipe) and every pixel's uv against the exact hit.
+// [SECTION] sweep definition   [SECTION] measuring   [SECTION] outputs   [SECTION] command
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+#include <glm/trigonometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/common.h"
+#include "core/bench_stats.h"
+#include "core/probe.h"
+#include "io/plot.h"
+
+namespace plab::cli {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// [SECTION] sweep definition ---------------------------------------------------------------------
+struct Setting {
+    TechniqueKind kind;
+    int maxSteps = 0;  // 0: not swept
+    int refineSteps = -1;
+    Json json() const {
+        Json j = Json::object();
+        if (maxSteps > 0) j["max_steps"] = maxSteps;
+        if (kind == TechniqueKind::Pom && maxSteps > 0) j["min_steps"] = minSteps();
+        if (refineSteps >= 0) j["refine_steps"] = refineSteps;
+        return j;
+    }
+    // POM's view-dependent layer count runs from min_steps head-on to max_steps at grazing views.
+    int minSteps() const { return std::max(4, maxSteps / 4); }
+    std::string key() const {
+        const Json j = json();
+        std::string k;
+        for (auto it = j.begin(); it != j.end(); ++it) k += (k.empty() ? "" : ",") + it.key() + "=" + it.value().dump();
+        return k;
+    }
+    std::string label() const { return fmt::format("{} {}", techniqueName(kind), key()); }
+    TechniqueSettings apply(TechniqueSettings s) const {
+        s.kind = kind;
+        if (maxSteps > 0) s.maxSteps = maxSteps;
+        if (kind == TechniqueKind::Pom && maxSteps > 0) s.minSteps = minSteps();
+        if (refineSteps >= 0) s.refineSteps = refineSteps;
+        return s;
+    }
+};
+
+std::vector<Setting> sweep(bool quick) {
+    using K = TechniqueKind;
+    std::vector<Setting> s{{K::Flat}, {K::Parallax}, {K::OffsetLimited}};
+    const std::vector<int> linear = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128, 256};
+    for (int n : linear) s.push_back({K::Steep, n});
+    for (int n : linear)
+        if (n >= 8) s.push_back({K::Pom, n});
+    const std::vector<int> coarse = quick ? std::vector<int>{8} : std::vector<int>{4, 8, 16, 32, 64};
+    for (int n : coarse)
+        for (int r : quick ? std::vector<int>{4} : std::vector<int>{3, 6}) s.push_back({K::Relief, n, r});
+    for (int n : coarse)
+        for (int r : quick ? std::vector<int>{2} : std::vector<int>{2, 4}) s.push_back({K::Secant, n, r});
+    return s;
+}
+
+std::vector<float> elevations(bool quick) {
+    return quick ? std::vector<float>{60, 20, 5} : std::vector<float>{90, 60, 40, 20, 10, 5};
+}
+
+constexpr float kAzimuthDeg = 30.0f;
+
+// The preset's height map, wrap, scale and plane, seen orthographically at `elevationDeg`; the
+// view is sized so the plane covers the whole image at every elevation.
+Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size) {
+    Preset p = base;
+    p.mesh.kind = MeshKind::Plane;
+    p.camera.projection = Projection::Orthographic;
+    p.camera.azimuthDeg = kAzimuthDeg;
+    p.camera.elevationDeg = elevationDeg;
+    p.camera.target = glm::vec3(0.0f);
+    p.camera.distance = 3.0f;
+    p.camera.orthoHeight = 1.3f * std::sin(glm::radians(elevationDeg));
+    p.renderSize = size;
+    p.effects = {};  // unlit: the bench times the technique, not the shading
+    return p;
+}
+
+// [SECTION] measuring ----------------------------------------------------------------------------
+struct Timing {
+    double medianMs = 0, iqrMs = 0;
+};
+
+Timing timeFrames(Renderer& r, int warmup, int frames) {
+    for (int k = 0; k < warmup; ++k) r.render(true);
+    std::vector<double> ms;
+    for (int k = 0; k < frames; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r.render(true);
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    Timing t;
+    t.medianMs = percentile(ms, 0.5);
+    t.iqrMs = percentile(ms, 0.75) - percentile(ms, 0.25);
+    return t;
+}
+
+struct PixelExact {
+    glm::vec2 To{NAN};
+    ExactHit exact;
+};
+
+struct Run {
+    std::string preset;
+    Setting setting;
+    float elevationDeg;
+    Timing timing;
+    double msPerMpix = 0, timeRatio = 0;
+    ErrorSummary errors;
+    Json samples = Json::array();
+};
+
+class Progress {
+public:
+    explicit Progress(size_t total) : mTotal(total) {}
+    void step(const std::string& what) {
+        ++mDone;
+        const int width = 30, filled = int(width * mDone / std::max<size_t>(mTotal, 1));
+        fmt::print(stderr, "\r[{}{}] {}/{} {:<40}", std::string(size_t(filled), '#'),
+                   std::string(size_t(width - filled), '.'), mDone, mTotal, what.substr(0, 40));
+        if (mDone == mTotal) fmt::print(stderr, "\n");
+    }
+
+private:
+    size_t mTotal, mDone = 0;
+};
+
+// [SECTION] outputs ------------------------------------------------------------------------------
+struct Candidate {
+    Setting setting;
+    double worstP99 = 0, meanRatio = 0;
+};
+
+std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vector<Setting>& settings) {
+    std::vector<Candidate> out;
+    for (const Setting& s : settings) {
+        Candidate c{s, 0.0, 0.0};
+        int n = 0;
+        for (const Run& r : runs)
+            if (r.setting.key() == s.key() && r.setting.kind == s.kind) {
+                c.worstP99 = std::max(c.worstP99, r.errors.p99);
+                c.meanRatio += r.timeRatio;
+                ++n;
+            }
+        if (n) {
+            c.meanRatio /= n;
+            out.push_back(c);
+        }
+    }
+    return out;
+}
+
+std::array<float, 3> colorOf(TechniqueKind k) {
+    static const std::array<float, 3> palette[] = {{0.55f, 0.55f, 0.55f}, {0.89f, 0.10f, 0.11f}, {1.0f, 0.5f, 0.0f},
+                                                   {0.60f, 0.31f, 0.64f}, {0.22f, 0.49f, 0.72f}, {0.30f, 0.69f, 0.29f},
+                                                   {0.65f, 0.34f, 0.16f}, {0.97f, 0.51f, 0.75f}, {0.0f, 0.6f, 0.6f},
+                                                   {0.1f, 0.1f, 0.1f}};
+    return palette[size_t(k) % std::size(palette)];
+}
+
+// Floor for log axes: p99 = 0 (an exact technique) is drawn at this value and said so.
+constexpr double kPlotErrorFloor = 1e-4;
+
+void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine,
+                  const std::string& jsonPath, const std::string& plotPath, const std::string& markdownPath) {
+    const std::vector<Candidate> cands = candidates(runs, settings);
+    std::vector<FrontierCandidate> fc;
+    for (const Candidate& c : cands) fc.push_back({techniqueName(c.setting.kind), c.setting.key(), c.worstP99, c.meanRatio});
+    const std::vector<FrontierCandidate> frontier = paretoFrontier(fc);
+
+    if (!jsonPath.empty()) {
+        Json j;
+        j["plab_bench"] = 1;
+        j["machine"] = machine;
+        Json jr = Json::array();
+        for (const Run& r : runs)
+            jr.push_back({{"preset", r.preset},
+                          {"technique", techniqueName(r.setting.kind)},
+                          {"setting", r.setting.json()},
+                          {"elevation_deg", r.elevationDeg},
+                          {"ms_per_mpix", r.msPerMpix},
+                          {"ms_per_mpix_iqr", r.timing.medianMs > 0 ? r.msPerMpix * r.timing.iqrMs / r.timing.medianMs : 0.0},
+                          {"time_ratio_to_flat", r.timeRatio},
+                          {"error_texels", {{"p50", r.errors.p50}, {"p99", r.errors.p99}, {"max", r.errors.max}}},
+                          {"miss_fraction", r.errors.missFraction},
+                          {"overshoot_fraction", r.errors.overshootFraction},
+                          {"undershoot_fraction", r.errors.undershootFraction},
+                          {"pixels", r.errors.pixels},
+                          {"undefined_pixels", r.errors.undefinedPixels},
+                          {"samples", r.samples}});
+        j["runs"] = jr;
+        Json jf = Json::array();
+        for (const auto& f : frontier) {
+            Json setting = Json::object();
+            for (const Candidate& c : cands)
+                if (techniqueName(c.setting.kind) == f.technique && c.setting.key() == f.settingKey) setting = c.setting.json();
+            jf.push_back({{"technique", f.technique}, {"setting", setting}, {"error_texels", {{"p99", f.p99}}},
+                          {"time_ratio_to_flat", f.timeRatio}});
+        }
+        j["frontier"] = jf;
+        std::ofstream(jsonPath) << j.dump(1) << "\n";
+        fmt::print("wrote {}\n", jsonPath);
+    }
+
+    if (!markdownPath.empty()) {
+        std::string md = "| technique | setting | p99 error (texels, worst over elevations) | time / flat (mean) |\n"
+                         "|---|---|---:|---:|\n";
+        for (const auto& f : frontier)
+            md += fmt::format("| {} | {} | {:.3g} | {:.2f} |\n", f.technique, f.settingKey.empty() ? "-" : f.settingKey,
+                              f.p99, f.timeRatio);
+        md += "\nEvery setting:\n\n| technique | setting | p99 (worst) | time / flat | reaches 0.5 texel |\n|---|---|---:|---:|---|\n";
+        for (const Candidate& c : cands)
+            md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {} |\n", techniqueName(c.setting.kind),
+                              c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio,
+                              c.worstP99 <= 0.5 ? "yes" : "no");
+        std::ofstream(markdownPath) << md;
+        fmt::print("wrote {}\n", markdownPath);
+    }
+
+    if (!plotPath.empty()) {
+        PlotSpec plot;
+        plot.title = "Accuracy versus time (lower left is better)";
+        plot.xLabel = "p99 error against the exact hit, texels (worst over elevations)";
+        plot.yLabel = "time / flat";
+        for (int k = 0; k < kTechniqueCount; ++k) {
+            PlotSeries s;
+            s.label = techniqueName(TechniqueKind(k));
+            s.color = colorOf(TechniqueKind(k));
+            for (const Candidate& c : cands)
+                if (int(c.setting.kind) == k) s.points.push_back({std::max(c.worstP99, kPlotErrorFloor), c.meanRatio});
+            if (!s.points.empty()) plot.series.push_back(s);
+        }
+        PlotSeries f;
+        f.label = "Pareto frontier";
+        f.color = {0.0f, 0.0f, 0.0f};
+        f.highlight = true;
+        for (const auto& c : frontier) f.points.push_back({std::max(c.p99, kPlotErrorFloor), c.timeRatio});
+        plot.series.push_back(f);
+        plot.notes = {machine["renderer"].get<std::string>().substr(0, 32),
+                      fmt::format("{}x{} px, elevations {}..{} deg", machine["resolution"][0].get<int>(),
+                                  machine["resolution"][1].get<int>(), machine["elevations_deg"].front().get<float>(),
+                                  machine["elevations_deg"].back().get<float>()),
+                      fmt::format("p99 = 0 drawn at {:g}", kPlotErrorFloor)};
+        writePlot(plot, plotPath);
+        fmt::print("wrote {}\n", plotPath);
+    }
+
+    fmt::print("frontier (p99 texels, worst over elevations; time / flat, mean):\n");
+    for (const auto& f : frontier)
+        fmt::print("  {:<15} {:<28} p99 {:>9.4g}  time {:>6.2f}x\n", f.technique, f.settingKey, f.p99, f.timeRatio);
+}
+
+// [SECTION] command ------------------------------------------------------------------------------
+struct BenchOptions {
+    std::vector<std::string> presets;
+    bool quick = false;
+    std::string json, plot, markdown, size;
+    int frames = 0;
+};
+
+std::vector<std::string> benchPresets() {
+    const fs::path dir = fs::is_directory("presets/bench") ? fs::path("presets/bench")
+                                                            : fs::path(PLAB_SOURCE_DIR) / "presets" / "bench";
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw UsageError(fmt::format("{}: no bench presets", dir.string()));
+    return files;
+}
+
+int runBench(const BenchOptions& o, const GlobalOptions& global) {
+    const std::vector<std::string> paths = o.presets.empty() ? benchPresets() : o.presets;
+    std::vector<LoadedScene> scenes;
+    for (const auto& p : paths) scenes.push_back(loadScene(p));
+    const glm::ivec2 size = o.size.empty() ? (o.quick ? glm::ivec2(64, 64) : glm::ivec2(512, 512))
+                                           : parseSize(o.size, "--size");
+    const int frames = o.frames > 0 ? o.frames : (o.quick ? 3 : 9);
+    const int warmup = o.quick ? 1 : 2;
+    const std::vector<Setting> settings = sweep(o.quick);
+    const std::vector<float> elevs = elevations(o.quick);
+
+    Headless gl(global);
+    Json machine = {{"renderer", gl.renderer.rendererName()},
+                    {"cpus", std::thread::hardware_concurrency()},
+                    {"timing", {"wall"}},
+                    {"resolution", {size.x, size.y}},
+                    {"frames", frames},
+                    {"warmup_frames", warmup},
+                    {"elevations_deg", elevs},
+                    {"azimuth_deg", kAzimuthDeg}};
+    Progress progress(scenes.size() * elevs.size() * settings.size());
+    std::vector<Run> runs;
+    for (size_t si = 0; si < scenes.size(); ++si) {
+        const LoadedScene& scene = scenes[si];
+        const std::string name = fs::path(paths[si]).stem().string();
+        const ExactHitSolver solver(scene.heightMap, scene.preset.wrap);
+        const TechniqueSettings base = scene.preset.technique.sanitized();
+        for (float el : elevs) {
+            std::vector<PixelExact> exact;  // per pixel, from the first pass (flat)
+            double flatMs = 0.0;
+            bool first = true;
+            for (const Setting& s : settings) {
+                Preset view = benchView(scene.preset, el, size);
+                view.technique = s.apply(base);
+                if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo);
+                else gl.renderer.setView(view);
+                first = false;
+                Run run{name, s, el, {}, 0, 0, {}, Json::array()};
+                run.timing = timeFrames(gl.renderer, warmup, frames);
+                const RenderTargets t = gl.renderer.readback(true);
+                const size_t npx = size_t(size.x) * size.y;
+                if (exact.empty()) exact.resize(npx);
+                std::vector<double> errors, signedErrors;
+                long long undefinedPixels = 0, covered = 0;
+                for (int y = 0; y < size.y; ++y)
+                    for (int x = 0; x < size.x; ++x) {
+                        if (std::isnan(t.uvTo.at(x, y, 0))) continue;
+                        ++covered;
+                        const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
+                        const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+                        PixelExact& pe = exact[size_t(y) * size.x + x];
+                        if (pe.To != To) {  // same raster every pass; recomputed only if not
+                            pe.To = To;
+                            pe.exact = solver.intersect(glm::dvec2(To), glm::dvec3(E), base.heightScale,
+                                                        base.referencePlane);
+                        }
+                        if (!pe.exact.found()) {
+                            ++undefinedPixels;
+                            continue;
+                        }
+                        const glm::dvec2 uv(t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1));
+                        const double e = errorTexels(uv, pe.exact.uv, scene.heightMap.width(), scene.heightMap.height());
+                        errors.push_back(e);
+                        signedErrors.push_back(signedErrorTexels(uv, pe.exact.uv, glm::dvec3(E),
+                                                                 scene.heightMap.width(), scene.heightMap.height()));
+                        // A few pixels spelled out, so the numbers can be checked with `plab probe`.
+                        if ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4))
+                            run.samples.push_back({{"pixel", {x, y}}, {"to", {To.x, To.y}}, {"eye", {E.x, E.y, E.z}},
+                                                   {"uv", {uv.x, uv.y}}, {"error_texels", e}});
+                    }
+                run.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
+                run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
+                if (s.kind == TechniqueKind::Flat) flatMs = run.timing.medianMs;
+                run.timeRatio = flatMs > 0 ? run.timing.medianMs / flatMs : 0.0;
+                runs.push_back(std::move(run));
+                progress.step(fmt::format("{} {} @{}deg", name, s.label(), el));
+            }
+        }
+    }
+    writeOutputs(runs, settings, machine, o.json, o.plot, o.markdown);
+    return kExitOk;
+}
+
+}  // namespace
+
+void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
+    auto opts = std::make_shared<BenchOptions>();
+    CLI::App* sub = app.add_subcommand("bench", "The accuracy-versus-time sweep of every technique");
+    sub->add_option("presets", opts->presets, "Presets (default: presets/bench/*.json)");
+    sub->add_flag("--quick", opts->quick, "A small sweep for CI (64x64, 3 elevations, 2 settings per technique)");
+    sub->add_option("--json", opts->json, "Write the runs and frontier as JSON");
+    sub->add_option("--plot", opts->plot, "Write the accuracy-versus-time plot as PNG");
+    sub->add_option("--markdown", opts->markdown, "Write the frontier and settings tables as Markdown");
+    sub->add_option("--size", opts->size, "Resolution WIDTHxHEIGHT (default 512x512; --quick 64x64)");
+    sub->add_option("--frames", opts->frames, "Timed frames per run (default 9; --quick 3)")->check(CLI::Range(1, 1000));
+    sub->callback([opts, &global, &exitCode] { exitCode = runBench(*opts, global); });
+}
+
+}  // namespace plab::cli

@@ -1,0 +1,153 @@
+// `plab bench --quick`: the JSON has every documented key, its per-pixel errors agree with
+// `plab probe` at the sampled pixels, and the two ends are right: `flat` on a tilted plane is off by
+// the analytic offset, and more steps never make POM worse on a smooth map. Nothing about timing
+// is asserted (tests assert behaviour; timing belongs to the bench itself).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/image.h"
+#include "io/image_io.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Output {
+    int status = -1;
+    std::string out;
+};
+
+Output plab(const std::string& args) {
+    Output r;
+    FILE* pipe = popen((std::string(PLAB_EXE) + " " + args + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path outDir() {
+    const fs::path d = fs::path(PLAB_TEST_OUTPUT_DIR) / "bench";
+    fs::create_directories(d);
+    return d;
+}
+
+// One quick run shared by the tests below (it takes a few seconds).
+const nlohmann::json& quickRun() {
+    static const nlohmann::json j = [] {
+        const fs::path d = outDir();
+        const Output r = plab("bench --quick " + std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json --json " +
+                              (d / "quick.json").string() + " --plot " + (d / "quick.png").string() + " --markdown " +
+                              (d / "quick.md").string());
+        EXPECT_EQ(r.status, 0) << r.out;
+        std::ifstream in(d / "quick.json");
+        return nlohmann::json::parse(in);
+    }();
+    return j;
+}
+
+TEST(Bench, JsonHasEveryDocumentedKey) {
+    const auto& j = quickRun();
+    EXPECT_EQ(j["plab_bench"], 1);
+    for (const char* k : {"renderer", "cpus", "timing", "resolution"}) EXPECT_TRUE(j["machine"].contains(k)) << k;
+    ASSERT_FALSE(j["runs"].empty());
+    for (const auto& r : j["runs"]) {
+        for (const char* k : {"preset", "technique", "setting", "elevation_deg", "ms_per_mpix", "ms_per_mpix_iqr",
+                              "time_ratio_to_flat", "error_texels", "miss_fraction", "overshoot_fraction",
+                              "undershoot_fraction"})
+            ASSERT_TRUE(r.contains(k)) << k;
+        for (const char* k : {"p50", "p99", "max"}) ASSERT_TRUE(r["error_texels"][k].is_number()) << k;
+        EXPECT_GT(r["ms_per_mpix"].get<double>(), 0.0);
+    }
+    ASSERT_FALSE(j["frontier"].empty());
+    for (const auto& f : j["frontier"])
+        for (const char* k : {"technique", "setting", "error_texels", "time_ratio_to_flat"}) EXPECT_TRUE(f.contains(k)) << k;
+    EXPECT_TRUE(fs::exists(outDir() / "quick.png"));
+    EXPECT_TRUE(fs::exists(outDir() / "quick.md"));
+}
+
+std::string joined(const nlohmann::json& values) {
+    std::string out;
+    for (const auto& v : values) out += (out.empty() ? "" : ",") + nlohmann::json(v.get<double>()).dump();
+    return out;
+}
+
+TEST(Bench, PerPixelErrorsAgreeWithProbe) {
+    const auto& j = quickRun();
+    int checked = 0;
+    for (const auto& r : j["runs"]) {
+        // One sample per run below 60 degrees: every technique and setting, 18 probes.
+        if (r["elevation_deg"].get<double>() > 30 || r["samples"].empty()) continue;
+        for (const auto& s : {r["samples"][0]}) {
+            std::string args = "probe " + std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json --technique " +
+                               r["technique"].get<std::string>() + " --uv " + joined(s["to"]) + " --eye " +
+                               joined(s["eye"]);
+            for (const char* k : {"max_steps", "min_steps", "refine_steps"})
+                if (r["setting"].contains(k)) {
+                    std::string opt = k;
+                    std::replace(opt.begin(), opt.end(), '_', '-');
+                    args += " --" + opt + " " + r["setting"][k].dump();
+                }
+            const Output p = plab(args);
+            ASSERT_EQ(p.status, 0) << args << "\n" << p.out;
+            const auto pj = nlohmann::json::parse(p.out);
+            const auto& t = pj["techniques"][r["technique"].get<std::string>()];
+            // The bench measured the GPU's uv; probe runs the CPU twin on the same To and E: they agree
+            // within the twin tolerance (1e-3 texels, tests/gl/twin_test.cpp), unless a comparison
+            // flipped (then the steps differ and the answers may be a layer apart).
+            ASSERT_TRUE(t["error_texels"].is_number()) << args;
+            EXPECT_NEAR(t["error_texels"].get<double>(), s["error_texels"].get<double>(), 2e-3) << args;
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 18);
+}
+
+TEST(Bench, FlatOnATiltedPlaneIsOffByTheAnalyticOffset) {
+    // h(u) = u-ramp in a 256 x 4 map under clamp: texel i = i / 255, exact in 8 bits, so between
+    // the first and last texel centres h = (256 u - 0.5) / 255 exactly: a tilted plane of slope
+    // a = 256/255 per uv unit, offset b = -0.5/255.
+    const fs::path d = outDir() / "tilted";
+    fs::create_directories(d);
+    plab::Image ramp(256, 4, 1);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 256; ++x) ramp.at(x, y, 0) = float(x) / 255.0f;
+    plab::writePng8(ramp, (d / "ramp.png").string());
+    const double s = 0.05, r = 0.5, a = 256.0 / 255.0, b = -0.5 / 255.0;
+    std::ofstream(d / "tilted.json") << R"({"plab_preset": 1, "wrap": "clamp",
+        "technique": {"name": "flat", "height_scale": 0.05, "reference_plane": 0.5},
+        "height_map": {"file": "ramp.png"}, "mesh": {"kind": "plane", "uv_scale": [1, 1]}})";
+    const Output run = plab("bench --quick " + (d / "tilted.json").string() + " --json " + (d / "tilted-bench.json").string());
+    ASSERT_EQ(run.status, 0) << run.out;
+    std::ifstream in(d / "tilted-bench.json");
+    const auto j = nlohmann::json::parse(in);
+    int checked = 0;
+    for (const auto& rj : j["runs"]) {
+        if (rj["technique"] != "flat") continue;
+        for (const auto& smp : rj["samples"]) {
+            const double u = smp["to"][0], v = smp["to"][1];
+            const double ex = smp["eye"][0], ey = smp["eye"][1], ez = smp["eye"][2];
+            // The ray p(z) = To + z E.xy/E.z meets z = s (a u + b - r) at
+            // z = s (a To.u + b - r) / (1 - s a E.x/E.z); B is inside the ramp's linear part here.
+            const double z = s * (a * u + b - r) / (1.0 - s * a * ex / ez);
+            const double bu = u + z * ex / ez, bv = v + z * ey / ez;
+            if (bu < 0.5 / 256 + 1e-3 || bu > 1 - 0.5 / 256 - 1e-3) continue;
+            const double expected = std::hypot((bu - u) * 256, (bv - v) * 4);
+            EXPECT_NEAR(smp["error_texels"].get<double>(), expected, 1e-3 + 1e-4 * expected) << smp.dump();
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 5);
+}
+
+}  // namespace

@@ -1,0 +1,68 @@
+// The bench's pure arithmetic: percentiles, error classes and the Pareto frontier.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/bench_stats.h"
+
+namespace plab {
+namespace {
+
+TEST(BenchStats, PercentileInterpolates) {
+    std::vector<double> v{4, 1, 3, 2, 5};
+    EXPECT_DOUBLE_EQ(percentile(v, 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(percentile(v, 0.5), 3.0);
+    EXPECT_DOUBLE_EQ(percentile(v, 1.0), 5.0);
+    EXPECT_DOUBLE_EQ(percentile(v, 0.125), 1.5);
+    std::vector<double> empty;
+    EXPECT_DOUBLE_EQ(percentile(empty, 0.5), 0.0);
+}
+
+TEST(BenchStats, ErrorClassesUseTheDocumentedThresholds) {
+    const ErrorSummary s = summarizeErrors({0.0, 0.04, 0.5, 2.0}, {0.0, -0.04, 0.5, -2.0}, 3);
+    EXPECT_EQ(s.pixels, 4);
+    EXPECT_EQ(s.undefinedPixels, 3);
+    EXPECT_DOUBLE_EQ(s.missFraction, 0.25);        // 2.0 > 1 texel
+    EXPECT_DOUBLE_EQ(s.overshootFraction, 0.25);   // +0.5
+    EXPECT_DOUBLE_EQ(s.undershootFraction, 0.25);  // -2.0 (-0.04 is within 0.05)
+    EXPECT_DOUBLE_EQ(s.max, 2.0);
+}
+
+struct FrontierCase {
+    const char* name;
+    std::vector<FrontierCandidate> input;
+    std::vector<std::string> expected;  // technique/setting of the frontier, ascending time
+};
+
+class Frontier : public testing::TestWithParam<FrontierCase> {};
+
+TEST_P(Frontier, KeepsTheCheapestAtEachAccuracy) {
+    const auto f = paretoFrontier(GetParam().input);
+    std::vector<std::string> got;
+    for (const auto& c : f) got.push_back(c.technique + "/" + c.settingKey);
+    EXPECT_EQ(got, GetParam().expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, Frontier,
+    testing::Values(
+        FrontierCase{"empty", {}, {}},
+        FrontierCase{"dominated_dropped",
+                     {{"flat", "", 10, 1}, {"pom", "32", 1, 5}, {"steep", "32", 2, 6}, {"relief", "8", 0.5, 4}},
+                     {"flat/", "relief/8"}},
+        FrontierCase{"equal_time_more_accurate_wins",
+                     {{"a", "1", 3, 2}, {"b", "1", 1, 2}, {"c", "1", 2, 3}},
+                     {"b/1"}},
+        FrontierCase{"equal_accuracy_cheaper_wins",
+                     {{"a", "1", 1, 3}, {"b", "1", 1, 2}},
+                     {"b/1"}},
+        FrontierCase{"non_finite_ignored",
+                     {{"a", "1", INFINITY, 1}, {"b", "1", 2, NAN}, {"c", "1", 2, 4}},
+                     {"c/1"}},
+        FrontierCase{"staircase",
+                     {{"t", "8", 4, 2}, {"t", "16", 2, 3}, {"t", "32", 1, 5}, {"t", "64", 1.5, 9}},
+                     {"t/8", "t/16", "t/32"}}),
+    [](const testing::TestParamInfo<FrontierCase>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace plab
