@@ -53,6 +53,7 @@ struct EditOptions {
     double idleTestSeconds = 0.0;
     bool logReloads = false;
     bool watchPolling = false;
+    std::string saveAs;  // scripted runs: save the preset here after the last frame (as Ctrl+S would)
     bool spin = false;  // scripted orbit: the camera turns 1 degree a frame (frame timing)
 };
 
@@ -413,7 +414,13 @@ int Editor::run() {
             if (idleStart) ++idleFrames;
             framesToDraw = std::max(framesToDraw - 1, 0);
             handleRequests(quit);
-            if (last) quit = true;
+            if (last) {
+                quit = true;
+                if (!mOptions.saveAs.empty() && !save(mOptions.saveAs)) {
+                    fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
+                    return kExitFailure;
+                }
+            }
             if (scripted) frameMs.push_back(msBetween(frameStart, Clock::now()));
             frameStart = Clock::now();
             if (!ready) {
@@ -480,6 +487,7 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--idle-test", opts->idleTestSeconds,
                     "Stay idle for SECONDS after start-up, print `frames drawn: N` (frames drawn meanwhile), exit");
     sub->add_flag("--log-reloads", opts->logReloads, "Print shader reload events (steady-clock ns) to stdout");
+    sub->add_option("--save-as", opts->saveAs, "With --frames: save the preset to this file after the last frame");
     sub->add_flag("--spin", opts->spin, "Turn the camera 1 degree a frame (with --frames: frame timing)");
     sub->add_flag("--watch-polling", opts->watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });

@@ -123,6 +123,34 @@ TEST(Editor, ScreenshotHoldsTheRenderedSceneAndThePanels) {
     EXPECT_GT(channelSpread(panels), 0.3);  // text and widgets
 }
 
+TEST(Editor, ASavedPresetRendersHeadlesslyAsTheEditorShowedIt) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("save");
+    const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
+    // --spin turns the camera every frame, so the saved camera is not the opened one.
+    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("steep_pillars.json") +
+                                     " --window 900x600 --frames 5 --spin --log-reloads --screenshot " + shot +
+                                     " --save-as " + saved);
+    ASSERT_EQ(r.status, 0) << r.out;
+    ASSERT_NE(r.out.find("saved " + saved), std::string::npos) << r.out;
+    const auto vp = viewportOf(r.out);
+    ASSERT_TRUE(vp) << r.out;
+    const std::string ref = (dir / "render.png").string();
+    const CommandResult render = runShell(std::string(PLAB_EXE) + " render " + saved + " -o " + ref + " --size " +
+                                          std::to_string(vp->w) + "x" + std::to_string(vp->h));
+    ASSERT_EQ(render.status, 0) << render.out;
+    const plab::ImageComparison cmp = plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
+    EXPECT_FALSE(cmp.sizeMismatch);
+    EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;
+    // And the camera did move: the opened preset draws a different picture.
+    const std::string opened = (dir / "opened.png").string();
+    ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + preset("steep_pillars.json") + " -o " + opened +
+                       " --size " + std::to_string(vp->w) + "x" + std::to_string(vp->h))
+                  .status,
+              0);
+    EXPECT_GT(plab::compareImages(plab::readImage(opened), plab::readImage(ref), 0.02).failFraction, 0.01);
+}
+
 TEST(Editor, DrawsNothingWhileIdle) {
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
     const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") + " --idle-test 2");
