@@ -21,8 +21,12 @@ struct ReplayOptions {
     bool update = false;
 };
 
+fs::path defaultPresetDir() {
+    return fs::is_directory("presets") ? fs::path("presets") : fs::path(PLAB_SOURCE_DIR) / "presets";
+}
+
 std::vector<std::string> defaultPresets() {
-    fs::path dir = fs::is_directory("presets") ? fs::path("presets") : fs::path(PLAB_SOURCE_DIR) / "presets";
+    const fs::path dir = defaultPresetDir();
     std::vector<std::string> files;
     for (const auto& entry : fs::recursive_directory_iterator(dir))
         if (entry.is_regular_file() && entry.path().extension() == ".json") files.push_back(entry.path().string());
@@ -42,10 +46,13 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
     int mismatches = 0;
     for (size_t k = 0; k < scenes.size(); ++k) {
         LoadedScene& scene = scenes[k];
-        // bench/smooth.json -> "bench-smooth": unique names for the actual/diff images.
+        // The file's stem; replaying the whole tree, its path under presets/ ("bench-smooth"), so
+        // the actual/diff images of presets in different folders cannot collide.
         std::string name = fs::path(presets[k]).stem().string();
-        if (const fs::path parent = fs::path(presets[k]).parent_path(); parent.filename() != "presets" && !parent.empty())
-            name = parent.filename().string() + "-" + name;
+        if (o.presets.empty()) {
+            name = fs::relative(fs::path(presets[k]).replace_extension(), defaultPresetDir()).string();
+            std::replace(name.begin(), name.end(), '/', '-');
+        }
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
         gl.renderer.render();
         const Image actual = rgbOf(gl.renderer.readback(false).color);
