@@ -33,3 +33,11 @@ if(TARGET plab_gui_tests)
   add_dependencies(plab_gui_tests plab)
   target_compile_definitions(plab_gui_tests PRIVATE PLAB_EXE="$<TARGET_FILE:plab>")
 endif()
+
+# Micro-benchmarks (measure, never assert): build cost and memory of the technique structures.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(plab_structures_bench bench/structures_bench.cpp)
+  target_link_libraries(plab_structures_bench PRIVATE plab_core benchmark::benchmark)
+  target_compile_options(plab_structures_bench PRIVATE ${PLAB_WARNINGS})
+endif()

@@ -23,12 +23,19 @@ struct ParamRange {
 // repeats it as PLAB_MAX_STEPS_CAP; a test checks they match).
 inline constexpr int kMaxStepsCap = 256;
 inline constexpr int kMaxRefineCap = 32;
+// maxmip counts pyramid nodes and patch tests, not layers (PLAB_MAXMIP_CAP).
+inline constexpr int kMaxmipCap = 1024;
 
 inline constexpr ParamRange kHeightScaleRange{"height_scale", 0.0, 10.0};  // uv units
 inline constexpr ParamRange kReferencePlaneRange{"reference_plane", 0.0, 1.0};
 inline constexpr ParamRange kMinStepsRange{"min_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kMaxStepsRange{"max_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kRefineStepsRange{"refine_steps", 0, kMaxRefineCap};
+inline constexpr ParamRange kConeStepsRange{"cone_steps", 1, kMaxStepsCap};
+inline constexpr ParamRange kDistanceStepsRange{"distance_steps", 1, kMaxStepsCap};
+inline constexpr ParamRange kMaxmipStepsRange{"maxmip_steps", 1, kMaxmipCap};
+// Distance volume voxels per axis (256^3 floats = 64 MiB at most).
+inline constexpr ParamRange kDistanceVolumeSizeRange{"distance_volume_size", 1, 256};
 
 inline constexpr ParamRange kMapSizeRange{"size", 1, 4096};  // texels per side, generators
 inline constexpr ParamRange kRenderSizeRange{"size", 1, 8192};  // pixels per side

@@ -2,6 +2,7 @@
 // that supplies heightAt() and sample recording. Also the technique names and settings clamps.
 #include "core/technique.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -23,8 +24,28 @@ struct Twin {
     const HeightMap* map = nullptr;
     Wrap wrap = Wrap::Repeat;
     std::vector<vec3>* samples = nullptr;
+    const TechniqueResources* resources = nullptr;
 
     float heightAt(vec2 uv) const { return sampleBilinearF(*map, wrap, uv); }
+    // The fetches of the structure-based techniques (GLSL: texelFetch / textureLod, parallax.frag).
+    // Indices arrive in range from the shared code; they are clamped anyway so that no caller can
+    // read outside the arrays.
+    float texelAt(ivec2 ij) const { return map->texel(ij.x, ij.y, Wrap::Clamp); }
+    float maxAt(int level, ivec2 node) const {
+        if (!resources || !resources->pyramid) return 1.0f;
+        const MaxPyramid& p = *resources->pyramid;
+        const MaxPyramid::Level& l = p.level(std::clamp(level, 0, p.levelCount() - 1));
+        return l.at(std::clamp(node.x, 0, l.width - 1), std::clamp(node.y, 0, l.height - 1));
+    }
+    float coneAt(ivec2 cell) const {
+        if (!resources || !resources->coneMap) return 0.0f;
+        const ConeMap& c = *resources->coneMap;
+        return c.at(std::clamp(cell.x, 0, c.width() - 1), std::clamp(cell.y, 0, c.height() - 1));
+    }
+    float distanceAt(vec3 uvw) const {
+        if (!resources || !resources->distanceVolume) return 0.0f;
+        return sampleDistanceF(*resources->distanceVolume, uvw);
+    }
     void record(vec2 uv, float z) const {
         if (samples) samples->push_back(vec3(uv.x, uv.y, z));
     }
@@ -36,10 +57,14 @@ struct Twin {
 #undef PLAB_INOUT
 #undef PLAB_RECORD
 
-constexpr std::array<const char*, kTechniqueCount> kNames = {"flat",  "parallax", "offset_limited", "steep",
-                                                             "pom",   "relief",   "secant"};
-static_assert(PLAB_TECH_SECANT + 1 == kTechniqueCount, "technique ids out of step with common.glsl");
-static_assert(PLAB_MAX_STEPS_CAP == kMaxStepsCap && PLAB_MAX_REFINE_CAP == kMaxRefineCap,
+constexpr std::array<const char*, kTechniqueCount> kNames = {
+    "flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant", "cone", "distance", "maxmip"};
+static_assert(PLAB_TECH_MAXMIP + 1 == kTechniqueCount, "technique ids out of step with common.glsl");
+static_assert(PLAB_TECH_CONE == int(TechniqueKind::Cone) && PLAB_TECH_DISTANCE == int(TechniqueKind::Distance) &&
+                  PLAB_TECH_MAXMIP == int(TechniqueKind::Maxmip),
+              "technique ids out of step with common.glsl");
+static_assert(PLAB_MAX_STEPS_CAP == kMaxStepsCap && PLAB_MAX_REFINE_CAP == kMaxRefineCap &&
+                  PLAB_MAXMIP_CAP == kMaxmipCap,
               "caps out of step with common.glsl");
 
 }  // namespace
@@ -72,6 +97,11 @@ TechniqueSettings TechniqueSettings::sanitized() const {
     s.minSteps = int(kMinStepsRange.clamp(minSteps, d.minSteps));
     s.maxSteps = int(kMaxStepsRange.clamp(maxSteps, d.maxSteps));
     s.refineSteps = int(kRefineStepsRange.clamp(refineSteps, d.refineSteps));
+    s.coneSteps = int(kConeStepsRange.clamp(coneSteps, d.coneSteps));
+    s.distanceSteps = int(kDistanceStepsRange.clamp(distanceSteps, d.distanceSteps));
+    s.maxmipSteps = int(kMaxmipStepsRange.clamp(maxmipSteps, d.maxmipSteps));
+    for (int a = 0; a < 3; ++a)
+        s.distanceVolumeSize[a] = int(kDistanceVolumeSizeRange.clamp(distanceVolumeSize[a], d.distanceVolumeSize[a]));
     return s;
 }
 
@@ -99,18 +129,95 @@ int stepCap(const TechniqueSettings& settings) {
         case TechniqueKind::Pom: return std::max(s.minSteps, s.maxSteps) + 1;
         case TechniqueKind::Relief:
         case TechniqueKind::Secant: return s.maxSteps + 1 + s.refineSteps;
+        case TechniqueKind::Cone: return s.coneSteps + s.refineSteps;
+        case TechniqueKind::Distance: return s.distanceSteps + s.refineSteps;
+        case TechniqueKind::Maxmip: return s.maxmipSteps;
     }
     return 0;
 }
 
+bool needsResources(TechniqueKind kind) {
+    return kind == TechniqueKind::Cone || kind == TechniqueKind::Distance || kind == TechniqueKind::Maxmip;
+}
+
+TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap) {
+    const TechniqueSettings s = settings.sanitized();
+    TechniqueResources r;
+    if (map.empty()) return r;
+    if (s.kind == TechniqueKind::Maxmip) r.pyramid = cachedMaxPyramid(map, wrap);
+    if (s.kind == TechniqueKind::Cone) r.coneMap = cachedConeMap(map, wrap);
+    if (s.kind == TechniqueKind::Distance && s.heightScale > 0.0f)
+        r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceVolumeSize, s.heightScale);
+    return r;
+}
+
+float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw) {
+    // GL 4.5 core spec 8.14.2 in three dimensions; w always clamps to the edge.
+    const glm::ivec3 n = volume.size();
+    const Wrap wrap = volume.wrap();
+    float t[3], a[3];
+    int64_t i[3];
+    for (int k = 0; k < 3; ++k) {
+        t[k] = uvw[k] * float(n[k]) - 0.5f;
+        const float f = std::floor(t[k]);
+        a[k] = t[k] - f;
+        i[k] = int64_t(std::clamp(f, -4.0e18f, 4.0e18f));
+    }
+    auto index = [](int64_t v, int size, bool repeat) {
+        if (repeat) {
+            const int64_t m = v % size;
+            return int(m < 0 ? m + size : m);
+        }
+        return int(std::clamp<int64_t>(v, 0, size - 1));
+    };
+    const bool repeat = wrap == Wrap::Repeat;
+    float c[2][2][2];
+    for (int dz = 0; dz < 2; ++dz)
+        for (int dy = 0; dy < 2; ++dy)
+            for (int dx = 0; dx < 2; ++dx)
+                c[dz][dy][dx] = volume.at(index(i[0] + dx, n.x, repeat), index(i[1] + dy, n.y, repeat),
+                                          index(i[2] + dz, n.z, false));
+    auto lerp2 = [&](int dz) {
+        return glm::mix(glm::mix(c[dz][0][0], c[dz][0][1], a[0]), glm::mix(c[dz][1][0], c[dz][1][1], a[0]), a[1]);
+    };
+    return glm::mix(lerp2(0), lerp2(1), a[2]);
+}
+
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
-                             glm::vec3 eyeTS, bool recordSamples) {
+                             glm::vec3 eyeTS, const TechniqueResources& resources, bool recordSamples) {
     const TechniqueSettings s = settings.sanitized();
     TechniqueResult result;
-    Twin twin{&map, wrap, recordSamples ? &result.samples : nullptr};
-    const Twin::TechniqueParams p{s.heightScale, s.referencePlane, s.minSteps, s.maxSteps, s.refineSteps};
+    Twin twin{&map, wrap, recordSamples ? &result.samples : nullptr, &resources};
+    const DistanceVolume* volume = resources.distanceVolume.get();
+    const Twin::TechniqueParams p{s.heightScale,
+                                  s.referencePlane,
+                                  s.minSteps,
+                                  s.maxSteps,
+                                  s.refineSteps,
+                                  s.coneSteps,
+                                  s.distanceSteps,
+                                  s.maxmipSteps,
+                                  map.width(),
+                                  map.height(),
+                                  wrap == Wrap::Repeat ? 1 : 0,
+                                  resources.pyramid ? resources.pyramid->levelCount() : 0,
+                                  volume ? volume->heightScale() : 0.0f,
+                                  volume ? volume->voxel() : vec3(0.0f)};
+    if (s.kind == TechniqueKind::Maxmip) {
+        bool capReached = false;
+        result.uv = twin.plabMaxmipTrace(To, eyeTS, p, result.steps, capReached);
+        result.capReached = capReached;
+        return result;
+    }
     result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps);
     return result;
+}
+
+TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
+                             glm::vec3 eyeTS, bool recordSamples) {
+    const TechniqueResources resources =
+        needsResources(settings.kind) ? techniqueResources(settings, map, wrap) : TechniqueResources{};
+    return runTechnique(settings, map, wrap, To, eyeTS, resources, recordSamples);
 }
 
 }  // namespace plab

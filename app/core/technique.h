@@ -3,6 +3,7 @@
 // algorithm exists once; tests/gl check GPU and CPU agree pixel for pixel.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -10,13 +11,18 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "core/cone_map.h"
+#include "core/distance_volume.h"
 #include "core/heightmap.h"
+#include "core/max_pyramid.h"
 
 namespace plab {
 
 // Values match PLAB_TECH_* in shaders/techniques/common.glsl (checked by a test).
-enum class TechniqueKind : int { Flat = 0, Parallax, OffsetLimited, Steep, Pom, Relief, Secant };
-inline constexpr int kTechniqueCount = 7;
+enum class TechniqueKind : int {
+    Flat = 0, Parallax, OffsetLimited, Steep, Pom, Relief, Secant, Cone, Distance, Maxmip
+};
+inline constexpr int kTechniqueCount = 10;
 
 const char* techniqueName(TechniqueKind kind);
 std::optional<TechniqueKind> techniqueFromName(std::string_view name);
@@ -30,6 +36,10 @@ struct TechniqueSettings {
     int minSteps = 8;
     int maxSteps = 32;
     int refineSteps = 6;
+    int coneSteps = 32;                       // cone: relaxed cone steps
+    int distanceSteps = 32;                   // distance: sphere-tracing steps
+    glm::ivec3 distanceVolumeSize{64, 64, 16};  // distance: voxels (u, v, height)
+    int maxmipSteps = 512;                    // maxmip: node visits + patch tests (kMaxmipCap)
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.
     TechniqueSettings sanitized() const;
@@ -37,14 +47,39 @@ struct TechniqueSettings {
 
 struct TechniqueResult {
     glm::vec2 uv{0.0f};
-    int steps = 0;                   // height fetches made
+    int steps = 0;                   // height fetches made (maxmip: nodes + patches visited)
     std::vector<glm::vec3> samples;  // ray position (u, v, z) at each fetch, when recorded
+    bool capReached = false;         // maxmip: its cap ran out before the hit (uv: last point above)
 };
+
+// The precomputed structures cone, distance and maxmip read (core/cone_map.h, distance_volume.h,
+// max_pyramid.h), built for one map and wrap. Null where the technique does not need it.
+struct TechniqueResources {
+    std::shared_ptr<const MaxPyramid> pyramid;
+    std::shared_ptr<const ConeMap> coneMap;
+    std::shared_ptr<const DistanceVolume> distanceVolume;
+};
+
+// Whether the technique reads one of the structures.
+bool needsResources(TechniqueKind kind);
+// What `settings` needs, from the in-memory caches (built on first use, keyed by the map's
+// content hash, so a second call or reopening a preset does not rebuild). Distance volumes are
+// built for settings.heightScale.
+TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap);
 
 // The CPU twin: runs `settings.sanitized()` at fragment To with texture-space eye vector E
 // (unit, toward the eye), bilinear height fetches mirroring GL's (float, LOD 0, wrap as given).
+// For cone, distance and maxmip pass `resources` (from techniqueResources, for this map and wrap);
+// the overload without them looks them up in the caches on every call, which hashes the map:
+// correct, but slow in a per-pixel loop.
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
                              glm::vec3 eyeTS, bool recordSamples = false);
+TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
+                             glm::vec3 eyeTS, const TechniqueResources& resources, bool recordSamples = false);
+
+// Trilinear fetch of the distance volume at (u, v, height level w) as GL does it (float, repeat or
+// clamp in u, v as the volume's wrap, clamp in w): what the twin's distanceAt() uses.
+float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw);
 
 // GL-style bilinear fetch in float (what the twin and the GPU use; HeightMap::sample is the
 // double-precision reference).

@@ -1,4 +1,5 @@
-// [SECTION] helpers: textures, readback     [SECTION] scene upload     [SECTION] frame
+// [SECTION] helpers: textures, readback     [SECTION] scene upload (+ cone/distance/maxmip structures)
+// [SECTION] frame
 #include "gl/renderer.h"
 
 #include <algorithm>
@@ -121,6 +122,10 @@ const Program& Renderer::programFor(const ShaderVariant& variant) {
 
 // [SECTION] scene upload -------------------------------------------------------------------------
 void Renderer::releaseScene() {
+    deleteTexture(mPyramidTex);
+    deleteTexture(mConeTex);
+    deleteTexture(mDistanceTex);
+    mResources = {};
     deleteTexture(mHeightTex);
     deleteTexture(mAlbedoTex);
     deleteTexture(mGradientTex);
@@ -137,6 +142,8 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     mHeightTex = makeTexture(height, GL_R32F, preset.wrap, false);
     mAlbedoTex = makeTexture(albedo, GL_RGB32F, preset.wrap, true);
     mGradientTex = makeTexture(heightGradient(heightMap, preset.wrap), GL_RG32F, preset.wrap, false);
+    mHeightMap = heightMap;
+    mWrap = preset.wrap;
 
     const Mesh mesh = makeMesh(preset.mesh);
     glCreateVertexArrays(1, &mVao);
@@ -160,7 +167,57 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     setView(preset);
 }
 
+// Uploads what `technique` reads and is not up yet: the max pyramid as an R32F mip chain whose
+// power-of-two base holds level k's cells in the top-left of mip k (texelFetch'd), the cone map as
+// an R32F texture (texelFetch'd), the distance volume as an R32F 3D texture (trilinear, u and v
+// wrapped like the map, w clamped). Structures come from the core's caches (built once per map).
+void Renderer::uploadResources(const TechniqueSettings& technique) {
+    const TechniqueSettings t = technique.sanitized();
+    if (!needsResources(t.kind) || mHeightMap.empty()) return;
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
+        mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
+        const MaxPyramid& p = *mResources.pyramid;
+        glCreateTextures(GL_TEXTURE_2D, 1, &mPyramidTex);
+        glTextureStorage2D(mPyramidTex, p.levelCount(), GL_R32F, p.paddedWidth(), p.paddedHeight());
+        for (int k = 0; k < p.levelCount(); ++k) {
+            const MaxPyramid::Level& l = p.level(k);
+            glTextureSubImage2D(mPyramidTex, k, 0, 0, l.width, l.height, GL_RED, GL_FLOAT, l.maxHeight.data());
+        }
+        glTextureParameteri(mPyramidTex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAX_LEVEL, p.levelCount() - 1);
+        checkGl("max pyramid upload");
+    }
+    if (t.kind == TechniqueKind::Cone && !mConeTex) {
+        mResources.coneMap = cachedConeMap(mHeightMap, mWrap);
+        const ConeMap& c = *mResources.coneMap;
+        glCreateTextures(GL_TEXTURE_2D, 1, &mConeTex);
+        glTextureStorage2D(mConeTex, 1, GL_R32F, c.width(), c.height());
+        glTextureSubImage2D(mConeTex, 0, 0, 0, c.width(), c.height(), GL_RED, GL_FLOAT, c.ratios().data());
+        glTextureParameteri(mConeTex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(mConeTex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        checkGl("cone map upload");
+    }
+    if (t.kind == TechniqueKind::Distance && !mDistanceTex && t.heightScale > 0.0f) {
+        mResources.distanceVolume = cachedDistanceVolume(mHeightMap, mWrap, t.distanceVolumeSize, t.heightScale);
+        const DistanceVolume& v = *mResources.distanceVolume;
+        const glm::ivec3 n = v.size();
+        glCreateTextures(GL_TEXTURE_3D, 1, &mDistanceTex);
+        glTextureStorage3D(mDistanceTex, 1, GL_R32F, n.x, n.y, n.z);
+        glTextureSubImage3D(mDistanceTex, 0, 0, 0, 0, n.x, n.y, n.z, GL_RED, GL_FLOAT, v.distances().data());
+        const GLint wrapMode = mWrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+        glTextureParameteri(mDistanceTex, GL_TEXTURE_WRAP_S, wrapMode);
+        glTextureParameteri(mDistanceTex, GL_TEXTURE_WRAP_T, wrapMode);
+        glTextureParameteri(mDistanceTex, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(mDistanceTex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(mDistanceTex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        checkGl("distance volume upload");
+    }
+}
+
 void Renderer::setView(const Preset& preset) {
+    uploadResources(preset.technique);
     mPreset = preset;
     mVariant = variantForPreset(preset);
     mProgram = &programFor(mVariant);
@@ -226,6 +283,18 @@ void Renderer::render(bool finish) {
     glUniform1i(mProgram->uniform("uParams.minSteps"), t.minSteps);
     glUniform1i(mProgram->uniform("uParams.maxSteps"), t.maxSteps);
     glUniform1i(mProgram->uniform("uParams.refineSteps"), t.refineSteps);
+    glUniform1i(mProgram->uniform("uParams.coneSteps"), t.coneSteps);
+    glUniform1i(mProgram->uniform("uParams.distanceSteps"), t.distanceSteps);
+    glUniform1i(mProgram->uniform("uParams.maxmipSteps"), t.maxmipSteps);
+    glUniform1i(mProgram->uniform("uParams.mapWidth"), mHeightMap.width());
+    glUniform1i(mProgram->uniform("uParams.mapHeight"), mHeightMap.height());
+    glUniform1i(mProgram->uniform("uParams.wrapRepeat"), mWrap == Wrap::Repeat ? 1 : 0);
+    glUniform1i(mProgram->uniform("uParams.pyramidLevels"),
+                mResources.pyramid && mPyramidTex ? mResources.pyramid->levelCount() : 0);
+    const DistanceVolume* volume = mDistanceTex ? mResources.distanceVolume.get() : nullptr;
+    glUniform1f(mProgram->uniform("uParams.distanceScale"), volume ? volume->heightScale() : 0.0f);
+    const glm::vec3 voxel = volume ? volume->voxel() : glm::vec3(0.0f);
+    glUniform3fv(mProgram->uniform("uParams.distanceVoxel"), 1, glm::value_ptr(voxel));
     glUniform3fv(mProgram->uniform("uEyePosition"), 1, glm::value_ptr(cam.eye));
     const glm::vec3 toEye = -cam.forward;
     glUniform3fv(mProgram->uniform("uViewToEye"), 1, glm::value_ptr(toEye));
@@ -240,6 +309,9 @@ void Renderer::render(bool finish) {
     glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(1, mAlbedoTex);
     glBindTextureUnit(2, mGradientTex);
+    glBindTextureUnit(3, mPyramidTex);
+    glBindTextureUnit(4, mConeTex);
+    glBindTextureUnit(5, mDistanceTex);
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

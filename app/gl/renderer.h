@@ -37,7 +37,10 @@ public:
     // Uploads the maps and mesh and selects the program variant. Throws std::runtime_error with
     // the compiler messages (file:line) when the variant does not build.
     void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo);
-    // Changes only what needs no upload (technique parameters, camera, light, render size).
+    // Changes only what needs no upload (technique parameters, camera, light, render size); the
+    // one exception is a switch to cone, distance or maxmip, whose structure is then uploaded
+    // (from the in-memory cache). A new height scale for `distance` keeps the uploaded volume and
+    // rescales it conservatively (core/distance_volume.h); setScene builds for the new scale.
     void setView(const Preset& preset);
 
     // Draws one frame into the offscreen framebuffer (preset.renderSize). Returns after glFinish
@@ -68,6 +71,7 @@ private:
     ProgramBuild buildVariant(const ShaderVariant& variant);
     void ensureFramebuffer(glm::ivec2 size);
     void releaseScene();
+    void uploadResources(const TechniqueSettings& technique);
 
     std::string mShaderDir;
     Preset mPreset;
@@ -77,6 +81,11 @@ private:
     std::vector<std::string> mShaderFiles;
 
     GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0;
+    // Structures for cone / distance / maxmip, uploaded only when the technique needs them.
+    HeightMap mHeightMap;
+    Wrap mWrap = Wrap::Repeat;
+    TechniqueResources mResources;
+    GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLsizei mIndexCount = 0;
     GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mDepthTex = 0;

@@ -443,7 +443,8 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
     const Json& o = object(v, ptr);
     onlyKeys(o, ptr,
              {"name", kHeightScaleRange.key, kReferencePlaneRange.key, kMinStepsRange.key, kMaxStepsRange.key,
-              kRefineStepsRange.key});
+              kRefineStepsRange.key, kConeStepsRange.key, kDistanceStepsRange.key, kDistanceVolumeSizeRange.key,
+              kMaxmipStepsRange.key});
     if (const Json* f = find(o, "name")) {
         const std::string name = string(*f, child(ptr, "name"));
         const auto kind = techniqueFromName(name);
@@ -462,6 +463,24 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
         t.maxSteps = integer(*f, child(ptr, kMaxStepsRange.key), kMaxStepsRange);
     if (const Json* f = find(o, kRefineStepsRange.key))
         t.refineSteps = integer(*f, child(ptr, kRefineStepsRange.key), kRefineStepsRange);
+    if (const Json* f = find(o, kConeStepsRange.key))
+        t.coneSteps = integer(*f, child(ptr, kConeStepsRange.key), kConeStepsRange);
+    if (const Json* f = find(o, kDistanceStepsRange.key))
+        t.distanceSteps = integer(*f, child(ptr, kDistanceStepsRange.key), kDistanceStepsRange);
+    if (const Json* f = find(o, kMaxmipStepsRange.key))
+        t.maxmipSteps = integer(*f, child(ptr, kMaxmipStepsRange.key), kMaxmipStepsRange);
+    // [u, v, height] voxels, or one integer for all three.
+    if (const Json* f = find(o, kDistanceVolumeSizeRange.key)) {
+        const std::string vptr = child(ptr, kDistanceVolumeSizeRange.key);
+        if (f->is_number()) {
+            t.distanceVolumeSize = glm::ivec3(integer(*f, vptr, kDistanceVolumeSizeRange));
+        } else {
+            if (!f->is_array() || f->size() != 3)
+                fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
+            for (int a = 0; a < 3; ++a)
+                t.distanceVolumeSize[a] = integer((*f)[size_t(a)], child(vptr, size_t(a)), kDistanceVolumeSizeRange);
+        }
+    }
 }
 
 void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSource& h) const {
@@ -692,6 +711,19 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     t[kMinStepsRange.key] = p.technique.minSteps;
     t[kMaxStepsRange.key] = p.technique.maxSteps;
     t[kRefineStepsRange.key] = p.technique.refineSteps;
+    // The structure techniques' keys are written for the technique that reads them, or when they
+    // differ from the default (so that nothing a user set is lost, and older presets keep their text).
+    const TechniqueSettings defaults;
+    const TechniqueKind kind = p.technique.kind;
+    if (kind == TechniqueKind::Cone || p.technique.coneSteps != defaults.coneSteps)
+        t[kConeStepsRange.key] = p.technique.coneSteps;
+    if (kind == TechniqueKind::Distance || p.technique.distanceSteps != defaults.distanceSteps)
+        t[kDistanceStepsRange.key] = p.technique.distanceSteps;
+    if (kind == TechniqueKind::Distance || p.technique.distanceVolumeSize != defaults.distanceVolumeSize)
+        t[kDistanceVolumeSizeRange.key] = {p.technique.distanceVolumeSize.x, p.technique.distanceVolumeSize.y,
+                                           p.technique.distanceVolumeSize.z};
+    if (kind == TechniqueKind::Maxmip || p.technique.maxmipSteps != defaults.maxmipSteps)
+        t[kMaxmipStepsRange.key] = p.technique.maxmipSteps;
 
     Json& h = j["height_map"];
     if (p.heightMap.file) {

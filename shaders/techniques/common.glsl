@@ -2,7 +2,12 @@
 // ids, the parameter block, the hard caps and the guards every technique starts with.
 // Written in the common subset of GLSL 4.50 and C++/GLM: float literals carry `f`, no swizzles,
 // out-parameters through PLAB_OUT(T), sample recording through PLAB_RECORD(uv, z) (a no-op in
-// GLSL), heights through `float heightAt(vec2 uv)`, which the includer defines.
+// GLSL), heights through `float heightAt(vec2 uv)`, which the includer defines. The structure-based
+// techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
+// structures in technique.cpp's Twin): `float texelAt(ivec2 texel)` (a height texel, indices in
+// range), `float maxAt(int level, ivec2 node)` (max pyramid, core/max_pyramid.h),
+// `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
+// `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
 // Conventions: DESIGN.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).
 
 #define PLAB_TECH_FLAT 0
@@ -12,10 +17,15 @@
 #define PLAB_TECH_POM 4
 #define PLAB_TECH_RELIEF 5
 #define PLAB_TECH_SECANT 6
+#define PLAB_TECH_CONE 7
+#define PLAB_TECH_DISTANCE 8
+#define PLAB_TECH_MAXMIP 9
 
 // Hard caps on every loop (app/core/limits.h: kMaxStepsCap, kMaxRefineCap; a test checks them).
 #define PLAB_MAX_STEPS_CAP 256
 #define PLAB_MAX_REFINE_CAP 32
+// maxmip's traversal visits nodes, not layers: its own cap (kMaxmipCap).
+#define PLAB_MAXMIP_CAP 1024
 // Smallest E.z that plain parallax divides by: |offset| <= s * |E.xy| / PLAB_PARALLAX_MIN_EZ.
 #define PLAB_PARALLAX_MIN_EZ 1e-3f
 // Below this E.z (or for a non-finite or zero E) a marching technique returns To with 0 steps:
@@ -27,7 +37,17 @@ struct TechniqueParams {
     float referencePlane;  // r in [0, 1]: the height that lies on the polygon
     int minSteps;          // POM: layer count seen head-on
     int maxSteps;          // steep/relief/secant: linear steps; POM: layers at grazing angles
-    int refineSteps;       // relief: binary steps; secant: secant steps
+    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: final march
+    int coneSteps;         // cone: relaxed cone steps
+    int distanceSteps;     // distance: sphere-tracing steps
+    int maxmipSteps;       // maxmip: node visits + patch tests
+    // Set by the includer from the structures it holds (0 where the technique needs none):
+    int mapWidth;          // height map texels W, H
+    int mapHeight;
+    int wrapRepeat;        // 1: repeat, 0: clamp to edge
+    int pyramidLevels;     // max pyramid level count (maxmip)
+    float distanceScale;   // the height scale the distance volume was built for (distance)
+    vec3 distanceVoxel;    // voxel size (u, v, height level) of the distance volume
 };
 
 // True when E can be marched: finite, E.z >= PLAB_MIN_EZ (E is expected to be unit length).
@@ -39,3 +59,14 @@ bool plabEyeUsable(vec3 E) {
 }
 
 int plabClampSteps(int n, int cap) { return min(max(n, 1), cap); }
+
+// The entry point's view of E: unit length when finite and non-zero, else (0, 0, 0) (unusable).
+// Scaled by its largest component first, so neither 1e-30 nor 1e30 over- or underflows. Every
+// technique's bound (|offset| <= s |E.xy| for offset limiting, ...) is stated for a unit E; an
+// unnormalised E (a caller's slip, or interpolation) must not scale the offset.
+vec3 plabNormalizeEye(vec3 E) {
+    float m = max(abs(E.x), max(abs(E.y), abs(E.z)));
+    if (!(m > 0.0f) || !(m <= 3.0e38f)) return vec3(0.0f);  // zero, NaN or infinite
+    vec3 e = E / m;
+    return e / length(e);
+}

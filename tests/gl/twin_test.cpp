@@ -44,6 +44,7 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     r.render();
     const RenderTargets t = r.readback(true);
 
+    const TechniqueResources resources = techniqueResources(preset.technique, map, preset.wrap);
     std::vector<double> errors;
     int flipped = 0, covered = 0;
     double worstFlip = 0.0;
@@ -56,7 +57,7 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             const int gpuSteps = int(t.eyeSteps.at(x, y, 3));
-            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E);
+            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E, resources);
             const double e = texelDistance(double(cpu.uv.x) - gpuUv.x, double(cpu.uv.y) - gpuUv.y, map.width(),
                                            map.height());
             ASSERT_TRUE(std::isfinite(e)) << "pixel " << x << "," << y;
@@ -92,6 +93,12 @@ const TwinCase kCases[] = {
     {"relief_sine_sphere", TechniqueKind::Relief, "sine", MeshKind::Sphere, 30, 0},
     {"secant_pyramids_plane", TechniqueKind::Secant, "pyramids", MeshKind::Plane, 25, 1},
     {"secant_steps_sphere", TechniqueKind::Secant, "steps", MeshKind::Sphere, 30, 1},
+    {"cone_bricks_plane", TechniqueKind::Cone, "bricks", MeshKind::Plane, 30, 1},
+    {"cone_noise_sphere", TechniqueKind::Cone, "noise", MeshKind::Sphere, 30, 0.5f},
+    {"distance_bumps_plane", TechniqueKind::Distance, "bumps", MeshKind::Plane, 25, 1},
+    {"distance_pillars_sphere", TechniqueKind::Distance, "pillars", MeshKind::Sphere, 30, 0},
+    {"maxmip_pillars_plane", TechniqueKind::Maxmip, "pillars", MeshKind::Plane, 20, 1},
+    {"maxmip_noise_sphere", TechniqueKind::Maxmip, "noise", MeshKind::Sphere, 30, 0.5f},
 };
 INSTANTIATE_TEST_SUITE_P(Techniques, TwinAgreement, testing::ValuesIn(kCases), caseName);
 

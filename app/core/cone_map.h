@@ -1,0 +1,60 @@
+// The relaxed cone map `cone` steps with (Policarpo & Oliveira, GPU Gems 3 ch. 18), built on the
+// CPU at load, one ratio per bilinear patch cell (the max pyramid's level-0 layout), made
+// conservative for bilinear filtering by construction rather than sampled at texel centres.
+// Pure core (GLM + std); cached in memory by (map content, wrap).
+//
+// What a ratio guarantees. The ratio c of cell P (uv of radius per unit of h) is such that for any
+// apex a in the closed patch P, the cone {(q, h): |q - a| <= c * (h - h(a))} contains no point X
+// of the relief where a ray leaving a's vertical axis could exit the solid: at an exit X the ray
+// passes from below to above the relief while descending, so h falls along the ray's horizontal
+// direction (X - a) there. Hence a descending ray that starts anywhere on a's axis above the
+// relief and stops where it leaves the cone never enters and then leaves the solid within the
+// step (the relaxed-cone property: it may end inside the first solid it meets, never beyond it).
+// The original maps evaluate that at texel centres and filter bilinearly, which is not valid in
+// between (Ban, Valasek & Szirmay-Kalos, EGSR 2024); here the bound holds over the whole patch,
+// so the shader fetches the cell's value unfiltered at any point of the patch.
+//
+// How. c(P) = min over cells K that may hold such an exit of a lower bound on |X - a| / (h(X) -
+// h(a)) over a in P, X in K: max(dist(P, K) / (maxh(K) - minh(P)), 1 / Lip), with Lip the largest
+// gradient norm over the cells the segment a..X can cross (the two cells' 2x2 neighbourhood when
+// they touch, else the whole map). K is skipped when maxh(K) <= minh(P) (never above an apex) or
+// when grad h . (X - a) >= 0 is certified over K and every direction from P (interval arithmetic on
+// the patch's linear gradient): no exit can lie there. Ratios are capped at kConeRatioMax.
+// Accelerated construction: best-first branch and bound over the max pyramid's nodes (a node's
+// bound uses its max height and the global Lip), so only cells that could lower the ratio are
+// visited; measured in tests/bench/structures_bench.cpp (512^2 well under 2 s on 2 cores).
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "core/heightmap.h"
+#include "core/max_pyramid.h"
+
+namespace plab {
+
+// Cone ratio cap, uv per unit of h: a cone one tile wide at full height.
+inline constexpr float kConeRatioMax = 1.0f;
+
+class ConeMap {
+public:
+    ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid);
+    int width() const { return mWidth; }   // cells, as MaxPyramid level 0
+    int height() const { return mHeight; }
+    float at(int cx, int cy) const { return mRatio[size_t(cy) * size_t(mWidth) + size_t(cx)]; }
+    const std::vector<float>& ratios() const { return mRatio; }
+    size_t bytes() const { return mRatio.size() * sizeof(float); }
+
+    // Brute force for tests: every apex cell against every target cell of the tiles a cone can
+    // reach, with exactly the builder's per-cell bound (no pyramid pruning).
+    static std::vector<float> bruteForce(const HeightMap& map, Wrap wrap);
+
+private:
+    int mWidth = 0, mHeight = 0;
+    std::vector<float> mRatio;
+};
+
+std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap);
+
+}  // namespace plab

@@ -1,0 +1,87 @@
+// Max-height pyramid build (see max_pyramid.h) and its in-memory cache.
+#include "core/max_pyramid.h"
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <tuple>
+
+namespace plab {
+
+MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
+    if (map.empty()) throw std::invalid_argument("MaxPyramid: empty height map");
+    const int W = map.width(), H = map.height();
+    const bool repeat = wrap == Wrap::Repeat;
+    Level finest;
+    finest.width = repeat ? W : W + 1;
+    finest.height = repeat ? H : H + 1;
+    finest.maxHeight.resize(size_t(finest.width) * size_t(finest.height));
+    // Corner texel indices of a level-0 cell along one axis of n texels.
+    auto corners = [repeat](int c, int n, int& i0, int& i1) {
+        if (repeat) {
+            i0 = c;
+            i1 = c + 1 == n ? 0 : c + 1;
+        } else {
+            i0 = std::max(c - 1, 0);
+            i1 = std::min(c, n - 1);
+        }
+    };
+    const std::vector<float>& t = map.texels();
+    for (int cy = 0; cy < finest.height; ++cy) {
+        int j0, j1;
+        corners(cy, H, j0, j1);
+        for (int cx = 0; cx < finest.width; ++cx) {
+            int i0, i1;
+            corners(cx, W, i0, i1);
+            // A bilinear patch never exceeds its corners (it is a convex combination of them).
+            finest.maxHeight[size_t(cy) * size_t(finest.width) + size_t(cx)] =
+                std::max(std::max(t[size_t(j0) * size_t(W) + size_t(i0)], t[size_t(j0) * size_t(W) + size_t(i1)]),
+                         std::max(t[size_t(j1) * size_t(W) + size_t(i0)], t[size_t(j1) * size_t(W) + size_t(i1)]));
+        }
+    }
+    mLevels.push_back(std::move(finest));
+    while (mLevels.back().width > 1 || mLevels.back().height > 1) {
+        const Level& fine = mLevels.back();
+        Level coarse;
+        coarse.width = (fine.width + 1) / 2;
+        coarse.height = (fine.height + 1) / 2;
+        coarse.maxHeight.assign(size_t(coarse.width) * size_t(coarse.height), 0.0f);
+        for (int y = 0; y < fine.height; ++y)
+            for (int x = 0; x < fine.width; ++x) {
+                float& m = coarse.maxHeight[size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
+                m = std::max(m, fine.at(x, y));
+            }
+        mLevels.push_back(std::move(coarse));
+    }
+}
+
+size_t MaxPyramid::bytes() const {
+    size_t n = 0;
+    for (const Level& l : mLevels) n += l.maxHeight.size() * sizeof(float);
+    return n;
+}
+
+namespace {
+int nextPowerOfTwo(int n) {
+    int p = 1;
+    while (p < n) p *= 2;
+    return p;
+}
+}  // namespace
+
+int MaxPyramid::paddedWidth() const { return nextPowerOfTwo(mLevels.front().width); }
+int MaxPyramid::paddedHeight() const { return nextPowerOfTwo(mLevels.front().height); }
+
+std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap) {
+    using Key = std::tuple<uint64_t, int, int, int>;
+    static std::mutex mutex;
+    static std::map<Key, std::shared_ptr<const MaxPyramid>> cache;
+    const Key key{map.contentHash(), map.width(), map.height(), int(wrap)};
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& slot = cache[key];
+    if (!slot) slot = std::make_shared<const MaxPyramid>(map, wrap);
+    return slot;
+}
+
+}  // namespace plab

@@ -1,0 +1,50 @@
+// The max-height pyramid the `maxmip` technique traverses (Tevs, Ihrke & Seidel, I3D 2008) and the
+// cone-map builder bounds its search with. Level 0 holds one cell per bilinear patch (the max of its
+// four corner texels); level k+1 is the 2x2 max of level k, odd sizes rounded up, down to 1x1.
+// Pure data, GLM + std; built once per (map content, wrap) and cached in memory.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/heightmap.h"
+
+namespace plab {
+
+class MaxPyramid {
+public:
+    struct Level {
+        int width = 0, height = 0;
+        std::vector<float> maxHeight;  // row-major
+        float at(int x, int y) const { return maxHeight[size_t(y) * size_t(width) + size_t(x)]; }
+    };
+
+    // Cells of level 0 (the same layout as ExactHitSolver's pyramid, core/exact_hit.h):
+    //   repeat: W x H, cell i is the patch between texel centres i and (i + 1) mod W;
+    //   clamp:  (W + 1) x (H + 1), cell 0 stands for every patch left of the first texel centre,
+    //           cell i (1..W-1) for the patch between centres i - 1 and i, cell W for every patch
+    //           right of the last centre (h is constant across those outer strips).
+    // Throws std::invalid_argument for an empty map.
+    MaxPyramid(const HeightMap& map, Wrap wrap);
+
+    int levelCount() const { return int(mLevels.size()); }
+    const Level& level(int k) const { return mLevels[size_t(k)]; }
+    Wrap wrap() const { return mWrap; }
+    size_t bytes() const;  // texel storage of every level
+
+    // The GPU texture has power-of-two base dimensions so that GL's mip chain (floor halving) holds
+    // every level's ceil-halved cell grid in its top-left corner; its level count is levelCount().
+    int paddedWidth() const;
+    int paddedHeight() const;
+
+private:
+    Wrap mWrap;
+    std::vector<Level> mLevels;
+};
+
+// Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid.
+std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap);
+
+}  // namespace plab

@@ -1,0 +1,197 @@
+// maxmip: hierarchical traversal of the max-height pyramid (Tevs, Ihrke & Seidel, "Maximum
+// mipmaps for fast, accurate, and scalable dynamic height field rendering", I3D 2008; quadtree
+// displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
+// the answer is the exact hit B (DESIGN.md) up to float rounding wherever the cap is not reached.
+// Includer supplies: float maxAt(int level, ivec2 node) (pyramid, core/max_pyramid.h layout) and
+// float texelAt(ivec2 texel) (height texel, indices already in range). Everything is computed in
+// texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or absolute (clamp), from the
+// ray's t (descent below the slab top) and the integer patch indices the walk keeps: positions are
+// never accumulated, and each advance moves the patch index by at least one, so the walk always
+// makes progress. One step = one loop iteration (one pyramid node, or the four corners of one
+// patch); at most min(maxmipSteps, PLAB_MAXMIP_CAP) of them.
+
+// A cell index bound meaning "no edge on this side" (clamp's outer strips).
+#define PLAB_MAXMIP_UNBOUNDED 1073741824
+// Rays that cross more patches than this along an axis (or start that far out under clamp) are
+// beyond float's exact patch indices: they report the cap as reached.
+#define PLAB_MAXMIP_MAX_PATCHES 4194304.0f
+
+// The patch index holding x for a ray moving with sign(g): at a boundary the ray is in the patch it
+// moves into.
+int plabDirFloor(float x, float g) { return g >= 0.0f ? int(floor(x)) : int(ceil(x)) - 1; }
+
+// Level-0 cell of relative patch index pIdx along an axis of n texels.
+int plabMaxmipCell(int pIdx, int n, bool repeat) {
+    // GLSL leaves % of negative operands undefined: shift by a multiple of n first (|pIdx| stays
+    // below PLAB_MAXMIP_MAX_PATCHES + n, so the sum is positive and fits in int).
+    if (repeat) return (pIdx + n * (PLAB_MAXMIP_UNBOUNDED / n)) % n;
+    return clamp(pIdx, -1, n - 1) + 1;
+}
+
+// Relative patch range [lo, hi] of the level-`level` node holding patch pIdx (cell c).
+void plabMaxmipBox(int pIdx, int c, int level, int n, bool repeat, PLAB_OUT(int) lo, PLAB_OUT(int) hi) {
+    int cells = repeat ? n : n + 1;
+    int loC = (c >> level) << level;
+    int hiC = min(loC + (1 << level), cells) - 1;
+    if (repeat) {
+        lo = pIdx - c + loC;
+        hi = pIdx - c + hiC;
+    } else {
+        lo = loC == 0 ? -PLAB_MAXMIP_UNBOUNDED : loC - 1;
+        hi = hiC == n ? PLAB_MAXMIP_UNBOUNDED : hiC - 1;
+    }
+}
+
+// t at which the ray x(t) = x0 + g*t leaves the patch range [lo, hi]; 3e38 for never.
+float plabMaxmipExit(float x0, float g, int lo, int hi) {
+    if (g > 0.0f && hi != PLAB_MAXMIP_UNBOUNDED) return (float(hi + 1) - x0) / g;
+    if (g < 0.0f && lo != -PLAB_MAXMIP_UNBOUNDED) return (float(lo) - x0) / g;
+    return 3.0e38f;
+}
+
+// First sigma in [0, 1] with q(sigma) = C + B*sigma + A*sigma^2 <= 0, or -1 (the patch quadratic
+// of Ramsey, Potter & Hansen, JGT 2004, as in core/exact_hit.cpp, in float).
+float plabPatchFirstRoot(float A, float B, float C) {
+    if (C <= 0.0f) return 0.0f;
+    float q1 = C + B + A;
+    if (q1 <= 0.0f) {
+        if (A == 0.0f) return clamp(-C / B, 0.0f, 1.0f);
+        float sq = sqrt(max(0.0f, B * B - 4.0f * A * C));
+        // Numerical Recipes 5.6: q = -(B + sign(B) sqrt(D)) / 2, roots q/A and C/q.
+        float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
+        float best = 2.0f;
+        float r0 = q / A;
+        float r1 = q != 0.0f ? C / q : 2.0f;
+        if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
+        if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
+        if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
+        // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1).
+        float lo = 0.0f, hi = 1.0f;
+        for (int k = 0; k < 32; ++k) {
+            float mid = 0.5f * (lo + hi);
+            if (C + mid * (B + mid * A) > 0.0f) lo = mid;
+            else hi = mid;
+        }
+        return hi;
+    }
+    // Both ends above: a crossing needs a convex q dipping below 0 inside (0, 1).
+    if (A <= 0.0f || B >= 0.0f || -B >= 2.0f * A) return -1.0f;
+    float disc = B * B - 4.0f * A * C;
+    if (disc < 0.0f) return -1.0f;
+    return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
+}
+
+// The traversal. capReached is true when the loop ran out (or the ray is too long for float patch
+// indices); the uv is then the ray's deepest point known to lie above the relief.
+vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PLAB_OUT(bool) capReached) {
+    steps = 0;
+    capReached = false;
+    if (!plabEyeUsable(E) || !(p.heightScale > 0.0f) || p.pyramidLevels < 1) return To;
+    float s = p.heightScale;
+    float r = p.referencePlane;
+    int W = p.mapWidth;
+    int H = p.mapHeight;
+    bool repeat = p.wrapRepeat != 0;
+    vec2 dir = vec2(E.x, E.y) / E.z;
+    float z0 = s * (1.0f - r);
+    vec2 tile = repeat ? floor(To) : vec2(0.0f);
+    float gx = -dir.x * float(W);  // patches per unit of descent t; descending moves toward -E.xy
+    float gy = -dir.y * float(H);
+    float xTo = (To.x - tile.x) * float(W) - 0.5f;
+    float yTo = (To.y - tile.y) * float(H) - 0.5f;
+    float x0 = xTo - z0 * gx;
+    float y0 = yTo - z0 * gy;
+    if (!(abs(gx) * s < PLAB_MAXMIP_MAX_PATCHES) || !(abs(gy) * s < PLAB_MAXMIP_MAX_PATCHES) ||
+        !(abs(x0) < PLAB_MAXMIP_MAX_PATCHES) || !(abs(y0) < PLAB_MAXMIP_MAX_PATCHES)) {
+        capReached = true;
+        return To;
+    }
+    int top = p.pyramidLevels - 1;
+    int cap = min(max(p.maxmipSteps, 1), PLAB_MAXMIP_CAP);
+
+    // No relief above the map's max: start where the ray comes down to it.
+    float globalMax = maxAt(top, ivec2(0, 0));
+    steps += 1;
+    PLAB_RECORD(To + dir * z0, z0);
+    float t = max(0.0f, s * (1.0f - globalMax));
+    int px = plabDirFloor(x0 + gx * t, gx);
+    int py = plabDirFloor(y0 + gy * t, gy);
+    int level = top;
+    for (int i = 1; i < PLAB_MAXMIP_CAP; ++i) {
+        if (i >= cap) break;
+        int cx = plabMaxmipCell(px, W, repeat);
+        int cy = plabMaxmipCell(py, H, repeat);
+        int L = level;
+        int xLo, xHi, yLo, yHi;
+        plabMaxmipBox(px, cx, L, W, repeat, xLo, xHi);
+        plabMaxmipBox(py, cy, L, H, repeat, yLo, yHi);
+        float tx = plabMaxmipExit(x0, gx, xLo, xHi);
+        float ty = plabMaxmipExit(y0, gy, yLo, yHi);
+        float tExit = max(min(tx, ty), t);
+        steps += 1;
+        PLAB_RECORD(To + dir * (z0 - t), z0 - t);
+        bool advance = false;
+        if (L > 0) {
+            float maxH = maxAt(L, ivec2(cx >> L, cy >> L));
+            // tExit >= s: the node holds the slab bottom, never above the relief.
+            if (tExit < s && z0 - tExit > s * (maxH - r)) advance = true;
+            else level = L - 1;
+        } else {
+            // Level 0: the exact test of this patch over the t-interval the ray spends in it.
+            int i0 = repeat ? cx : max(cx - 1, 0);
+            int i1 = repeat ? (cx + 1 == W ? 0 : cx + 1) : min(cx, W - 1);
+            int j0 = repeat ? cy : max(cy - 1, 0);
+            int j1 = repeat ? (cy + 1 == H ? 0 : cy + 1) : min(cy, H - 1);
+            bool boundedX = repeat || (cx != 0 && cx != W);
+            bool boundedY = repeat || (cy != 0 && cy != H);
+            float tOut = min(tExit, s);
+            float h00 = texelAt(ivec2(i0, j0));
+            float h10 = texelAt(ivec2(i1, j0));
+            float h01 = texelAt(ivec2(i0, j1));
+            float h11 = texelAt(ivec2(i1, j1));
+            float aIn = boundedX ? clamp(x0 + gx * t - float(px), 0.0f, 1.0f) : 0.0f;
+            float bIn = boundedY ? clamp(y0 + gy * t - float(py), 0.0f, 1.0f) : 0.0f;
+            float da = boundedX ? clamp(x0 + gx * tOut - float(px), 0.0f, 1.0f) - aIn : 0.0f;
+            float db = boundedY ? clamp(y0 + gy * tOut - float(py), 0.0f, 1.0f) - bIn : 0.0f;
+            float dt = tOut - t;
+            float c1 = h10 - h00;
+            float c2 = h01 - h00;
+            float c3 = (h00 - h10) - (h01 - h11);
+            float hIn = mix(mix(h00, h10, aIn), mix(h01, h11, aIn), bIn);
+            float patchMax = max(max(h00, h10), max(h01, h11));
+            float sigma = -1.0f;
+            if (z0 - tOut <= s * (patchMax - r)) {  // else the ray stays above the whole patch
+                float C = (z0 - t) - s * (hIn - r);
+                float B = -dt - s * ((c1 + c3 * bIn) * da + (c2 + c3 * aIn) * db);
+                float A = -s * c3 * da * db;
+                sigma = plabPatchFirstRoot(A, B, C);
+            }
+            // The slab bottom is never above the relief (h >= 0).
+            if (sigma < 0.0f && tOut >= s) sigma = 1.0f;
+            if (sigma >= 0.0f) {
+                float tHit = min(t + sigma * dt, s);
+                return To + dir * (z0 - tHit);
+            }
+            advance = true;
+        }
+        if (advance) {
+            // Step into the next node along the ray: the exiting axis moves past the box edge,
+            // the other follows the ray but never backwards.
+            t = tExit;
+            int nx = plabDirFloor(x0 + gx * t, gx);
+            int ny = plabDirFloor(y0 + gy * t, gy);
+            if (tx <= ty) nx = gx > 0.0f ? xHi + 1 : xLo - 1;
+            if (ty <= tx) ny = gy > 0.0f ? yHi + 1 : yLo - 1;
+            px = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
+            py = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
+            level = min(L + 1, top);
+        }
+    }
+    capReached = true;
+    return To + dir * (z0 - t);
+}
+
+vec2 plabMaxmip(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+    bool capReached;
+    return plabMaxmipTrace(To, E, p, steps, capReached);
+}

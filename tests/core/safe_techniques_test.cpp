@@ -1,0 +1,297 @@
+// The structure-based techniques (cone, distance, maxmip) and their builders, against brute force
+// and the exact hit (core/exact_hit.h) as the oracle: maxmip equals B wherever its cap is not
+// reached; cone steps never leave the first solid they enter (the relaxed-cone property); sphere
+// tracing never passes the first hit. Rays from an integer hash, the same on every library.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "core/cone_map.h"
+#include "core/distance_volume.h"
+#include "core/exact_hit.h"
+#include "core/generators.h"
+#include "core/max_pyramid.h"
+#include "core/technique.h"
+
+namespace plab::test {
+namespace {
+
+// splitmix64: uniform doubles in [0, 1).
+struct HashRng {
+    uint64_t state;
+    double next() {
+        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    }
+};
+
+HeightMap makeMap(const char* generator, int w, int h) {
+    GeneratorSpec g;
+    g.name = generator;
+    g.width = w;
+    g.height = h;
+    return generateHeightMap(g);
+}
+
+// A random front-facing eye vector with elevation in [minDeg, 89] degrees.
+glm::vec3 randomEye(HashRng& rng, double minDeg) {
+    const double el = (minDeg + (89.0 - minDeg) * rng.next()) * M_PI / 180.0, az = 2.0 * M_PI * rng.next();
+    return glm::vec3(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+}
+
+double texels(glm::dvec2 a, glm::dvec2 b, const HeightMap& m) {
+    return std::hypot((a.x - b.x) * m.width(), (a.y - b.y) * m.height());
+}
+
+// q(t) = ray height - relief height at descent t below the slab top, in double (> 0: above).
+double above(const HeightMap& map, Wrap wrap, glm::vec2 To, glm::vec3 E, double s, double r, double t) {
+    const double z = s * (1.0 - r) - t;
+    const double u = To.x + z * E.x / E.z, v = To.y + z * E.y / E.z;
+    return z - s * (map.sample(u, v, wrap) - r);
+}
+
+// Descent of a recorded sample (u, v, z) below the slab top.
+double descent(glm::vec3 sample, double s, double r) { return s * (1.0 - r) - double(sample.z); }
+
+// ---- max pyramid -------------------------------------------------------------------------------
+TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatch) {
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (auto [w, h] : {std::pair{24, 10}, std::pair{1, 1}, std::pair{16, 16}, std::pair{7, 3}}) {
+            const HeightMap map = makeMap("noise", w, h);
+            const MaxPyramid p(map, wrap);
+            const int cw = wrap == Wrap::Repeat ? w : w + 1, ch = wrap == Wrap::Repeat ? h : h + 1;
+            ASSERT_EQ(p.level(0).width, cw);
+            ASSERT_EQ(p.level(0).height, ch);
+            for (int k = 1; k < p.levelCount(); ++k) {
+                EXPECT_EQ(p.level(k).width, (p.level(k - 1).width + 1) / 2);
+                EXPECT_EQ(p.level(k).height, (p.level(k - 1).height + 1) / 2);
+            }
+            EXPECT_EQ(p.level(p.levelCount() - 1).width, 1);
+            EXPECT_EQ(p.level(p.levelCount() - 1).height, 1);
+            // GL's floor-halving mip chain of the padded base holds every level.
+            for (int k = 0; k < p.levelCount(); ++k) {
+                EXPECT_LE(p.level(k).width, std::max(1, p.paddedWidth() >> k));
+                EXPECT_LE(p.level(k).height, std::max(1, p.paddedHeight() >> k));
+            }
+            EXPECT_EQ(p.levelCount() - 1, int(std::log2(std::max(p.paddedWidth(), p.paddedHeight()))));
+            // Level 0 is the max of the patch's four corners: the bilinear patch never exceeds it.
+            HashRng rng{uint64_t(w * 131 + h)};
+            for (int n = 0; n < 400; ++n) {
+                const double u = rng.next() * 1.2 - 0.1, v = rng.next() * 1.2 - 0.1;
+                const double x = u * w - 0.5, y = v * h - 0.5;
+                int cx = int(std::floor(x)), cy = int(std::floor(y));
+                if (wrap == Wrap::Repeat) {
+                    cx = (cx % w + w) % w;
+                    cy = (cy % h + h) % h;
+                } else {
+                    cx = std::clamp(cx, -1, w - 1) + 1;
+                    cy = std::clamp(cy, -1, h - 1) + 1;
+                }
+                EXPECT_LE(map.sample(u, v, wrap), double(p.level(0).at(cx, cy)) + 1e-7);
+            }
+        }
+}
+
+// ---- maxmip --------------------------------------------------------------------------------------
+// Every generator the presets use, square, non-square and 1x1, both wraps, random rays down to 3 deg.
+TEST(Maxmip, EqualsTheExactHitWhereverTheCapIsNotReached) {
+    int rays = 0, capped = 0;
+    double worst = 0.0;
+    for (const GeneratorInfo& gen : generators())
+        for (auto [w, h] : {std::pair{64, 64}, std::pair{40, 24}, std::pair{1, 1}})
+            for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp}) {
+                const HeightMap map = makeMap(gen.name, w, h);
+                const ExactHitSolver exact(map, wrap);
+                TechniqueSettings s;
+                s.kind = TechniqueKind::Maxmip;
+                s.maxmipSteps = 1024;
+                const TechniqueResources res = techniqueResources(s, map, wrap);
+                HashRng rng{uint64_t(w * 7 + h) ^ uint64_t(wrap == Wrap::Repeat ? 1 : 2) ^ std::hash<std::string>{}(gen.name)};
+                for (int n = 0; n < 300; ++n) {
+                    s.heightScale = float(0.01 + 0.12 * rng.next());
+                    s.referencePlane = float(rng.next());
+                    const glm::vec2 To(float(rng.next() * 3.0 - 1.0), float(rng.next() * 3.0 - 1.0));
+                    const glm::vec3 E = randomEye(rng, 3.0);
+                    const ExactHit b = exact.intersect(To, E, s.heightScale, s.referencePlane);
+                    const TechniqueResult m = runTechnique(s, map, wrap, To, E, res);
+                    ASSERT_LE(m.steps, stepCap(s));
+                    ASSERT_TRUE(std::isfinite(m.uv.x) && std::isfinite(m.uv.y));
+                    ++rays;
+                    if (m.capReached) {
+                        ++capped;
+                        continue;
+                    }
+                    ASSERT_TRUE(b.found()) << gen.name;
+                    const double e = texels(glm::dvec2(m.uv), b.uv, map);
+                    worst = std::max(worst, e);
+                    // Float traversal of the same patches: B to float rounding of uv = To + z*dir.
+                    EXPECT_LE(e, 1e-3) << gen.name << " " << w << "x" << h << " ray " << n;
+                }
+            }
+    std::printf("[maxmip] %d rays, cap reached on %d (%.3f%%), worst %.2e texels\n", rays, capped,
+                100.0 * capped / rays, worst);
+    EXPECT_LE(capped, rays / 100);  // the cap is meant for pathological rays, not these
+}
+
+TEST(Maxmip, UnusableEyeOrFlatSlabGivesToWithinTheCap) {
+    const HeightMap map = makeMap("bumps", 16, 16);
+    TechniqueSettings s;
+    s.kind = TechniqueKind::Maxmip;
+    const TechniqueResources res = techniqueResources(s, map, Wrap::Repeat);
+    for (glm::vec3 E : {glm::vec3(0, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0.5f, 0, -0.8f), glm::vec3(NAN, 0, 1)}) {
+        const TechniqueResult r = runTechnique(s, map, Wrap::Repeat, {0.3f, 0.7f}, E, res);
+        EXPECT_EQ(r.uv, glm::vec2(0.3f, 0.7f));
+        EXPECT_EQ(r.steps, 0);
+    }
+    s.heightScale = 0.0f;
+    EXPECT_EQ(runTechnique(s, map, Wrap::Repeat, {0.3f, 0.7f}, {0.3f, 0.1f, 0.9f}, res).uv, glm::vec2(0.3f, 0.7f));
+}
+
+// ---- cone ----------------------------------------------------------------------------------------
+TEST(ConeMap, MatchesBruteForceOverEveryCell) {
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (auto [gen, w, h] : {std::tuple{"noise", 16, 16}, std::tuple{"bricks", 24, 10}, std::tuple{"pillars", 16, 16}}) {
+            const HeightMap map = makeMap(gen, w, h);
+            const ConeMap cones(map, wrap, MaxPyramid(map, wrap));
+            const std::vector<float> brute = ConeMap::bruteForce(map, wrap);
+            for (int ay = 0; ay < cones.height(); ++ay)
+                for (int ax = 0; ax < cones.width(); ++ax) {
+                    ASSERT_EQ(cones.at(ax, ay), brute[size_t(ay) * size_t(cones.width()) + size_t(ax)])
+                        << gen << " cell " << ax << "," << ay;
+                    ASSERT_GT(cones.at(ax, ay), 0.0f);
+                }
+        }
+}
+
+// Relaxed cones may end a step inside the first solid the ray meets, never past where it leaves
+// it: every cone step beyond B must have stayed on or below the relief all the way from B.
+TEST(Cone, NeverStepsPastTheFirstSolidAndRefinesToTheExactHit) {
+    int rays = 0, refined = 0, accurate = 0;
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (auto [gen, w, h] : {std::tuple{"bricks", 32, 32}, std::tuple{"pillars", 24, 10}, std::tuple{"noise", 32, 32},
+                                 std::tuple{"spikes", 16, 16}}) {
+            const HeightMap map = makeMap(gen, w, h);
+            const ExactHitSolver exact(map, wrap);
+            TechniqueSettings s;
+            s.kind = TechniqueKind::Cone;
+            s.coneSteps = 64;
+            s.refineSteps = 0;
+            const TechniqueResources res = techniqueResources(s, map, wrap);
+            HashRng rng{uint64_t(w * 31 + h + (wrap == Wrap::Repeat ? 0 : 7))};
+            for (int n = 0; n < 150; ++n) {
+                s.heightScale = float(0.02 + 0.1 * rng.next());
+                s.referencePlane = float(rng.next());
+                const glm::vec2 To(float(rng.next()), float(rng.next()));
+                const glm::vec3 E = randomEye(rng, 5.0);
+                const ExactHit b = exact.intersect(To, E, s.heightScale, s.referencePlane);
+                ASSERT_TRUE(b.found());
+                const double sd = s.heightScale, rd = s.referencePlane;
+                const double tB = sd * (1.0 - rd) - b.z;
+                s.refineSteps = 0;
+                const TechniqueResult r = runTechnique(s, map, wrap, To, E, res, true);
+                ++rays;
+                for (const glm::vec3& p : r.samples) {
+                    const double t = descent(p, sd, rd);
+                    if (t <= tB + 1e-6 * sd) continue;
+                    for (int k = 1; k <= 512; ++k) {
+                        const double tk = tB + (t - tB) * k / 512.0;
+                        ASSERT_LE(above(map, wrap, To, E, sd, rd, tk), 1e-5 * sd)
+                            << gen << " ray " << n << ": a cone step left the first solid";
+                    }
+                }
+                // With refinement the answer converges on B.
+                s.refineSteps = 24;
+                const TechniqueResult f = runTechnique(s, map, wrap, To, E, res);
+                const double e = texels(glm::dvec2(f.uv), b.uv, map);
+                if (f.steps < stepCap(s)) {
+                    ++refined;
+                    if (e <= 0.05) ++accurate;  // else a near miss stopped the steps (cone.glsl)
+                }
+            }
+        }
+    std::printf("[cone] %d rays checked, %d ended within the cap, %d of them within 0.05 texels of B\n", rays,
+                refined, accurate);
+    EXPECT_GE(refined, rays * 9 / 10);
+    EXPECT_GE(accurate, refined * 95 / 100);
+}
+
+// ---- distance ------------------------------------------------------------------------------------
+TEST(DistanceVolume, MatchesBruteForceAndBoundsTheTrueDistance) {
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (auto [gen, w, h] : {std::tuple{"bumps", 16, 16}, std::tuple{"pillars", 24, 10}}) {
+            const HeightMap map = makeMap(gen, w, h);
+            const glm::ivec3 size(8, 6, 4);
+            const float s = 0.1f;
+            const DistanceVolume vol(map, wrap, size, s, MaxPyramid(map, wrap));
+            const double hd = vol.halfDiagonal();
+            for (int k = 0; k < size.z; ++k)
+                for (int j = 0; j < size.y; ++j)
+                    for (int i = 0; i < size.x; ++i) {
+                        const double brute = DistanceVolume::bruteForceBound(map, wrap, size, s, i, j, k);
+                        ASSERT_NEAR(vol.at(i, j, k), std::max(0.0, brute - hd), 1e-6);
+                        // An upper bound on the true distance: the nearest of a fine grid of
+                        // surface points (and the slab floor below the voxel).
+                        const double u = (i + 0.5) / size.x, v = (j + 0.5) / size.y, wl = (k + 0.5) / size.z;
+                        double upper = s * wl;
+                        for (int y = -32; y < 96; ++y)
+                            for (int x = -32; x < 96; ++x) {
+                                const double qu = (x + 0.5) / 64.0, qv = (y + 0.5) / 64.0;
+                                const double dz = s * std::max(0.0, wl - map.sample(qu, qv, wrap));
+                                upper = std::min(upper, std::sqrt((qu - u) * (qu - u) + (qv - v) * (qv - v) + dz * dz));
+                            }
+                        ASSERT_LE(brute, upper + 1e-9) << gen << " voxel " << i << "," << j << "," << k;
+                    }
+        }
+}
+
+TEST(Distance, SphereTracingNeverPassesTheFirstHit) {
+    int rays = 0;
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (auto [gen, w, h] : {std::tuple{"bumps", 32, 32}, std::tuple{"pillars", 24, 10}, std::tuple{"noise", 32, 32}}) {
+            const HeightMap map = makeMap(gen, w, h);
+            const ExactHitSolver exact(map, wrap);
+            TechniqueSettings s;
+            s.kind = TechniqueKind::Distance;
+            s.heightScale = 0.08f;
+            s.distanceSteps = 64;
+            s.refineSteps = 0;  // the sphere-tracing phase only
+            s.distanceVolumeSize = {16, 16, 8};
+            const TechniqueResources res = techniqueResources(s, map, wrap);
+            HashRng rng{uint64_t(w * 17 + h + (wrap == Wrap::Repeat ? 0 : 3))};
+            for (int n = 0; n < 200; ++n) {
+                // Half the rays at a smaller scale than the volume's: the conservative rescale.
+                s.heightScale = n % 2 ? 0.08f : float(0.02 + 0.1 * rng.next());
+                s.referencePlane = float(rng.next());
+                const glm::vec2 To(float(rng.next()), float(rng.next()));
+                const glm::vec3 E = randomEye(rng, 5.0);
+                const ExactHit b = exact.intersect(To, E, s.heightScale, s.referencePlane);
+                ASSERT_TRUE(b.found());
+                const double tB = double(s.heightScale) * (1.0 - s.referencePlane) - b.z;
+                const TechniqueResult r = runTechnique(s, map, wrap, To, E, res, true);
+                ++rays;
+                for (const glm::vec3& p : r.samples)
+                    ASSERT_LE(descent(p, s.heightScale, s.referencePlane), tB + 1e-5 * s.heightScale)
+                        << gen << " ray " << n << ": sphere tracing passed the first hit";
+            }
+        }
+    std::printf("[distance] %d rays traced\n", rays);
+}
+
+TEST(StructureCache, ReopeningReusesTheBuiltStructures) {
+    const HeightMap a = makeMap("bricks", 32, 32), b = makeMap("bricks", 32, 32);
+    EXPECT_EQ(cachedMaxPyramid(a, Wrap::Repeat).get(), cachedMaxPyramid(b, Wrap::Repeat).get());
+    EXPECT_EQ(cachedConeMap(a, Wrap::Repeat).get(), cachedConeMap(b, Wrap::Repeat).get());
+    EXPECT_NE(cachedConeMap(a, Wrap::Repeat).get(), cachedConeMap(a, Wrap::Clamp).get());
+    EXPECT_EQ(cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.05f).get(),
+              cachedDistanceVolume(b, Wrap::Repeat, {8, 8, 4}, 0.05f).get());
+    EXPECT_NE(cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.05f).get(),
+              cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.06f).get());
+}
+
+}  // namespace
+}  // namespace plab::test
