@@ -1,0 +1,99 @@
+// The marching techniques against the exact hit on analytic cases, their ids against the shared
+// GLSL, and the one place they knowingly depart from their paper: relief mapping returns the
+// midpoint of its final bracket, not the last depth found below (Policarpo et al. 2005); measured.
+#include <cmath>
+#include <cstdio>
+
+#include <glm/glm.hpp>
+#include <gtest/gtest.h>
+
+#include "core/exact_hit.h"
+#include "core/generators.h"
+#include "core/probe.h"
+#include "core/technique.h"
+
+namespace plab {
+namespace {
+
+TEST(Techniques, NamesRoundTrip) {
+    for (int k = 0; k < kTechniqueCount; ++k) {
+        const auto kind = techniqueFromName(techniqueName(TechniqueKind(k)));
+        ASSERT_TRUE(kind.has_value());
+        EXPECT_EQ(int(*kind), k);
+    }
+    EXPECT_FALSE(techniqueFromName("bogus").has_value());
+}
+
+// On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).
+TEST(Techniques, ConstantMapGivesTheAnalyticHit) {
+    GeneratorSpec spec;
+    spec.name = "constant";
+    spec.params = {{"value", 0.25}};
+    spec.width = spec.height = 16;
+    const HeightMap map = generateHeightMap(spec);
+    const glm::vec3 E = glm::normalize(glm::vec3(0.5f, -0.3f, 0.4f));
+    const glm::vec2 To(0.3f, 0.7f);
+    // (relief is left out: bisection stops a 2^-(refine+1) layer short of exact, by design.)
+    for (TechniqueKind kind : {TechniqueKind::Parallax, TechniqueKind::Pom, TechniqueKind::Secant}) {
+        for (float r : {0.0f, 0.5f, 1.0f}) {
+            TechniqueSettings s;
+            s.kind = kind;
+            s.heightScale = 0.08f;
+            s.referencePlane = r;
+            const TechniqueResult res = runTechnique(s, map, Wrap::Repeat, To, E);
+            const glm::dvec2 expected = glm::dvec2(To) + glm::dvec2(E.x, E.y) / double(E.z) * (0.08 * (0.25 - r));
+            EXPECT_LT(errorTexels(glm::dvec2(res.uv), expected, 16, 16), 1e-4) << techniqueName(kind) << " r=" << r;
+        }
+    }
+}
+
+// Policarpo et al. return the last depth found below the surface after the binary search; this
+// project returns the midpoint of the final bracket [last above, last below], which halves the
+// worst case at no extra fetch. Measured here over random rays on fBm noise: the paper's answer is
+// rebuilt from the recorded samples (the last refinement sample below the relief, else the linear
+// search's first sample below).
+TEST(Techniques, ReliefMidpointBeatsLastBelow) {
+    GeneratorSpec spec;
+    spec.name = "noise";
+    spec.width = spec.height = 128;
+    const HeightMap map = generateHeightMap(spec);
+    const ExactHitSolver solver(map, Wrap::Repeat);
+    TechniqueSettings s;
+    s.kind = TechniqueKind::Relief;
+    s.heightScale = 0.05f;
+    s.maxSteps = 16;
+    for (int refine : {2, 4, 6}) {
+        s.refineSteps = refine;
+        double sumMid = 0.0, sumPaper = 0.0;
+        int n = 0;
+        uint32_t state = 777u;
+        auto rnd = [&state] {
+            state = state * 1664525u + 1013904223u;
+            return double(state >> 8) / double(1u << 24);
+        };
+        for (int k = 0; k < 2000; ++k) {
+            const double el = 0.15 + 1.2 * rnd(), az = 6.283185307179586 * rnd();
+            const glm::vec3 E(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+            const glm::vec2 To{float(rnd()), float(rnd())};
+            const ExactHit hit = solver.intersect(glm::dvec2(To), glm::dvec3(E), s.heightScale, s.referencePlane);
+            if (!hit.found()) continue;
+            const TechniqueResult r = runTechnique(s, map, Wrap::Repeat, To, E, true);
+            ASSERT_EQ(int(r.samples.size()), r.steps);
+            // The paper's answer: the last sample (linear or binary) found on or below the relief.
+            glm::vec2 paper = r.uv;
+            for (const glm::vec3& smp : r.samples) {
+                const float h = sampleBilinearF(map, Wrap::Repeat, glm::vec2(smp.x, smp.y));
+                if (smp.z - s.heightScale * (h - s.referencePlane) <= 0.0f) paper = glm::vec2(smp.x, smp.y);
+            }
+            sumMid += errorTexels(glm::dvec2(r.uv), hit.uv, map.width(), map.height());
+            sumPaper += errorTexels(glm::dvec2(paper), hit.uv, map.width(), map.height());
+            ++n;
+        }
+        std::printf("[relief] refine %d: mean error, midpoint %.4f texels, last-below (paper) %.4f texels, %d rays\n",
+                    refine, sumMid / n, sumPaper / n, n);
+        EXPECT_LT(sumMid, sumPaper) << "refine " << refine;
+    }
+}
+
+}  // namespace
+}  // namespace plab
