@@ -1,0 +1,61 @@
+// Heat maps of the renderer's float targets (uvTo, eyeSteps; core/image.h layout, NaN = background):
+// steps taken per pixel, or error against the exact hit B (ExactHitSolver per pixel, optionally on a
+// coarser grid), as an RGBA image with its legend range. Also the per-pixel error field the editor's
+// accuracy panel summarises. Pure (GLM + std); uploading and drawing belong to the editor.
+#pragma once
+
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/exact_hit.h"
+#include "core/image.h"
+
+namespace plab {
+
+enum class HeatMapKind { Steps, Error };
+
+// B at every `stride`-th pixel (both axes, from (0, 0)) of the targets; NotFrontFacing where the
+// pixel is background or its E is unusable. Grid of ceil(W / stride) x ceil(H / stride).
+struct ExactField {
+    int width = 0, height = 0;  // of the targets
+    int stride = 1;
+    int gridWidth = 0, gridHeight = 0;
+    std::vector<ExactHit> hits;  // gridWidth * gridHeight, row-major
+};
+ExactField exactField(const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver, double heightScale,
+                      double referencePlane, int stride = 1);
+
+// Per target pixel: error (texels, errorTexels) and signed error (signedErrorTexels) of the uv in
+// `uvTo` against the B of the field cell holding the pixel's grid sample (stride 1: its own B);
+// NaN where that is background or B undefined. `uvTo`/`eyeSteps` may be another technique's
+// targets of the same view (To and E match), as the accuracy panel uses them.
+struct ErrorField {
+    int width = 0, height = 0;
+    std::vector<float> error, signedError;  // width * height
+    long long pixels = 0;     // with an error
+    long long undefined = 0;  // surface pixels without B
+};
+ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth, int mapHeight);
+
+// Colour ramp for x in [0, 1] (clamped): dark blue, cyan, green, yellow, red (Turbo-like).
+glm::vec3 heatColour(double x);
+
+struct HeatMapOptions {
+    HeatMapKind kind = HeatMapKind::Steps;
+    double legendMax = 0.0;  // top of the colour scale; 0 = the data's maximum (at least 1)
+    float alpha = 1.0f;      // of surface pixels; background pixels are transparent
+};
+
+struct HeatMapImage {
+    Image rgba;                // targets' size, 4 channels in [0, 1], linear (no sRGB)
+    double legendMin = 0.0, legendMax = 1.0;  // value at colour 0 and at colour 1 (values above saturate)
+    double dataMax = 0.0;      // largest value over the surface
+    long long pixels = 0;      // surface pixels coloured
+    long long undefined = 0;   // surface pixels without a value (error: B undefined), drawn grey
+};
+
+// Steps: eyeSteps.w per pixel. Error: `errors` (an errorField of the same targets) per pixel.
+HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const HeatMapOptions& options);
+
+}  // namespace plab
