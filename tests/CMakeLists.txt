@@ -14,7 +14,7 @@ function(plab_test_tier tier)
   target_compile_options(plab_${tier}_tests PRIVATE ${PLAB_WARNINGS} -Wno-conversion)
   target_compile_definitions(plab_${tier}_tests PRIVATE
     PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
-  target_include_directories(plab_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(plab_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${tier})
   gtest_discover_tests(plab_${tier}_tests TEST_PREFIX "${tier}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ${tier})
 endfunction()

@@ -254,6 +254,33 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
 }
 
 // [SECTION] frame --------------------------------------------------------------------------------
+// The technique's uniforms (uParams) and textures (height map, structures), shared by the mesh
+// program and the case-evaluation program.
+void Renderer::applyTechnique(const Program& program) const {
+    const TechniqueSettings t = mPreset.technique.sanitized();
+    glUniform1f(program.uniform("uParams.heightScale"), t.heightScale);
+    glUniform1f(program.uniform("uParams.referencePlane"), t.referencePlane);
+    glUniform1i(program.uniform("uParams.minSteps"), t.minSteps);
+    glUniform1i(program.uniform("uParams.maxSteps"), t.maxSteps);
+    glUniform1i(program.uniform("uParams.refineSteps"), t.refineSteps);
+    glUniform1i(program.uniform("uParams.coneSteps"), t.coneSteps);
+    glUniform1i(program.uniform("uParams.distanceSteps"), t.distanceSteps);
+    glUniform1i(program.uniform("uParams.maxmipSteps"), t.maxmipSteps);
+    glUniform1i(program.uniform("uParams.mapWidth"), mHeightMap.width());
+    glUniform1i(program.uniform("uParams.mapHeight"), mHeightMap.height());
+    glUniform1i(program.uniform("uParams.wrapRepeat"), mWrap == Wrap::Repeat ? 1 : 0);
+    glUniform1i(program.uniform("uParams.pyramidLevels"),
+                mResources.pyramid && mPyramidTex ? mResources.pyramid->levelCount() : 0);
+    const DistanceVolume* volume = mDistanceTex ? mResources.distanceVolume.get() : nullptr;
+    glUniform1f(program.uniform("uParams.distanceScale"), volume ? volume->heightScale() : 0.0f);
+    const glm::vec3 voxel = volume ? volume->voxel() : glm::vec3(0.0f);
+    glUniform3fv(program.uniform("uParams.distanceVoxel"), 1, glm::value_ptr(voxel));
+    glBindTextureUnit(0, mHeightTex);
+    glBindTextureUnit(3, mPyramidTex);
+    glBindTextureUnit(4, mConeTex);
+    glBindTextureUnit(5, mDistanceTex);
+}
+
 void Renderer::render(bool finish) {
     if (!mProgram || !mVao) throw std::logic_error("Renderer::render before setScene");
     const glm::ivec2 size = mPreset.renderSize;
@@ -276,25 +303,8 @@ void Renderer::render(bool finish) {
     const GLuint p = mProgram->id();
     glUseProgram(p);
     const CameraFrame cam = cameraFrame(mPreset.camera, float(size.x) / float(size.y));
-    const TechniqueSettings t = mPreset.technique.sanitized();
     glUniformMatrix4fv(mProgram->uniform("uViewProjection"), 1, GL_FALSE, glm::value_ptr(cam.viewProjection));
-    glUniform1f(mProgram->uniform("uParams.heightScale"), t.heightScale);
-    glUniform1f(mProgram->uniform("uParams.referencePlane"), t.referencePlane);
-    glUniform1i(mProgram->uniform("uParams.minSteps"), t.minSteps);
-    glUniform1i(mProgram->uniform("uParams.maxSteps"), t.maxSteps);
-    glUniform1i(mProgram->uniform("uParams.refineSteps"), t.refineSteps);
-    glUniform1i(mProgram->uniform("uParams.coneSteps"), t.coneSteps);
-    glUniform1i(mProgram->uniform("uParams.distanceSteps"), t.distanceSteps);
-    glUniform1i(mProgram->uniform("uParams.maxmipSteps"), t.maxmipSteps);
-    glUniform1i(mProgram->uniform("uParams.mapWidth"), mHeightMap.width());
-    glUniform1i(mProgram->uniform("uParams.mapHeight"), mHeightMap.height());
-    glUniform1i(mProgram->uniform("uParams.wrapRepeat"), mWrap == Wrap::Repeat ? 1 : 0);
-    glUniform1i(mProgram->uniform("uParams.pyramidLevels"),
-                mResources.pyramid && mPyramidTex ? mResources.pyramid->levelCount() : 0);
-    const DistanceVolume* volume = mDistanceTex ? mResources.distanceVolume.get() : nullptr;
-    glUniform1f(mProgram->uniform("uParams.distanceScale"), volume ? volume->heightScale() : 0.0f);
-    const glm::vec3 voxel = volume ? volume->voxel() : glm::vec3(0.0f);
-    glUniform3fv(mProgram->uniform("uParams.distanceVoxel"), 1, glm::value_ptr(voxel));
+    applyTechnique(*mProgram);
     glUniform3fv(mProgram->uniform("uEyePosition"), 1, glm::value_ptr(cam.eye));
     const glm::vec3 toEye = -cam.forward;
     glUniform3fv(mProgram->uniform("uViewToEye"), 1, glm::value_ptr(toEye));
@@ -306,12 +316,8 @@ void Renderer::render(bool finish) {
     glUniform3fv(mProgram->uniform("uLightDirection"), 1, glm::value_ptr(lightDir));
     glUniform3fv(mProgram->uniform("uLightColor"), 1, glm::value_ptr(lightColor));
     glUniform1f(mProgram->uniform("uAmbient"), light.ambient);
-    glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(1, mAlbedoTex);
     glBindTextureUnit(2, mGradientTex);
-    glBindTextureUnit(3, mPyramidTex);
-    glBindTextureUnit(4, mConeTex);
-    glBindTextureUnit(5, mDistanceTex);
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

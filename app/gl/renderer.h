@@ -62,6 +62,16 @@ public:
     GLuint framebuffer() const { return mFbo; }  // colour attachment 0 is the picture
     glm::ivec2 framebufferSize() const { return mFbSize; }
 
+    // Runs the current scene's technique (preset.technique, its map, wrap and structures) on
+    // arbitrary fragments, one per case, through shaders/tests/grid.frag: the same shared source and
+    // uniforms as the mesh program, with To and E given instead of rasterised. For the stability
+    // grid and the probe-vs-GPU checks. Needs setScene first.
+    struct CaseResult {
+        glm::vec2 uv{0.0f};
+        int steps = 0;
+    };
+    std::vector<CaseResult> evaluateCases(const std::vector<glm::vec2>& To, const std::vector<glm::vec3>& eyeTS);
+
     std::string rendererName() const;  // GL_RENDERER
     const ShaderVariant& variant() const { return mVariant; }
     const std::string& shaderDir() const { return mShaderDir; }
@@ -72,11 +82,13 @@ private:
     void ensureFramebuffer(glm::ivec2 size);
     void releaseScene();
     void uploadResources(const TechniqueSettings& technique);
+    void applyTechnique(const Program& program) const;
 
     std::string mShaderDir;
     Preset mPreset;
     ShaderVariant mVariant;
     std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key()
+    std::map<int, Program> mCasePrograms;   // evaluateCases, by technique
     const Program* mProgram = nullptr;
     std::vector<std::string> mShaderFiles;
 

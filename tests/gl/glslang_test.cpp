@@ -50,6 +50,18 @@ TEST(Glslang, EveryVariantCompiles) {
                 ++compiled;
             }
         }
+    // The case-evaluation program (Renderer::evaluateCases) of every technique.
+    for (int t = 0; t < kTechniqueCount; ++t) {
+        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)}};
+        for (const char* stage : {"vert", "frag"}) {
+            const ExpandedSource src = expandShader(shaderRoot(), std::string("tests/grid.") + stage, defines);
+            std::string out;
+            const std::string tag = std::string("grid_") + techniqueName(TechniqueKind(t));
+            EXPECT_EQ(runGlslang(src, stage, tag, out), 0) << tag << "." << stage << ":\n"
+                                                           << formatCompileMessages(parseCompileLog(out, src.files));
+            ++compiled;
+        }
+    }
     std::printf("[glslang] %d stage sources compiled\n", compiled);
 }
 
