@@ -2,7 +2,8 @@
 // the renderer (scene into its framebuffer, blitted into the viewport), Dear ImGui's backends, the
 // ui panels and the shader file watcher. Panels change a core state; GL work happens only here.
 // [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
-// [SECTION] editor: frame   [SECTION] editor: loop   [SECTION] registration
+// [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
+// [SECTION] registration
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -23,6 +24,11 @@
 #include <imgui_impl_opengl3.h>
 
 #include "cli/common.h"
+#include "core/bench_stats.h"
+#include "core/camera.h"
+#include "core/cross_section.h"
+#include "core/heat_map.h"
+#include "core/probe.h"
 #include "gl/shader_source.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
@@ -55,6 +61,10 @@ struct EditOptions {
     bool watchPolling = false;
     std::string saveAs;  // scripted runs: save the preset here after the last frame (as Ctrl+S would)
     bool spin = false;  // scripted orbit: the camera turns 1 degree a frame (frame timing)
+    std::string pinPixel;  // "X,Y": a viewport pixel pinned from the start
+    std::string show;      // math panels open from the start (ui::applyShowList)
+    bool logProbe = false;  // print the probed pixel's GPU and CPU answers when computed
+    bool runAccuracy = false;  // run the accuracy check once at start-up
 };
 
 std::string defaultPresetPath() {
@@ -64,6 +74,14 @@ std::string defaultPresetPath() {
 
 volatile std::sig_atomic_t gSignalled = 0;
 extern "C" void onQuitSignal(int) { gSignalled = 1; }
+
+glm::ivec2 parsePixel(const std::string& text) {
+    int x = -1, y = -1;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%d,%d%c", &x, &y, &tail) != 2 || x < 0 || y < 0)
+        throw UsageError(fmt::format("--pin-pixel {}: expected X,Y (viewport pixel, 0,0 = top left)", text));
+    return {x, y};
+}
 
 std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages) {
     std::vector<ui::LogMessage> out;
@@ -106,6 +124,10 @@ private:
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath);
     void writeScreenshot(const std::string& path);
+    void updatePixelProbe();
+    void updateHeatMap();
+    void runAccuracy();
+    void sceneChanged();
     void log(const std::string& line) const;
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
@@ -126,6 +148,16 @@ private:
     Image mAlbedo;
     Preset mUploaded;  // the preset whose maps are on the GPU: restored when new maps fail to load
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
+
+    // Seeing the math: what the probe and the heat maps are computed from.
+    std::unique_ptr<ExactHitSolver> mSolver;  // for mHeightMap and the document's wrap
+    Mesh mMesh;                               // the document's mesh (CPU ray casts)
+    uint64_t mRenderGeneration = 0;           // bumped by every render of the scene
+    std::optional<std::pair<glm::ivec2, uint64_t>> mProbedAt;  // pixel and generation of panels.math.pixel
+    uint64_t mHeatGeneration = ~uint64_t(0);
+    GLuint mHeatTexture = 0;
+    std::unique_ptr<Renderer> mBench;  // the accuracy check's own low-resolution renderer
+    TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
 
     struct PendingReloadLog {
         bool ok = false;
@@ -148,6 +180,12 @@ Editor::Editor(const EditOptions& options, const GlobalOptions& global, LoadedSc
     watch.forcePolling = options.watchPolling;
     mWatchedFiles = mRenderer.shaderFiles();
     mWatcher = std::make_unique<FileWatcher>(mWatchedFiles, [] { GlfwWindow::postEmptyEvent(); }, watch);
+    if (!options.pinPixel.empty()) mPanels.math.pinned = parsePixel(options.pinPixel);
+    const std::vector<std::string> unknown = ui::applyShowList(mPanels.math, options.show);
+    if (!unknown.empty())
+        throw UsageError(fmt::format("--show {}: unknown panel (known: eye, cross-section, stats, accuracy, "
+                                     "shader-editor, heatmap-steps, heatmap-error, all-answers)", unknown.front()));
+    mPanels.math.accuracyRequested = options.runAccuracy;
 }
 
 void Editor::log(const std::string& line) const {
@@ -165,6 +203,7 @@ void Editor::adoptScene(LoadedScene scene) {
     mHeightMap = std::move(scene.heightMap);
     mAlbedo = std::move(scene.albedo);
     mUploaded = mState.preset;
+    sceneChanged();
     if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
     try {
         mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
@@ -223,8 +262,10 @@ void Editor::applyChanges(const ui::Changes& changes) {
                 return;
             }
         }
-        if (changes.maps || changes.scene)
+        if (changes.maps || changes.scene) {
             mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+            sceneChanged();
+        }
         else
             mRenderer.setView(ui::viewPreset(mState));
         mUploaded = mState.preset;
@@ -252,6 +293,7 @@ void Editor::reloadShaders(const std::vector<FileChange>& changes) {
         pending.confirmed = std::min(pending.confirmed, c.confirmed);
     }
     const Renderer::Reload reload = mRenderer.rebuildProgram();
+    mPanels.math.frames.reset();  // a new program: new stats
     pending.compiled = Clock::now();
     pending.ok = reload.ok;
     mState.shaders.ok = reload.ok;
@@ -268,8 +310,214 @@ void Editor::reloadShaders(const std::vector<FileChange>& changes) {
     }
 }
 
+// [SECTION] editor: seeing the math --------------------------------------------------------------
+// The exact-hit solver and the mesh follow the document's height map, wrap and mesh.
+void Editor::sceneChanged() {
+    mSolver = std::make_unique<ExactHitSolver>(mHeightMap, mState.preset.wrap);
+    mMesh = makeMesh(mState.preset.mesh);
+    mProbedAt.reset();
+    mPanels.math.heatDirty = true;
+    mPanels.math.frames.reset();
+}
+
+// To, E, uv and steps at the probed pixel from the renderer's float targets (attachments 1 and 2,
+// one texel each), then the CPU probe of every technique and the cross-section built from it.
+void Editor::updatePixelProbe() {
+    ui::MathView& math = mPanels.math;
+    const std::optional<glm::ivec2> pixel = ui::probedPixel(math);
+    const glm::ivec2 size = mRenderer.framebufferSize();
+    if (!pixel || pixel->x >= size.x || pixel->y >= size.y) {
+        math.pixel.reset();
+        mProbedAt.reset();
+        return;
+    }
+    if (mProbedAt && mProbedAt->first == *pixel && mProbedAt->second == mRenderGeneration &&
+        math.pixel && math.pixel->pinned == bool(math.pinned))
+        return;
+    mProbedAt = std::make_pair(*pixel, mRenderGeneration);
+    float uvTo[4] = {}, eyeSteps[4] = {};
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, mRenderer.framebuffer());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    const int glRow = size.y - 1 - pixel->y;  // GL rows count from the bottom
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT1);
+    glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, uvTo);
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT2);
+    glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, eyeSteps);
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+
+    ui::PixelProbe p;
+    p.pixel = *pixel;
+    p.pinned = bool(math.pinned);
+    p.current = mState.preset.technique.kind;
+    p.mapWidth = mHeightMap.width();
+    p.mapHeight = mHeightMap.height();
+    p.surface = std::isfinite(uvTo[0]) && std::isfinite(uvTo[2]) && std::isfinite(eyeSteps[2]);
+    if (p.surface) {
+        p.gpuUv = {uvTo[0], uvTo[1]};
+        p.To = {uvTo[2], uvTo[3]};
+        p.eyeTS = {eyeSteps[0], eyeSteps[1], eyeSteps[2]};
+        p.gpuSteps = int(eyeSteps[3]);
+        const Preset view = ui::viewPreset(mState);
+        const CameraFrame camera = cameraFrame(view.camera, float(size.x) / float(size.y));
+        std::optional<glm::vec3> light;
+        if (view.light) light = view.light->direction;
+        p.frame = ui::fragmentFrame(mMesh, camera, size, *pixel, light);
+        std::vector<TechniqueKind> kinds;
+        for (int k = 0; k < kTechniqueCount; ++k) kinds.push_back(TechniqueKind(k));
+        p.probe = probeFragment(mState.preset.technique, *mSolver, p.To, p.eyeTS, kinds);
+        p.section = buildCrossSection(p.probe, mState.preset.technique, mHeightMap, mState.preset.wrap);
+    }
+    if (mOptions.logProbe) {
+        if (!p.surface) {
+            fmt::print("probe pixel={},{} viewport={}x{} background\n", pixel->x, pixel->y, size.x, size.y);
+        } else {
+            const ProbedTechnique& cpu = p.probe.techniques[size_t(p.current)];
+            const auto& x = p.section;
+            const SectionAnswer& tn = x.answers[size_t(TechniqueKind::Parallax)];
+            fmt::print("probe pixel={},{} viewport={}x{} technique={} to={:.7f},{:.7f} eye={:.6f},{:.6f},{:.6f} "
+                       "gpu_uv={:.7f},{:.7f} cpu_uv={:.7f},{:.7f} gpu_steps={} cpu_steps={} exact={} "
+                       "error_texels={:.4f} signed_error_texels={:+.4f} tn_signed_error_texels={:+.4f} "
+                       "section_samples={} profile={}\n",
+                       pixel->x, pixel->y, size.x, size.y, techniqueName(p.current), p.To.x, p.To.y, p.eyeTS.x,
+                       p.eyeTS.y, p.eyeTS.z, p.gpuUv.x, p.gpuUv.y, cpu.result.uv.x, cpu.result.uv.y, p.gpuSteps,
+                       cpu.result.steps, x.exact ? "found" : "none", cpu.errorTexels.value_or(NAN),
+                       cpu.signedErrorTexels.value_or(NAN), tn.signedErrorTexels.value_or(NAN),
+                       x.answers[size_t(p.current)].samples.size(), x.profile.size());
+        }
+        std::fflush(stdout);
+    }
+    math.pixel = std::move(p);
+}
+
+// The heat map over the viewport: built on the CPU from a full readback of the float targets,
+// only when the frame or the heat map's settings changed; uploaded as an RGBA float texture.
+void Editor::updateHeatMap() {
+    ui::MathView& math = mPanels.math;
+    if (math.heatMap == ui::HeatMapView::Off) return;
+    if (!math.heatDirty && mHeatGeneration == mRenderGeneration) return;
+    const RenderTargets t = mRenderer.readback(true);
+    HeatMapOptions options;
+    options.alpha = math.heatAlpha;
+    HeatMapImage image;
+    if (math.heatMap == ui::HeatMapView::Steps) {
+        options.kind = HeatMapKind::Steps;
+        image = buildHeatMap(t.eyeSteps, nullptr, options);
+    } else {
+        options.kind = HeatMapKind::Error;
+        options.legendMax = math.errorLegendMax;
+        const TechniqueSettings s = mState.preset.technique.sanitized();
+        const ExactField exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane,
+                                            math.errorStride);
+        const ErrorField errors = errorField(t.uvTo, t.eyeSteps, exact, mHeightMap.width(), mHeightMap.height());
+        image = buildHeatMap(t.eyeSteps, &errors, options);
+    }
+    if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
+    glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
+                 image.rgba.pixels.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+    math.heatTexture = mHeatTexture;
+    image.rgba = Image();
+    math.heatLegend = std::move(image);
+    math.heatDirty = false;
+    mHeatGeneration = mRenderGeneration;
+    if (mOptions.logProbe)
+        fmt::print("heatmap {} {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
+                   options.kind == HeatMapKind::Error ? "error" : "steps", t.eyeSteps.width, t.eyeSteps.height,
+                   math.heatLegend.legendMin, math.heatLegend.legendMax, math.heatLegend.dataMax,
+                   math.heatLegend.pixels, math.heatLegend.undefined);
+}
+
+std::string settingKey(const TechniqueSettings& t) {
+    switch (t.kind) {
+    case TechniqueKind::Flat:
+    case TechniqueKind::Parallax:
+    case TechniqueKind::OffsetLimited: return "-";
+    case TechniqueKind::Steep:
+    case TechniqueKind::Pom: return fmt::format("steps={}..{}", t.minSteps, t.maxSteps);
+    case TechniqueKind::Relief:
+    case TechniqueKind::Secant: return fmt::format("steps={}..{} refine={}", t.minSteps, t.maxSteps, t.refineSteps);
+    case TechniqueKind::Cone: return fmt::format("cone_steps={}", t.coneSteps);
+    case TechniqueKind::Distance: return fmt::format("distance_steps={}", t.distanceSteps);
+    case TechniqueKind::Maxmip: return fmt::format("maxmip_steps={}", t.maxmipSteps);
+    }
+    return "?";
+}
+
+// The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique at
+// the document's settings: time (glFinish + steady clock, median of a few frames; timer queries lie
+// on llvmpipe) and every pixel's error against B, summarised and put on a Pareto frontier as
+// `plab bench` does (core/bench_stats.h).
+void Editor::runAccuracy() {
+    ui::MathView& math = mPanels.math;
+    math.accuracyRequested = false;
+    constexpr int kWarmup = 1, kFrames = 3;
+    Preset p = ui::viewPreset(mState);
+    p.renderSize = glm::clamp(p.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
+    p.effects = {};
+    ui::AccuracyReport report;
+    report.size = p.renderSize;
+    report.frames = kFrames;
+    try {
+        if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
+        mBench->setScene(p, mHeightMap, mAlbedo);
+        std::optional<ExactField> exact;
+        double flatMs = 0.0;
+        std::vector<FrontierCandidate> candidates;
+        for (int k = 0; k < kTechniqueCount; ++k) {
+            p.technique.kind = TechniqueKind(k);
+            mBench->setView(p);
+            for (int i = 0; i < kWarmup; ++i) mBench->render(true);
+            std::vector<double> ms;
+            for (int i = 0; i < kFrames; ++i) {
+                const Clock::time_point t0 = Clock::now();
+                mBench->render(true);
+                ms.push_back(msBetween(t0, Clock::now()));
+            }
+            const RenderTargets t = mBench->readback(true);
+            const TechniqueSettings s = p.technique.sanitized();
+            if (!exact) exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane, 1);
+            const ErrorField f = errorField(t.uvTo, t.eyeSteps, *exact, mHeightMap.width(), mHeightMap.height());
+            std::vector<double> errors, signedErrors;
+            for (size_t i = 0; i < f.error.size(); ++i)
+                if (std::isfinite(f.error[i])) {
+                    errors.push_back(f.error[i]);
+                    signedErrors.push_back(f.signedError[i]);
+                }
+            ui::AccuracyRow row;
+            row.kind = TechniqueKind(k);
+            row.setting = settingKey(s);
+            row.errors = summarizeErrors(std::move(errors), signedErrors, f.undefined);
+            row.medianMs = percentile(ms, 0.5);
+            if (k == 0) flatMs = row.medianMs;
+            row.timeRatio = flatMs > 0.0 ? row.medianMs / flatMs : 0.0;
+            candidates.push_back({techniqueName(row.kind), row.setting, row.errors.p99, row.timeRatio});
+            report.rows.push_back(std::move(row));
+        }
+        for (const FrontierCandidate& f : paretoFrontier(candidates))
+            for (ui::AccuracyRow& row : report.rows)
+                if (f.technique == techniqueName(row.kind)) row.onFrontier = true;
+    } catch (const std::exception& e) {
+        report.note = fmt::format("accuracy check failed: {}", e.what());
+    }
+    if (mOptions.logProbe) {
+        for (const ui::AccuracyRow& row : report.rows)
+            fmt::print("accuracy {} {} p50={:.4f} p99={:.4f} ms={:.3f} ratio={:.3f} frontier={}\n",
+                       techniqueName(row.kind), row.setting, row.errors.p50, row.errors.p99, row.medianMs,
+                       row.timeRatio, row.onFrontier ? 1 : 0);
+        std::fflush(stdout);
+    }
+    math.accuracy = std::move(report);
+}
+
 // [SECTION] editor: frame ------------------------------------------------------------------------
 void Editor::drawFrame(const std::string& capturePath) {
+    const Clock::time_point frameStart = Clock::now();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -282,12 +530,29 @@ void Editor::drawFrame(const std::string& capturePath) {
         changes.view = true;
     }
     applyChanges(changes);
-    ImGui::Render();
+    const TechniqueSettings technique = mState.preset.technique.sanitized();
+    const auto same = [](const TechniqueSettings& a, const TechniqueSettings& b) {
+        return a.kind == b.kind && a.heightScale == b.heightScale && a.referencePlane == b.referencePlane &&
+               a.minSteps == b.minSteps && a.maxSteps == b.maxSteps && a.refineSteps == b.refineSteps &&
+               a.coneSteps == b.coneSteps && a.distanceSteps == b.distanceSteps && a.maxmipSteps == b.maxmipSteps &&
+               a.distanceVolumeSize == b.distanceVolumeSize;
+    };
+    if (changes.maps || changes.scene || !same(technique, mStatsTechnique)) {
+        mPanels.math.frames.reset();  // a parameter changed: new stats
+        mStatsTechnique = technique;
+    }
 
+    // The scene is drawn before the math panels, which read its targets at the probed pixel.
     if (mSceneStale) {
         mRenderer.render();
         mSceneStale = false;
+        ++mRenderGeneration;
     }
+    updatePixelProbe();
+    updateHeatMap();
+    if (mPanels.math.accuracyRequested) runAccuracy();
+    ui::drawMathPanels(mState, mPanels);
+    ImGui::Render();
     const glm::ivec2 fb = framebufferSize();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb.x, fb.y);
@@ -306,6 +571,10 @@ void Editor::drawFrame(const std::string& capturePath) {
     else if (mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty())
         writeScreenshot(mOptions.screenshot);  // live runs: the first frame after each reload
     mWindow.swapBuffers();
+    if (mPanels.math.showStats) {
+        glFinish();  // the frame's GPU work counts (llvmpipe: no meaningful timer queries)
+        mPanels.math.frames.add(msBetween(frameStart, Clock::now()));
+    }
 
     if (mPendingLog) {
         glFinish();  // "drawn" = the frame with the new program has been executed
@@ -489,6 +758,13 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--log-reloads", opts->logReloads, "Print shader reload events (steady-clock ns) to stdout");
     sub->add_option("--save-as", opts->saveAs, "With --frames: save the preset to this file after the last frame");
     sub->add_flag("--spin", opts->spin, "Turn the camera 1 degree a frame (with --frames: frame timing)");
+    sub->add_option("--pin-pixel", opts->pinPixel, "X,Y: pin this viewport pixel for the math panels (0,0 = top left)");
+    sub->add_option("--show", opts->show,
+                    "Open math panels: eye, cross-section, stats, accuracy, shader-editor, heatmap-steps, "
+                    "heatmap-error, all-answers (comma-separated)");
+    sub->add_flag("--log-probe", opts->logProbe, "Print the probed pixel's GPU and CPU answers, heat-map and accuracy "
+                                                 "numbers to stdout when computed");
+    sub->add_flag("--run-accuracy", opts->runAccuracy, "Run the accuracy check once at start-up");
     sub->add_flag("--watch-polling", opts->watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

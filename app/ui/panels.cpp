@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include <glm/common.hpp>
 #include <imgui.h>
@@ -339,6 +340,10 @@ void menuBar(EditorState& state, PanelState& panels) {
         if (ImGui::MenuItem("Reload", "F5")) state.requests.reload = true;
         ImGui::EndMenu();
     }
+    if (ImGui::BeginMenu("View")) {
+        mathViewMenu(panels.math);
+        ImGui::EndMenu();
+    }
     ImGui::TextDisabled("%s", state.statusLine.c_str());
     ImGui::EndMainMenuBar();
 }
@@ -357,16 +362,29 @@ void shaderLog(const EditorState& state, ImVec2 pos, ImVec2 size) {
 }
 
 // [SECTION] layout, viewport mouse -----------------------------------------------------------------
-Changes viewportMouse(EditorState& state, int& dragButton, ImVec2 pos, ImVec2 size) {
+Changes viewportMouse(EditorState& state, PanelState& panels, ImVec2 pos, ImVec2 size) {
     ImGuiIO& io = ImGui::GetIO();
+    int& dragButton = panels.dragButton;
     Changes c;
     const bool hovered = !io.WantCaptureMouse && io.MousePos.x >= pos.x && io.MousePos.y >= pos.y &&
                          io.MousePos.x < pos.x + size.x && io.MousePos.y < pos.y + size.y;
+    const ImVec2 scale = io.DisplayFramebufferScale;
+    std::optional<glm::ivec2> pixel;
+    if (hovered)
+        pixel = glm::ivec2(int((io.MousePos.x - pos.x) * scale.x), int((io.MousePos.y - pos.y) * scale.y));
+    panels.math.hovered = pixel;
     for (int b = 0; b < 3 && dragButton < 0; ++b)
-        if (hovered && ImGui::IsMouseClicked(b)) dragButton = b;
-    if (dragButton >= 0 && !io.MouseDown[dragButton]) dragButton = -1;
-    const glm::ivec2 viewport(int(size.x), int(size.y));
+        if (hovered && ImGui::IsMouseClicked(b)) {
+            dragButton = b;
+            panels.dragDistance = 0.0f;
+        }
     const glm::vec2 delta(io.MouseDelta.x, io.MouseDelta.y);
+    if (dragButton >= 0) panels.dragDistance += std::abs(delta.x) + std::abs(delta.y);
+    if (dragButton >= 0 && !io.MouseDown[dragButton]) {
+        if (dragButton == 0 && panels.dragDistance < 3.0f && pixel) panels.math.pinned = pixel;  // a click pins
+        dragButton = -1;
+    }
+    const glm::ivec2 viewport(int(size.x), int(size.y));
     if (dragButton >= 0 && delta != glm::vec2(0.0f)) {
         if (dragButton == 0)
             orbitCamera(state.preset.camera, delta, viewport);
@@ -413,13 +431,19 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
     browserWindow(state, panels.browser);
     saveAsWindow(state, panels);
     quitDialog(state);
-    c |= viewportMouse(state, panels.dragButton, viewPos, viewSize);
+    c |= viewportMouse(state, panels, viewPos, viewSize);
+    panels.viewPosUi = {viewPos.x, viewPos.y};
+    panels.viewSizeUi = {viewSize.x, viewSize.y};
 
     const ImVec2 scale = io.DisplayFramebufferScale;
     state.viewportPos = glm::ivec2(int(std::lround(viewPos.x * scale.x)), int(std::lround(viewPos.y * scale.y)));
     state.viewportSize = glm::max(glm::ivec2(int(std::lround(viewSize.x * scale.x)), int(std::lround(viewSize.y * scale.y))),
                                   glm::ivec2(1));
     return c;
+}
+
+void drawMathPanels(EditorState& state, PanelState& panels) {
+    drawMathView(panels.math, state, panels.viewPosUi, panels.viewSizeUi);
 }
 
 Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys) {

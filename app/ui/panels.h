@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ui/editor_state.h"
+#include "ui/math_view.h"
 
 namespace plab::ui {
 
@@ -24,6 +25,9 @@ struct PanelState {
     float sidebarWidth = 340.0f;  // pixels
     float logHeight = 170.0f;     // pixels, when the log has messages
     int dragButton = -1;          // mouse button dragging in the viewport, -1 = none
+    float dragDistance = 0.0f;    // pixels moved since the button went down (a click pins a pixel)
+    MathView math;                // "Seeing the math" panels (ui/math_view.h)
+    glm::vec2 viewPosUi{0.0f}, viewSizeUi{1.0f};  // the viewport in ImGui coordinates
 };
 
 // Native key codes (the platform's, e.g. GLFW_KEY_F5) of the editor's shortcuts; the host fills
@@ -45,6 +49,10 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
 // mouse over the viewport (left drag: orbit, right or middle drag: pan, wheel: zoom). Sets
 // state.viewportPos/Size; returns what the edits require of the renderer.
 Changes drawEditor(EditorState& state, PanelState& panels);
+
+// The math panels and overlays: call after drawEditor (which sets the hovered or pinned pixel)
+// once the host has filled panels.math.pixel for it.
+void drawMathPanels(EditorState& state, PanelState& panels);
 
 // The controls alone (what drawEditor puts in the sidebar); exposed for reuse.
 Changes drawControls(EditorState& state);

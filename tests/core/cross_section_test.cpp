@@ -80,8 +80,10 @@ TEST_P(CrossSectionCases, MatchesTheProbe) {
             EXPECT_NEAR(a.samples[i].t, glm::dot(dTex, glm::normalize(glm::dvec2(-E.x * W, -E.y * H))), 1e-6);
             EXPECT_DOUBLE_EQ(a.samples[i].z, q.z);
         }
-        if (p.kind != TechniqueKind::Flat && p.kind != TechniqueKind::Parallax && p.kind != TechniqueKind::OffsetLimited)
+        if (p.kind != TechniqueKind::Flat && p.kind != TechniqueKind::Parallax &&
+            p.kind != TechniqueKind::OffsetLimited) {
             EXPECT_GE(a.samples.size(), 2u) << "a marching technique records its fetches";
+        }
         // Every answer here moves along E.xy, so it lies on the ray's line (float uv: ~1e-4 texel).
         EXPECT_LT(a.offRayTexels, 2e-3);
         EXPECT_NEAR(a.onRelief.z, s * (map.sample(a.uv.x, a.uv.y, Wrap::Repeat) - r), 1e-9);
@@ -98,7 +100,9 @@ TEST_P(CrossSectionCases, MatchesTheProbe) {
     EXPECT_LE(x.profile.front().t, std::min(x.rayEntry.t, x.rayExit.t) - 2.0 + 1e-9);
     EXPECT_GE(x.profile.back().t, std::max(x.rayEntry.t, x.rayExit.t) + 2.0 - 1e-9);
     for (size_t i = 0; i < x.profile.size(); ++i) {
-        if (i) EXPECT_GT(x.profile[i].t, x.profile[i - 1].t);
+        if (i > 0) {
+            EXPECT_GT(x.profile[i].t, x.profile[i - 1].t);
+        }
         const glm::dvec2 uv = glm::dvec2(c.To) + x.profile[i].t * x.travelUv;
         EXPECT_NEAR(x.profile[i].z, s * (map.sample(uv.x, uv.y, Wrap::Repeat) - r), 1e-12);
     }
@@ -108,7 +112,7 @@ TEST_P(CrossSectionCases, MatchesTheProbe) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, CrossSectionCases, ::testing::ValuesIn(kCases),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param) { return std::string(param.param.name); });
 
 // A constant map: B is where the ray reaches s (h - r); parallax is exact there (error 0).
 TEST(CrossSection, ConstantMapPutsBWhereTheRayMeetsThePlateau) {
