@@ -1,0 +1,143 @@
+// The "seeing the math" panels in the real editor under Xvfb: the probe's answer at a pinned pixel
+// equals the GPU's uv there (and `plab probe --pixel` agrees on the same pixel), and screenshots
+// show the eye-vector gizmo, the cross-section, the pin marker and the error heat map by their
+// characteristic colours, absent from a run without them.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include "io/image_io.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+const char* const kPin = "470,420";
+
+struct CommandResult {
+    int status = -1;
+    std::string out;
+};
+
+CommandResult runShell(const std::string& cmd) {
+    CommandResult r;
+    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string preset(const char* name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
+
+std::string editor(const std::string& args) {
+    return std::string(kXvfb) + PLAB_EXE + " edit " + preset("pom_grazing_noise.json") +
+           " --window 1280x720 --frames 5 --log-probe --log-reloads " + args;
+}
+
+double numberAfter(const std::string& text, const std::string& key, int index = 0) {
+    const std::regex re(key + "=([-+0-9.eE]+)(?:,([-+0-9.eE]+))?(?:,([-+0-9.eE]+))?");
+    std::smatch m;
+    if (!std::regex_search(text, m, re) || !m[index + 1].matched) return NAN;
+    return std::stod(m[index + 1]);
+}
+
+struct Rect {
+    int x = 0, y = 0, w = 0, h = 0;
+};
+// Pixels within `tol` (per channel, 0..1) of an sRGB 8-bit colour.
+int countColour(const plab::Image& im, Rect r, std::array<int, 3> rgb, float tol = 0.05f) {
+    int n = 0;
+    for (int y = std::max(r.y, 0); y < std::min(r.y + r.h, im.height); ++y)
+        for (int x = std::max(r.x, 0); x < std::min(r.x + r.w, im.width); ++x) {
+            bool near = true;
+            for (int c = 0; c < 3; ++c) near &= std::abs(im.at(x, y, c) - float(rgb[size_t(c)]) / 255.0f) <= tol;
+            n += near ? 1 : 0;
+        }
+    return n;
+}
+
+TEST(MathView, ProbeAtAPinnedPixelEqualsTheGpuAndPlabProbe) {
+    const fs::path dir = scratch("math_probe");
+    const std::string saved = (dir / "saved.json").string();
+    const CommandResult r = runShell(editor(std::string("--pin-pixel ") + kPin + " --show eye,cross-section --save-as " + saved));
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::smatch line;
+    ASSERT_TRUE(std::regex_search(r.out, line, std::regex("probe pixel=470,420 viewport=(\\d+)x(\\d+) technique=pom [^\\n]*")))
+        << r.out;
+    const std::string probe = line.str();
+    // The CPU twin at the GPU's To and E gives the GPU's uv and step count.
+    EXPECT_NEAR(numberAfter(probe, "gpu_uv", 0), numberAfter(probe, "cpu_uv", 0), 1e-5) << probe;
+    EXPECT_NEAR(numberAfter(probe, "gpu_uv", 1), numberAfter(probe, "cpu_uv", 1), 1e-5) << probe;
+    EXPECT_EQ(numberAfter(probe, "gpu_steps"), numberAfter(probe, "cpu_steps")) << probe;
+    EXPECT_GT(numberAfter(probe, "section_samples"), 2) << "the cross-section holds pom's fetches";
+    // Grazing: plain parallax overshoots B there (Figure 7), by more than a texel.
+    EXPECT_GT(numberAfter(probe, "tn_signed_error_texels"), 1.0) << probe;
+    // The same pixel of `plab render` at the viewport's size: the same fragment, the same answer.
+    const std::string size = std::string(line[1]) + "x" + std::string(line[2]);
+    const CommandResult cli = runShell(std::string(PLAB_EXE) + " probe " + saved + " --pixel " + kPin + " --size " +
+                                       size + " --technique pom");
+    ASSERT_EQ(cli.status, 0) << cli.out;
+    const std::regex gpuUv(R"re("gpu"[^}]*"uv":\s*\[\s*([-0-9.eE]+),\s*([-0-9.eE]+)\s*\])re");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(cli.out, m, gpuUv)) << cli.out;
+    EXPECT_NEAR(std::stod(m[1]), numberAfter(probe, "gpu_uv", 0), 1e-5) << cli.out;
+    EXPECT_NEAR(std::stod(m[2]), numberAfter(probe, "gpu_uv", 1), 1e-5) << cli.out;
+}
+
+TEST(MathView, ScreenshotsShowTheGizmoTheSectionThePinAndTheHeatMap) {
+    const fs::path dir = scratch("math_panels");
+    const std::string plain = (dir / "plain.png").string(), shown = (dir / "shown.png").string(),
+                      heat = (dir / "heat.png").string();
+    ASSERT_EQ(runShell(editor("--screenshot " + plain)).status, 0);
+    const CommandResult r = runShell(editor(std::string("--pin-pixel ") + kPin + " --show eye,cross-section --screenshot " + shown));
+    ASSERT_EQ(r.status, 0) << r.out;
+    const CommandResult h = runShell(editor("--show heatmap-error --screenshot " + heat));
+    ASSERT_EQ(h.status, 0) << h.out;
+    const plab::Image a = plab::readImage(plain), b = plab::readImage(shown), c = plab::readImage(heat);
+    std::smatch vpm;
+    ASSERT_TRUE(std::regex_search(r.out, vpm, std::regex(R"(viewport (\d+),(\d+) (\d+)x(\d+))"))) << r.out;
+    const Rect vp{std::stoi(vpm[1]), std::stoi(vpm[2]), std::stoi(vpm[3]), std::stoi(vpm[4])};
+    // Eye window (top right of the viewport): E's yellow arrow and T's red one.
+    const Rect eye{vp.x + vp.w - 540, vp.y, 540, 270};
+    EXPECT_GT(countColour(b, eye, {255, 230, 60}), 40) << "E arrow";
+    EXPECT_GT(countColour(b, eye, {235, 80, 80}), 20) << "T arrow";
+    EXPECT_LT(countColour(a, eye, {255, 230, 60}), 5);
+    // Cross-section (bottom of the viewport): the ray (yellow), B (green), pom's samples (magenta), relief.
+    const Rect section{vp.x, vp.y + vp.h - 330, vp.w, 330};
+    EXPECT_GT(countColour(b, section, {255, 230, 60}), 200) << "eye ray";
+    EXPECT_GT(countColour(b, section, {60, 230, 120}), 20) << "B";
+    EXPECT_GT(countColour(b, section, {240, 80, 240}), 40) << "samples";
+    EXPECT_GT(countColour(b, section, {120, 105, 90}, 0.02f), 5000) << "relief profile";
+    EXPECT_LT(countColour(a, section, {60, 230, 120}), 5);
+    // The pin marker around the pinned pixel.
+    const Rect pin{vp.x + 470 - 16, vp.y + 420 - 16, 33, 33};
+    EXPECT_GT(countColour(b, pin, {255, 60, 220}, 0.08f), 30) << "pin marker";
+    EXPECT_LT(countColour(a, pin, {255, 60, 220}, 0.08f), 3);
+    // Error heat map: the viewport's surface takes the ramp's colours (the plain run has none of its
+    // dark-blue low end), and the legend sits at the viewport's bottom left.
+    const Rect view{vp.x, vp.y, vp.w, vp.h};
+    EXPECT_GT(countColour(c, view, {48, 18, 59}, 0.08f), 2000) << "error ~ 0: the ramp's first colour";
+    EXPECT_LT(countColour(a, view, {48, 18, 59}, 0.08f), 200);
+    const Rect legend{vp.x, vp.y + vp.h - 60, 240, 60};
+    EXPECT_GT(countColour(c, legend, {217, 26, 13}, 0.1f), 20) << "legend's hot end";
+    EXPECT_NE(h.out.find("heatmap error"), std::string::npos) << h.out;
+}
+
+}  // namespace
