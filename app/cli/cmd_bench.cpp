@@ -26,19 +26,27 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 // [SECTION] sweep definition ---------------------------------------------------------------------
+// One point of a technique's cost sweep: the parameters it sets (0 / -1: left at the preset's).
 struct Setting {
     TechniqueKind kind;
-    int maxSteps = 0;  // 0: not swept
+    int maxSteps = 0;
     int refineSteps = -1;
+    int coneSteps = 0;
+    int distanceSteps = 0;
+    int maxmipSteps = 0;
+
+    // POM's view-dependent layer count runs from min_steps head-on to max_steps at grazing views.
+    int minSteps() const { return std::max(4, maxSteps / 4); }
     Json json() const {
         Json j = Json::object();
         if (maxSteps > 0) j["max_steps"] = maxSteps;
         if (kind == TechniqueKind::Pom && maxSteps > 0) j["min_steps"] = minSteps();
+        if (coneSteps > 0) j["cone_steps"] = coneSteps;
+        if (distanceSteps > 0) j["distance_steps"] = distanceSteps;
+        if (maxmipSteps > 0) j["maxmip_steps"] = maxmipSteps;
         if (refineSteps >= 0) j["refine_steps"] = refineSteps;
         return j;
     }
-    // POM's view-dependent layer count runs from min_steps head-on to max_steps at grazing views.
-    int minSteps() const { return std::max(4, maxSteps / 4); }
     std::string key() const {
         const Json j = json();
         std::string k;
@@ -51,22 +59,26 @@ struct Setting {
         if (maxSteps > 0) s.maxSteps = maxSteps;
         if (kind == TechniqueKind::Pom && maxSteps > 0) s.minSteps = minSteps();
         if (refineSteps >= 0) s.refineSteps = refineSteps;
+        if (coneSteps > 0) s.coneSteps = coneSteps;
+        if (distanceSteps > 0) s.distanceSteps = distanceSteps;
+        if (maxmipSteps > 0) s.maxmipSteps = maxmipSteps;
         return s;
     }
 };
 
 std::vector<Setting> sweep(bool quick) {
     using K = TechniqueKind;
+    auto pick = [quick](std::vector<int> full, std::vector<int> small) { return quick ? small : full; };
     std::vector<Setting> s{{K::Flat}, {K::Parallax}, {K::OffsetLimited}};
-    const std::vector<int> linear = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128, 256};
-    for (int n : linear) s.push_back({K::Steep, n});
-    for (int n : linear)
-        if (n >= 8) s.push_back({K::Pom, n});
-    const std::vector<int> coarse = quick ? std::vector<int>{8} : std::vector<int>{4, 8, 16, 32, 64};
-    for (int n : coarse)
-        for (int r : quick ? std::vector<int>{4} : std::vector<int>{3, 6}) s.push_back({K::Relief, n, r});
-    for (int n : coarse)
-        for (int r : quick ? std::vector<int>{2} : std::vector<int>{2, 4}) s.push_back({K::Secant, n, r});
+    for (int n : pick({4, 8, 16, 32, 64, 128, 256}, {8, 32})) s.push_back({K::Steep, n});
+    for (int n : pick({8, 16, 32, 64, 128, 256}, {8, 32})) s.push_back({K::Pom, n});
+    for (int n : pick({4, 8, 16, 32, 64}, {8}))
+        for (int r : pick({3, 6}, {4})) s.push_back({K::Relief, n, r});
+    for (int n : pick({4, 8, 16, 32, 64}, {8}))
+        for (int r : pick({2, 4}, {2})) s.push_back({K::Secant, n, r});
+    for (int n : pick({8, 16, 32, 64, 128}, {16})) s.push_back({K::Cone, 0, 6, n});
+    for (int n : pick({8, 16, 32, 64, 128}, {16})) s.push_back({K::Distance, 0, 6, 0, n});
+    for (int n : pick({64, 256, 1024}, {1024})) s.push_back({K::Maxmip, 0, -1, 0, 0, n});
     return s;
 }
 
@@ -122,6 +134,7 @@ struct Run {
     float elevationDeg;
     Timing timing;
     double msPerMpix = 0, timeRatio = 0;
+    double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
     Json samples = Json::array();
 };
@@ -203,6 +216,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"undershoot_fraction", r.errors.undershootFraction},
                           {"pixels", r.errors.pixels},
                           {"undefined_pixels", r.errors.undefinedPixels},
+                          {"cap_fraction", r.capFraction},
                           {"samples", r.samples}});
         j["runs"] = jr;
         Json jf = Json::array();
@@ -322,17 +336,19 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo);
                 else gl.renderer.setView(view);
                 first = false;
-                Run run{name, s, el, {}, 0, 0, {}, Json::array()};
+                Run run{name, s, el, {}, 0, 0, 0, {}, Json::array()};
                 run.timing = timeFrames(gl.renderer, warmup, frames);
                 const RenderTargets t = gl.renderer.readback(true);
                 const size_t npx = size_t(size.x) * size.y;
                 if (exact.empty()) exact.resize(npx);
                 std::vector<double> errors, signedErrors;
-                long long undefinedPixels = 0, covered = 0;
+                long long undefinedPixels = 0, covered = 0, capped = 0;
+                const int cap = stepCap(view.technique);
                 for (int y = 0; y < size.y; ++y)
                     for (int x = 0; x < size.x; ++x) {
                         if (std::isnan(t.uvTo.at(x, y, 0))) continue;
                         ++covered;
+                        capped += cap > 0 && int(t.eyeSteps.at(x, y, 3)) >= cap;
                         const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
                         const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
                         PixelExact& pe = exact[size_t(y) * size.x + x];
@@ -356,6 +372,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                                                    {"uv", {uv.x, uv.y}}, {"error_texels", e}});
                     }
                 run.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
+                run.capFraction = covered ? double(capped) / double(covered) : 0.0;
                 run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
                 if (s.kind == TechniqueKind::Flat) flatMs = run.timing.medianMs;
                 run.timeRatio = flatMs > 0 ? run.timing.medianMs / flatMs : 0.0;
