@@ -20,7 +20,7 @@ function(plab_test_tier tier)
 endfunction()
 
 plab_test_tier(core plab_core)
-plab_test_tier(io plab_io plab_core)
+plab_test_tier(io plab_io plab_core plab::oiio)
 plab_test_tier(gl plab_gl plab_platform plab_io plab_core)
 plab_test_tier(cli plab_io plab_core)
 if(TARGET plab_cli_tests)
