@@ -11,6 +11,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "run_command.h"
 #include <nlohmann/json.hpp>
 
 #include "core/image.h"
@@ -19,22 +21,9 @@
 namespace {
 namespace fs = std::filesystem;
 
-struct Output {
-    int status = -1;
-    std::string out;
-};
+using Output = plab::test::CommandOutput;
 
-Output plab(const std::string& args) {
-    Output r;
-    FILE* pipe = popen((std::string(PLAB_EXE) + " " + args + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Output plab(const std::string& args) { return plab::test::runPlab(args); }
 
 fs::path outDir() {
     const fs::path d = fs::path(PLAB_TEST_OUTPUT_DIR) / "bench";

@@ -9,26 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include "run_command.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct CommandResult {
-    int status = -1;
-    std::string out;  // stdout and stderr
-};
+using plab::test::CommandOutput;
 
-CommandResult run(const std::string& args) {
-    const std::string cmd = std::string(PLAB_EXE) + " " + args + " 2>&1";
-    CommandResult r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+CommandOutput run(const std::string& args) { return plab::test::runPlab(args); }
 
 fs::path scratch(const std::string& name) {
     const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "cli" / name;
@@ -40,7 +28,7 @@ fs::path scratch(const std::string& name) {
 std::string presetsDir() { return std::string(PLAB_SOURCE_DIR) + "/presets"; }
 
 TEST(Cli, EveryPresetReplaysAgainstItsReference) {
-    const CommandResult r = run("replay --out " + scratch("replay-all").string());
+    const CommandOutput r = run("replay --out " + scratch("replay-all").string());
     std::printf("%s", r.out.c_str());
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(r.out.find("FAIL"), std::string::npos);
@@ -61,7 +49,7 @@ TEST(Cli, PerturbedPresetFailsReplayAndLeavesDiffImages) {
     text.replace(text.find(ref), ref.size(), "\"reference\": \"" + presetsDir() + "/default.png\"");
     std::ofstream(dir / "perturbed.json") << text;
 
-    const CommandResult r = run("replay " + (dir / "perturbed.json").string() + " --out " + (dir / "out").string());
+    const CommandOutput r = run("replay " + (dir / "perturbed.json").string() + " --out " + (dir / "out").string());
     std::printf("%s", r.out.c_str());
     EXPECT_EQ(r.status, 1) << r.out;
     EXPECT_NE(r.out.find("FAIL"), std::string::npos);
@@ -72,7 +60,7 @@ TEST(Cli, PerturbedPresetFailsReplayAndLeavesDiffImages) {
 
 TEST(Cli, RenderWritesThePng) {
     const fs::path out = scratch("render") / "default.png";
-    const CommandResult r = run("render " + presetsDir() + "/default.json -o " + out.string() + " --size 64x48");
+    const CommandOutput r = run("render " + presetsDir() + "/default.json -o " + out.string() + " --size 64x48");
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_TRUE(fs::exists(out));
     EXPECT_NE(r.out.find(out.string()), std::string::npos) << "prints where the picture went";
@@ -87,7 +75,7 @@ struct BadInput {
 class CliBadInput : public testing::TestWithParam<BadInput> {};
 
 TEST_P(CliBadInput, ExitsTwoWithOneLine) {
-    const CommandResult r = run(GetParam().args);
+    const CommandOutput r = run(GetParam().args);
     EXPECT_EQ(r.status, 2) << r.out;
     EXPECT_NE(r.out.find(GetParam().expected), std::string::npos) << r.out;
     std::string trimmed = r.out;
@@ -110,25 +98,19 @@ INSTANTIATE_TEST_SUITE_P(
     [](const testing::TestParamInfo<BadInput>& i) { return std::string(i.param.name); });
 
 TEST(Cli, HelpListsTheCommands) {
-    const CommandResult r = run("--help");
+    const CommandOutput r = run("--help");
     EXPECT_EQ(r.status, 0);
     for (const char* cmd : {"render", "replay", "edit"}) EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
-    const CommandResult sub = run("render --help");
+    const CommandOutput sub = run("render --help");
     EXPECT_EQ(sub.status, 0);
     EXPECT_NE(sub.out.find("--size"), std::string::npos);
 }
 
 TEST(Cli, EditWithoutDisplaySaysSoAndFails) {
-    const std::string cmd = "env -u DISPLAY " + std::string(PLAB_EXE) + " " + presetsDir() + "/default.json 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::array<char, 1024> buf{};
-    std::string out;
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    EXPECT_NE(WEXITSTATUS(status), 0);
-    EXPECT_NE(out.find("no display"), std::string::npos) << out;
+    const CommandOutput r =
+        plab::test::runCommand("env -u DISPLAY " + std::string(PLAB_EXE) + " " + presetsDir() + "/default.json");
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.out.find("no display"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -5,26 +5,15 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "run_command.h"
 #include <nlohmann/json.hpp>
 
 namespace {
 
-struct Output {
-    int status = -1;
-    std::string out;
-};
+using Output = plab::test::CommandOutput;
 
-Output plab(const std::string& args) {
-    Output r;
-    FILE* pipe = popen((std::string(PLAB_EXE) + " " + args + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Output plab(const std::string& args) { return plab::test::runPlab(args); }
 
 std::string preset(const char* name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name + ".json"; }
 

@@ -1,0 +1,33 @@
+// Runs a command line through the shell and captures its exit status and output (stdout and
+// stderr together): how the cli and gui tiers drive the plab binary.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace plab::test {
+
+struct CommandOutput {
+    int status = -1;  // exit status; -1 when it did not exit normally
+    std::string out;
+};
+
+inline CommandOutput runCommand(const std::string& commandLine) {
+    CommandOutput r;
+    FILE* pipe = popen((commandLine + " 2>&1").c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+// `plab ARGS`.
+inline CommandOutput runPlab(const std::string& args) { return runCommand(std::string(PLAB_EXE) + " " + args); }
+
+}  // namespace plab::test
