@@ -65,6 +65,9 @@ struct EditOptions {
     std::string show;      // math panels open from the start (ui::applyShowList)
     bool logProbe = false;  // print the probed pixel's GPU and CPU answers when computed
     bool runAccuracy = false;  // run the accuracy check once at start-up
+    std::string editShader;    // open the shader editor on this file (one of the variant's)
+    std::string appendShaderLine;  // scripted: append this line to the shader editor's buffer
+    bool saveShader = false;       // scripted: then save it through the panel's save path
 };
 
 std::string defaultPresetPath() {
@@ -129,6 +132,8 @@ private:
     void runAccuracy();
     void sceneChanged();
     void log(const std::string& line) const;
+    void logShaderEditorEvents();
+    void runShaderScript();
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
         return {s.width, s.height};
@@ -186,6 +191,43 @@ Editor::Editor(const EditOptions& options, const GlobalOptions& global, LoadedSc
         throw UsageError(fmt::format("--show {}: unknown panel (known: eye, cross-section, stats, accuracy, "
                                      "shader-editor, heatmap-steps, heatmap-error, all-answers)", unknown.front()));
     mPanels.math.accuracyRequested = options.runAccuracy;
+
+    ui::ShaderEditor& shader = mPanels.shaderEditor;
+    shader.files = mWatchedFiles;
+    shader.shaderDir = mRenderer.shaderDir();
+    shader.saveKey = GLFW_KEY_S;
+    if (!options.editShader.empty()) {
+        const std::string file = ui::matchShaderFile(options.editShader, mWatchedFiles, shader.shaderDir);
+        if (file.empty()) {
+            std::string known;
+            for (const auto& f : mWatchedFiles) known += (known.empty() ? "" : ", ") + ui::shaderLabel(f, shader.shaderDir);
+            throw UsageError(fmt::format("--edit-shader {}: not a file of the current shader variant ({})",
+                                         options.editShader, known));
+        }
+        if (!shader.openFile(file)) throw UsageError(fmt::format("--edit-shader {}: cannot read it", file));
+        mPanels.math.showShaderEditor = true;
+    } else if (!options.appendShaderLine.empty() || options.saveShader) {
+        throw UsageError("--append-shader-line and --save-shader need --edit-shader FILE");
+    }
+}
+
+void Editor::logShaderEditorEvents() {
+    for (const std::string& e : mPanels.shaderEditor.takeEvents()) {
+        log("shader editor: " + e);
+        mState.statusLine = "shader editor: " + e;
+    }
+}
+
+// Scripted edit (tests): append a line to the buffer and save it through the panel's save path.
+void Editor::runShaderScript() {
+    ui::ShaderEditor& shader = mPanels.shaderEditor;
+    if (!mOptions.appendShaderLine.empty()) {
+        const int line = shader.doc.appendLine(mOptions.appendShaderLine);
+        log(fmt::format("shader editor: appended line {} to {} ({})", line,
+                        ui::shaderLabel(shader.doc.path(), shader.shaderDir), shader.doc.dirty() ? "unsaved" : "saved"));
+    }
+    if (mOptions.saveShader) shader.save();
+    logShaderEditorEvents();
 }
 
 void Editor::log(const std::string& line) const {
@@ -281,6 +323,7 @@ void Editor::noteBuildFailure(const std::exception& e) {
     mState.shaders.ok = false;
     mState.shaders.messages = ui::parseFormattedLog(e.what());
     ++mState.shaders.failures;
+    mPanels.shaderEditor.setMessages(mState.shaders.messages);
 }
 
 // Rebuilds the current variant; the renderer keeps the last good program on failure.
@@ -299,6 +342,7 @@ void Editor::reloadShaders(const std::vector<FileChange>& changes) {
     mState.shaders.ok = reload.ok;
     mState.shaders.messages = toLog(reload.messages);
     reload.ok ? ++mState.shaders.reloads : ++mState.shaders.failures;
+    mPanels.shaderEditor.setMessages(mState.shaders.messages);
     for (const auto& m : mState.shaders.messages)
         if (m.severity == "error") pending.errors.push_back(m);
     mPendingLog = pending;
@@ -307,6 +351,7 @@ void Editor::reloadShaders(const std::vector<FileChange>& changes) {
     if (mRenderer.shaderFiles() != mWatchedFiles) {  // an #include was added or removed
         mWatchedFiles = mRenderer.shaderFiles();
         mWatcher->setFiles(mWatchedFiles);
+        mPanels.shaderEditor.files = mWatchedFiles;
     }
 }
 
@@ -552,6 +597,7 @@ void Editor::drawFrame(const std::string& capturePath) {
     updateHeatMap();
     if (mPanels.math.accuracyRequested) runAccuracy();
     ui::drawMathPanels(mState, mPanels);
+    logShaderEditorEvents();
     ImGui::Render();
     const glm::ivec2 fb = framebufferSize();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -631,7 +677,7 @@ void Editor::handleRequests(bool& quit) {
     }
     if (r.quitNow) quit = true;
     if (r.quit) {
-        if (mState.dirty && !scripted)
+        if ((mState.dirty || mPanels.shaderEditor.doc.dirty()) && !scripted)
             mState.showQuitDialog = true;
         else
             quit = true;
@@ -664,6 +710,9 @@ int Editor::run() {
             framesToDraw = kFramesAfterEvent;
         }
         if (auto changes = mWatcher->takeChanges(); !changes.empty()) {
+            // The editor's buffer first: it follows the disk, or keeps unsaved edits and asks.
+            for (const FileChange& c : changes)
+                if (c.path == mPanels.shaderEditor.doc.path()) mPanels.shaderEditor.onDiskChanged();
             reloadShaders(changes);
             framesToDraw = std::max(framesToDraw, 1);
         }
@@ -696,6 +745,8 @@ int Editor::run() {
                 ready = true;
                 log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
                                 mWatcher->polling() ? "polling" : "inotify"));
+                runShaderScript();
+                framesToDraw = std::max(framesToDraw, 1);
             }
         }
         if (mOptions.idleTestSeconds > 0.0) {
@@ -765,6 +816,11 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--log-probe", opts->logProbe, "Print the probed pixel's GPU and CPU answers, heat-map and accuracy "
                                                  "numbers to stdout when computed");
     sub->add_flag("--run-accuracy", opts->runAccuracy, "Run the accuracy check once at start-up");
+    sub->add_option("--edit-shader", opts->editShader,
+                    "Open the shader editor on FILE (one of the variant's shaders; relative to the shader directory)");
+    sub->add_option("--append-shader-line", opts->appendShaderLine,
+                    "Scripted: append TEXT as a line to the shader editor's buffer once the editor is ready");
+    sub->add_flag("--save-shader", opts->saveShader, "Scripted: then save the buffer through the editor's save path");
     sub->add_flag("--watch-polling", opts->watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

@@ -293,15 +293,24 @@ void saveAsWindow(EditorState& state, PanelState& panels) {
     ImGui::End();
 }
 
-void quitDialog(EditorState& state) {
+// Asks about unsaved preset and shader edits together; "Save and quit" saves both and stays when
+// either save fails.
+void quitDialog(EditorState& state, ShaderEditor& shader) {
     if (state.showQuitDialog) {
         ImGui::OpenPopup("Unsaved changes");
         state.showQuitDialog = false;
     }
     if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-    ImGui::Text("%s has unsaved changes.", state.presetPath.empty() ? "The preset" : state.presetPath.c_str());
+    if (state.dirty)
+        ImGui::Text("%s has unsaved changes.", state.presetPath.empty() ? "The preset" : state.presetPath.c_str());
+    if (shader.doc.dirty())
+        ImGui::Text("The shader %s has unsaved edits.", shaderLabel(shader.doc.path(), shader.shaderDir).c_str());
     if (ImGui::Button("Save and quit")) {
-        state.requests.save = state.requests.quitNow = true;
+        const bool shaderSaved = !shader.doc.dirty() || shader.save();
+        if (shaderSaved) {
+            state.requests.save = state.dirty;
+            state.requests.quitNow = true;
+        }
         ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
@@ -430,7 +439,7 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
     }
     browserWindow(state, panels.browser);
     saveAsWindow(state, panels);
-    quitDialog(state);
+    quitDialog(state, panels.shaderEditor);
     c |= viewportMouse(state, panels, viewPos, viewSize);
     panels.viewPosUi = {viewPos.x, viewPos.y};
     panels.viewSizeUi = {viewSize.x, viewSize.y};
@@ -444,6 +453,8 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
 
 void drawMathPanels(EditorState& state, PanelState& panels) {
     drawMathView(panels.math, state, panels.viewPosUi, panels.viewSizeUi);
+    drawShaderEditor(panels.shaderEditor, panels.math.showShaderEditor, panels.viewPosUi.x, panels.viewPosUi.y,
+                     panels.viewSizeUi.x, panels.viewSizeUi.y);
 }
 
 Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys) {
@@ -453,7 +464,7 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
     Changes c;
     if (pressed(keys.reload) || ctrl(keys.reloadAlt)) state.requests.reload = true;
     if (pressed(keys.screenshot)) state.requests.screenshot = true;
-    if (ctrl(keys.save)) state.requests.save = true;
+    if (ctrl(keys.save) && !panels.shaderEditor.focused) state.requests.save = true;  // else the shader's
     if (ctrl(keys.quit)) state.requests.quit = true;
     if (ctrl(keys.open)) {
         panels.browser.open = true;

@@ -8,6 +8,7 @@
 
 #include "ui/editor_state.h"
 #include "ui/math_view.h"
+#include "ui/shader_editor.h"
 
 namespace plab::ui {
 
@@ -27,6 +28,7 @@ struct PanelState {
     int dragButton = -1;          // mouse button dragging in the viewport, -1 = none
     float dragDistance = 0.0f;    // pixels moved since the button went down (a click pins a pixel)
     MathView math;                // "Seeing the math" panels (ui/math_view.h)
+    ShaderEditor shaderEditor;    // in-app shader editing (ui/shader_editor.h), shown by math.showShaderEditor
     glm::vec2 viewPosUi{0.0f}, viewSizeUi{1.0f};  // the viewport in ImGui coordinates
 };
 
@@ -50,8 +52,8 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
 // state.viewportPos/Size; returns what the edits require of the renderer.
 Changes drawEditor(EditorState& state, PanelState& panels);
 
-// The math panels and overlays: call after drawEditor (which sets the hovered or pinned pixel)
-// once the host has filled panels.math.pixel for it.
+// The math panels and overlays and the shader editor: call after drawEditor (which sets the
+// hovered or pinned pixel) once the host has filled panels.math.pixel for it.
 void drawMathPanels(EditorState& state, PanelState& panels);
 
 // The controls alone (what drawEditor puts in the sidebar); exposed for reuse.

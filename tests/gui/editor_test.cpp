@@ -1,6 +1,7 @@
 // The real editor under Xvfb (`xvfb-run`, a real X display): scripted frames and screenshots
 // (scene in the viewport as `plab render` draws it, panels beside it), no redraws while idle, and
-// hot reload (write-and-rename, in place, broken, fixed, a burst of 100 saves) seen in the pixels.
+// hot reload (write-and-rename, in place, broken, fixed, a burst of 100 saves) seen in the pixels;
+// the in-app shader editor's save path, its error marker (in the pixels) and its unsaved buffer.
 // Without xvfb-run these tests fail: scripts/deps.sh installs xvfb and xauth.
 #include <array>
 #include <chrono>
@@ -166,11 +167,11 @@ TEST(Editor, DrawsNothingWhileIdle) {
 // A running editor whose stdout (the --log-reloads lines) is read line by line.
 class LiveEditor {
 public:
-    LiveEditor(const fs::path& shaders, const fs::path& shot) {
+    LiveEditor(const fs::path& shaders, const fs::path& shot, const std::string& extraArgs = "") {
         // `timeout` bounds a hung editor: reads then hit end of file and the test fails.
         const std::string cmd = "timeout 300 " + std::string(kXvfb) + PLAB_EXE + " --shaders " + shaders.string() +
                                 " edit " + preset("default.json") + " --log-reloads --screenshot " +
-                                shot.string() + " 2>&1";
+                                shot.string() + " " + extraArgs + " 2>&1";
         mPipe = popen(cmd.c_str(), "r");
     }
     ~LiveEditor() { close(); }
@@ -287,6 +288,102 @@ TEST(Editor, HotReloadsKeepsTheLastGoodProgramAndReportsTheErrorLine) {
     while (!last && editor.waitFor("reload ok") != "")
         last = near(centreColour(shot, editor.log()), 1.0f, 0.5f, 0.0f);
     EXPECT_TRUE(last) << editor.log();
+    EXPECT_EQ(editor.close(), 0) << editor.log();
+}
+
+// The in-app shader editor: a line appended and saved through the panel is the file's new text
+// and hot-reloads; a clean buffer then follows a change on disk; a broken line is reported at
+// its file:line and marked on that line in the panel (a red marker in the screenshot).
+int linesBefore(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')); }
+
+std::optional<Rect> markerOf(const std::string& log, const std::string& fileLine) {
+    const std::regex re("shader editor: marker " + fileLine + R"( at (\d+),(\d+) (\d+)x(\d+))");
+    std::smatch m;
+    if (!std::regex_search(log, m, re)) return std::nullopt;
+    return Rect{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4])};
+}
+
+double redFraction(const plab::Image& im, Rect r) {
+    int red = 0, all = 0;
+    for (int y = r.y; y < r.y + r.h; ++y)
+        for (int x = r.x; x < r.x + r.w; ++x, ++all)
+            if (im.at(x, y, 0) > 0.75f && im.at(x, y, 1) < 0.35f && im.at(x, y, 2) < 0.35f) ++red;
+    return all ? double(red) / all : 0.0;
+}
+
+TEST(ShaderEditorPanel, SavesThroughTheReloadPathFollowsTheDiskAndMarksTheErrorLine) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("shader_editor");
+    const fs::path shaders = dir / "shaders", shot = dir / "shot.png";
+    fs::copy(fs::path(PLAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    const fs::path frag = shaders / "parallax.frag";
+    const std::string original = readText(frag);
+    ASSERT_FALSE(original.empty());
+    ASSERT_EQ(original.back(), '\n') << "the expected text below assumes a final newline";
+
+    {  // A good edit, saved: the file holds it, the reload succeeds; then the disk changes.
+        LiveEditor editor(shaders, shot, "--edit-shader parallax.frag --append-shader-line '// edited in plab' --save-shader");
+        ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+        ASSERT_NE(editor.waitFor("shader editor: saved parallax.frag"), "") << editor.log();
+        EXPECT_EQ(readText(frag), original + "// edited in plab\n");
+        const std::string reload = editor.waitFor("reload ");
+        EXPECT_NE(reload.find("reload ok"), std::string::npos) << editor.log();
+        EXPECT_FALSE(markerOf(editor.log(), R"(parallax\.frag:\d+)").has_value()) << editor.log();
+
+        const std::string theirs = original + "// changed elsewhere\n// twice\n";
+        writeAndRename(frag, theirs);
+        const std::string seen = editor.waitFor("shader editor: parallax.frag changed on disk");
+        EXPECT_NE(seen.find("buffer follows the disk (" + std::to_string(linesBefore(theirs) + 1) + " lines)"),
+                  std::string::npos) << editor.log();
+        EXPECT_NE(editor.waitFor("reload ok"), "") << editor.log();
+        EXPECT_EQ(editor.close(), 0) << editor.log();
+        writeText(frag, original);
+    }
+    {  // A broken edit, saved: the error names its line and the panel marks that line.
+        const int line = linesBefore(original) + 1;
+        LiveEditor editor(shaders, shot, "--edit-shader parallax.frag --append-shader-line 'this is not glsl;' --save-shader");
+        ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+        ASSERT_NE(editor.waitFor("reload failed"), "") << editor.log();
+        const std::string error = editor.waitFor("reload error");
+        EXPECT_NE(error.find("parallax.frag:" + std::to_string(line) + ": error"), std::string::npos)
+            << error << editor.log();
+        // The marker line is logged in the frame the screenshot was taken of (before "reload failed").
+        const auto marker = markerOf(editor.log(), "parallax\\.frag:" + std::to_string(line));
+        ASSERT_TRUE(marker) << editor.log();
+        ASSERT_GT(marker->w, 4);
+        ASSERT_GT(marker->h, 4);
+        const plab::Image im = plab::readImage(shot.string());
+        ASSERT_LE(marker->x + marker->w, im.width);
+        ASSERT_LE(marker->y + marker->h, im.height);
+        EXPECT_GT(redFraction(im, *marker), 0.8) << editor.log();
+        // One line up there is no marker: the red belongs to the named line only.
+        const Rect above{marker->x, marker->y - marker->h - 2, marker->w, marker->h};
+        if (above.y >= 0) EXPECT_LT(redFraction(im, above), 0.1);
+        EXPECT_EQ(editor.close(), 0) << editor.log();
+    }
+}
+
+TEST(ShaderEditorPanel, AChangeOnDiskNeverReplacesUnsavedEdits) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("shader_editor_dirty");
+    const fs::path shaders = dir / "shaders", shot = dir / "shot.png";
+    fs::copy(fs::path(PLAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    const fs::path frag = shaders / "parallax.frag";
+    const std::string original = readText(frag);
+
+    LiveEditor editor(shaders, shot, "--edit-shader parallax.frag --append-shader-line '// my unsaved edit'");
+    ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+    const std::string appended = editor.waitFor("shader editor: appended line");
+    ASSERT_NE(appended.find("unsaved"), std::string::npos) << editor.log();
+    EXPECT_EQ(readText(frag), original);  // appending alone writes nothing
+
+    const std::string theirs = original + "// theirs\n";
+    writeAndRename(frag, theirs);
+    const std::string seen = editor.waitFor("shader editor: parallax.frag changed on disk");
+    EXPECT_NE(seen.find("unsaved edits: buffer kept (" + std::to_string(linesBefore(original) + 2) + " lines)"),
+              std::string::npos) << editor.log();
+    EXPECT_NE(editor.waitFor("reload ok"), "") << editor.log();  // the program follows the disk
+    EXPECT_EQ(readText(frag), theirs);  // and the editor wrote nothing over it
     EXPECT_EQ(editor.close(), 0) << editor.log();
 }
 
