@@ -4,6 +4,13 @@
 // [SECTION] panel drawing
 #include "ui/shader_editor.h"
 
+#include <fcntl.h>
+#include <imgui.h>
+#include <imgui_internal.h>  // SetNextWindowScroll: scroll a child in the frame that asks
+#include <imgui_stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -13,14 +20,6 @@
 #include <optional>
 #include <sstream>
 #include <utility>
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <imgui.h>
-#include <imgui_internal.h>  // SetNextWindowScroll: scroll a child in the frame that asks
-#include <imgui_stdlib.h>
 
 namespace plab::ui {
 namespace fs = std::filesystem;
@@ -37,7 +36,9 @@ std::optional<std::string> readWholeFile(const std::string& path) {
     return s.str();
 }
 
-std::string errnoText(const std::string& what) { return what + ": " + std::strerror(errno); }
+std::string errnoText(const std::string& what) {
+    return what + ": " + std::strerror(errno);
+}
 
 }  // namespace
 
@@ -80,11 +81,16 @@ std::string writeFileAtomic(const std::string& path, const std::string& text) {
 
 const char* diskEventName(DiskEvent e) {
     switch (e) {
-        case DiskEvent::None: return "unchanged";
-        case DiskEvent::SameAsBuffer: return "same as the buffer";
-        case DiskEvent::Followed: return "buffer follows the disk";
-        case DiskEvent::KeptBuffer: return "unsaved edits kept";
-        case DiskEvent::Unreadable: return "unreadable, buffer kept";
+        case DiskEvent::None:
+            return "unchanged";
+        case DiskEvent::SameAsBuffer:
+            return "same as the buffer";
+        case DiskEvent::Followed:
+            return "buffer follows the disk";
+        case DiskEvent::KeptBuffer:
+            return "unsaved edits kept";
+        case DiskEvent::Unreadable:
+            return "unreadable, buffer kept";
     }
     return "?";
 }
@@ -150,7 +156,9 @@ int ShaderDocument::appendLine(const std::string& line) {
     return number;
 }
 
-int lineCount(const std::string& text) { return int(std::count(text.begin(), text.end(), '\n')) + 1; }
+int lineCount(const std::string& text) {
+    return int(std::count(text.begin(), text.end(), '\n')) + 1;
+}
 
 size_t lineStartOffset(const std::string& text, int line) {
     size_t offset = 0;
@@ -189,7 +197,8 @@ std::vector<ShaderMarker> markersFor(const std::vector<LogMessage>& messages, co
         if (normalised(file.is_absolute() ? file : fs::path(shaderDir) / file) != target) continue;
         out.push_back({m.line, m.severity != "warning", m.text});
     }
-    std::stable_sort(out.begin(), out.end(), [](const ShaderMarker& a, const ShaderMarker& b) { return a.line < b.line; });
+    std::stable_sort(out.begin(), out.end(),
+                     [](const ShaderMarker& a, const ShaderMarker& b) { return a.line < b.line; });
     return out;
 }
 
@@ -203,9 +212,9 @@ std::string shaderLabel(const std::string& path, const std::string& shaderDir) {
 std::string matchShaderFile(const std::string& name, const std::vector<std::string>& files,
                             const std::string& shaderDir) {
     const fs::path given(name);
-    const std::vector<fs::path> candidates = given.is_absolute()
-                                                 ? std::vector<fs::path>{given}
-                                                 : std::vector<fs::path>{fs::path(shaderDir) / given, fs::absolute(given)};
+    const std::vector<fs::path> candidates =
+        given.is_absolute() ? std::vector<fs::path>{given}
+                            : std::vector<fs::path>{fs::path(shaderDir) / given, fs::absolute(given)};
     for (const fs::path& c : candidates) {
         const fs::path want = normalised(c);
         for (const std::string& f : files)
@@ -256,18 +265,22 @@ DiskEvent ShaderEditor::onDiskChanged() {
             events.push_back(label + " changed on disk but cannot be read: buffer kept");
             break;
         case DiskEvent::None:
-        case DiskEvent::SameAsBuffer: break;
+        case DiskEvent::SameAsBuffer:
+            break;
     }
     return e;
 }
 
 void ShaderEditor::setMessages(const std::vector<LogMessage>& messages) {
     markers = markersFor(messages, shaderDir, doc.path());
-    const auto firstError = std::find_if(markers.begin(), markers.end(), [](const ShaderMarker& m) { return m.error; });
+    const auto firstError =
+        std::find_if(markers.begin(), markers.end(), [](const ShaderMarker& m) { return m.error; });
     if (firstError != markers.end()) scrollToLine = firstError->line;
 }
 
-std::vector<std::string> ShaderEditor::takeEvents() { return std::exchange(events, {}); }
+std::vector<std::string> ShaderEditor::takeEvents() {
+    return std::exchange(events, {});
+}
 
 // [SECTION] panel drawing ------------------------------------------------------------------------
 namespace {
@@ -379,17 +392,19 @@ void codeArea(ShaderEditor& ed) {
         if (ImGui::IsMouseHoveringRect(a, b)) ImGui::SetTooltip("%s", m.text.c_str());
         // Visible part, in framebuffer pixels (what a screenshot holds).
         const float y0 = std::max(a.y, clipMin.y), y1 = std::min(b.y, clipMax.y);
-        ed.drawnMarkers.push_back({m.line, int(a.x * scale.x), int(y0 * scale.y), int(markW * scale.x),
-                                   int((y1 - y0) * scale.y)});
+        ed.drawnMarkers.push_back(
+            {m.line, int(a.x * scale.x), int(y0 * scale.y), int(markW * scale.x), int((y1 - y0) * scale.y)});
     }
 
     ImGui::SetCursorScreenPos(ImVec2(origin.x + gutterW, origin.y));
-    const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 100.0f), float(lines + 1) * lineH + 2.0f * pad);
+    const ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 100.0f),
+                      float(lines + 1) * lineH + 2.0f * pad);
     CallbackData cb{&ed, -1};
     if (ed.cursorToLine && !ed.doc.text().empty()) ImGui::SetKeyboardFocusHere();
     ImGui::PushStyleColor(ImGuiCol_FrameBg, ImVec4(0, 0, 0, 0));
     ImGui::InputTextMultiline("##code", &text, size,
-                              ImGuiInputTextFlags_AllowTabInput | ImGuiInputTextFlags_CallbackAlways, textCallback, &cb);
+                              ImGuiInputTextFlags_AllowTabInput | ImGuiInputTextFlags_CallbackAlways,
+                              textCallback, &cb);
     ImGui::PopStyleColor();
     // Keep the text cursor in view as it moves (the outer child scrolls, not the text box).
     if (cb.cursorByte >= 0 && cb.cursorByte != ed.lastCursorByte) {
@@ -431,7 +446,8 @@ void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPo
     ImGui::SetNextWindowPos(ImVec2(viewPosX + viewSizeX * 0.42f, viewPosY + 8.0f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(viewSizeX * 0.58f - 8.0f, viewSizeY - 16.0f), ImGuiCond_FirstUseEver);
     // No taller than the viewport, which shrinks when the shader log opens below it.
-    ImGui::SetNextWindowSizeConstraints(ImVec2(240.0f, 160.0f), ImVec2(1e6f, std::max(viewSizeY - 16.0f, 160.0f)));
+    ImGui::SetNextWindowSizeConstraints(ImVec2(240.0f, 160.0f),
+                                        ImVec2(1e6f, std::max(viewSizeY - 16.0f, 160.0f)));
     const std::string label = ed.doc.isOpen() ? shaderLabel(ed.doc.path(), ed.shaderDir) : "(no file)";
     if (!ImGui::Begin("Shader editor", &open)) {
         ImGui::End();
@@ -439,7 +455,8 @@ void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPo
     }
     ed.focused = ImGui::IsWindowFocused(ImGuiFocusedFlags_RootAndChildWindows);
     const ImGuiIO& io = ImGui::GetIO();
-    if (ed.focused && io.KeyCtrl && ed.saveKey >= 0 && ImGui::IsKeyPressed(ed.saveKey, false) && ed.doc.isOpen())
+    if (ed.focused && io.KeyCtrl && ed.saveKey >= 0 && ImGui::IsKeyPressed(ed.saveKey, false) &&
+        ed.doc.isOpen())
         ed.save();
 
     // Switching files would drop unsaved edits: save or revert first.
@@ -447,7 +464,8 @@ void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPo
     ImGui::SetNextItemWidth(std::max(ImGui::GetContentRegionAvail().x - 220.0f, 120.0f));
     if (ImGui::BeginCombo("##file", label.c_str())) {
         for (const std::string& f : ed.files)
-            if (ImGui::Selectable(shaderLabel(f, ed.shaderDir).c_str(), f == ed.doc.path()) && f != ed.doc.path())
+            if (ImGui::Selectable(shaderLabel(f, ed.shaderDir).c_str(), f == ed.doc.path()) &&
+                f != ed.doc.path())
                 ed.openFile(f);
         ImGui::EndCombo();
     }
@@ -481,8 +499,9 @@ void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPo
         ed.drawnKey = key;
         if (ed.drawnMarkers.empty()) ed.events.push_back("no markers shown");
         for (const auto& m : ed.drawnMarkers)
-            ed.events.push_back("marker " + label + ":" + std::to_string(m.line) + " at " + std::to_string(m.x) + "," +
-                                std::to_string(m.y) + " " + std::to_string(m.w) + "x" + std::to_string(m.h));
+            ed.events.push_back("marker " + label + ":" + std::to_string(m.line) + " at " +
+                                std::to_string(m.x) + "," + std::to_string(m.y) + " " + std::to_string(m.w) +
+                                "x" + std::to_string(m.h));
     }
 }
 

@@ -20,11 +20,11 @@ std::string writeFileAtomic(const std::string& path, const std::string& text);
 
 // What a disk check did with the buffer (the host logs it).
 enum class DiskEvent {
-    None,        // the file is what the buffer was based on (e.g. a touch)
+    None,          // the file is what the buffer was based on (e.g. a touch)
     SameAsBuffer,  // the disk now holds exactly the buffer (our own save, or the same edit)
-    Followed,    // no unsaved edits: the buffer now holds the disk's text
-    KeptBuffer,  // unsaved edits: the buffer is kept, the disk's text waits in conflict()
-    Unreadable,  // the file could not be read (deleted, permissions): the buffer is kept
+    Followed,      // no unsaved edits: the buffer now holds the disk's text
+    KeptBuffer,    // unsaved edits: the buffer is kept, the disk's text waits in conflict()
+    Unreadable,    // the file could not be read (deleted, permissions): the buffer is kept
 };
 const char* diskEventName(DiskEvent e);
 
@@ -85,8 +85,8 @@ std::string matchShaderFile(const std::string& name, const std::vector<std::stri
 // markers, save / revert, the "changed on disk" bar and the clickable message list.
 struct ShaderEditor {
     ShaderDocument doc;
-    std::vector<std::string> files;  // choices (Renderer::shaderFiles), set by the host
-    std::string shaderDir;           // set by the host
+    std::vector<std::string> files;     // choices (Renderer::shaderFiles), set by the host
+    std::string shaderDir;              // set by the host
     std::vector<ShaderMarker> markers;  // for doc.path(), from the last build
     std::optional<int> scrollToLine;    // 1-based, consumed by the next draw
     std::optional<int> cursorToLine;    // 1-based, moves the text cursor there (a click in the list)
@@ -98,7 +98,7 @@ struct ShaderEditor {
         int x = 0, y = 0, w = 0, h = 0;
     };
     std::vector<DrawnMarker> drawnMarkers;
-    std::string drawnKey;  // drawnMarkers as text, to log only when they change
+    std::string drawnKey;     // drawnMarkers as text, to log only when they change
     int lastCursorByte = -1;  // the text cursor last frame (the view follows it when it moves)
     bool focused = false;     // the panel had the keyboard focus in the last draw
 

@@ -1,14 +1,14 @@
 // The shader editor's logic without a window: atomic saves (the file is replaced by a rename, a
 // failed save leaves it intact), the buffer following the disk only while it has no unsaved edits,
 // conflict resolution, line arithmetic, and build messages mapped onto the open file's lines.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include "ui/shader_editor.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include "ui/shader_editor.h"
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace {
 namespace fs = std::filesystem;
@@ -27,7 +27,9 @@ std::string readText(const fs::path& p) {
     s << in.rdbuf();
     return s.str();
 }
-void writeText(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void writeText(const fs::path& p, const std::string& text) {
+    std::ofstream(p, std::ios::binary) << text;
+}
 ino_t inodeOf(const fs::path& p) {
     struct stat st {};
     return ::stat(p.c_str(), &st) == 0 ? st.st_ino : 0;
@@ -170,12 +172,14 @@ TEST(ShaderEditorMarkers, OnlyMessagesNamingTheOpenFileSortedByLine) {
     EXPECT_EQ(markers[1].line, 5);
     EXPECT_EQ(markers[2].line, 12);
     EXPECT_FALSE(markers[2].error);
-    const auto inInclude = plab::ui::markersFor(messages, dir.string(), (dir / "techniques" / "pom.glsl").string());
+    const auto inInclude =
+        plab::ui::markersFor(messages, dir.string(), (dir / "techniques" / "pom.glsl").string());
     ASSERT_EQ(inInclude.size(), 1u);
     EXPECT_EQ(inInclude[0].text, "in the include");
 
     // --edit-shader names: relative to the shader directory, or absolute; others match nothing.
-    const std::vector<std::string> files = {(dir / "parallax.frag").string(), (dir / "techniques" / "pom.glsl").string()};
+    const std::vector<std::string> files = {(dir / "parallax.frag").string(),
+                                            (dir / "techniques" / "pom.glsl").string()};
     EXPECT_EQ(plab::ui::matchShaderFile("techniques/pom.glsl", files, dir.string()), files[1]);
     EXPECT_EQ(plab::ui::matchShaderFile(files[0], files, dir.string()), files[0]);
     EXPECT_EQ(plab::ui::matchShaderFile("nope.frag", files, dir.string()), "");
