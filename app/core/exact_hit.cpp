@@ -5,7 +5,7 @@
 // [SECTION] Axis helpers: patch boxes of the pyramid along one axis (repeat / clamp)
 // [SECTION] Ray axis: crossing times and crossing counts (the DDA)
 // [SECTION] Patch quadratic (Ramsey, Potter & Hansen 2004)
-// [SECTION] Pyramid build
+// [SECTION] Construction (the pyramid is core/max_pyramid.h, shared and cached)
 // [SECTION] Traversal
 #include "core/exact_hit.h"
 
@@ -153,46 +153,10 @@ double firstRoot(double A, double B, double C) {
 
 }  // namespace
 
-// [SECTION] Pyramid build ------------------------------------------------------------------------
+// [SECTION] Construction ------------------------------------------------------------------------
 ExactHitSolver::ExactHitSolver(const HeightMap& map, Wrap wrap) : mMap(&map), mWrap(wrap) {
     if (map.empty()) throw std::invalid_argument("ExactHitSolver: empty height map");
-    const int W = map.width(), H = map.height();
-    const bool repeat = wrap == Wrap::Repeat;
-    Level finest;
-    finest.width = repeat ? W : W + 1;
-    finest.height = repeat ? H : H + 1;
-    finest.maxHeight.resize(size_t(finest.width) * size_t(finest.height));
-    AxisGrid gx, gy;
-    gx.size = W, gx.cells = finest.width, gx.repeat = repeat;
-    gy.size = H, gy.cells = finest.height, gy.repeat = repeat;
-    const std::vector<float>& texels = map.texels();
-    for (int cy = 0; cy < finest.height; ++cy) {
-        int64_t j0, j1;
-        gy.corners(cy, j0, j1);
-        for (int cx = 0; cx < finest.width; ++cx) {
-            int64_t i0, i1;
-            gx.corners(cx, i0, i1);
-            // Bilinear interpolation never exceeds its corners, so this bounds the whole patch
-            // (and, under clamp, the whole unbounded strip an outer cell stands for).
-            finest.maxHeight[size_t(cy) * size_t(finest.width) + size_t(cx)] =
-                std::max(std::max(texels[size_t(j0 * W + i0)], texels[size_t(j0 * W + i1)]),
-                         std::max(texels[size_t(j1 * W + i0)], texels[size_t(j1 * W + i1)]));
-        }
-    }
-    mPyramid.push_back(std::move(finest));
-    while (mPyramid.back().width > 1 || mPyramid.back().height > 1) {
-        const Level& fine = mPyramid.back();
-        Level coarse;
-        coarse.width = (fine.width + 1) / 2;
-        coarse.height = (fine.height + 1) / 2;
-        coarse.maxHeight.assign(size_t(coarse.width) * size_t(coarse.height), 0.0f);
-        for (int y = 0; y < fine.height; ++y)
-            for (int x = 0; x < fine.width; ++x) {
-                float& m = coarse.maxHeight[size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
-                m = std::max(m, fine.maxHeight[size_t(y) * size_t(fine.width) + size_t(x)]);
-            }
-        mPyramid.push_back(std::move(coarse));
-    }
+    mPyramid = cachedMaxPyramid(map, wrap);
 }
 
 // [SECTION] Traversal ----------------------------------------------------------------------------
@@ -254,7 +218,7 @@ ExactHit ExactHitSolver::intersect(glm::dvec2 To, glm::dvec3 eyeTS, double heigh
         gridY.base = int64_t(std::clamp(tileV * double(H), -kMaxBase, kMaxBase));
     }
 
-    const int top = int(mPyramid.size()) - 1;
+    const int top = mPyramid->levelCount() - 1;
     const std::vector<float>& texels = map.texels();
     auto finish = [&](int64_t px, double a, int64_t py, double b, double t) {
         out.status = ExactStatus::Hit;
@@ -266,7 +230,7 @@ ExactHit ExactHitSolver::intersect(glm::dvec2 To, glm::dvec3 eyeTS, double heigh
 
     // No relief above the map's max: start where the ray comes down to it (less a few ulps, so
     // that a tangency at the very top is not stepped over by rounding).
-    const double globalMax = double(mPyramid.back().maxHeight[0]);
+    const double globalMax = double(mPyramid->level(top).maxHeight[0]);
     double t = std::max(0.0, s * (1.0 - globalMax) - 8.0 * std::numeric_limits<double>::epsilon() * s);
     int64_t nx = X.count(t, 0), ny = Y.count(t, 0);
     auto advance = [&](double tNew) {
@@ -291,7 +255,7 @@ ExactHit ExactHitSolver::intersect(glm::dvec2 To, glm::dvec3 eyeTS, double heigh
             gridX.box(px, cx, level, xLo, xHi);
             gridY.box(py, cy, level, yLo, yHi);
             const double tExit = std::min(X.exitT(xLo, xHi), Y.exitT(yLo, yHi));
-            const Level& node = mPyramid[size_t(level)];
+            const MaxPyramid::Level& node = mPyramid->level(level);
             const double maxH = double(
                 node.maxHeight[size_t(cy >> level) * size_t(node.width) + size_t(cx >> level)]);
             // tExit >= s: the node holds the slab bottom, which is never above the relief.

@@ -6,12 +6,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "core/heightmap.h"
+#include "core/max_pyramid.h"
 
 namespace plab {
 
@@ -63,17 +65,10 @@ public:
 private:
     const HeightMap* mMap;
     Wrap mWrap;
-    // Implementation data (the pyramid): defined by exact_hit.cpp.
-    // Level 0 has one cell per bilinear patch: W x H under repeat (patch i spans texel centres i
-    // and i+1 mod W); (W+1) x (H+1) under clamp, where cell 0 stands for every patch left of the
-    // first texel centre and cell W for every patch right of the last (constant along that axis,
-    // so one cell covers the whole unbounded strip). Level k+1 is the 2x2 max of level k, odd
-    // sizes rounded up, down to a single cell holding the map's max.
-    struct Level {
-        int width = 0, height = 0;
-        std::vector<float> maxHeight;
-    };
-    std::vector<Level> mPyramid;
+    // The max-height pyramid (core/max_pyramid.h, shared with `maxmip` and the cone-map builder
+    // through its cache): level 0 has one cell per bilinear patch, W x H under repeat, (W+1) x (H+1)
+    // under clamp where the outer cells stand for the unbounded constant strips.
+    std::shared_ptr<const MaxPyramid> mPyramid;
 };
 
 }  // namespace plab
