@@ -1,7 +1,8 @@
 // Mesh fragment stage: forms the texture-space eye vector, runs the variant's technique (the same
-// source the CPU twin runs), shades, and writes the debug targets the tests and probe read:
+// source the CPU twin runs), applies the kept effects, and writes the targets the tests and probe read:
 //   0: colour, sRGB-encoded RGBA8    1: (uv.x, uv.y, To.x, To.y) RGBA32F    2: (E, steps) RGBA32F
-// Variant defines (app/core/variant.h): PLAB_TECHNIQUE, PLAB_EFFECT_LIGHTING.
+// Variant defines (app/core/variant.h variantDefines): PLAB_TECHNIQUE, PLAB_EFFECT_* (0/1),
+// PLAB_DEBUG_VIEW (0-3), PLAB_DEPTH_LAYOUT. Only kept effects' code survives the preprocessor.
 // Texture units: 0 height, 1 albedo, 2 height gradient, 3 max pyramid, 4 cone map, 5 distance volume.
 #include "common/glsl_prelude.glsl"
 #include "common/heightfield.glsl"
@@ -11,15 +12,32 @@
 #include "techniques/dispatch.glsl"
 
 layout(binding = 1) uniform sampler2D uAlbedo;
-layout(binding = 2) uniform sampler2D uHeightGradient;  // dh/du, dh/dv per uv unit
 
 uniform TechniqueParams uParams;
 uniform vec3 uEyePosition;     // world
 uniform vec3 uViewToEye;       // world, unit: used when uOrthographic
 uniform bool uOrthographic;
-uniform vec3 uLightDirection;  // world, unit, toward the light
-uniform vec3 uLightColor;
-uniform float uAmbient;
+
+#if PLAB_EFFECT_LIGHTING
+#include "effects/lighting.glsl"
+#endif
+#if PLAB_EFFECT_SELF_SHADOW
+#include "effects/self_shadow.glsl"
+#endif
+#if PLAB_EFFECT_SILHOUETTE_CLIP
+#include "effects/silhouette_clip.glsl"
+#endif
+#if PLAB_EFFECT_DEPTH_OFFSET
+// The conservative layout the reference plane allows (core/effects.h depthLayoutFor).
+layout(PLAB_DEPTH_LAYOUT) out float gl_FragDepth;
+#include "effects/depth_offset.glsl"
+#endif
+#if PLAB_EFFECT_LOD_FADE
+#include "effects/lod_fade.glsl"
+#endif
+#if PLAB_DEBUG_VIEW != 0
+#include "effects/debug_views.glsl"
+#endif
 
 in vec3 vWorldPos;
 in vec3 vNormal;
@@ -37,26 +55,43 @@ vec3 plabLinearToSrgb(vec3 c) {
 }
 
 void main() {
+    // Derivatives first, in uniform control flow (a later discard or lod_fade branch breaks it).
+    // Albedo uses the gradients of the interpolated uv: the parallax offset is smooth almost
+    // everywhere, and differentiating the marched uv would blur at every silhouette of the relief.
+    vec2 uvDx = dFdx(vUv), uvDy = dFdy(vUv);
     vec3 toEye = uOrthographic ? uViewToEye : normalize(uEyePosition - vWorldPos);
     vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, toEye);
     int steps = 0;
+#if PLAB_EFFECT_LOD_FADE
+    float fade = plabLodFade(vUv, uParams);
+    vec2 uv = vUv;
+    if (fade < 1.0f) uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps);
+    uv = mix(uv, vUv, fade);
+#else
     vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps);
+#endif
+#if PLAB_EFFECT_SILHOUETTE_CLIP
+    if (plabOutsideMap(uv)) discard;
+#endif
 
-    // Albedo with the gradients of the interpolated uv: the parallax offset is smooth almost
-    // everywhere, and differentiating the marched uv would blur at every silhouette of the relief.
-    vec3 albedo = textureGrad(uAlbedo, uv, dFdx(vUv), dFdy(vUv)).rgb;
+    vec3 albedo = textureGrad(uAlbedo, uv, uvDx, uvDy).rgb;
     vec3 color = albedo;
 #if PLAB_EFFECT_LIGHTING
-    vec2 g = textureLod(uHeightGradient, uv, 0.0f).rg;
-    vec3 n = normalize(vec3(-uParams.heightScale * g.x, -uParams.heightScale * g.y, 1.0f));
     vec3 L = plabToTextureSpace(vDpdu, vDpdv, vNormal, uLightDirection);
-    vec3 H = L + E;
-    H = dot(H, H) > 0.0f ? normalize(H) : n;  // L == -E: no half vector
-    float diffuse = max(dot(n, L), 0.0f);
-    float specular = (diffuse > 0.0f) ? pow(max(dot(n, H), 0.0f), 48.0f) * 0.25f : 0.0f;
-    color = albedo * (uAmbient + diffuse * uLightColor) + specular * uLightColor;
+    float lit = 1.0f;
+#if PLAB_EFFECT_SELF_SHADOW
+    lit = plabSelfShadow(uv, L, uParams);
 #endif
+    color = plabBlinnPhong(albedo, uv, E, L, lit, uParams);
+#endif
+#if PLAB_DEBUG_VIEW != 0
+    oColor = vec4(plabDebugColor(PLAB_DEBUG_VIEW, uv, E, steps, uParams), 1.0f);
+#else
     oColor = vec4(plabLinearToSrgb(color), 1.0f);
+#endif
+#if PLAB_EFFECT_DEPTH_OFFSET
+    gl_FragDepth = plabDepthOffset(uv, E, vDpdu, vDpdv, vNormal, vWorldPos, uParams);
+#endif
     oUvTo = vec4(uv, vUv);
     oEyeSteps = vec4(E, float(steps));
 }

@@ -41,3 +41,8 @@ if(benchmark_FOUND)
   target_link_libraries(plab_structures_bench PRIVATE plab_core benchmark::benchmark)
   target_compile_options(plab_structures_bench PRIVATE ${PLAB_WARNINGS})
 endif()
+# Cost of each effect, with and without, frames alternating (measures, never asserts).
+add_executable(plab_effects_bench bench/effects_bench.cpp)
+target_link_libraries(plab_effects_bench PRIVATE plab_gl plab_platform plab_core)
+target_compile_options(plab_effects_bench PRIVATE ${PLAB_WARNINGS})
+target_compile_definitions(plab_effects_bench PRIVATE PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

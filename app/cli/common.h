@@ -59,5 +59,6 @@ void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerVariants(CLI::App& app, const GlobalOptions& global, int& exitCode);
 
 }  // namespace plab::cli

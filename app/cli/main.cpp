@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     registerReplay(app, global, exitCode);
     registerProbe(app, global, exitCode);
     registerBench(app, global, exitCode);
+    registerVariants(app, global, exitCode);
     try {
         // `plab [PRESET] [options]` is `plab edit [PRESET] [options]`.
         std::vector<std::string> args(argv + 1, argv + argc);

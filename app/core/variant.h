@@ -1,6 +1,6 @@
-// Shader variants: which technique and effects a program is compiled with, as a packed key (the
-// program cache's key) and as the define preamble. Grows with the effects model (issue 9); for
-// now: the technique and `lighting`, which is dropped when the scene has no light.
+// Shader variants: the technique and the kept effects (core/effects.h) a program is compiled with,
+// as a packed key (the renderer's program cache key) and as the define preamble, made by one
+// function (variantDefines). Pure: the gl layer expands shaders with these defines.
 #pragma once
 
 #include <cstdint>
@@ -8,30 +8,77 @@
 #include <utility>
 #include <vector>
 
+#include "core/effects.h"
 #include "core/preset.h"
 #include "core/technique.h"
 
 namespace plab {
 
+// Key bits (uint32_t):
+// | bits  | field        | values                                                      |
+// |-------|--------------|-------------------------------------------------------------|
+// | 0-7   | technique    | TechniqueKind (0 flat .. 9 maxmip)                          |
+// | 8-12  | effects      | bit 8 + Effect: lighting, self_shadow, silhouette_clip, depth_offset, lod_fade |
+// | 13-14 | debug view   | DebugView: 0 none, 1 steps, 2 uv, 3 eye                     |
+// | 15-16 | depth layout | DepthLayout: 0 any, 1 greater, 2 less (0 without depth_offset) |
+// Everything else in a scene (parameters, light, camera) is a uniform and shares the program.
 struct ShaderVariant {
     TechniqueKind technique = TechniqueKind::Flat;
-    bool lighting = false;
+    EffectMask effects = 0;  // kept effects only
+    DebugView debug = DebugView::None;
+    DepthLayout depthLayout = DepthLayout::Any;
 
-    // bits 0-7: technique id; bit 8: lighting.
-    uint32_t key() const { return uint32_t(technique) | (lighting ? 1u << 8 : 0u); }
-    std::vector<std::pair<std::string, std::string>> defines() const {
-        return {{"PLAB_TECHNIQUE", std::to_string(int(technique))},
-                {"PLAB_EFFECT_LIGHTING", lighting ? "1" : "0"}};
+    bool has(Effect e) const { return (effects & effectBit(e)) != 0; }
+    uint32_t key() const {
+        const uint32_t layout = has(Effect::DepthOffset) ? uint32_t(depthLayout) : 0u;
+        return (uint32_t(technique) & 0xffu) | ((effects & kAllEffects) << 8) | (uint32_t(debug) << 13) |
+               (layout << 15);
     }
+    static ShaderVariant fromKey(uint32_t key) {
+        ShaderVariant v;
+        v.technique = TechniqueKind(key & 0xffu);
+        v.effects = (key >> 8) & kAllEffects;
+        v.debug = DebugView((key >> 13) & 3u);
+        v.depthLayout = DepthLayout((key >> 15) & 3u);
+        return v;
+    }
+    std::vector<std::pair<std::string, std::string>> defines() const;
 };
 
-// What the preset's scene can show: `lighting` only when asked for and a light exists.
-inline ShaderVariant variantForPreset(const Preset& preset) {
+// THE preamble: PLAB_TECHNIQUE, every PLAB_EFFECT_* as 0 or 1, PLAB_DEBUG_VIEW (0-3) and
+// PLAB_DEPTH_LAYOUT (the qualifier parallax.frag's `layout(PLAB_DEPTH_LAYOUT) out float
+// gl_FragDepth;` line declares, depth_any when depth_offset is not kept). expandShader puts these
+// after #version and before `#line 1 1`, so messages keep the author's lines.
+inline std::vector<std::pair<std::string, std::string>> variantDefines(const ShaderVariant& v) {
+    std::vector<std::pair<std::string, std::string>> d;
+    d.emplace_back("PLAB_TECHNIQUE", std::to_string(int(v.technique)));
+    for (const EffectInfo& info : kEffectTable) d.emplace_back(info.define, v.has(info.effect) ? "1" : "0");
+    d.emplace_back("PLAB_DEBUG_VIEW", std::to_string(kDebugViewTable[size_t(v.debug)].value));
+    d.emplace_back("PLAB_DEPTH_LAYOUT",
+                   depthLayoutQualifier(v.has(Effect::DepthOffset) ? v.depthLayout : DepthLayout::Any));
+    return d;
+}
+inline std::vector<std::pair<std::string, std::string>> ShaderVariant::defines() const { return variantDefines(*this); }
+
+inline ShaderVariant variantFor(TechniqueKind technique, const EffectSelection& selection) {
     ShaderVariant v;
-    v.technique = preset.technique.kind;
-    for (const auto& e : preset.effects)
-        if (e == "lighting") v.lighting = preset.light.has_value();
+    v.technique = technique;
+    v.effects = selection.kept;
+    v.debug = selection.debug;
+    v.depthLayout = selection.has(Effect::DepthOffset) ? selection.depthLayout : DepthLayout::Any;
     return v;
 }
+
+// What the preset's scene can show (selectEffects), as the variant that renders it.
+inline ShaderVariant variantForPreset(const Preset& preset) {
+    return variantFor(preset.technique.sanitized().kind, selectEffects(preset));
+}
+
+// Every variant the filter can produce, for one technique or all (the glslang test compiles each):
+// self_shadow only with lighting; a debug view without lighting/self_shadow; flat without
+// self_shadow, depth_offset, lod_fade; each depth layout with depth_offset.
+std::vector<ShaderVariant> allVariants(TechniqueKind technique);
+std::vector<ShaderVariant> allVariants();
+bool isProducible(const ShaderVariant& v);  // the constraints above
 
 }  // namespace plab

@@ -219,7 +219,8 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
 void Renderer::setView(const Preset& preset) {
     uploadResources(preset.technique);
     mPreset = preset;
-    mVariant = variantForPreset(preset);
+    mEffects = selectEffects(preset);
+    mVariant = variantFor(preset.technique.sanitized().kind, mEffects);
     mProgram = &programFor(mVariant);
 }
 
@@ -309,6 +310,11 @@ void Renderer::render(bool finish) {
     const glm::vec3 toEye = -cam.forward;
     glUniform3fv(mProgram->uniform("uViewToEye"), 1, glm::value_ptr(toEye));
     glUniform1i(mProgram->uniform("uOrthographic"), mPreset.camera.projection == Projection::Orthographic);
+    // Effect uniforms (core/effects.h); a variant without the effect has no such uniform and GL
+    // ignores location -1.
+    glUniform1i(mProgram->uniform("uShadowSteps"), kShadowSteps);
+    glUniform1f(mProgram->uniform("uShadowSoftening"), kShadowSoftening);
+    glUniform1f(mProgram->uniform("uLodFadeStart"), kLodFadeStartMip);
     const Light light = mPreset.light.value_or(Light{});
     const glm::vec3 lightDir = glm::length(light.direction) > 0.0f ? glm::normalize(light.direction)
                                                                    : glm::vec3(0.0f, 0.0f, 1.0f);

@@ -74,6 +74,11 @@ public:
 
     std::string rendererName() const;  // GL_RENDERER
     const ShaderVariant& variant() const { return mVariant; }
+    // The current scene's effect selection (kept, dropped with reasons), and its linked program
+    // (for tests that inspect the active uniforms).
+    const EffectSelection& effects() const { return mEffects; }
+    GLuint programId() const { return mProgram ? mProgram->id() : 0; }
+    size_t cachedProgramCount() const { return mPrograms.size(); }
     const std::string& shaderDir() const { return mShaderDir; }
 
 private:
@@ -87,6 +92,7 @@ private:
     std::string mShaderDir;
     Preset mPreset;
     ShaderVariant mVariant;
+    EffectSelection mEffects;
     std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key()
     std::map<int, Program> mCasePrograms;   // evaluateCases, by technique
     const Program* mProgram = nullptr;

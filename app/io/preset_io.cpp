@@ -31,6 +31,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "core/effects.h"
 #include "core/limits.h"
 
 namespace plab {
@@ -44,10 +45,6 @@ constexpr ParamRange kChannelRange{"channel", 0, 3};
 constexpr ParamRange kDirectionRange{"direction", -1e6, 1e6};  // light direction components
 constexpr ParamRange kTargetRange{"target", -1e6, 1e6};        // camera target, world units
 
-// Effects a scene may call for (DESIGN.md "Effects"). Kept here until core has an effects table.
-constexpr std::array<std::string_view, 8> kEffectNames = {"lighting",     "self_shadow", "silhouette_clip",
-                                                          "depth_offset", "lod_fade",    "debug_steps",
-                                                          "debug_error",  "debug_uv"};
 constexpr std::array<std::string_view, 2> kAlbedoGenerators = {"derived", "constant"};
 constexpr std::array<std::string_view, 4> kChannelNames = {"r", "g", "b", "a"};
 
@@ -561,10 +558,11 @@ void Reader::readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) 
 void Reader::readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const {
     if (!v.is_array()) fail(ptr, "expected an array of effect names, got " + shown(v));
     effects.clear();
+    // Names, repeats, debug_error and a second debug view: the core's rules (core/effects.h), with
+    // the JSON path of the entry at fault.
     for (size_t i = 0; i < v.size(); ++i) {
-        const std::string name = choice(v[i], child(ptr, i), kEffectNames, "effect");
-        if (std::find(effects.begin(), effects.end(), name) != effects.end())
-            fail(child(ptr, i), fmt::format("effect \"{}\" is listed twice", name));
+        const std::string name = string(v[i], child(ptr, i));
+        if (const std::string problem = effectNameProblem(name, effects); !problem.empty()) fail(child(ptr, i), problem);
         effects.push_back(name);
     }
 }

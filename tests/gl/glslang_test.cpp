@@ -1,10 +1,14 @@
-// Every shader variant, expanded (glslangValidator cannot see our #include mechanism), is checked by
-// glslangValidator as GLSL 4.50 for OpenGL; its messages are mapped back to file:line through the
-// #line table, like the driver's. Also: a broken include reports the author's file and line.
+// Every shader variant the effect filter can produce, expanded (glslangValidator cannot see our
+// #include mechanism), is checked by glslangValidator as GLSL 4.50 for OpenGL; its messages are
+// mapped back to file:line through the #line table, like the driver's. The preprocessed source holds
+// only kept effects. Also: a broken include reports the author's file and line.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -34,22 +38,71 @@ int runGlslang(const ExpandedSource& source, const std::string& stage, const std
     return status;
 }
 
+// Runs one glslangValidator over many files (one process per batch: spawning it per variant would
+// dominate the time); returns its status and the output section of each file (glslang prints the
+// file's path on a line of its own, then that file's messages).
+int runGlslangBatch(const std::vector<fs::path>& files, std::map<std::string, std::string>& sections) {
+    const fs::path log = files.front().string() + ".batch.log";
+    std::string cmd = "glslangValidator";
+    for (const auto& f : files) cmd += " " + f.string();
+    cmd += " > " + log.string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::string line, current;
+    while (std::getline(in, line)) {
+        if (std::find(files.begin(), files.end(), fs::path(line)) != files.end()) {
+            current = line;
+            sections[current];
+            continue;
+        }
+        if (!current.empty()) sections[current] += line + "\n";
+    }
+    return status;
+}
+
+std::string variantTag(const ShaderVariant& v) {
+    char key[16];
+    std::snprintf(key, sizeof key, "%05x", unsigned(v.key()));
+    return std::string(techniqueName(v.technique)) + "_" + key;
+}
+
+// Every variant the effect filter can produce (core/variant.h allVariants: 9 x 96 + 10 = 874
+// fragment sources) and each technique's vertex stage, expanded and checked by glslang. Budget:
+// about a minute on 2 cores (one glslang process per technique); the count and time are printed,
+// never asserted.
 TEST(Glslang, EveryVariantCompiles) {
     ASSERT_EQ(std::system("glslangValidator --version > /dev/null 2>&1"), 0) << "glslangValidator not installed";
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "glslang-variants";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
     int compiled = 0;
-    for (int t = 0; t < kTechniqueCount; ++t)
-        for (bool lighting : {false, true}) {
-            const ShaderVariant v{TechniqueKind(t), lighting};
-            const std::string tag = std::string(techniqueName(v.technique)) + (lighting ? "_lit" : "_unlit");
-            for (const char* stage : {"vert", "frag"}) {
-                const ExpandedSource src = expandShader(shaderRoot(), std::string("parallax.") + stage, v.defines());
-                std::string out;
-                const int status = runGlslang(src, stage, tag, out);
-                EXPECT_EQ(status, 0) << tag << "." << stage << ":\n"
-                                     << formatCompileMessages(parseCompileLog(out, src.files));
-                ++compiled;
-            }
+    for (int t = 0; t < kTechniqueCount; ++t) {
+        std::vector<fs::path> files;
+        std::map<std::string, ExpandedSource> sources;
+        const std::vector<ShaderVariant> variants = allVariants(TechniqueKind(t));
+        ASSERT_FALSE(variants.empty());
+        for (const ShaderVariant& v : variants) {
+            const fs::path file = dir / (variantTag(v) + ".frag");
+            sources[file.string()] = expandShader(shaderRoot(), "parallax.frag", v.defines());
+            std::ofstream(file) << sources[file.string()].text;
+            files.push_back(file);
         }
+        const fs::path vert = dir / (std::string(techniqueName(TechniqueKind(t))) + ".vert");
+        sources[vert.string()] = expandShader(shaderRoot(), "parallax.vert", variants.front().defines());
+        std::ofstream(vert) << sources[vert.string()].text;
+        files.push_back(vert);
+        std::map<std::string, std::string> sections;
+        const int status = runGlslangBatch(files, sections);
+        EXPECT_EQ(status, 0) << techniqueName(TechniqueKind(t)) << ": some variant failed";
+        for (const auto& f : files) {
+            const std::string& out = sections[f.string()];
+            EXPECT_EQ(out.find("ERROR"), std::string::npos)
+                << f.filename().string() << ":\n" << formatCompileMessages(parseCompileLog(out, sources[f.string()].files));
+        }
+        EXPECT_EQ(sections.size(), files.size()) << "glslang reported on every file";
+        compiled += int(files.size());
+    }
     // The case-evaluation program (Renderer::evaluateCases) of every technique.
     for (int t = 0; t < kTechniqueCount; ++t) {
         const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)}};
@@ -62,7 +115,47 @@ TEST(Glslang, EveryVariantCompiles) {
             ++compiled;
         }
     }
-    std::printf("[glslang] %d stage sources compiled\n", compiled);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[glslang] %d stage sources compiled (%zu fragment variants) in %.1f s\n", compiled,
+                allVariants().size(), seconds);
+}
+
+// The preprocessed source (glslang -E) holds only the kept effects' code: a variant without
+// lighting has no light uniform or shading call; with lighting and self_shadow it has both.
+TEST(Glslang, PreprocessedSourceHoldsOnlyKeptEffects) {
+    auto preprocessed = [](const ShaderVariant& v, const std::string& tag) {
+        const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "glslang";
+        fs::create_directories(dir);
+        const fs::path file = dir / (tag + ".frag");
+        std::ofstream(file) << expandShader(shaderRoot(), "parallax.frag", v.defines()).text;
+        const fs::path out = dir / (tag + ".E.txt");
+        EXPECT_EQ(std::system(("glslangValidator -E " + file.string() + " > " + out.string() + " 2>&1").c_str()), 0);
+        std::ifstream in(out);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    Preset p;
+    p.technique.kind = TechniqueKind::Pom;
+    p.technique.heightScale = 0.05f;
+    p.wrap = Wrap::Clamp;
+    p.effects = {"lighting", "self_shadow", "silhouette_clip", "depth_offset", "lod_fade"};
+    const std::string lit = preprocessed(variantForPreset(p), "pre_lit");
+    p.light.reset();
+    const ShaderVariant unlitVariant = variantForPreset(p);
+    EXPECT_FALSE(unlitVariant.has(Effect::Lighting));
+    const std::string unlit = preprocessed(unlitVariant, "pre_unlit");
+    for (const char* word : {"uLightDirection", "uLightColor", "uAmbient", "uHeightGradient", "plabBlinnPhong",
+                             "plabSelfShadow", "uShadowSteps"}) {
+        EXPECT_NE(lit.find(word), std::string::npos) << word << " missing from the lit variant";
+        EXPECT_EQ(unlit.find(word), std::string::npos) << word << " left in the unlit variant";
+    }
+    for (const char* word : {"plabOutsideMap", "gl_FragDepth", "plabLodFade", "depth_greater"})
+        EXPECT_NE(unlit.find(word), std::string::npos) << word << " (kept) missing";
+    p.effects = {"lighting"};
+    const std::string plain = preprocessed(variantForPreset(p), "pre_plain");
+    for (const char* word : {"plabOutsideMap", "gl_FragDepth", "plabLodFade", "plabDebugColor", "uShadowSteps"})
+        EXPECT_EQ(plain.find(word), std::string::npos) << word << " left in the effect-free variant";
 }
 
 TEST(Glslang, ErrorsPointAtTheAuthorsFileAndLine) {

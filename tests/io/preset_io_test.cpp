@@ -261,6 +261,10 @@ std::vector<BadCase> badCases() {
          "/effects/0: unknown effect \"shadows\" (known: lighting,"},
         {"duplicate_effect", v1(R"("effects": ["lighting", "self_shadow", "lighting"])"),
          "/effects/2: effect \"lighting\" is listed twice"},
+        {"two_debug_views", v1(R"("effects": ["debug_steps", "lighting", "debug_uv"])"),
+         "/effects/2: \"debug_uv\": only one debug view per scene (already \"debug_steps\")"},
+        {"debug_error_refused", v1(R"("effects": ["debug_error"])"),
+         "/effects/0: \"debug_error\" is not a GPU view: error needs the exact hit B"},
         {"unknown_mesh", v1(R"("mesh": {"kind": "cube"})"),
          "/mesh/kind: unknown mesh kind \"cube\" (known: plane, sphere)"},
         {"unknown_projection", v1(R"("camera": {"projection": "fisheye"})"),
@@ -386,8 +390,7 @@ const char* kEveryKey = R"json({
   "height_map": {"file": "maps/relief.png", "channel": "a", "normalize": true},
   "albedo": {"file": "maps/albedo.png"},
   "wrap": "clamp",
-  "effects": ["self_shadow", "lighting", "debug_uv", "silhouette_clip", "depth_offset", "lod_fade",
-              "debug_steps", "debug_error"],
+  "effects": ["self_shadow", "lighting", "debug_uv", "silhouette_clip", "depth_offset", "lod_fade"],
   "light": {"direction": [-0.3, 0.1, 2], "color": [1, 0.9, 0.7], "intensity": 2.5, "ambient": 0.05},
   "mesh": {"kind": "sphere", "uv_scale": [2, 3.5], "uv_offset": 1000.25, "segments": 96},
   "camera": {"azimuth_deg": -120, "elevation_deg": 12.5, "distance": 4.1, "target": [0.1, -0.2, 0.3],
@@ -414,7 +417,7 @@ TEST(PresetParse, EveryKeyIsRead) {
     EXPECT_TRUE(p.heightMap.normalize);
     EXPECT_EQ(p.albedo.file, (dir / "maps/albedo.png").string());
     EXPECT_EQ(p.wrap, Wrap::Clamp);
-    EXPECT_EQ(p.effects.size(), 8u);
+    EXPECT_EQ(p.effects.size(), 6u);
     EXPECT_EQ(p.effects.front(), "self_shadow");
     ASSERT_TRUE(p.light);
     EXPECT_EQ(p.light->direction, glm::vec3(-0.3f, 0.1f, 2.0f));

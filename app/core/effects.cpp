@@ -1,0 +1,210 @@
+// The effects table, name parsing and the filter that drops effects a scene cannot show
+// (documented rule by rule in core/effects.h). Pure: no GL, no files.
+#include "core/effects.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <glm/common.hpp>
+
+#include "core/limits.h"
+#include "core/variant.h"
+
+namespace plab {
+
+const std::array<EffectInfo, kEffectCount> kEffectTable = {{
+    {Effect::Lighting, "lighting", "PLAB_EFFECT_LIGHTING", "1 gradient fetch + Blinn-Phong",
+     "a light exists and no debug view replaces the colour"},
+    {Effect::SelfShadow, "self_shadow", "PLAB_EFFECT_SELF_SHADOW", "up to 64 height fetches (16 by default)",
+     "lighting kept, s > 0, a technique that offsets (not flat)"},
+    {Effect::SilhouetteClip, "silhouette_clip", "PLAB_EFFECT_SILHOUETTE_CLIP", "a compare and discard",
+     "wrap clamp, and uv can leave [0,1]^2"},
+    {Effect::DepthOffset, "depth_offset", "PLAB_EFFECT_DEPTH_OFFSET", "1 height fetch + a projection",
+     "s > 0 and a technique with a hit (not flat); in the depth target"},
+    {Effect::LodFade, "lod_fade", "PLAB_EFFECT_LOD_FADE", "uv derivatives + a mix (saves the march when faded)",
+     "s > 0, not flat, map minified past mip 1.5"},
+}};
+
+const std::array<DebugViewInfo, kDebugViewCount> kDebugViewTable = {{
+    {DebugView::None, "", 0},
+    {DebugView::Steps, "debug_steps", 1},
+    {DebugView::Uv, "debug_uv", 2},
+    {DebugView::Eye, "debug_eye", 3},
+}};
+
+DepthLayout depthLayoutFor(float referencePlane) {
+    // z = s (h - r) with h in [0, 1]: r = 1 gives z <= 0 (into the polygon, away from the eye,
+    // window depth grows); r = 0 gives z >= 0 (toward the eye, depth shrinks).
+    if (referencePlane >= 1.0f) return DepthLayout::Greater;
+    if (referencePlane <= 0.0f) return DepthLayout::Less;
+    return DepthLayout::Any;
+}
+
+const char* depthLayoutQualifier(DepthLayout layout) {
+    switch (layout) {
+    case DepthLayout::Greater: return "depth_greater";
+    case DepthLayout::Less: return "depth_less";
+    case DepthLayout::Any: break;
+    }
+    return "depth_any";
+}
+
+const char* effectName(Effect e) { return kEffectTable[size_t(e)].name; }
+const char* debugViewName(DebugView v) { return kDebugViewTable[size_t(v)].name; }
+
+std::optional<Effect> effectFromName(std::string_view name) {
+    for (const EffectInfo& info : kEffectTable)
+        if (name == info.name) return info.effect;
+    return std::nullopt;
+}
+
+std::optional<DebugView> debugViewFromName(std::string_view name) {
+    for (const DebugViewInfo& info : kDebugViewTable)
+        if (info.view != DebugView::None && name == info.name) return info.view;
+    return std::nullopt;
+}
+
+const std::vector<std::string_view>& effectNames() {
+    static const std::vector<std::string_view> names = [] {
+        std::vector<std::string_view> n;
+        for (const EffectInfo& info : kEffectTable) n.emplace_back(info.name);
+        for (const DebugViewInfo& info : kDebugViewTable)
+            if (info.view != DebugView::None) n.emplace_back(info.name);
+        return n;
+    }();
+    return names;
+}
+
+std::string effectNameProblem(std::string_view name, const std::vector<std::string>& sofar) {
+    if (name == "debug_error")
+        return "\"debug_error\" is not a GPU view: error needs the exact hit B, which only the CPU solver has "
+               "(the editor's error heat map, core/heat_map.h, shows it); use debug_steps, debug_uv or debug_eye";
+    if (!effectFromName(name) && !debugViewFromName(name)) {
+        std::string known;
+        for (std::string_view n : effectNames()) {
+            if (!known.empty()) known += ", ";
+            known.append(n);
+        }
+        return "unknown effect \"" + std::string(name) + "\" (known: " + known + ")";
+    }
+    if (std::find(sofar.begin(), sofar.end(), name) != sofar.end())
+        return "effect \"" + std::string(name) + "\" is listed twice";
+    if (debugViewFromName(name))
+        for (const std::string& other : sofar)
+            if (debugViewFromName(other))
+                return "\"" + std::string(name) + "\": only one debug view per scene (already \"" + other + "\")";
+    return {};
+}
+
+EffectRequest parseEffects(const std::vector<std::string>& names) {
+    EffectRequest request;
+    std::vector<std::string> sofar;
+    for (size_t i = 0; i < names.size(); ++i) {
+        if (std::string problem = effectNameProblem(names[i], sofar); !problem.empty())
+            throw std::invalid_argument("effects[" + std::to_string(i) + "]: " + problem);
+        if (auto e = effectFromName(names[i]))
+            request.effects |= effectBit(*e);
+        else
+            request.debug = *debugViewFromName(names[i]);
+        sofar.push_back(names[i]);
+    }
+    return request;
+}
+
+SceneFacts sceneFacts(const Preset& preset) {
+    const TechniqueSettings t = preset.technique.sanitized();
+    SceneFacts f;
+    f.technique = t.kind;
+    f.hasLight = preset.light.has_value();
+    f.wrap = preset.wrap;
+    f.heightScale = t.heightScale;
+    f.referencePlane = t.referencePlane;
+    // The mesh's uv = base * uvScale + uvOffset with base in [0, 1]^2 (core/mesh.cpp).
+    const glm::vec2 lo = glm::min(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
+    const glm::vec2 hi = glm::max(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
+    f.meshUvInsideUnitSquare = lo.x >= 0.0f && lo.y >= 0.0f && hi.x <= 1.0f && hi.y <= 1.0f;
+    return f;
+}
+
+EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& scene) {
+    EffectSelection s;
+    s.kept = request.effects & kAllEffects;
+    s.debug = request.debug;
+    auto drop = [&](Effect e, const std::string& reason) {
+        if (!s.has(e)) return;
+        s.kept &= ~effectBit(e);
+        s.dropped.push_back({effectName(e), reason});
+    };
+    const bool flat = scene.technique == TechniqueKind::Flat;
+    const bool noRelief = !(scene.heightScale > 0.0f);
+    if (!scene.hasLight) {
+        drop(Effect::Lighting, "the scene has no light (\"light\": null)");
+        drop(Effect::SelfShadow, "the scene has no light (\"light\": null)");
+    }
+    if (s.debug != DebugView::None) {
+        const std::string why = std::string("the debug view ") + debugViewName(s.debug) + " replaces the colour";
+        drop(Effect::Lighting, why);
+        drop(Effect::SelfShadow, why);
+    }
+    if (flat) {
+        const std::string why = "technique flat has no relief hit (uv = To, depth 0)";
+        drop(Effect::SelfShadow, why);
+        drop(Effect::DepthOffset, why);
+        drop(Effect::LodFade, "technique flat is what lod_fade fades to");
+    }
+    if (noRelief) {
+        const std::string why = "height_scale is 0: there is no relief";
+        drop(Effect::SelfShadow, why);
+        drop(Effect::DepthOffset, why);
+        drop(Effect::LodFade, why);
+    }
+    if (!s.has(Effect::Lighting)) drop(Effect::SelfShadow, "lighting is not kept (self_shadow darkens the lit term only)");
+    if (scene.wrap == Wrap::Repeat)
+        drop(Effect::SilhouetteClip, "wrap is repeat: uv never leave the map (no edge to clip at)");
+    if ((flat || noRelief) && scene.meshUvInsideUnitSquare)
+        drop(Effect::SilhouetteClip, "uv = To (flat or height_scale 0) and the mesh's uv lie in [0,1]^2");
+    if (s.has(Effect::DepthOffset)) s.depthLayout = depthLayoutFor(scene.referencePlane);
+    return s;
+}
+
+EffectSelection selectEffects(const Preset& preset) {
+    return filterEffects(parseEffects(preset.effects), sceneFacts(preset));
+}
+
+bool isProducible(const ShaderVariant& v) {
+    if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
+    if ((v.effects & ~kAllEffects) != 0) return false;
+    if (v.has(Effect::SelfShadow) && !v.has(Effect::Lighting)) return false;
+    if (v.debug != DebugView::None && (v.has(Effect::Lighting) || v.has(Effect::SelfShadow))) return false;
+    if (v.technique == TechniqueKind::Flat &&
+        (v.has(Effect::SelfShadow) || v.has(Effect::DepthOffset) || v.has(Effect::LodFade)))
+        return false;
+    if (!v.has(Effect::DepthOffset) && v.depthLayout != DepthLayout::Any) return false;
+    return true;
+}
+
+std::vector<ShaderVariant> allVariants(TechniqueKind technique) {
+    std::vector<ShaderVariant> out;
+    for (EffectMask m = 0; m <= kAllEffects; ++m)
+        for (int d = 0; d < kDebugViewCount; ++d)
+            for (int layout = 0; layout < 3; ++layout) {
+                ShaderVariant v;
+                v.technique = technique;
+                v.effects = m;
+                v.debug = DebugView(d);
+                v.depthLayout = DepthLayout(layout);
+                if (isProducible(v)) out.push_back(v);
+            }
+    return out;
+}
+
+std::vector<ShaderVariant> allVariants() {
+    std::vector<ShaderVariant> out;
+    for (int t = 0; t < kTechniqueCount; ++t) {
+        const auto some = allVariants(TechniqueKind(t));
+        out.insert(out.end(), some.begin(), some.end());
+    }
+    return out;
+}
+
+}  // namespace plab

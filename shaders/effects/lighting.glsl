@@ -1,0 +1,17 @@
+// Effect `lighting` (core/effects.h bit 0): Blinn-Phong in texture space with the normal from the
+// height map's gradient at the technique's uv. `lit` (1, or self_shadow's factor) scales the light's
+// diffuse and specular terms; the ambient term stays. Included only when PLAB_EFFECT_LIGHTING.
+layout(binding = 2) uniform sampler2D uHeightGradient;  // dh/du, dh/dv per uv unit
+uniform vec3 uLightDirection;  // world, unit, toward the light
+uniform vec3 uLightColor;
+uniform float uAmbient;
+
+vec3 plabBlinnPhong(vec3 albedo, vec2 uv, vec3 E, vec3 L, float lit, TechniqueParams p) {
+    vec2 g = textureLod(uHeightGradient, uv, 0.0f).rg;
+    vec3 n = normalize(vec3(-p.heightScale * g.x, -p.heightScale * g.y, 1.0f));
+    vec3 H = L + E;
+    H = dot(H, H) > 0.0f ? normalize(H) : n;  // L == -E: no half vector
+    float diffuse = max(dot(n, L), 0.0f);
+    float specular = (diffuse > 0.0f) ? pow(max(dot(n, H), 0.0f), 48.0f) * 0.25f : 0.0f;
+    return albedo * (uAmbient + lit * diffuse * uLightColor) + lit * specular * uLightColor;
+}
