@@ -18,26 +18,14 @@ uniform vec3 uEyePosition;     // world
 uniform vec3 uViewToEye;       // world, unit: used when uOrthographic
 uniform bool uOrthographic;
 
-#if PLAB_EFFECT_LIGHTING
+// Each effect file holds its code under its own `#if PLAB_EFFECT_*` (a skipped #include would skip
+// the #line marker after it too), so a variant keeps only its effects' code.
 #include "effects/lighting.glsl"
-#endif
-#if PLAB_EFFECT_SELF_SHADOW
 #include "effects/self_shadow.glsl"
-#endif
-#if PLAB_EFFECT_SILHOUETTE_CLIP
 #include "effects/silhouette_clip.glsl"
-#endif
-#if PLAB_EFFECT_DEPTH_OFFSET
-// The conservative layout the reference plane allows (core/effects.h depthLayoutFor).
-layout(PLAB_DEPTH_LAYOUT) out float gl_FragDepth;
 #include "effects/depth_offset.glsl"
-#endif
-#if PLAB_EFFECT_LOD_FADE
 #include "effects/lod_fade.glsl"
-#endif
-#if PLAB_DEBUG_VIEW != 0
 #include "effects/debug_views.glsl"
-#endif
 
 in vec3 vWorldPos;
 in vec3 vNormal;

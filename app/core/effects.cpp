@@ -91,8 +91,11 @@ std::string effectNameProblem(std::string_view name, const std::vector<std::stri
         return "effect \"" + std::string(name) + "\" is listed twice";
     if (debugViewFromName(name))
         for (const std::string& other : sofar)
-            if (debugViewFromName(other))
-                return "\"" + std::string(name) + "\": only one debug view per scene (already \"" + other + "\")";
+            if (debugViewFromName(other)) {
+                std::string message(1, '"');  // built by appending: GCC 12 warns (-Wrestrict) on "x" + s
+                message.append(name).append("\": only one debug view per scene (already \"").append(other).append("\")");
+                return message;
+            }
     return {};
 }
 

@@ -2,9 +2,13 @@
 // ray. The hit lies z = s (h(uv) - r) texture units off the polygon; the point of the eye ray at that
 // height is P + z / E.z * M E, where M = [dP/du, dP/dv, n sqrt(|dP/du| |dP/dv|)] maps texture
 // space to world (DESIGN.md), and M E is parallel to the direction toward the eye. z <= 0 (r = 1)
-// only moves away from the eye, z >= 0 (r = 0) only toward it: parallax.frag declares gl_FragDepth
+// only moves away from the eye, z >= 0 (r = 0) only toward it: gl_FragDepth is declared below
 // with the matching conservative layout (PLAB_DEPTH_LAYOUT), and the result is clamped to the
 // polygon's own depth on the side the layout promises, so rounding cannot break the promise.
+// Guarded by its own #if (not at the #include) so the #line marker after the #include stays live.
+#if PLAB_EFFECT_DEPTH_OFFSET
+// The conservative layout the reference plane allows (core/effects.h depthLayoutFor).
+layout(PLAB_DEPTH_LAYOUT) out float gl_FragDepth;
 uniform mat4 uViewProjection;  // the vertex stage's
 
 float plabDepthOffset(vec2 uv, vec3 E, vec3 dPdu, vec3 dPdv, vec3 normal, vec3 worldPos, TechniqueParams p) {
@@ -21,3 +25,4 @@ float plabDepthOffset(vec2 uv, vec3 E, vec3 dPdu, vec3 dPdv, vec3 normal, vec3 w
     if (z == 0.0f) depth = polygonDepth;
     return depth;
 }
+#endif

@@ -1,6 +1,8 @@
 // Effect `lighting` (core/effects.h bit 0): Blinn-Phong in texture space with the normal from the
 // height map's gradient at the technique's uv. `lit` (1, or self_shadow's factor) scales the light's
 // diffuse and specular terms; the ambient term stays. Included only when PLAB_EFFECT_LIGHTING.
+// Guarded by its own #if (not at the #include) so the #line marker after the #include stays live.
+#if PLAB_EFFECT_LIGHTING
 layout(binding = 2) uniform sampler2D uHeightGradient;  // dh/du, dh/dv per uv unit
 uniform vec3 uLightDirection;  // world, unit, toward the light
 uniform vec3 uLightColor;
@@ -15,3 +17,4 @@ vec3 plabBlinnPhong(vec3 albedo, vec2 uv, vec3 E, vec3 L, float lit, TechniquePa
     float specular = (diffuse > 0.0f) ? pow(max(dot(n, H), 0.0f), 48.0f) * 0.25f : 0.0f;
     return albedo * (uAmbient + lit * diffuse * uLightColor) + lit * specular * uLightColor;
 }
+#endif

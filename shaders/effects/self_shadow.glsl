@@ -5,6 +5,8 @@
 // as a shadow factor in [0, 1]. Heights are in map units h (the slab is h in [0, 1]): the ray rises
 // from h0 to 1 while moving s (1 - h0) L.xy / L.z in uv. Hard cap: PLAB_SHADOW_STEPS_CAP samples
 // (core/effects.h kShadowStepsCap). Its fetches are not counted in the technique's steps.
+// Guarded by its own #if (not at the #include) so the #line marker after the #include stays live.
+#if PLAB_EFFECT_SELF_SHADOW
 #define PLAB_SHADOW_STEPS_CAP 64
 // A light this close to the horizon is marched as if at L.z = 0.05: the walk stays within
 // 20 s uv units instead of growing without bound.
@@ -29,3 +31,4 @@ float plabSelfShadow(vec2 uv, vec3 L, TechniqueParams p) {
     }
     return 1.0f - clamp(occlusion * uShadowSoftening, 0.0f, 1.0f);
 }
+#endif

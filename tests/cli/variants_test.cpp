@@ -82,7 +82,7 @@ TEST(CliVariants, SourceIsTheExpandedFragmentShader) {
     EXPECT_NE(r.out.find("#define PLAB_DEPTH_LAYOUT depth_any\n"), std::string::npos);
     EXPECT_NE(r.out.find("layout(PLAB_DEPTH_LAYOUT) out float gl_FragDepth;"), std::string::npos);
     EXPECT_NE(r.out.find("#line 1 1\n"), std::string::npos) << "the #line table is kept";
-    EXPECT_EQ(r.out.find("#include"), std::string::npos) << "includes are expanded";
+    EXPECT_EQ(r.out.find("#include \""), std::string::npos) << "includes are expanded";
 }
 
 TEST(CliVariants, BadInputExitsTwoWithOneLine) {

@@ -173,6 +173,38 @@ TEST(Glslang, ErrorsPointAtTheAuthorsFileAndLine) {
     EXPECT_TRUE(found) << formatCompileMessages(messages);
 }
 
+// An error in parallax.frag after the effect includes is reported at its own line whichever
+// effects the variant keeps (an #include skipped by #if would also skip the #line marker after it).
+TEST(Glslang, ErrorLinesSurviveSkippedEffects) {
+    const fs::path root = fs::path(PLAB_TEST_OUTPUT_DIR) / "glslang-effect-lines";
+    fs::remove_all(root);
+    fs::copy(shaderRoot(), root, fs::copy_options::recursive);
+    std::ifstream in(root / "parallax.frag");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string frag = ss.str();
+    const size_t main = frag.find("void main() {");
+    ASSERT_NE(main, std::string::npos);
+    const int brokenLine = int(std::count(frag.begin(), frag.begin() + ptrdiff_t(main), '\n')) + 2;
+    frag.insert(frag.find('\n', main) + 1, "    this is not glsl;\n");
+    std::ofstream(root / "parallax.frag") << frag;
+    ShaderVariant none, all;
+    none.technique = all.technique = TechniqueKind::Pom;
+    all.effects = kAllEffects;
+    all.depthLayout = DepthLayout::Greater;
+    ShaderVariant debug = none;
+    debug.debug = DebugView::Steps;
+    for (const ShaderVariant& v : {none, all, debug}) {
+        const ExpandedSource src = expandShader(root.string(), "parallax.frag", v.defines());
+        std::string out;
+        EXPECT_NE(runGlslang(src, "frag", "effect_lines_" + std::to_string(v.key()), out), 0);
+        bool found = false;
+        for (const auto& m : parseCompileLog(out, src.files))
+            found = found || (m.file == "parallax.frag" && m.line == brokenLine && m.severity == "error");
+        EXPECT_TRUE(found) << "key " << v.key() << ": expected parallax.frag:" << brokenLine << "\n" << out;
+    }
+}
+
 TEST(ShaderSource, MissingIncludeNamesTheIncludingLine) {
     const fs::path root = fs::path(PLAB_TEST_OUTPUT_DIR) / "missing-include";
     fs::create_directories(root);
