@@ -57,6 +57,10 @@ struct Expander {
         int number = 0;
         out.text += fmt::format("#line 1 {}\n", index);
         static const std::regex includeRe(R"(^\s*#\s*include\s+\"([^\"]+)\"\s*(//.*)?$)");
+        // An #include inside a conditional block that is skipped takes its #line markers with it,
+        // so the line count would drift from there on: re-state the position after every #else,
+        // #elif and #endif, which the preprocessor always reads when the enclosing block is live.
+        static const std::regex conditionalEndRe(R"(^\s*#\s*(endif|else|elif)\b.*$)");
         std::smatch m;
         while (std::getline(lines, line)) {
             ++number;
@@ -66,6 +70,7 @@ struct Expander {
             } else {
                 out.text += line;
                 out.text += '\n';
+                if (std::regex_match(line, conditionalEndRe)) out.text += fmt::format("#line {} {}\n", number + 1, index);
             }
         }
         stack.pop_back();

@@ -240,3 +240,24 @@ TEST(ShaderSource, ParsesMesaAndGlslangLogs) {
 
 }  // namespace
 }  // namespace plab::test
+
+namespace plab::test {
+namespace {
+
+// An #include inside a skipped #if block must not shift the lines reported after the block.
+TEST(ShaderSource, LinesStayRightAfterASkippedConditionalInclude) {
+    const fs::path root = fs::path(PLAB_TEST_OUTPUT_DIR) / "conditional-include";
+    fs::create_directories(root);
+    std::ofstream(root / "lib.glsl") << "// lib\n// two\n// three\n";
+    std::ofstream(root / "main.frag") << "// main\n#if 0\n#include \"lib.glsl\"\n#endif\nout vec4 c;\n"
+                                         "void main() { c = vec4(broken); }\n";
+    const ExpandedSource src = expandShader(root.string(), "main.frag", {});
+    std::string out;
+    EXPECT_NE(runGlslang(src, "frag", "conditional", out), 0);
+    bool found = false;
+    for (const auto& m : parseCompileLog(out, src.files)) found = found || (m.file == "main.frag" && m.line == 6);
+    EXPECT_TRUE(found) << out;
+}
+
+}  // namespace
+}  // namespace plab::test
