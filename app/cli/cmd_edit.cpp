@@ -11,6 +11,8 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -36,6 +38,7 @@
 #include "platform/glfw_window.h"
 #include "ui/editor_state.h"
 #include "ui/panels.h"
+#include "ui/variants_panel.h"
 
 namespace plab::cli {
 
@@ -68,6 +71,7 @@ struct EditOptions {
     std::string editShader;    // open the shader editor on this file (one of the variant's)
     std::string appendShaderLine;  // scripted: append this line to the shader editor's buffer
     bool saveShader = false;       // scripted: then save it through the panel's save path
+    std::string toggleEffects;     // scripted: "NAME,..." toggled in the Variants panel once ready
 };
 
 std::string defaultPresetPath() {
@@ -134,6 +138,7 @@ private:
     void log(const std::string& line) const;
     void logShaderEditorEvents();
     void runShaderScript();
+    void noteVariant();
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
         return {s.width, s.height};
@@ -163,6 +168,7 @@ private:
     GLuint mHeatTexture = 0;
     std::unique_ptr<Renderer> mBench;  // the accuracy check's own low-resolution renderer
     TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
+    std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
 
     struct PendingReloadLog {
         bool ok = false;
@@ -189,7 +195,7 @@ Editor::Editor(const EditOptions& options, const GlobalOptions& global, LoadedSc
     const std::vector<std::string> unknown = ui::applyShowList(mPanels.math, options.show);
     if (!unknown.empty())
         throw UsageError(fmt::format("--show {}: unknown panel (known: eye, cross-section, stats, accuracy, "
-                                     "shader-editor, heatmap-steps, heatmap-error, all-answers)", unknown.front()));
+                                     "shader-editor, variants, heatmap-steps, heatmap-error, all-answers)", unknown.front()));
     mPanels.math.accuracyRequested = options.runAccuracy;
 
     ui::ShaderEditor& shader = mPanels.shaderEditor;
@@ -228,6 +234,23 @@ void Editor::runShaderScript() {
     }
     if (mOptions.saveShader) shader.save();
     logShaderEditorEvents();
+    if (!mOptions.toggleEffects.empty()) {  // as the Variants panel's checkboxes do
+        std::stringstream names(mOptions.toggleEffects);
+        for (std::string name; std::getline(names, name, ',');)
+            if (!ui::setEffectRequested(mState.preset, name, !ui::effectRequested(mState.preset, name)))
+                throw UsageError(fmt::format("--toggle-effect {}: not an effect or debug view", name));
+        ui::Changes changes;
+        changes.view = true;
+        applyChanges(changes);
+    }
+}
+
+// The variant the renderer draws, for the Variants panel; logged when it changes.
+void Editor::noteVariant() {
+    mState.rendererVariantKey = mRenderer.variant().key();
+    if (mLoggedVariant == mState.rendererVariantKey) return;
+    mLoggedVariant = mState.rendererVariantKey;
+    log("variant " + ui::variantSummary(mRenderer.variant(), mRenderer.effects()));
 }
 
 void Editor::log(const std::string& line) const {
@@ -567,6 +590,7 @@ void Editor::drawFrame(const std::string& capturePath) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     const glm::ivec2 oldViewport = mState.viewportSize;
+    noteVariant();
     ui::Changes changes = ui::drawEditor(mState, mPanels);
     changes |= ui::applyShortcuts(mState, mPanels, mKeys);
     if (mState.viewportSize != oldViewport) changes.view = true;
@@ -598,6 +622,7 @@ void Editor::drawFrame(const std::string& capturePath) {
     if (mPanels.math.accuracyRequested) runAccuracy();
     ui::drawMathPanels(mState, mPanels);
     logShaderEditorEvents();
+    noteVariant();
     ImGui::Render();
     const glm::ivec2 fb = framebufferSize();
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -811,7 +836,7 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--spin", opts->spin, "Turn the camera 1 degree a frame (with --frames: frame timing)");
     sub->add_option("--pin-pixel", opts->pinPixel, "X,Y: pin this viewport pixel for the math panels (0,0 = top left)");
     sub->add_option("--show", opts->show,
-                    "Open math panels: eye, cross-section, stats, accuracy, shader-editor, heatmap-steps, "
+                    "Open math panels: eye, cross-section, stats, accuracy, shader-editor, variants, heatmap-steps, "
                     "heatmap-error, all-answers (comma-separated)");
     sub->add_flag("--log-probe", opts->logProbe, "Print the probed pixel's GPU and CPU answers, heat-map and accuracy "
                                                  "numbers to stdout when computed");
@@ -821,6 +846,9 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--append-shader-line", opts->appendShaderLine,
                     "Scripted: append TEXT as a line to the shader editor's buffer once the editor is ready");
     sub->add_flag("--save-shader", opts->saveShader, "Scripted: then save the buffer through the editor's save path");
+    sub->add_option("--toggle-effect", opts->toggleEffects,
+                    "Scripted: toggle these effects or debug views (comma-separated) in the preset once ready, "
+                    "as the Variants panel does");
     sub->add_flag("--watch-polling", opts->watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

@@ -77,6 +77,7 @@ struct EditorState {
     glm::ivec2 viewportPos{0, 0};
     glm::ivec2 viewportSize{1, 1};
     bool showQuitDialog = false;
+    uint32_t rendererVariantKey = 0;  // ShaderVariant::key() of the program the renderer draws (host)
 };
 
 std::string windowTitle(const EditorState& state);  // "plab - name.json*"

@@ -40,6 +40,7 @@ std::vector<std::string> applyShowList(MathView& view, const std::string& list) 
         else if (name == "stats") view.showStats = true;
         else if (name == "accuracy") view.showAccuracy = true;
         else if (name == "shader-editor") view.showShaderEditor = true;
+        else if (name == "variants") view.showVariants = true;
         else if (name == "heatmap-steps") view.heatMap = HeatMapView::Steps;
         else if (name == "heatmap-error") view.heatMap = HeatMapView::Error;
         else if (name == "all-answers") view.allAnswers = true;
@@ -379,6 +380,7 @@ void mathViewMenu(MathView& view) {
     ImGui::MenuItem("Stats and heat maps", nullptr, &view.showStats);
     ImGui::MenuItem("Accuracy", nullptr, &view.showAccuracy);
     ImGui::MenuItem("Shader editor", nullptr, &view.showShaderEditor);
+    ImGui::MenuItem("Variants (effects)", nullptr, &view.showVariants);
     if (view.pinned && ImGui::MenuItem("Unpin pixel")) view.pinned.reset();
 }
 

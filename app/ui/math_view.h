@@ -69,6 +69,7 @@ struct AccuracyReport {
 
 struct MathView {
     bool showEye = false, showSection = false, showStats = false, showAccuracy = false, showShaderEditor = false;
+    bool showVariants = false;  // the Variants panel (ui/variants_panel.h)
     bool allAnswers = false;  // cross-section: every technique's answer
     HeatMapView heatMap = HeatMapView::Off;
     float errorLegendMax = 4.0f;  // texels at the top of the error heat map's scale
@@ -91,7 +92,7 @@ struct MathView {
 // The probed pixel: pinned, else the hovered one.
 std::optional<glm::ivec2> probedPixel(const MathView& view);
 
-// Parses "--show" names (comma-separated: eye, cross-section, stats, accuracy, shader-editor,
+// Parses "--show" names (comma-separated: eye, cross-section, stats, accuracy, shader-editor, variants,
 // heatmap-steps, heatmap-error, all-answers) into `view`; returns the unknown ones.
 std::vector<std::string> applyShowList(MathView& view, const std::string& list);
 

@@ -16,6 +16,7 @@
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
+#include "ui/variants_panel.h"
 
 namespace plab::ui {
 
@@ -440,6 +441,7 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
     browserWindow(state, panels.browser);
     saveAsWindow(state, panels);
     quitDialog(state, panels.shaderEditor);
+    c.view |= drawVariantsPanel(state, panels.math.showVariants, viewPos.x, viewPos.y, viewSize.x, viewSize.y);
     c |= viewportMouse(state, panels, viewPos, viewSize);
     panels.viewPosUi = {viewPos.x, viewPos.y};
     panels.viewSizeUi = {viewSize.x, viewSize.y};

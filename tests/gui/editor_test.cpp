@@ -358,7 +358,9 @@ TEST(ShaderEditorPanel, SavesThroughTheReloadPathFollowsTheDiskAndMarksTheErrorL
         EXPECT_GT(redFraction(im, *marker), 0.8) << editor.log();
         // One line up there is no marker: the red belongs to the named line only.
         const Rect above{marker->x, marker->y - marker->h - 2, marker->w, marker->h};
-        if (above.y >= 0) EXPECT_LT(redFraction(im, above), 0.1);
+        if (above.y >= 0) {
+            EXPECT_LT(redFraction(im, above), 0.1);
+        }
         EXPECT_EQ(editor.close(), 0) << editor.log();
     }
 }
@@ -385,6 +387,55 @@ TEST(ShaderEditorPanel, AChangeOnDiskNeverReplacesUnsavedEdits) {
     EXPECT_NE(editor.waitFor("reload ok"), "") << editor.log();  // the program follows the disk
     EXPECT_EQ(readText(frag), theirs);  // and the editor wrote nothing over it
     EXPECT_EQ(editor.close(), 0) << editor.log();
+}
+
+
+// The Variants panel's toggles (scripted through the same functions as its checkboxes) switch
+// the variant live: the editor's logged key and kept/dropped lists are `plab variants`' for the
+// saved preset, and the viewport is what `plab render` draws for it.
+std::string lastMatch(const std::string& text, const std::regex& re, int group) {
+    std::string out;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+        out = (*it)[group];
+    return out;
+}
+
+TEST(VariantsPanel, TogglingEffectsSwitchesTheVariantLiveAsPlabVariantsSaysForTheSavedPreset) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("variants");
+    const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
+    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") +
+                                     " --window 900x600 --frames 6 --log-reloads --toggle-effect "
+                                     "self_shadow,silhouette_clip --screenshot " + shot + " --save-as " + saved);
+    ASSERT_EQ(r.status, 0) << r.out;
+    static const std::regex variantRe(R"(variant key=(0x[0-9a-f]+) kept=(\S+) dropped=(.*))");
+    std::smatch first;
+    ASSERT_TRUE(std::regex_search(r.out, first, variantRe)) << r.out;
+    const std::string key = lastMatch(r.out, variantRe, 1), kept = lastMatch(r.out, variantRe, 2),
+                      dropped = lastMatch(r.out, variantRe, 3);
+    EXPECT_EQ(std::string(first[2]), "lighting") << r.out;  // as opened
+    EXPECT_NE(std::string(first[1]), key) << r.out;          // switched
+    EXPECT_EQ(kept, "lighting,self_shadow") << r.out;
+    // silhouette_clip was asked for but cannot show under `repeat`: dropped with the filter's reason.
+    EXPECT_NE(dropped.find("silhouette_clip("), std::string::npos) << r.out;
+
+    const CommandResult v = runShell(std::string(PLAB_EXE) + " variants " + saved);
+    ASSERT_EQ(v.status, 0) << v.out;
+    EXPECT_NE(v.out.find("key: " + key + "\n"), std::string::npos) << v.out << r.out;
+    EXPECT_NE(v.out.find("kept: lighting, self_shadow\n"), std::string::npos) << v.out;
+    static const std::regex reasonRe(R"(dropped: silhouette_clip: (.*)\n)");
+    std::smatch reason;
+    ASSERT_TRUE(std::regex_search(v.out, reason, reasonRe)) << v.out;
+    EXPECT_NE(dropped.find("silhouette_clip(" + std::string(reason[1]) + ")"), std::string::npos) << r.out << v.out;
+
+    const auto vp = viewportOf(r.out);
+    ASSERT_TRUE(vp) << r.out;
+    const std::string ref = (dir / "render.png").string();
+    ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + saved + " -o " + ref + " --size " + std::to_string(vp->w) +
+                       "x" + std::to_string(vp->h)).status, 0);
+    const plab::ImageComparison cmp = plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
+    EXPECT_FALSE(cmp.sizeMismatch);
+    EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;
 }
 
 }  // namespace
