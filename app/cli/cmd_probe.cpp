@@ -22,7 +22,7 @@ struct ProbeOptions {
     std::string eye;
     std::string technique;
     std::string size;
-    std::optional<int> maxSteps, minSteps, refineSteps;
+    std::optional<int> maxSteps, minSteps, refineSteps, coneSteps, distanceSteps, maxmipSteps;
 };
 
 std::vector<double> parseNumbers(const std::string& text, size_t count, const char* option) {
@@ -57,6 +57,9 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     if (o.maxSteps) scene.preset.technique.maxSteps = *o.maxSteps;
     if (o.minSteps) scene.preset.technique.minSteps = *o.minSteps;
     if (o.refineSteps) scene.preset.technique.refineSteps = *o.refineSteps;
+    if (o.coneSteps) scene.preset.technique.coneSteps = *o.coneSteps;
+    if (o.distanceSteps) scene.preset.technique.distanceSteps = *o.distanceSteps;
+    if (o.maxmipSteps) scene.preset.technique.maxmipSteps = *o.maxmipSteps;
 
     std::vector<TechniqueKind> kinds;
     if (!o.technique.empty()) {
@@ -140,6 +143,12 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
         ->check(CLI::Range(int(kMinStepsRange.min), int(kMinStepsRange.max)));
     sub->add_option("--refine-steps", opts->refineSteps, "Override the preset's refine_steps")
         ->check(CLI::Range(int(kRefineStepsRange.min), int(kRefineStepsRange.max)));
+    sub->add_option("--cone-steps", opts->coneSteps, "Override the preset's cone_steps")
+        ->check(CLI::Range(int(kConeStepsRange.min), int(kConeStepsRange.max)));
+    sub->add_option("--distance-steps", opts->distanceSteps, "Override the preset's distance_steps")
+        ->check(CLI::Range(int(kDistanceStepsRange.min), int(kDistanceStepsRange.max)));
+    sub->add_option("--maxmip-steps", opts->maxmipSteps, "Override the preset's maxmip_steps")
+        ->check(CLI::Range(int(kMaxmipStepsRange.min), int(kMaxmipStepsRange.max)));
     sub->callback([opts, &global, &exitCode] { exitCode = runProbe(*opts, global); });
 }
 

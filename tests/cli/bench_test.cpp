@@ -81,7 +81,7 @@ TEST(Bench, PerPixelErrorsAgreeWithProbe) {
             std::string args = "probe " + std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json --technique " +
                                r["technique"].get<std::string>() + " --uv " + joined(s["to"]) + " --eye " +
                                joined(s["eye"]);
-            for (const char* k : {"max_steps", "min_steps", "refine_steps"})
+            for (const char* k : {"max_steps", "min_steps", "refine_steps", "cone_steps", "distance_steps", "maxmip_steps"})
                 if (r["setting"].contains(k)) {
                     std::string opt = k;
                     std::replace(opt.begin(), opt.end(), '_', '-');
