@@ -56,7 +56,11 @@ bool effectRow(Preset& preset, const EffectSelection& selection, const char* nam
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", doc);
     ImGui::SameLine(170.0f);
     if (const DroppedEffect* d = droppedEntry(selection, name))
-        ImGui::TextColored(ImVec4(1.0f, 0.7f, 0.35f, 1.0f), "dropped: %s", d->reason.c_str());
+    {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.7f, 0.35f, 1.0f));
+        ImGui::TextWrapped("dropped: %s", d->reason.c_str());  // reasons are a line long
+        ImGui::PopStyleColor();
+    }
     else if (kept)
         ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1.0f), "kept");
     else
