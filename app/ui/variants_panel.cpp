@@ -32,9 +32,13 @@ std::string variantSummary(const ShaderVariant& variant, const EffectSelection& 
     char key[16];
     std::snprintf(key, sizeof key, "0x%05x", unsigned(variant.key()));
     std::string kept;
+    const auto add = [&kept](const char* name) {  // appends, no `"," + string` (GCC 12 -Wrestrict)
+        if (!kept.empty()) kept += ',';
+        kept += name;
+    };
     for (const EffectInfo& info : kEffectTable)
-        if (selection.has(info.effect)) kept += (kept.empty() ? "" : ",") + std::string(info.name);
-    if (selection.debug != DebugView::None) kept += (kept.empty() ? "" : ",") + std::string(debugViewName(selection.debug));
+        if (selection.has(info.effect)) add(info.name);
+    if (selection.debug != DebugView::None) add(debugViewName(selection.debug));
     std::string dropped;
     for (const DroppedEffect& d : selection.dropped) dropped += d.name + "(" + d.reason + ");";
     return std::string("key=") + key + " kept=" + (kept.empty() ? "(none)" : kept) +
