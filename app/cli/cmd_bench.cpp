@@ -160,13 +160,15 @@ struct Candidate {
     double worstP99 = 0, meanRatio = 0;
 };
 
-std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vector<Setting>& settings) {
+// Each setting's worst per-elevation p99 and mean time ratio, over `preset`'s runs (all when empty).
+std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vector<Setting>& settings,
+                                  const std::string& preset = "") {
     std::vector<Candidate> out;
     for (const Setting& s : settings) {
         Candidate c{s, 0.0, 0.0};
         int n = 0;
         for (const Run& r : runs)
-            if (r.setting.key() == s.key() && r.setting.kind == s.kind) {
+            if (r.setting.key() == s.key() && r.setting.kind == s.kind && (preset.empty() || r.preset == preset)) {
                 c.worstP99 = std::max(c.worstP99, r.errors.p99);
                 c.meanRatio += r.timeRatio;
                 ++n;
@@ -183,19 +185,132 @@ std::array<float, 3> colorOf(TechniqueKind k) {
     static const std::array<float, 3> palette[] = {{0.55f, 0.55f, 0.55f}, {0.89f, 0.10f, 0.11f}, {1.0f, 0.5f, 0.0f},
                                                    {0.60f, 0.31f, 0.64f}, {0.22f, 0.49f, 0.72f}, {0.30f, 0.69f, 0.29f},
                                                    {0.65f, 0.34f, 0.16f}, {0.97f, 0.51f, 0.75f}, {0.0f, 0.6f, 0.6f},
-                                                   {0.1f, 0.1f, 0.1f}};
+                                                   {0.80f, 0.62f, 0.0f}};
     return palette[size_t(k) % std::size(palette)];
 }
 
 // Floor for log axes: p99 = 0 (an exact technique) is drawn at this value and said so.
 constexpr double kPlotErrorFloor = 1e-4;
 
+std::vector<FrontierCandidate> frontierOf(const std::vector<Candidate>& cands) {
+    std::vector<FrontierCandidate> fc;
+    for (const Candidate& c : cands) fc.push_back({techniqueName(c.setting.kind), c.setting.key(), c.worstP99, c.meanRatio});
+    return paretoFrontier(fc);
+}
+
+std::string frontierTable(const std::vector<FrontierCandidate>& frontier) {
+    std::string md = "| technique | setting | p99 error (texels, worst over elevations) | time / flat (mean) |\n"
+                     "|---|---|---:|---:|\n";
+    for (const auto& f : frontier)
+        md += fmt::format("| {} | {} | {:.3g} | {:.2f} |\n", f.technique, f.settingKey.empty() ? "-" : f.settingKey,
+                          f.p99, f.timeRatio);
+    return md;
+}
+
+// The matched-accuracy summary of issue 6: at p99 <= 0.5 texel over every elevation, the cheapest
+// setting against the cheapest POM that gets there, and exact maxmip against POM with 32 steps.
+std::string matchedAccuracy(const std::vector<Candidate>& cands) {
+    constexpr double kTarget = 0.5;
+    const Candidate* cheapest = nullptr;
+    const Candidate* pom = nullptr;
+    const Candidate* pom32 = nullptr;
+    const Candidate* maxmip = nullptr;
+    for (const Candidate& c : cands) {
+        const bool pomKind = c.setting.kind == TechniqueKind::Pom;
+        if (c.worstP99 <= kTarget && (!cheapest || c.meanRatio < cheapest->meanRatio)) cheapest = &c;
+        if (pomKind && c.worstP99 <= kTarget && (!pom || c.meanRatio < pom->meanRatio)) pom = &c;
+        if (pomKind && c.setting.maxSteps == 32) pom32 = &c;
+        if (c.setting.kind == TechniqueKind::Maxmip && c.worstP99 <= kTarget && (!maxmip || c.meanRatio < maxmip->meanRatio))
+            maxmip = &c;
+    }
+    auto name = [](const Candidate* c) {
+        return c ? fmt::format("{} {} ({:.2f}x flat, p99 {:.3g})", techniqueName(c->setting.kind), c->setting.key(),
+                               c->meanRatio, c->worstP99)
+                 : std::string("none within its cap");
+    };
+    std::string md = fmt::format("- cheapest at p99 <= {}: {}\n- cheapest POM at p99 <= {}: {}\n", kTarget,
+                                 name(cheapest), kTarget, name(pom));
+    if (cheapest && pom) md += fmt::format("- cheapest / tuned POM: {:.2f}x\n", cheapest->meanRatio / pom->meanRatio);
+    if (maxmip && pom32)
+        md += fmt::format("- maxmip ({}) / POM with 32 steps: {:.2f}x\n", maxmip->setting.key(),
+                          maxmip->meanRatio / pom32->meanRatio);
+    return md;
+}
+
+PlotSpec plotOf(const std::vector<Candidate>& cands, const std::vector<FrontierCandidate>& frontier,
+                const Json& machine, const std::string& title) {
+    PlotSpec plot;
+    plot.title = title;
+    plot.xLabel = "p99 error against the exact hit, texels (worst over elevations)";
+    plot.yLabel = "time / flat";
+    PlotSeries f;
+    f.label = "Pareto frontier";
+    f.color = {0.72f, 0.72f, 0.72f};
+    f.highlight = true;
+    for (const auto& c : frontier) f.points.push_back({std::max(c.p99, kPlotErrorFloor), c.timeRatio});
+    plot.series.push_back(f);
+    for (int k = 0; k < kTechniqueCount; ++k) {
+        PlotSeries s;
+        s.label = techniqueName(TechniqueKind(k));
+        s.color = colorOf(TechniqueKind(k));
+        for (const Candidate& c : cands)
+            if (int(c.setting.kind) == k) s.points.push_back({std::max(c.worstP99, kPlotErrorFloor), c.meanRatio});
+        // A technique's curve runs from its cheapest setting to its dearest.
+        std::sort(s.points.begin(), s.points.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+        if (!s.points.empty()) plot.series.push_back(s);
+    }
+    plot.notes = {machine["renderer"].get<std::string>().substr(0, 32),
+                  fmt::format("{}x{} px, elevations {}..{} deg", machine["resolution"][0].get<int>(),
+                              machine["resolution"][1].get<int>(), machine["elevations_deg"].front().get<float>(),
+                              machine["elevations_deg"].back().get<float>()),
+                  fmt::format("p99 = 0 drawn at {:g}", kPlotErrorFloor)};
+    return plot;
+}
+
+// Markdown and plots: over all presets run, and per preset when there are several (plots
+// <stem>-<preset>.png beside the main one).
+void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine,
+                 const std::string& plotPath, const std::string& markdownPath) {
+    std::vector<std::string> presets;
+    for (const Run& r : runs)
+        if (std::find(presets.begin(), presets.end(), r.preset) == presets.end()) presets.push_back(r.preset);
+    const std::vector<Candidate> all = candidates(runs, settings);
+    if (!markdownPath.empty()) {
+        std::string md = fmt::format("Frontier over {} (worst p99 over presets and elevations):\n\n", fmt::join(presets, ", "));
+        md += frontierTable(frontierOf(all)) + "\n" + matchedAccuracy(all);
+        if (presets.size() > 1)
+            for (const auto& p : presets) {
+                const std::vector<Candidate> c = candidates(runs, settings, p);
+                md += fmt::format("\n### {}\n\n", p) + frontierTable(frontierOf(c)) + "\n" + matchedAccuracy(c);
+            }
+        md += "\nEvery setting (all presets):\n\n| technique | setting | p99 (worst) | time / flat | reaches 0.5 texel |\n"
+              "|---|---|---:|---:|---|\n";
+        for (const Candidate& c : all)
+            md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {} |\n", techniqueName(c.setting.kind),
+                              c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio,
+                              c.worstP99 <= 0.5 ? "yes" : "no");
+        std::ofstream(markdownPath) << md;
+        fmt::print("wrote {}\n", markdownPath);
+    }
+    if (!plotPath.empty()) {
+        writePlot(plotOf(all, frontierOf(all), machine, "Accuracy versus time, all presets (lower left is better)"),
+                  plotPath);
+        fmt::print("wrote {}\n", plotPath);
+        if (presets.size() > 1)
+            for (const auto& p : presets) {
+                const fs::path out = fs::path(plotPath).parent_path() /
+                                     (fs::path(plotPath).stem().string() + "-" + p + fs::path(plotPath).extension().string());
+                const std::vector<Candidate> c = candidates(runs, settings, p);
+                writePlot(plotOf(c, frontierOf(c), machine, fmt::format("Accuracy versus time: {}", p)), out.string());
+                fmt::print("wrote {}\n", out.string());
+            }
+    }
+}
+
 void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine,
                   const std::string& jsonPath, const std::string& plotPath, const std::string& markdownPath) {
     const std::vector<Candidate> cands = candidates(runs, settings);
-    std::vector<FrontierCandidate> fc;
-    for (const Candidate& c : cands) fc.push_back({techniqueName(c.setting.kind), c.setting.key(), c.worstP99, c.meanRatio});
-    const std::vector<FrontierCandidate> frontier = paretoFrontier(fc);
+    const std::vector<FrontierCandidate> frontier = frontierOf(cands);
 
     if (!jsonPath.empty()) {
         Json j;
@@ -232,48 +347,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
         fmt::print("wrote {}\n", jsonPath);
     }
 
-    if (!markdownPath.empty()) {
-        std::string md = "| technique | setting | p99 error (texels, worst over elevations) | time / flat (mean) |\n"
-                         "|---|---|---:|---:|\n";
-        for (const auto& f : frontier)
-            md += fmt::format("| {} | {} | {:.3g} | {:.2f} |\n", f.technique, f.settingKey.empty() ? "-" : f.settingKey,
-                              f.p99, f.timeRatio);
-        md += "\nEvery setting:\n\n| technique | setting | p99 (worst) | time / flat | reaches 0.5 texel |\n|---|---|---:|---:|---|\n";
-        for (const Candidate& c : cands)
-            md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {} |\n", techniqueName(c.setting.kind),
-                              c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio,
-                              c.worstP99 <= 0.5 ? "yes" : "no");
-        std::ofstream(markdownPath) << md;
-        fmt::print("wrote {}\n", markdownPath);
-    }
-
-    if (!plotPath.empty()) {
-        PlotSpec plot;
-        plot.title = "Accuracy versus time (lower left is better)";
-        plot.xLabel = "p99 error against the exact hit, texels (worst over elevations)";
-        plot.yLabel = "time / flat";
-        for (int k = 0; k < kTechniqueCount; ++k) {
-            PlotSeries s;
-            s.label = techniqueName(TechniqueKind(k));
-            s.color = colorOf(TechniqueKind(k));
-            for (const Candidate& c : cands)
-                if (int(c.setting.kind) == k) s.points.push_back({std::max(c.worstP99, kPlotErrorFloor), c.meanRatio});
-            if (!s.points.empty()) plot.series.push_back(s);
-        }
-        PlotSeries f;
-        f.label = "Pareto frontier";
-        f.color = {0.0f, 0.0f, 0.0f};
-        f.highlight = true;
-        for (const auto& c : frontier) f.points.push_back({std::max(c.p99, kPlotErrorFloor), c.timeRatio});
-        plot.series.push_back(f);
-        plot.notes = {machine["renderer"].get<std::string>().substr(0, 32),
-                      fmt::format("{}x{} px, elevations {}..{} deg", machine["resolution"][0].get<int>(),
-                                  machine["resolution"][1].get<int>(), machine["elevations_deg"].front().get<float>(),
-                                  machine["elevations_deg"].back().get<float>()),
-                      fmt::format("p99 = 0 drawn at {:g}", kPlotErrorFloor)};
-        writePlot(plot, plotPath);
-        fmt::print("wrote {}\n", plotPath);
-    }
+    writeReport(runs, settings, machine, plotPath, markdownPath);
 
     fmt::print("frontier (p99 texels, worst over elevations; time / flat, mean):\n");
     for (const auto& f : frontier)
@@ -285,8 +359,46 @@ struct BenchOptions {
     std::vector<std::string> presets;
     bool quick = false;
     std::string json, plot, markdown, size;
+    std::string replot;  // a previous --json: rewrite --plot / --markdown from it, measuring nothing
     int frames = 0;
 };
+
+// Reads back what writeOutputs wrote (--replot).
+int replotBench(const BenchOptions& o) {
+    std::ifstream in(o.replot);
+    if (!in) throw UsageError(fmt::format("--replot {}: cannot read", o.replot));
+    Json j;
+    try {
+        j = Json::parse(in);
+    } catch (const std::exception& e) {
+        throw UsageError(fmt::format("--replot {}: {}", o.replot, e.what()));
+    }
+    if (!j.contains("plab_bench") || !j.contains("runs") || !j.contains("machine"))
+        throw UsageError(fmt::format("--replot {}: not a plab bench JSON file", o.replot));
+    std::vector<Run> runs;
+    std::vector<Setting> settings;
+    for (const Json& r : j["runs"]) {
+        const auto kind = techniqueFromName(r["technique"].get<std::string>());
+        if (!kind) throw UsageError(fmt::format("--replot {}: unknown technique {}", o.replot, r["technique"].dump()));
+        Setting s{*kind};
+        const Json& js = r["setting"];
+        s.maxSteps = js.value("max_steps", 0);
+        s.refineSteps = js.value("refine_steps", -1);
+        s.coneSteps = js.value("cone_steps", 0);
+        s.distanceSteps = js.value("distance_steps", 0);
+        s.maxmipSteps = js.value("maxmip_steps", 0);
+        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}};
+        run.errors.p50 = r["error_texels"]["p50"];
+        run.errors.p99 = r["error_texels"]["p99"];
+        run.errors.max = r["error_texels"]["max"];
+        runs.push_back(run);
+        if (std::none_of(settings.begin(), settings.end(),
+                         [&](const Setting& x) { return x.kind == s.kind && x.key() == s.key(); }))
+            settings.push_back(s);
+    }
+    writeReport(runs, settings, j["machine"], o.plot, o.markdown);
+    return kExitOk;
+}
 
 std::vector<std::string> benchPresets() {
     const fs::path dir = fs::is_directory("presets/bench") ? fs::path("presets/bench")
@@ -300,6 +412,7 @@ std::vector<std::string> benchPresets() {
 }
 
 int runBench(const BenchOptions& o, const GlobalOptions& global) {
+    if (!o.replot.empty()) return replotBench(o);
     const std::vector<std::string> paths = o.presets.empty() ? benchPresets() : o.presets;
     std::vector<LoadedScene> scenes;
     for (const auto& p : paths) scenes.push_back(loadScene(p));
@@ -396,6 +509,7 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--plot", opts->plot, "Write the accuracy-versus-time plot as PNG");
     sub->add_option("--markdown", opts->markdown, "Write the frontier and settings tables as Markdown");
     sub->add_option("--size", opts->size, "Resolution WIDTHxHEIGHT (default 512x512; --quick 64x64)");
+    sub->add_option("--replot", opts->replot, "Rewrite --plot/--markdown from a previous --json, measuring nothing");
     sub->add_option("--frames", opts->frames, "Timed frames per run (default 9; --quick 3)")->check(CLI::Range(1, 1000));
     sub->callback([opts, &global, &exitCode] { exitCode = runBench(*opts, global); });
 }

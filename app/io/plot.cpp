@@ -108,19 +108,19 @@ void writePlot(const PlotSpec& spec, const std::string& path) {
     // No rotated text in OIIO: the y label sits above the axis.
     ImageBufAlgo::render_text(img, 12, top - 14, spec.yLabel, 17, kFont, cspan<float>(black, 3));
 
-    // Series: plain ones first, highlighted on top.
+    // Series: the highlighted one first, as a wide band under the others, so no curve hides.
     for (int pass = 0; pass < 2; ++pass)
         for (const auto& s : spec.series) {
-            if (s.highlight != (pass == 1)) continue;
+            if (s.highlight != (pass == 0)) continue;
             const float* c = s.color.data();
-            const int width = s.highlight ? 5 : 2;
+            const int width = s.highlight ? 9 : 2;
             bool have = false;
             int lx = 0, ly = 0;
             for (auto [x, y] : s.points) {
                 if (!(std::isfinite(x) && std::isfinite(y)) || (spec.logX && x <= 0) || (spec.logY && y <= 0)) continue;
                 const int X = px(x), Y = py(y);
                 if (have) thickLine(img, lx, ly, X, Y, c, width);
-                const int m = s.highlight ? 7 : 4;
+                const int m = s.highlight ? 9 : 4;
                 if (s.highlight) ImageBufAlgo::render_box(img, X - m, Y - m, X + m, Y + m, cspan<float>(c, 3));
                 else ImageBufAlgo::render_box(img, X - m, Y - m, X + m, Y + m, cspan<float>(c, 3), true);
                 lx = X, ly = Y, have = true;
@@ -131,7 +131,7 @@ void writePlot(const PlotSpec& spec, const std::string& path) {
     int ly = top + 10;
     for (const auto& s : spec.series) {
         const float* c = s.color.data();
-        thickLine(img, right + 20, ly - 5, right + 50, ly - 5, c, s.highlight ? 5 : 2);
+        thickLine(img, right + 20, ly - 5, right + 50, ly - 5, c, s.highlight ? 9 : 2);
         ImageBufAlgo::render_text(img, right + 60, ly, s.label, 16, kFont, cspan<float>(black, 3));
         ly += 24;
     }

@@ -14,7 +14,7 @@ struct PlotSeries {
     std::string label;
     std::vector<std::pair<double, double>> points;  // (x, y), drawn in the given order
     std::array<float, 3> color{0.2f, 0.2f, 0.2f};
-    bool highlight = false;  // drawn thick, on top, with hollow markers
+    bool highlight = false;  // drawn first, as a wide band under the others, hollow markers
 };
 
 struct PlotSpec {
