@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 
 #include "io/image_io.h"
+#include "run_command.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -30,22 +31,9 @@ const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
 
 bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
-struct CommandResult {
-    int status = -1;
-    std::string out;
-};
+using CommandResult = plab::test::CommandOutput;
 
-CommandResult runShell(const std::string& cmd) {
-    CommandResult r;
-    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+CommandResult runShell(const std::string& cmd) { return plab::test::runCommand(cmd); }
 
 fs::path scratch(const std::string& name) {
     const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;

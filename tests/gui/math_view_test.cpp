@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 
 #include "io/image_io.h"
+#include "run_command.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -20,22 +21,9 @@ namespace fs = std::filesystem;
 const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
 const char* const kPin = "470,420";
 
-struct CommandResult {
-    int status = -1;
-    std::string out;
-};
+using CommandResult = plab::test::CommandOutput;
 
-CommandResult runShell(const std::string& cmd) {
-    CommandResult r;
-    FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+CommandResult runShell(const std::string& cmd) { return plab::test::runCommand(cmd); }
 
 fs::path scratch(const std::string& name) {
     const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
