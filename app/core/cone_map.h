@@ -22,7 +22,8 @@
 // the patch's linear gradient): no exit can lie there. Ratios are capped at kConeRatioMax.
 // Accelerated construction: best-first branch and bound over the max pyramid's nodes (a node's
 // bound uses its max height and the global Lip), so only cells that could lower the ratio are
-// visited; measured in tests/bench/structures_bench.cpp (512^2 well under 2 s on 2 cores).
+// visited; measured in tests/bench/structures_bench.cpp: a 512^2 fBm map takes 3.4 to 4.4 s on this
+// 2-core machine (two threads), over the 2 s budget of issue 4; smooth maps are the slow case.
 #pragma once
 
 #include <cstddef>
