@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <array>
 #include <optional>
 
 #include <glm/common.hpp>
@@ -80,6 +82,24 @@ bool techniqueControls(TechniqueSettings& t) {
     return changed;
 }
 
+// A path field and a button that sets `file` (absolute; relative paths are taken from the working
+// directory). The editor loads it and, if it cannot, says why and keeps the previous maps.
+static bool fileChooser(const char* label, const char* id, std::optional<std::string>& file) {
+    static std::map<std::string, std::array<char, 1024>> buffers;  // per field, kept across frames
+    auto& buf = buffers[id];
+    ImGui::PushID(id);
+    ImGui::InputTextWithHint("##path", label, buf.data(), buf.size());
+    ImGui::SameLine();
+    const bool use = ImGui::Button("Use file") && buf[0] != '\0';
+    ImGui::PopID();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: 8/16-bit PNG or EXR, read through OpenImageIO", label);
+    if (!use) return false;
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(buf.data(), ec);
+    file = ec ? std::string(buf.data()) : abs.string();
+    return true;
+}
+
 bool heightMapControls(HeightMapSource& h) {
     bool changed = false;
     if (h.file) {
@@ -120,6 +140,7 @@ bool heightMapControls(HeightMapSource& h) {
         g.params.clear();
         changed = true;
     }
+    changed |= fileChooser("height map file (PNG, EXR)", "hm", h.file);
     return changed;
 }
 
@@ -131,7 +152,8 @@ bool albedoControls(AlbedoSource& a) {
         a.generator = "derived";
         return true;
     }
-    bool changed = false;
+    bool changed = fileChooser("albedo file (PNG, EXR)", "albedo", a.file);
+    if (changed) return true;
     static const char* const kAlbedoKinds[] = {"derived", "constant"};
     int kind = a.generator == "constant" ? 1 : 0;
     if (ImGui::Combo("Albedo", &kind, kAlbedoKinds, 2)) {
