@@ -97,8 +97,17 @@ struct Builder {
         return std::max(d / (double(hMax) - double(apex.hMin)), lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf);
     }
 
-    float ratio(int ax, int ay) const {
+    // The leaf (target cell and tile) that set a cell's ratio: its bound for the next cell is a
+    // valid starting upper bound (it is one of that cell's candidates), and usually a tight one,
+    // since neighbouring apexes are limited by the same feature; the search then prunes at once.
+    // The result is unchanged: branch and bound returns the minimum whatever upper bound it starts from.
+    struct Leaf {
+        int nx = -1, ny = 0, tx = 0, ty = 0;
+    };
+
+    float ratio(int ax, int ay, Leaf& hint) const {
         double best = kConeRatioMax;
+        if (hint.nx >= 0) best = std::min(best, leafBound(ax, ay, hint.nx, hint.ny, hint.tx, hint.ty));
         std::priority_queue<Node, std::vector<Node>, std::greater<Node>> queue;
         const int top = pyramid.levelCount() - 1;
         // Repeat: the relief tiles the plane; a cone at most kConeRatioMax wide reaches one tile
@@ -115,7 +124,8 @@ struct Builder {
             queue.pop();
             if (n.bound >= best) break;
             if (n.level == 0) {
-                best = std::min(best, leafBound(ax, ay, n.nx, n.ny, n.tx, n.ty));
+                const double b = leafBound(ax, ay, n.nx, n.ny, n.tx, n.ty);
+                if (b < best) best = b, hint = {n.nx, n.ny, n.tx, n.ty};
                 continue;
             }
             const MaxPyramid::Level& fine = pyramid.level(n.level - 1);
@@ -124,6 +134,7 @@ struct Builder {
                     Node c{0.0, n.level - 1, n.nx * 2 + ox, n.ny * 2 + oy, n.tx, n.ty};
                     if (c.nx >= fine.width || c.ny >= fine.height) continue;
                     c.bound = c.level == 0 ? leafBound(ax, ay, c.nx, c.ny, c.tx, c.ty) : nodeBound(ax, ay, c);
+                    // (A leaf is queued with its exact bound and taken, in order, above.)
                     if (c.bound < best) queue.push(c);
                 }
         }
@@ -159,8 +170,10 @@ ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid) {
     std::vector<std::thread> pool;
     for (int k = 0; k < threads; ++k)
         pool.emplace_back([&, k] {
-            for (int y = k; y < mHeight; y += threads)
-                for (int x = 0; x < mWidth; ++x) mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y);
+            for (int y = k; y < mHeight; y += threads) {
+                Builder::Leaf hint;  // carried along the row
+                for (int x = 0; x < mWidth; ++x) mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint);
+            }
         });
     for (std::thread& t : pool) t.join();
 }
