@@ -43,15 +43,10 @@ struct CellInfo {
 
 inline std::vector<CellInfo> cellInfos(const HeightMap& map, Wrap wrap, int cellsX, int cellsY) {
     const int W = map.width(), H = map.height();
-    const bool repeat = wrap == Wrap::Repeat;
-    auto corners = [repeat](int c, int n, int& i0, int& i1) {
-        if (repeat) {
-            i0 = c;
-            i1 = c + 1 == n ? 0 : c + 1;
-        } else {
-            i0 = std::max(c - 1, 0);
-            i1 = std::min(c, n - 1);
-        }
+    auto corners = [wrap](int c, int n, int& i0, int& i1) {
+        int64_t a, b;
+        cellCorners(c, n, wrap, a, b);
+        i0 = int(a), i1 = int(b);
     };
     std::vector<CellInfo> out(size_t(cellsX) * size_t(cellsY));
     for (int cy = 0; cy < cellsY; ++cy) {

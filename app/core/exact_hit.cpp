@@ -61,13 +61,7 @@ struct AxisGrid {
     }
     // The two texel indices (columns or rows) at the patch's corners.
     void corners(int64_t c, int64_t& i0, int64_t& i1) const {
-        if (repeat) {
-            i0 = c;
-            i1 = c + 1 == size ? 0 : c + 1;
-        } else {
-            i0 = std::max(c - 1, int64_t(0));
-            i1 = std::min(c, size - 1);
-        }
+        cellCorners(c, size, repeat ? Wrap::Repeat : Wrap::Clamp, i0, i1);
     }
     // Under clamp the outer cells are unbounded strips along which h is constant (i0 == i1).
     bool bounded(int64_t c) const { return repeat || (c != 0 && c != size); }

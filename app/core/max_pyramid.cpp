@@ -17,15 +17,10 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
     finest.width = repeat ? W : W + 1;
     finest.height = repeat ? H : H + 1;
     finest.maxHeight.resize(size_t(finest.width) * size_t(finest.height));
-    // Corner texel indices of a level-0 cell along one axis of n texels.
-    auto corners = [repeat](int c, int n, int& i0, int& i1) {
-        if (repeat) {
-            i0 = c;
-            i1 = c + 1 == n ? 0 : c + 1;
-        } else {
-            i0 = std::max(c - 1, 0);
-            i1 = std::min(c, n - 1);
-        }
+    auto corners = [wrap](int c, int n, int& i0, int& i1) {
+        int64_t a, b;
+        cellCorners(c, n, wrap, a, b);
+        i0 = int(a), i1 = int(b);
     };
     const std::vector<float>& t = map.texels();
     for (int cy = 0; cy < finest.height; ++cy) {

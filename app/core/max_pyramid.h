@@ -44,6 +44,19 @@ private:
     std::vector<Level> mLevels;
 };
 
+// The two texel indices (along one axis of n texels) at the corners of level-0 cell c, in the
+// layout above: repeat: c and c + 1 (mod n); clamp: c - 1 and c, clamped (equal for the outer cells).
+// The one rule the pyramid, the exact hit and the cone-map builder share.
+inline void cellCorners(int64_t c, int64_t n, Wrap wrap, int64_t& i0, int64_t& i1) {
+    if (wrap == Wrap::Repeat) {
+        i0 = c;
+        i1 = c + 1 == n ? 0 : c + 1;
+    } else {
+        i0 = c - 1 < 0 ? 0 : c - 1;
+        i1 = c < n - 1 ? c : n - 1;
+    }
+}
+
 // Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid.
 std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap);
 

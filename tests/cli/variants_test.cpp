@@ -10,26 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "run_command.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-    int status = -1;
-    std::string out;  // stdout and stderr
-};
+using Result = plab::test::CommandOutput;
 
-Result plab(const std::string& args) {
-    const std::string cmd = std::string(PLAB_EXE) + " " + args + " 2>&1";
-    Result r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Result plab(const std::string& args) { return plab::test::runPlab(args); }
 
 std::string preset(const std::string& name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
 
