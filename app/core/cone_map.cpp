@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <queue>
@@ -28,10 +29,45 @@ struct Builder {
     std::vector<CellInfo> cells;
     double lipGlobal = 0.0;
 
+    // Per pyramid node, over the cells below it that can hold an exit (a nonzero gradient: where
+    // the patch is flat no ray leaves the solid, the leaf bound is infinite): their highest point
+    // and the hull of their gradient intervals. A node with no such cell is `empty`. These make the
+    // node bound a lower bound of every leaf bound below it, directional test included.
+    struct NodeInfo {
+        float hMax = -kInfF;
+        Interval gu{kInf, -kInf}, gv{kInf, -kInf};
+        bool empty() const { return gu.lo > gu.hi; }
+    };
+    static constexpr float kInfF = std::numeric_limits<float>::infinity();
+    std::vector<std::vector<NodeInfo>> nodes;  // [level][ny * level width + nx]
+
     Builder(const HeightMap& m, Wrap w, const MaxPyramid& p)
         : map(m), wrap(w), pyramid(p), repeat(w == Wrap::Repeat), W(m.width()), H(m.height()),
           cellsX(p.level(0).width), cellsY(p.level(0).height), cells(detail::cellInfos(m, w, cellsX, cellsY)) {
         for (const CellInfo& c : cells) lipGlobal = std::max(lipGlobal, c.gradNorm);
+        nodes.resize(size_t(p.levelCount()));
+        nodes[0].resize(cells.size());
+        for (size_t i = 0; i < cells.size(); ++i) {
+            const CellInfo& c = cells[i];
+            if (c.gu.lo == 0.0 && c.gu.hi == 0.0 && c.gv.lo == 0.0 && c.gv.hi == 0.0) continue;
+            nodes[0][i] = {c.hMax, c.gu, c.gv};
+        }
+        for (int k = 1; k < p.levelCount(); ++k) {
+            const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
+            nodes[size_t(k)].resize(size_t(coarse.width) * size_t(coarse.height));
+            for (int y = 0; y < fine.height; ++y)
+                for (int x = 0; x < fine.width; ++x) {
+                    const NodeInfo& f = nodes[size_t(k - 1)][size_t(y) * size_t(fine.width) + size_t(x)];
+                    if (f.empty()) continue;
+                    NodeInfo& n = nodes[size_t(k)][size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
+                    n.hMax = std::max(n.hMax, f.hMax);
+                    n.gu = {std::min(n.gu.lo, f.gu.lo), std::max(n.gu.hi, f.gu.hi)};
+                    n.gv = {std::min(n.gv.lo, f.gv.lo), std::max(n.gv.hi, f.gv.hi)};
+                }
+        }
+    }
+    const NodeInfo& node(int level, int nx, int ny) const {
+        return nodes[size_t(level)][size_t(ny) * size_t(pyramid.level(level).width) + size_t(nx)];
     }
 
     const CellInfo& cell(int cx, int cy) const { return cells[size_t(cy) * size_t(cellsX) + size_t(cx)]; }
@@ -72,7 +108,7 @@ struct Builder {
                     lip = std::max(lip, cell(cx, cy).gradNorm);
                 }
         }
-        const double d = std::hypot(detail::gap(pu, ku), detail::gap(pv, kv));
+        const double d = detail::length(detail::gap(pu, ku), detail::gap(pv, kv));
         const double rise = double(k.hMax) - double(apex.hMin);
         return std::max(d / rise, lip > 0.0 ? 1.0 / lip : kInf);
     }
@@ -84,17 +120,19 @@ struct Builder {
     };
 
     double nodeBound(int ax, int ay, const Node& n) const {
-        const MaxPyramid::Level& lv = pyramid.level(n.level);
-        const float hMax = lv.at(n.nx, n.ny);
+        const NodeInfo& info = node(n.level, n.nx, n.ny);
         const CellInfo& apex = cell(ax, ay);
-        if (!(hMax > apex.hMin)) return kInf;
+        if (info.empty() || !(info.hMax > apex.hMin)) return kInf;
         const int x0 = n.nx << n.level, y0 = n.ny << n.level;
         const int x1 = std::min(x0 + (1 << n.level), cellsX) - 1, y1 = std::min(y0 + (1 << n.level), cellsY) - 1;
         Interval pu, pv, ku, kv;
         box(ax, ax, ay, ay, 0, 0, pu, pv);
         box(x0, x1, y0, y1, n.tx, n.ty, ku, kv);
-        const double d = std::hypot(detail::gap(pu, ku), detail::gap(pv, kv));
-        return std::max(d / (double(hMax) - double(apex.hMin)), lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf);
+        // The leaf's directional test over the node's gradient hull and box: no exit anywhere below.
+        const Interval du{ku.lo - pu.hi, ku.hi - pu.lo}, dv{kv.lo - pv.hi, kv.hi - pv.lo};
+        if (detail::minProduct(info.gu, du) + detail::minProduct(info.gv, dv) >= 0.0) return kInf;
+        const double d = detail::length(detail::gap(pu, ku), detail::gap(pv, kv));
+        return std::max(d / (double(info.hMax) - double(apex.hMin)), lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf);
     }
 
     // The leaf (target cell and tile) that set a cell's ratio: its bound for the next cell is a
