@@ -34,6 +34,9 @@ inline double length(double x, double y) { return std::sqrt(x * x + y * y); }
 // Lowest value of x * y over x in a, y in b, with 0 * inf taken as 0 (a zero gradient component
 // contributes nothing however far away the cell is).
 inline double minProduct(Interval a, Interval b) {
+    const double p0 = a.lo * b.lo, p1 = a.lo * b.hi, p2 = a.hi * b.lo, p3 = a.hi * b.hi;
+    if (!std::isnan(p0 + p1 + p2 + p3)) return std::min(std::min(p0, p1), std::min(p2, p3));
+    // Only with an infinite end (clamp's outer cells): take 0 * inf as 0.
     auto mul = [](double x, double y) { return (x == 0.0 || y == 0.0) ? 0.0 : x * y; };
     return std::min({mul(a.lo, b.lo), mul(a.lo, b.hi), mul(a.hi, b.lo), mul(a.hi, b.hi)});
 }

@@ -7,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <queue>
 #include <thread>
 #include <tuple>
 
@@ -27,7 +26,7 @@ struct Builder {
     bool repeat;
     int W, H, cellsX, cellsY;
     std::vector<CellInfo> cells;
-    double lipGlobal = 0.0;
+    double lipGlobal = 0.0, invLipGlobal = kInf;
 
     // Per pyramid node, over the cells below it that can hold an exit (a nonzero gradient: where
     // the patch is flat no ray leaves the solid, the leaf bound is infinite): their highest point
@@ -45,6 +44,8 @@ struct Builder {
         : map(m), wrap(w), pyramid(p), repeat(w == Wrap::Repeat), W(m.width()), H(m.height()),
           cellsX(p.level(0).width), cellsY(p.level(0).height), cells(detail::cellInfos(m, w, cellsX, cellsY)) {
         for (const CellInfo& c : cells) lipGlobal = std::max(lipGlobal, c.gradNorm);
+        invLipGlobal = lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf;
+        buildSpans();
         nodes.resize(size_t(p.levelCount()));
         nodes[0].resize(cells.size());
         for (size_t i = 0; i < cells.size(); ++i) {
@@ -72,32 +73,57 @@ struct Builder {
 
     const CellInfo& cell(int cx, int cy) const { return cells[size_t(cy) * size_t(cellsX) + size_t(cx)]; }
 
-    // uv box of cells [x0, x1] x [y0, y1] of tile (tx, ty).
-    void box(int x0, int x1, int y0, int y1, int tx, int ty, Interval& bu, Interval& bv) const {
-        bu = detail::cellSpan(x0, x1, W, repeat);
-        bv = detail::cellSpan(y0, y1, H, repeat);
-        bu.lo += tx, bu.hi += tx, bv.lo += ty, bv.hi += ty;
+    // What the bounds need of the apex cell P, computed once per cell.
+    struct Apex {
+        int ax, ay;
+        double hMin;
+        Interval pu, pv;  // P's uv box (tile 0)
+    };
+    Apex apex(int ax, int ay) const {
+        return {ax, ay, double(cell(ax, ay).hMin), spanX[0][size_t(ax)], spanY[0][size_t(ay)]};
     }
 
-    // The bound of target cell (kx, ky) in tile (tx, ty) against apex cell (ax, ay) of tile 0.
-    double leafBound(int ax, int ay, int kx, int ky, int tx, int ty) const {
-        const CellInfo& apex = cell(ax, ay);
+    // uv spans (tile 0) of every node of every level along u and along v.
+    std::vector<std::vector<Interval>> spanX, spanY;
+    void buildSpans() {
+        for (int k = 0; k < pyramid.levelCount(); ++k) {
+            const MaxPyramid::Level& lv = pyramid.level(k);
+            auto& sx = spanX.emplace_back(size_t(lv.width));
+            auto& sy = spanY.emplace_back(size_t(lv.height));
+            for (int i = 0; i < lv.width; ++i)
+                sx[size_t(i)] = detail::cellSpan(i << k, std::min((i + 1) << k, cellsX) - 1, W, repeat);
+            for (int j = 0; j < lv.height; ++j)
+                sy[size_t(j)] = detail::cellSpan(j << k, std::min((j + 1) << k, cellsY) - 1, H, repeat);
+        }
+    }
+
+    // The part of the bound a leaf and a node share: infinite when no point of the cells' box in
+    // tile (tx, ty) with height hMax and gradients in (gu, gv) can be an exit for an apex in P
+    // (never above P's lowest apex; or grad h . (X - a) >= 0 for every a in P, X in the box),
+    // else the distance-over-rise term dist(P, box) / (hMax - minh(P)).
+    static double sharedBound(const Apex& a, double hMax, Interval gu, Interval gv, Interval ku, Interval kv) {
+        if (!(hMax > a.hMin)) return kInf;
+        const Interval du{ku.lo - a.pu.hi, ku.hi - a.pu.lo}, dv{kv.lo - a.pv.hi, kv.hi - a.pv.lo};
+        if (detail::minProduct(gu, du) + detail::minProduct(gv, dv) >= 0.0) return kInf;
+        return detail::length(detail::gap(a.pu, ku), detail::gap(a.pv, kv)) / (hMax - a.hMin);
+    }
+
+    static Interval shifted(Interval i, int t) { return {i.lo + t, i.hi + t}; }
+
+    // The bound of target cell (kx, ky) in tile (tx, ty) against apex cell P of tile 0.
+    double leafBound(const Apex& a, int kx, int ky, int tx, int ty) const {
         const CellInfo& k = cell(kx, ky);
-        if (!(k.hMax > apex.hMin)) return kInf;  // never above any apex of P
-        Interval pu, pv, ku, kv;
-        box(ax, ax, ay, ay, 0, 0, pu, pv);
-        box(kx, kx, ky, ky, tx, ty, ku, kv);
-        // Directions X - a over a in P, X in K; grad h . (X - a) >= 0 everywhere: no exit in K.
-        const Interval du{ku.lo - pu.hi, ku.hi - pu.lo}, dv{kv.lo - pv.hi, kv.hi - pv.lo};
-        if (detail::minProduct(k.gu, du) + detail::minProduct(k.gv, dv) >= 0.0) return kInf;
+        const double b = sharedBound(a, double(k.hMax), k.gu, k.gv, shifted(spanX[0][size_t(kx)], tx),
+                                     shifted(spanY[0][size_t(ky)], ty));
+        if (b == kInf) return kInf;
         // Lipschitz bound over the cells a segment a..X can cross: the 2x2 block when they touch.
-        const int rx = kx + tx * cellsX - ax, ry = ky + ty * cellsY - ay;  // unwrapped offsets
+        const int rx = kx + tx * cellsX - a.ax, ry = ky + ty * cellsY - a.ay;  // unwrapped offsets
         double lip = lipGlobal;
         if (std::abs(rx) <= 1 && std::abs(ry) <= 1) {
             lip = 0.0;
             for (int oy = std::min(0, ry); oy <= std::max(0, ry); ++oy)
                 for (int ox = std::min(0, rx); ox <= std::max(0, rx); ++ox) {
-                    int cx = ax + ox, cy = ay + oy;
+                    int cx = a.ax + ox, cy = a.ay + oy;
                     if (repeat) {
                         cx = (cx % cellsX + cellsX) % cellsX;
                         cy = (cy % cellsY + cellsY) % cellsY;
@@ -108,31 +134,17 @@ struct Builder {
                     lip = std::max(lip, cell(cx, cy).gradNorm);
                 }
         }
-        const double d = detail::length(detail::gap(pu, ku), detail::gap(pv, kv));
-        const double rise = double(k.hMax) - double(apex.hMin);
-        return std::max(d / rise, lip > 0.0 ? 1.0 / lip : kInf);
+        return std::max(b, lip > 0.0 ? 1.0 / lip : kInf);
     }
 
-    struct Node {
-        double bound;
-        int level, nx, ny, tx, ty;
-        bool operator>(const Node& o) const { return bound > o.bound; }
-    };
-
-    double nodeBound(int ax, int ay, const Node& n) const {
-        const NodeInfo& info = node(n.level, n.nx, n.ny);
-        const CellInfo& apex = cell(ax, ay);
-        if (info.empty() || !(info.hMax > apex.hMin)) return kInf;
-        const int x0 = n.nx << n.level, y0 = n.ny << n.level;
-        const int x1 = std::min(x0 + (1 << n.level), cellsX) - 1, y1 = std::min(y0 + (1 << n.level), cellsY) - 1;
-        Interval pu, pv, ku, kv;
-        box(ax, ax, ay, ay, 0, 0, pu, pv);
-        box(x0, x1, y0, y1, n.tx, n.ty, ku, kv);
-        // The leaf's directional test over the node's gradient hull and box: no exit anywhere below.
-        const Interval du{ku.lo - pu.hi, ku.hi - pu.lo}, dv{kv.lo - pv.hi, kv.hi - pv.lo};
-        if (detail::minProduct(info.gu, du) + detail::minProduct(info.gv, dv) >= 0.0) return kInf;
-        const double d = detail::length(detail::gap(pu, ku), detail::gap(pv, kv));
-        return std::max(d / (double(info.hMax) - double(apex.hMin)), lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf);
+    // A lower bound of leafBound over every cell below node (level, nx, ny) of tile (tx, ty): the
+    // shared bound over the node's hull (NodeInfo), and the global Lipschitz term.
+    double nodeBound(const Apex& a, int level, int nx, int ny, int tx, int ty) const {
+        const NodeInfo& info = node(level, nx, ny);
+        if (info.empty()) return kInf;
+        const double b = sharedBound(a, double(info.hMax), info.gu, info.gv, shifted(spanX[size_t(level)][size_t(nx)], tx),
+                                     shifted(spanY[size_t(level)][size_t(ny)], ty));
+        return std::max(b, invLipGlobal);
     }
 
     // The leaf (target cell and tile) that set a cell's ratio: its bound for the next cell is a
@@ -143,37 +155,51 @@ struct Builder {
         int nx = -1, ny = 0, tx = 0, ty = 0;
     };
 
-    float ratio(int ax, int ay, Leaf& hint) const {
+    struct Node {
+        double bound;
+        int nx, ny;
+        int16_t level;
+        int8_t tx, ty;
+        bool operator>(const Node& o) const { return bound > o.bound; }
+    };
+
+    // Best-first branch and bound over the pyramid nodes of every tile a cone can reach. A leaf's
+    // bound is exact, so it updates the best at once; a node is queued with its lower bound and
+    // expanded, cheapest first, until no queued node can beat the best. `heap` is scratch space.
+    float ratio(int ax, int ay, Leaf& hint, std::vector<Node>& heap) const {
+        const Apex a = apex(ax, ay);
         double best = kConeRatioMax;
-        if (hint.nx >= 0) best = std::min(best, leafBound(ax, ay, hint.nx, hint.ny, hint.tx, hint.ty));
-        std::priority_queue<Node, std::vector<Node>, std::greater<Node>> queue;
-        const int top = pyramid.levelCount() - 1;
+        if (hint.nx >= 0) best = std::min(best, leafBound(a, hint.nx, hint.ny, hint.tx, hint.ty));
+        heap.clear();
+        const auto later = std::greater<Node>();
+        auto consider = [&](int level, int nx, int ny, int tx, int ty) {
+            if (level == 0) {
+                const double b = leafBound(a, nx, ny, tx, ty);
+                if (b < best) best = b, hint = {nx, ny, tx, ty};
+                return;
+            }
+            const double b = nodeBound(a, level, nx, ny, tx, ty);
+            if (b < best) {
+                heap.push_back({b, nx, ny, int16_t(level), int8_t(tx), int8_t(ty)});
+                std::push_heap(heap.begin(), heap.end(), later);
+            }
+        };
         // Repeat: the relief tiles the plane; a cone at most kConeRatioMax wide reaches one tile
         // beyond its own, so tiles -2..2 cover it. Clamp: one unbounded "tile".
         const int reach = repeat ? 2 : 0;
+        const int top = pyramid.levelCount() - 1;
         for (int ty = -reach; ty <= reach; ++ty)
-            for (int tx = -reach; tx <= reach; ++tx) {
-                Node n{0.0, top, 0, 0, tx, ty};
-                n.bound = nodeBound(ax, ay, n);
-                if (n.bound < best) queue.push(n);
-            }
-        while (!queue.empty()) {
-            const Node n = queue.top();
-            queue.pop();
-            if (n.bound >= best) break;
-            if (n.level == 0) {
-                const double b = leafBound(ax, ay, n.nx, n.ny, n.tx, n.ty);
-                if (b < best) best = b, hint = {n.nx, n.ny, n.tx, n.ty};
-                continue;
-            }
-            const MaxPyramid::Level& fine = pyramid.level(n.level - 1);
+            for (int tx = -reach; tx <= reach; ++tx) consider(top, 0, 0, tx, ty);
+        while (!heap.empty() && heap.front().bound < best) {
+            std::pop_heap(heap.begin(), heap.end(), later);
+            const Node n = heap.back();
+            heap.pop_back();
+            const int level = n.level - 1;
+            const int fw = pyramid.level(level).width, fh = pyramid.level(level).height;
             for (int oy = 0; oy < 2; ++oy)
                 for (int ox = 0; ox < 2; ++ox) {
-                    Node c{0.0, n.level - 1, n.nx * 2 + ox, n.ny * 2 + oy, n.tx, n.ty};
-                    if (c.nx >= fine.width || c.ny >= fine.height) continue;
-                    c.bound = c.level == 0 ? leafBound(ax, ay, c.nx, c.ny, c.tx, c.ty) : nodeBound(ax, ay, c);
-                    // (A leaf is queued with its exact bound and taken, in order, above.)
-                    if (c.bound < best) queue.push(c);
+                    const int cx = n.nx * 2 + ox, cy = n.ny * 2 + oy;
+                    if (cx < fw && cy < fh) consider(level, cx, cy, n.tx, n.ty);
                 }
         }
         return float(best);
@@ -193,7 +219,8 @@ std::vector<float> ConeMap::bruteForce(const HeightMap& map, Wrap wrap) {
             for (int ty = -reach; ty <= reach; ++ty)
                 for (int tx = -reach; tx <= reach; ++tx)
                     for (int ky = 0; ky < b.cellsY; ++ky)
-                        for (int kx = 0; kx < b.cellsX; ++kx) best = std::min(best, b.leafBound(ax, ay, kx, ky, tx, ty));
+                        for (int kx = 0; kx < b.cellsX; ++kx)
+                            best = std::min(best, b.leafBound(b.apex(ax, ay), kx, ky, tx, ty));
             out[size_t(ay) * size_t(b.cellsX) + size_t(ax)] = float(best);
         }
     return out;
@@ -208,9 +235,11 @@ ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid) {
     std::vector<std::thread> pool;
     for (int k = 0; k < threads; ++k)
         pool.emplace_back([&, k] {
+            std::vector<Builder::Node> heap;
             for (int y = k; y < mHeight; y += threads) {
                 Builder::Leaf hint;  // carried along the row
-                for (int x = 0; x < mWidth; ++x) mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint);
+                for (int x = 0; x < mWidth; ++x)
+                    mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint, heap);
             }
         });
     for (std::thread& t : pool) t.join();
