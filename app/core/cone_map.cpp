@@ -30,7 +30,7 @@ struct Builder {
 
     // Per pyramid node, over the cells below it that can hold an exit (a nonzero gradient: where
     // the patch is flat no ray leaves the solid, the leaf bound is infinite): their highest point
-    // and the hull of their gradient intervals. A node with no such cell is `empty`. These make the
+    // and the hull of their gradient intervals (scaled, below). A node with no such cell is `empty`. These make the
     // node bound a lower bound of every leaf bound below it, directional test included.
     struct NodeInfo {
         float hMax = -kInfF;
@@ -50,8 +50,12 @@ struct Builder {
         nodes[0].resize(cells.size());
         for (size_t i = 0; i < cells.size(); ++i) {
             const CellInfo& c = cells[i];
-            if (c.gu.lo == 0.0 && c.gu.hi == 0.0 && c.gv.lo == 0.0 && c.gv.hi == 0.0) continue;
-            nodes[0][i] = {c.hMax, c.gu, c.gv};
+            const double m = std::max({std::abs(c.gu.lo), std::abs(c.gu.hi), std::abs(c.gv.lo), std::abs(c.gv.hi)});
+            if (m == 0.0) continue;
+            // The directional test only asks for the sign of grad h . (X - a), which scaling grad h
+            // by a positive number keeps: each cell's box is scaled to max-norm 1 before the hull,
+            // so a steep cell and a gentle one facing the same way make a tight hull together.
+            nodes[0][i] = {c.hMax, {c.gu.lo / m, c.gu.hi / m}, {c.gv.lo / m, c.gv.hi / m}};
         }
         for (int k = 1; k < p.levelCount(); ++k) {
             const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
