@@ -30,15 +30,32 @@ struct Builder {
 
     // Per pyramid node, over the cells below it that can hold an exit (a nonzero gradient: where
     // the patch is flat no ray leaves the solid, the leaf bound is infinite): their highest point
-    // and the hull of their gradient intervals (scaled, below). A node with no such cell is `empty`. These make the
-    // node bound a lower bound of every leaf bound below it, directional test included.
+    // and the hull of their gradient directions. The directional test only asks for the sign of
+    // grad h . (X - a), which scaling grad h by a positive number keeps, so each cell's gradient
+    // box is scaled to max-norm 1 (a steep cell and a gentle one facing the same way then make a
+    // tight hull together) and rounded outward to float (so its cone of directions still holds
+    // every gradient of the patch). The leaf test reads the same level-0 boxes, so every node test
+    // is implied by the tests of the leaves below it, in floating point too: node hulls contain
+    // the leaf boxes exactly, spans are nested exactly, and rounded products and sums are monotone.
+    // A node with no exit-capable cell is `empty`.
     struct NodeInfo {
         float hMax = -kInfF;
-        Interval gu{kInf, -kInf}, gv{kInf, -kInf};
-        bool empty() const { return gu.lo > gu.hi; }
+        float guLo = kInfF, guHi = -kInfF, gvLo = kInfF, gvHi = -kInfF;
+        bool empty() const { return guLo > guHi; }
+        Interval gu() const { return {guLo, guHi}; }
+        Interval gv() const { return {gvLo, gvHi}; }
     };
     static constexpr float kInfF = std::numeric_limits<float>::infinity();
     std::vector<std::vector<NodeInfo>> nodes;  // [level][ny * level width + nx]
+
+    static float down(double x) {
+        float f = float(x);
+        return double(f) > x ? std::nextafter(f, -kInfF) : f;
+    }
+    static float up(double x) {
+        float f = float(x);
+        return double(f) < x ? std::nextafter(f, kInfF) : f;
+    }
 
     Builder(const HeightMap& m, Wrap w, const MaxPyramid& p)
         : map(m), wrap(w), pyramid(p), repeat(w == Wrap::Repeat), W(m.width()), H(m.height()),
@@ -50,12 +67,9 @@ struct Builder {
         nodes[0].resize(cells.size());
         for (size_t i = 0; i < cells.size(); ++i) {
             const CellInfo& c = cells[i];
-            const double m = std::max({std::abs(c.gu.lo), std::abs(c.gu.hi), std::abs(c.gv.lo), std::abs(c.gv.hi)});
-            if (m == 0.0) continue;
-            // The directional test only asks for the sign of grad h . (X - a), which scaling grad h
-            // by a positive number keeps: each cell's box is scaled to max-norm 1 before the hull,
-            // so a steep cell and a gentle one facing the same way make a tight hull together.
-            nodes[0][i] = {c.hMax, {c.gu.lo / m, c.gu.hi / m}, {c.gv.lo / m, c.gv.hi / m}};
+            const double s = std::max({std::abs(c.gu.lo), std::abs(c.gu.hi), std::abs(c.gv.lo), std::abs(c.gv.hi)});
+            if (s == 0.0) continue;
+            nodes[0][i] = {c.hMax, down(c.gu.lo / s), up(c.gu.hi / s), down(c.gv.lo / s), up(c.gv.hi / s)};
         }
         for (int k = 1; k < p.levelCount(); ++k) {
             const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
@@ -66,8 +80,8 @@ struct Builder {
                     if (f.empty()) continue;
                     NodeInfo& n = nodes[size_t(k)][size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
                     n.hMax = std::max(n.hMax, f.hMax);
-                    n.gu = {std::min(n.gu.lo, f.gu.lo), std::max(n.gu.hi, f.gu.hi)};
-                    n.gv = {std::min(n.gv.lo, f.gv.lo), std::max(n.gv.hi, f.gv.hi)};
+                    n.guLo = std::min(n.guLo, f.guLo), n.guHi = std::max(n.guHi, f.guHi);
+                    n.gvLo = std::min(n.gvLo, f.gvLo), n.gvHi = std::max(n.gvHi, f.gvHi);
                 }
         }
     }
@@ -105,20 +119,29 @@ struct Builder {
     // tile (tx, ty) with height hMax and gradients in (gu, gv) can be an exit for an apex in P
     // (never above P's lowest apex; or grad h . (X - a) >= 0 for every a in P, X in the box),
     // else the distance-over-rise term dist(P, box) / (hMax - minh(P)).
-    static double sharedBound(const Apex& a, double hMax, Interval gu, Interval gv, Interval ku, Interval kv) {
+    // It may also return kInf when the term is certainly at least `cutoff` (which a search has
+    // already beaten): the squared test is cheaper, and its 1e-9 margin dwarfs its rounding, so a
+    // value the exact division would put below the cutoff is never dropped.
+    static double sharedBound(const Apex& a, double hMax, Interval gu, Interval gv, Interval ku, Interval kv,
+                              double cutoff) {
         if (!(hMax > a.hMin)) return kInf;
+        const double rise = hMax - a.hMin;
+        const double gu2 = detail::gap(a.pu, ku), gv2 = detail::gap(a.pv, kv);
+        const double d2 = gu2 * gu2 + gv2 * gv2, limit = cutoff * rise;
+        if (d2 > limit * limit * (1.0 + 1e-9)) return kInf;
         const Interval du{ku.lo - a.pu.hi, ku.hi - a.pu.lo}, dv{kv.lo - a.pv.hi, kv.hi - a.pv.lo};
         if (detail::minProduct(gu, du) + detail::minProduct(gv, dv) >= 0.0) return kInf;
-        return detail::length(detail::gap(a.pu, ku), detail::gap(a.pv, kv)) / (hMax - a.hMin);
+        return std::sqrt(d2) / rise;
     }
 
     static Interval shifted(Interval i, int t) { return {i.lo + t, i.hi + t}; }
 
     // The bound of target cell (kx, ky) in tile (tx, ty) against apex cell P of tile 0.
-    double leafBound(const Apex& a, int kx, int ky, int tx, int ty) const {
-        const CellInfo& k = cell(kx, ky);
-        const double b = sharedBound(a, double(k.hMax), k.gu, k.gv, shifted(spanX[0][size_t(kx)], tx),
-                                     shifted(spanY[0][size_t(ky)], ty));
+    double leafBound(const Apex& a, int kx, int ky, int tx, int ty, double cutoff = kInf) const {
+        const NodeInfo& k = node(0, kx, ky);
+        if (k.empty()) return kInf;
+        const double b = sharedBound(a, double(k.hMax), k.gu(), k.gv(), shifted(spanX[0][size_t(kx)], tx),
+                                     shifted(spanY[0][size_t(ky)], ty), cutoff);
         if (b == kInf) return kInf;
         // Lipschitz bound over the cells a segment a..X can cross: the 2x2 block when they touch.
         const int rx = kx + tx * cellsX - a.ax, ry = ky + ty * cellsY - a.ay;  // unwrapped offsets
@@ -143,11 +166,11 @@ struct Builder {
 
     // A lower bound of leafBound over every cell below node (level, nx, ny) of tile (tx, ty): the
     // shared bound over the node's hull (NodeInfo), and the global Lipschitz term.
-    double nodeBound(const Apex& a, int level, int nx, int ny, int tx, int ty) const {
+    double nodeBound(const Apex& a, int level, int nx, int ny, int tx, int ty, double cutoff = kInf) const {
         const NodeInfo& info = node(level, nx, ny);
         if (info.empty()) return kInf;
-        const double b = sharedBound(a, double(info.hMax), info.gu, info.gv, shifted(spanX[size_t(level)][size_t(nx)], tx),
-                                     shifted(spanY[size_t(level)][size_t(ny)], ty));
+        const double b = sharedBound(a, double(info.hMax), info.gu(), info.gv(), shifted(spanX[size_t(level)][size_t(nx)], tx),
+                                     shifted(spanY[size_t(level)][size_t(ny)], ty), cutoff);
         return std::max(b, invLipGlobal);
     }
 
@@ -167,26 +190,30 @@ struct Builder {
         bool operator>(const Node& o) const { return bound > o.bound; }
     };
 
-    // Best-first branch and bound over the pyramid nodes of every tile a cone can reach. A leaf's
-    // bound is exact, so it updates the best at once; a node is queued with its lower bound and
-    // expanded, cheapest first, until no queued node can beat the best. `heap` is scratch space.
-    float ratio(int ax, int ay, Leaf& hint, std::vector<Node>& heap) const {
+    // Depth-first branch and bound over the pyramid nodes of every tile a cone can reach, the
+    // children of a node taken cheapest first. A leaf's bound is exact, so it updates the best at
+    // once; a node is expanded while its lower bound beats the best. With the hint the best is
+    // usually final from the start, and depth first then expands what best first would, without
+    // the cost of a priority queue. `stack` is scratch space.
+    float ratio(int ax, int ay, Leaf& hint, std::vector<Node>& stack) const {
         const Apex a = apex(ax, ay);
         double best = kConeRatioMax;
         if (hint.nx >= 0) best = std::min(best, leafBound(a, hint.nx, hint.ny, hint.tx, hint.ty));
-        heap.clear();
-        const auto later = std::greater<Node>();
+        stack.clear();
+        // Pushes the nodes [first, stack.end()) were given in order, costliest first, so that the
+        // cheapest is taken next.
+        auto order = [&](size_t first) {
+            std::sort(stack.begin() + std::ptrdiff_t(first), stack.end(),
+                      [](const Node& l, const Node& r) { return l.bound > r.bound; });
+        };
         auto consider = [&](int level, int nx, int ny, int tx, int ty) {
             if (level == 0) {
-                const double b = leafBound(a, nx, ny, tx, ty);
+                const double b = leafBound(a, nx, ny, tx, ty, best);
                 if (b < best) best = b, hint = {nx, ny, tx, ty};
                 return;
             }
-            const double b = nodeBound(a, level, nx, ny, tx, ty);
-            if (b < best) {
-                heap.push_back({b, nx, ny, int16_t(level), int8_t(tx), int8_t(ty)});
-                std::push_heap(heap.begin(), heap.end(), later);
-            }
+            const double b = nodeBound(a, level, nx, ny, tx, ty, best);
+            if (b < best) stack.push_back({b, nx, ny, int16_t(level), int8_t(tx), int8_t(ty)});
         };
         // Repeat: the relief tiles the plane; a cone at most kConeRatioMax wide reaches one tile
         // beyond its own, so tiles -2..2 cover it. Clamp: one unbounded "tile".
@@ -194,17 +221,20 @@ struct Builder {
         const int top = pyramid.levelCount() - 1;
         for (int ty = -reach; ty <= reach; ++ty)
             for (int tx = -reach; tx <= reach; ++tx) consider(top, 0, 0, tx, ty);
-        while (!heap.empty() && heap.front().bound < best) {
-            std::pop_heap(heap.begin(), heap.end(), later);
-            const Node n = heap.back();
-            heap.pop_back();
+        order(0);
+        while (!stack.empty()) {
+            const Node n = stack.back();
+            stack.pop_back();
+            if (n.bound >= best) continue;
             const int level = n.level - 1;
             const int fw = pyramid.level(level).width, fh = pyramid.level(level).height;
+            const size_t first = stack.size();
             for (int oy = 0; oy < 2; ++oy)
                 for (int ox = 0; ox < 2; ++ox) {
                     const int cx = n.nx * 2 + ox, cy = n.ny * 2 + oy;
                     if (cx < fw && cy < fh) consider(level, cx, cy, n.tx, n.ty);
                 }
+            order(first);
         }
         return float(best);
     }
@@ -239,11 +269,11 @@ ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid) {
     std::vector<std::thread> pool;
     for (int k = 0; k < threads; ++k)
         pool.emplace_back([&, k] {
-            std::vector<Builder::Node> heap;
+            std::vector<Builder::Node> stack;
             for (int y = k; y < mHeight; y += threads) {
                 Builder::Leaf hint;  // carried along the row
                 for (int x = 0; x < mWidth; ++x)
-                    mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint, heap);
+                    mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint, stack);
             }
         });
     for (std::thread& t : pool) t.join();
