@@ -19,11 +19,18 @@
 // gradient norm over the cells the segment a..X can cross (the two cells' 2x2 neighbourhood when
 // they touch, else the whole map). K is skipped when maxh(K) <= minh(P) (never above an apex) or
 // when grad h . (X - a) >= 0 is certified over K and every direction from P (interval arithmetic on
-// the patch's linear gradient): no exit can lie there. Ratios are capped at kConeRatioMax.
-// Accelerated construction: best-first branch and bound over the max pyramid's nodes (a node's
-// bound uses its max height and the global Lip), so only cells that could lower the ratio are
-// visited; measured in tests/bench/structures_bench.cpp: a 512^2 fBm map takes 3.4 to 4.4 s on this
-// 2-core machine (two threads), over the 2 s budget of issue 4; smooth maps are the slow case.
+// the patch's gradient box, scaled to max-norm 1 and rounded outward): no exit can lie there.
+// Ratios are capped at kConeRatioMax.
+// Accelerated construction: per apex cell, a depth-first branch and bound over the max pyramid's
+// nodes of the tiles a cone can reach, cheapest child first, started from the bound of the cell
+// that limited its row neighbour. A node's bound is the leaf bound over the node's exit-capable
+// cells (flat patches hold no exit): their max height, the node's uv box, the hull of their
+// gradient directions, and the global Lip; so whole regions sloping towards the apex, or lying
+// too low or too far, are dropped at once. The result equals the brute force bit for bit (tested).
+// Measured (tests/bench/structures_bench.cpp, idle 2-core machine, two threads): 512^2 in 0.03 to
+// 0.70 s for every built-in generator at its defaults (fBm noise 0.53 s), 1.2 s for the slowest
+// relief found (one hemisphere filling the tile), within the 2 s budget of issue 4; 1024^2 fBm
+// 2.3 s. The builder's scratch is about 80 bytes a cell (80 MB at 1024^2), freed after the build.
 #pragma once
 
 #include <cstddef>

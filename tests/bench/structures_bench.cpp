@@ -54,8 +54,35 @@ void BM_DistanceVolume(benchmark::State& state) {
     state.counters["bytes"] = double(bytes);
 }
 
+// The cone map at 512^2 (the size of its 2 s budget) for every built-in generator at its defaults,
+// and one hemisphere filling the tile (bumps count 1), the slowest relief found: wide cones over
+// a long silhouette. Argument: index into plab::generators(), or -1 for the hemisphere.
+void BM_ConeMapByGenerator(benchmark::State& state) {
+    plab::GeneratorSpec g;
+    if (state.range(0) < 0) {
+        g.name = "bumps";
+        g.params["count"] = 1;
+    } else {
+        g.name = plab::generators()[size_t(state.range(0))].name;
+    }
+    g.width = g.height = 512;
+    const plab::HeightMap map = plab::generateHeightMap(g);
+    for (auto _ : state) {
+        const plab::MaxPyramid p(map, plab::Wrap::Repeat);
+        const plab::ConeMap c(map, plab::Wrap::Repeat, p);
+        benchmark::DoNotOptimize(c.ratios().data());
+    }
+    state.SetLabel(state.range(0) < 0 ? "bumps count=1" : g.name);
+}
+
+void generatorArgs(benchmark::internal::Benchmark* b) {
+    for (int i = 0; i < int(plab::generators().size()); ++i) b->Arg(i);
+    b->Arg(-1);
+}
+
 BENCHMARK(BM_MaxPyramid)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ConeMap)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_ConeMapByGenerator)->Apply(generatorArgs)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_DistanceVolume)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
