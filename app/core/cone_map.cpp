@@ -3,6 +3,7 @@
 #include "core/cone_map.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -71,6 +72,20 @@ struct Builder {
             if (s == 0.0) continue;
             nodes[0][i] = {c.hMax, down(c.gu.lo / s), up(c.gu.hi / s), down(c.gv.lo / s), up(c.gv.hi / s)};
         }
+        grads.resize(size_t(p.levelCount()));
+        grads[0].resize(cells.size());
+        for (size_t i = 0; i < cells.size(); ++i) {
+            const CellInfo& c = cells[i];
+            grads[0][i] = {down(c.gu.lo), up(c.gu.hi), down(c.gv.lo), up(c.gv.hi)};
+        }
+        for (int k = 1; k < p.levelCount(); ++k) {
+            const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
+            grads[size_t(k)].resize(size_t(coarse.width) * size_t(coarse.height));
+            for (int y = 0; y < fine.height; ++y)
+                for (int x = 0; x < fine.width; ++x)
+                    grads[size_t(k)][size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)].add(
+                        grads[size_t(k - 1)][size_t(y) * size_t(fine.width) + size_t(x)]);
+        }
         for (int k = 1; k < p.levelCount(); ++k) {
             const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
             nodes[size_t(k)].resize(size_t(coarse.width) * size_t(coarse.height));
@@ -85,6 +100,70 @@ struct Builder {
                 }
         }
     }
+    // The gradient boxes themselves (unscaled, rounded outward), of every cell, flat ones too, and
+    // their hulls up the pyramid: for the gradient bounds over the cells a segment can cross.
+    struct GradBox {
+        float guLo = kInfF, guHi = -kInfF, gvLo = kInfF, gvHi = -kInfF;
+        void add(const GradBox& o) {
+            guLo = std::min(guLo, o.guLo), guHi = std::max(guHi, o.guHi);
+            gvLo = std::min(gvLo, o.gvLo), gvHi = std::max(gvHi, o.gvHi);
+        }
+    };
+    std::vector<std::vector<GradBox>> grads;  // [level][ny * level width + nx]
+
+    // A cover of the cells [x0, x1] x [y0, y1] (unwrapped cell indices, tiles side by side under
+    // repeat): every node of one level that meets them, the level the least whose nodes are as
+    // long as the block, so a block meets at most two per axis and wrapped piece. A block inside
+    // another is covered by descendants of the other's cover: the hull below only grows with the block.
+    GradBox regionHull(int x0, int x1, int y0, int y1) const {
+        // One axis: the pieces [lo, hi] of the wrapped block (two where it crosses the tile edge).
+        auto pieces = [this](int lo, int hi, int n, int (&out)[4]) {
+            if (!repeat) {
+                out[0] = std::clamp(lo, 0, n - 1), out[1] = std::clamp(hi, 0, n - 1);
+                return 1;
+            }
+            if (hi - lo + 1 >= n) {
+                out[0] = 0, out[1] = n - 1;
+                return 1;
+            }
+            while (lo < 0) lo += n, hi += n;  // unwrapped cells lie within a few tiles of tile 0
+            while (lo >= n) lo -= n, hi -= n;
+            if (hi < n) {
+                out[0] = lo, out[1] = hi;
+                return 1;
+            }
+            out[0] = lo, out[1] = n - 1, out[2] = 0, out[3] = hi - n;
+            return 2;
+        };
+        int px[4], py[4];
+        const int nx = pieces(x0, x1, cellsX, px), ny = pieces(y0, y1, cellsY, py);
+        const int len = std::max(std::min(x1 - x0 + 1, cellsX), std::min(y1 - y0 + 1, cellsY));
+        const int level = std::min(int(std::bit_width(unsigned(len - 1))), pyramid.levelCount() - 1);
+        const int w = pyramid.level(level).width;
+        const GradBox* row = grads[size_t(level)].data();
+        GradBox hull;
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                for (int y = py[2 * j] >> level; y <= py[2 * j + 1] >> level; ++y)
+                    for (int x = px[2 * i] >> level; x <= px[2 * i + 1] >> level; ++x)
+                        hull.add(row[size_t(y) * size_t(w) + size_t(x)]);
+        return hull;
+    }
+
+    // Lower bounds on |X - a| / (h(X) - h(a)) from the gradients over the cells [x0, x1] x [y0, y1]
+    // holding every segment a..X: 1 / (largest |grad h|); and 1 / (diameter of the gradients):
+    // along the segment h rises by the integral of grad h . (X - a), and at an exit grad h . (X - a)
+    // < 0, so the rise is below |X - a| times the spread of grad h (no exit at all on a plane).
+    double gradientTerm(int x0, int x1, int y0, int y1) const {
+        const GradBox g = regionHull(x0, x1, y0, y1);
+        const double mu = std::max(std::abs(double(g.guLo)), std::abs(double(g.guHi)));
+        const double mv = std::max(std::abs(double(g.gvLo)), std::abs(double(g.gvHi)));
+        const double lip = std::sqrt(mu * mu + mv * mv);
+        const double su = double(g.guHi) - double(g.guLo), sv = double(g.gvHi) - double(g.gvLo);
+        const double spread = std::sqrt(su * su + sv * sv);
+        return std::max({invLipGlobal, lip > 0.0 ? 1.0 / lip : kInf, spread > 0.0 ? 1.0 / spread : kInf});
+    }
+
     const NodeInfo& node(int level, int nx, int ny) const {
         return nodes[size_t(level)][size_t(ny) * size_t(pyramid.level(level).width) + size_t(nx)];
     }
@@ -143,11 +222,13 @@ struct Builder {
         const double b = sharedBound(a, double(k.hMax), k.gu(), k.gv(), shifted(spanX[0][size_t(kx)], tx),
                                      shifted(spanY[0][size_t(ky)], ty), cutoff);
         if (b == kInf) return kInf;
-        // Lipschitz bound over the cells a segment a..X can cross: the 2x2 block when they touch.
-        const int rx = kx + tx * cellsX - a.ax, ry = ky + ty * cellsY - a.ay;  // unwrapped offsets
-        double lip = lipGlobal;
+        // Gradient bounds over the cells a segment a..X can cross: the block from P to K.
+        const int ux = kx + tx * cellsX, uy = ky + ty * cellsY;  // unwrapped K
+        double term = gradientTerm(std::min(a.ax, ux), std::max(a.ax, ux), std::min(a.ay, uy), std::max(a.ay, uy));
+        // When they touch, the largest gradient norm of the (at most) 2x2 cells themselves.
+        const int rx = ux - a.ax, ry = uy - a.ay;
         if (std::abs(rx) <= 1 && std::abs(ry) <= 1) {
-            lip = 0.0;
+            double lip = 0.0;
             for (int oy = std::min(0, ry); oy <= std::max(0, ry); ++oy)
                 for (int ox = std::min(0, rx); ox <= std::max(0, rx); ++ox) {
                     int cx = a.ax + ox, cy = a.ay + oy;
@@ -160,18 +241,29 @@ struct Builder {
                     }
                     lip = std::max(lip, cell(cx, cy).gradNorm);
                 }
+            term = std::max(term, lip > 0.0 ? 1.0 / lip : kInf);
         }
-        return std::max(b, lip > 0.0 ? 1.0 / lip : kInf);
+        return std::max(b, term);
     }
 
     // A lower bound of leafBound over every cell below node (level, nx, ny) of tile (tx, ty): the
-    // shared bound over the node's hull (NodeInfo), and the global Lipschitz term.
+    // shared bound over the node's hull (NodeInfo), and the gradient term over the block from P to
+    // the node, which holds every leaf's block (or 1 / global Lip, below every leaf's term).
     double nodeBound(const Apex& a, int level, int nx, int ny, int tx, int ty, double cutoff = kInf) const {
         const NodeInfo& info = node(level, nx, ny);
         if (info.empty()) return kInf;
         const double b = sharedBound(a, double(info.hMax), info.gu(), info.gv(), shifted(spanX[size_t(level)][size_t(nx)], tx),
                                      shifted(spanY[size_t(level)][size_t(ny)], ty), cutoff);
-        return std::max(b, invLipGlobal);
+        if (b == kInf) return kInf;
+        // Above level 1 the block from P to the node spans many cells, its gradient spread is near
+        // the map's and the term seldom prunes: 1 / global Lip is the cheaper lower bound there
+        // (measured side by side: the gradient term at every level made the 512^2 single-hemisphere
+        // build 1.2x slower, at levels 0-2 1.1x).
+        if (level > 1) return std::max(b, invLipGlobal);
+        const int x0 = (nx << level) + tx * cellsX, y0 = (ny << level) + ty * cellsY;
+        const int x1 = std::min((nx + 1) << level, cellsX) - 1 + tx * cellsX;
+        const int y1 = std::min((ny + 1) << level, cellsY) - 1 + ty * cellsY;
+        return std::max(b, gradientTerm(std::min(a.ax, x0), std::max(a.ax, x1), std::min(a.ay, y0), std::max(a.ay, y1)));
     }
 
     // The leaf (target cell and tile) that set a cell's ratio: its bound for the next cell is a
@@ -192,12 +284,17 @@ struct Builder {
 
     // Depth-first branch and bound over the pyramid nodes of every tile a cone can reach, the
     // children of a node taken cheapest first. A leaf's bound is exact, so it updates the best at
-    // once; a node is expanded while its lower bound beats the best. With the hint the best is
-    // usually final from the start, and depth first then expands what best first would, without
-    // the cost of a priority queue. `stack` is scratch space.
+    // once; a node is expanded while its lower bound beats the best by more than the slack
+    // kConeSearchSlack, and the answer is best / (1 + slack): every pruned node's bound is at
+    // least that, so the answer is at most the minimum over all leaves (a valid ratio) and at
+    // least that minimum / (1 + slack). The slack spares the search from proving near-ties, which
+    // with wide cones is most of its work. With the hint the best is usually final from the start,
+    // and depth first then expands what best first would, without the cost of a priority queue.
+    // `stack` is scratch space.
     float ratio(int ax, int ay, Leaf& hint, std::vector<Node>& stack) const {
         const Apex a = apex(ax, ay);
-        double best = kConeRatioMax;
+        constexpr double grow = 1.0 + kConeSearchSlack;
+        double best = kConeRatioMax * grow;  // so that the cap itself comes back as kConeRatioMax
         if (hint.nx >= 0) best = std::min(best, leafBound(a, hint.nx, hint.ny, hint.tx, hint.ty));
         stack.clear();
         // Pushes the nodes [first, stack.end()) were given in order, costliest first, so that the
@@ -212,8 +309,8 @@ struct Builder {
                 if (b < best) best = b, hint = {nx, ny, tx, ty};
                 return;
             }
-            const double b = nodeBound(a, level, nx, ny, tx, ty, best);
-            if (b < best) stack.push_back({b, nx, ny, int16_t(level), int8_t(tx), int8_t(ty)});
+            const double b = nodeBound(a, level, nx, ny, tx, ty, best / grow);
+            if (b * grow < best) stack.push_back({b, nx, ny, int16_t(level), int8_t(tx), int8_t(ty)});
         };
         // Repeat: the relief tiles the plane; a cone at most kConeRatioMax wide reaches one tile
         // beyond its own, so tiles -2..2 cover it. Clamp: one unbounded "tile".
@@ -225,7 +322,7 @@ struct Builder {
         while (!stack.empty()) {
             const Node n = stack.back();
             stack.pop_back();
-            if (n.bound >= best) continue;
+            if (n.bound * grow >= best) continue;
             const int level = n.level - 1;
             const int fw = pyramid.level(level).width, fh = pyramid.level(level).height;
             const size_t first = stack.size();
@@ -236,7 +333,7 @@ struct Builder {
                 }
             order(first);
         }
-        return float(best);
+        return float(std::min(best / grow, double(kConeRatioMax)));
     }
 };
 

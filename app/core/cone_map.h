@@ -45,6 +45,10 @@ namespace plab {
 // Cone ratio cap, uv per unit of h: a cone one tile wide at full height.
 inline constexpr float kConeRatioMax = 1.0f;
 
+// The builder returns each cell's minimum bound to within this relative slack (never above it):
+// minimum / (1 + slack) <= ratio <= minimum (see ConeMap::bruteForce).
+inline constexpr double kConeSearchSlack = 0.02;
+
 class ConeMap {
 public:
     ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid);
@@ -55,7 +59,8 @@ public:
     size_t bytes() const { return mRatio.size() * sizeof(float); }
 
     // Brute force for tests: every apex cell against every target cell of the tiles a cone can
-    // reach, with exactly the builder's per-cell bound (no pyramid pruning).
+    // reach, with exactly the builder's per-cell bound (no pyramid pruning): the exact minimum,
+    // capped at kConeRatioMax, that the builder meets to within kConeSearchSlack.
     static std::vector<float> bruteForce(const HeightMap& map, Wrap wrap);
 
 private:

@@ -153,7 +153,7 @@ TEST(Maxmip, UnusableEyeOrFlatSlabGivesToWithinTheCap) {
 }
 
 // ---- cone ----------------------------------------------------------------------------------------
-TEST(ConeMap, MatchesBruteForceOverEveryCell) {
+TEST(ConeMap, MeetsTheBruteForceMinimumWithinTheSlackOnEveryCell) {
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
         for (auto [gen, w, h] : {std::tuple{"noise", 16, 16}, std::tuple{"bricks", 24, 10}, std::tuple{"pillars", 16, 16},
                                  std::tuple{"steps", 20, 12}, std::tuple{"bumps", 16, 16}, std::tuple{"constant", 8, 8},
@@ -163,11 +163,93 @@ TEST(ConeMap, MatchesBruteForceOverEveryCell) {
             const std::vector<float> brute = ConeMap::bruteForce(map, wrap);
             for (int ay = 0; ay < cones.height(); ++ay)
                 for (int ax = 0; ax < cones.width(); ++ax) {
-                    ASSERT_EQ(cones.at(ax, ay), brute[size_t(ay) * size_t(cones.width()) + size_t(ax)])
+                    // Within the search slack below the exact minimum, never above it (float
+                    // rounding of either side allowed for).
+                    const double exact = brute[size_t(ay) * size_t(cones.width()) + size_t(ax)];
+                    ASSERT_LE(cones.at(ax, ay), exact) << gen << " cell " << ax << "," << ay;
+                    ASSERT_GE(cones.at(ax, ay), exact / (1.0 + kConeSearchSlack) * (1.0 - 1e-6))
                         << gen << " cell " << ax << "," << ay;
                     ASSERT_GT(cones.at(ax, ay), 0.0f);
                 }
         }
+}
+
+// The guarantee itself (core/cone_map.h), checked against the definition rather than the
+// builder's own bound: for apexes a sampled over each patch P (corners, edge midpoints, centre)
+// and points X sampled inside every patch of the tiles around, no X where the relief rises above
+// h(a) and falls along X - a (an exit) lies inside P's cone: |X - a| >= c(P) * (h(X) - h(a)).
+// Smooth maps at a size where the gradient-spread bound widens the cones, both wraps.
+TEST(ConeMap, NoSampledExitLiesInsideACone) {
+    struct Case {
+        const char* gen;
+        const char* key;
+        double value;
+    };
+    long checked = 0;
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (Case c : {Case{"sine", "frequency_u", 1}, Case{"noise", "octaves", 1}, Case{"bumps", "count", 1}}) {
+            GeneratorSpec g;
+            g.name = c.gen;
+            g.width = g.height = 32;
+            g.params[c.key] = c.value;
+            const HeightMap map = generateHeightMap(g);
+            const int W = map.width(), H = map.height();
+            const ConeMap cones(map, wrap, MaxPyramid(map, wrap));
+            // Height and gradient (per uv) at texel-centre coordinates (x, y) inside a patch.
+            auto at = [&](double x, double y, double& gu, double& gv) {
+                const double fx = std::floor(x), fy = std::floor(y), a = x - fx, b = y - fy;
+                const auto i = int64_t(fx), j = int64_t(fy);
+                const double h00 = map.texel(i, j, wrap), h10 = map.texel(i + 1, j, wrap);
+                const double h01 = map.texel(i, j + 1, wrap), h11 = map.texel(i + 1, j + 1, wrap);
+                gu = ((h10 - h00) * (1 - b) + (h11 - h01) * b) * W;
+                gv = ((h01 - h00) * (1 - a) + (h11 - h10) * a) * H;
+                return (h00 * (1 - a) + h10 * a) * (1 - b) + (h01 * (1 - a) + h11 * a) * b;
+            };
+            struct Sample {
+                double u, v, h, gu, gv;
+            };
+            std::vector<Sample> xs;  // X: 2x2 points inside every patch of the map
+            for (int j = 0; j < (wrap == Wrap::Repeat ? H : H - 1); ++j)
+                for (int i = 0; i < (wrap == Wrap::Repeat ? W : W - 1); ++i)
+                    for (double oy : {0.25, 0.75})
+                        for (double ox : {0.25, 0.75}) {
+                            Sample x{(i + ox + 0.5) / W, (j + oy + 0.5) / H, 0, 0, 0};
+                            x.h = at(i + ox, j + oy, x.gu, x.gv);
+                            xs.push_back(x);
+                        }
+            const int reach = wrap == Wrap::Repeat ? 1 : 0;
+            // Cells whose patch is bounded: all under repeat; under clamp not the outer strips.
+            const int first = wrap == Wrap::Repeat ? 0 : 1;
+            for (int cy = first; cy < cones.height() - first; ++cy)
+                for (int cx = first; cx < cones.width() - first; ++cx) {
+                    const double ratio = cones.at(cx, cy);
+                    // Texel-centre coordinates of the patch's low corner (core/max_pyramid.h layout).
+                    const int i0 = wrap == Wrap::Repeat ? cx : cx - 1, j0 = wrap == Wrap::Repeat ? cy : cy - 1;
+                    for (double ay : {0.0, 0.5, 1.0})
+                        for (double ax : {0.0, 0.5, 1.0}) {
+                            double unused0, unused1;
+                            const double au = (i0 + ax + 0.5) / W, av = (j0 + ay + 0.5) / H;
+                            const double ah = at(i0 + ax, j0 + ay, unused0, unused1);
+                            for (int ty = -reach; ty <= reach; ++ty)
+                                for (int tx = -reach; tx <= reach; ++tx)
+                                    for (const Sample& x : xs) {
+                                        const double du = x.u + tx - au, dv = x.v + ty - av;
+                                        const double dist2 = du * du + dv * dv;
+                                        if (dist2 >= ratio * ratio) continue;  // rise <= 1: outside
+                                        const double rise = x.h - ah;
+                                        const double slope = x.gu * du + x.gv * dv;
+                                        if (rise <= 0.0 || slope >= -1e-9 * std::sqrt((x.gu * x.gu + x.gv * x.gv) * dist2))
+                                            continue;
+                                        ++checked;
+                                        ASSERT_GE(std::sqrt(dist2), ratio * rise * (1.0 - 1e-6))
+                                            << c.gen << (wrap == Wrap::Repeat ? " repeat" : " clamp") << " cell "
+                                            << cx << "," << cy << ": an exit inside the cone";
+                                    }
+                        }
+                }
+        }
+    std::printf("[cone map] %ld sampled exits near apexes checked\n", checked);
+    EXPECT_GT(checked, 10000);
 }
 
 // Relaxed cones may end a step inside the first solid the ray meets, never past where it leaves
