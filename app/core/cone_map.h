@@ -15,22 +15,26 @@
 // so the shader fetches the cell's value unfiltered at any point of the patch.
 //
 // How. c(P) = min over cells K that may hold such an exit of a lower bound on |X - a| / (h(X) -
-// h(a)) over a in P, X in K: max(dist(P, K) / (maxh(K) - minh(P)), 1 / Lip), with Lip the largest
-// gradient norm over the cells the segment a..X can cross (the two cells' 2x2 neighbourhood when
-// they touch, else the whole map). K is skipped when maxh(K) <= minh(P) (never above an apex) or
-// when grad h . (X - a) >= 0 is certified over K and every direction from P (interval arithmetic on
-// the patch's gradient box, scaled to max-norm 1 and rounded outward): no exit can lie there.
-// Ratios are capped at kConeRatioMax.
+// h(a)) over a in P, X in K: the largest of dist(P, K) / (maxh(K) - minh(P)); 1 / Lip, with Lip
+// the largest gradient norm over the cells the segment a..X can cross (the block of cells from P
+// to K; the global Lip bounds it too); and 1 / spread, the spread (diameter) of the gradients over
+// that block: along the segment h rises by the integral of grad h . (X - a), at an exit
+// grad h . (X - a) < 0, so the rise is below |X - a| times the spread (a plane has no exit). K is
+// skipped when maxh(K) <= minh(P) (never above an apex) or when grad h . (X - a) >= 0 is certified
+// over K and every direction from P (interval arithmetic on the patch's gradient box, scaled to
+// max-norm 1 and rounded outward): no exit can lie there. Ratios are capped at kConeRatioMax.
 // Accelerated construction: per apex cell, a depth-first branch and bound over the max pyramid's
 // nodes of the tiles a cone can reach, cheapest child first, started from the bound of the cell
 // that limited its row neighbour. A node's bound is the leaf bound over the node's exit-capable
 // cells (flat patches hold no exit): their max height, the node's uv box, the hull of their
-// gradient directions, and the global Lip; so whole regions sloping towards the apex, or lying
-// too low or too far, are dropped at once. The result equals the brute force bit for bit (tested).
-// Measured (tests/bench/structures_bench.cpp, idle 2-core machine, two threads): 512^2 in 0.03 to
-// 0.70 s for every built-in generator at its defaults (fBm noise 0.53 s), 1.2 s for the slowest
-// relief found (one hemisphere filling the tile), within the 2 s budget of issue 4; 1024^2 fBm
-// 2.3 s. The builder's scratch is about 80 bytes a cell (80 MB at 1024^2), freed after the build.
+// gradient directions, the gradient terms over the block from P to the node (near the apex), so
+// whole regions sloping towards the apex, or lying too low or too far, are dropped at once. The
+// search stops proving near-ties at a 2% slack (kConeSearchSlack): each ratio lies within 2%
+// below the brute-force minimum of the same bound, never above it (tested).
+// Measured (tests/bench/structures_bench.cpp, idle 2-core machine, two threads): see README.md
+// "Structures": 512^2 within 0.6 s for every built-in generator at its defaults, 0.8 s for the
+// slowest relief found (one hemisphere filling the tile), within the 2 s budget of issue 4.
+// The builder's scratch is about 100 bytes a cell, freed after the build.
 #pragma once
 
 #include <cstddef>
