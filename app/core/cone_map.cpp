@@ -1,4 +1,4 @@
-// Relaxed cone map build (see cone_map.h for the guarantee and the bound): best-first branch and
+// Relaxed cone map build (see cone_map.h for the guarantee and the bound): depth-first branch and
 // bound over the max pyramid per apex cell, rows split over the hardware threads; and its cache.
 #include "core/cone_map.h"
 

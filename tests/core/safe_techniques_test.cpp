@@ -157,7 +157,8 @@ TEST(ConeMap, MeetsTheBruteForceMinimumWithinTheSlackOnEveryCell) {
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
         for (auto [gen, w, h] : {std::tuple{"noise", 16, 16}, std::tuple{"bricks", 24, 10}, std::tuple{"pillars", 16, 16},
                                  std::tuple{"steps", 20, 12}, std::tuple{"bumps", 16, 16}, std::tuple{"constant", 8, 8},
-                                 std::tuple{"sine", 17, 9}}) {
+                                 std::tuple{"sine", 17, 9}, std::tuple{"noise", 1, 1}, std::tuple{"bumps", 3, 1},
+                                 std::tuple{"sine", 40, 33}}) {
             const HeightMap map = makeMap(gen, w, h);
             const ConeMap cones(map, wrap, MaxPyramid(map, wrap));
             const std::vector<float> brute = ConeMap::bruteForce(map, wrap);
