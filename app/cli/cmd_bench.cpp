@@ -1,13 +1,15 @@
 // `plab bench [PRESET...] [--quick] [--json F] [--plot F.png] [--markdown F]`: the accuracy-versus-
 // time sweep. For each preset, technique, setting of its cost parameter and elevation, a plane seen
 // orthographically (E is the same at every pixel) is rendered through OSMesa: the time of N frames
-// (glFinish + steady clock: timer queries lie on llvmpipe) and every pixel's uv against the exact hit.
+// (glFinish + steady clock: timer queries lie on llvmpipe), each right after a frame of `flat` for
+// the time ratio, and every pixel's uv (of the last frame) against the exact hit.
 // [SECTION] sweep definition   [SECTION] measuring   [SECTION] outputs   [SECTION] command
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -107,19 +109,40 @@ Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size) {
 // [SECTION] measuring ----------------------------------------------------------------------------
 struct Timing {
     double medianMs = 0, iqrMs = 0;
+    double ratioToReference = 1;  // median over frame pairs of this frame's time / the reference's
 };
 
-Timing timeFrames(Renderer& r, int warmup, int frames) {
-    for (int k = 0; k < warmup; ++k) r.render(true);
-    std::vector<double> ms;
+double frameMs(Renderer& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.render(true);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Frames of `view`, each right after a frame of `reference` (the flat technique on the same scene)
+// when one is given: this machine's speed drifts by up to 2x over tens of seconds (two full runs
+// of the sweep, minutes apart, differed by 0.6x to 1.7x on a tenth of the runs each way, while a
+// run's own frames agree within ~4% IQR), so the time ratio is taken pair by pair, side by side,
+// rather than against a flat measured once at the start of the elevation.
+Timing timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames) {
+    auto frame = [&](const Preset& p) {
+        r.setView(p);
+        return frameMs(r);
+    };
+    for (int k = 0; k < warmup; ++k) {
+        if (reference) frame(*reference);
+        frame(view);
+    }
+    std::vector<double> ms, ratios;
     for (int k = 0; k < frames; ++k) {
-        const auto t0 = std::chrono::steady_clock::now();
-        r.render(true);
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        const double ref = reference ? frame(*reference) : 0.0;
+        const double t = frame(view);
+        ms.push_back(t);
+        if (reference && ref > 0.0) ratios.push_back(t / ref);
     }
     Timing t;
     t.medianMs = percentile(ms, 0.5);
     t.iqrMs = percentile(ms, 0.75) - percentile(ms, 0.25);
+    if (!ratios.empty()) t.ratioToReference = percentile(ratios, 0.5);
     return t;
 }
 
@@ -441,7 +464,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
         const TechniqueSettings base = scene.preset.technique.sanitized();
         for (float el : elevs) {
             std::vector<PixelExact> exact;  // per pixel, from the first pass (flat)
-            double flatMs = 0.0;
+            std::optional<Preset> flatView;  // the reference each later setting is timed against
             bool first = true;
             for (const Setting& s : settings) {
                 Preset view = benchView(scene.preset, el, size);
@@ -450,7 +473,9 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 else gl.renderer.setView(view);
                 first = false;
                 Run run{name, s, el, {}, 0, 0, 0, {}, Json::array()};
-                run.timing = timeFrames(gl.renderer, warmup, frames);
+                const bool isFlat = s.kind == TechniqueKind::Flat;
+                run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
+                if (isFlat) flatView = view;
                 const RenderTargets t = gl.renderer.readback(true);
                 const size_t npx = size_t(size.x) * size.y;
                 if (exact.empty()) exact.resize(npx);
@@ -487,8 +512,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 run.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
                 run.capFraction = covered ? double(capped) / double(covered) : 0.0;
                 run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
-                if (s.kind == TechniqueKind::Flat) flatMs = run.timing.medianMs;
-                run.timeRatio = flatMs > 0 ? run.timing.medianMs / flatMs : 0.0;
+                run.timeRatio = isFlat ? 1.0 : flatView ? run.timing.ratioToReference : 0.0;
                 runs.push_back(std::move(run));
                 progress.step(fmt::format("{} {} @{}deg", name, s.label(), el));
             }
