@@ -27,10 +27,6 @@ inline Interval cellSpan(int c0, int c1, int n, bool repeat) {
 // Gap between two intervals (0 when they overlap or touch).
 inline double gap(Interval a, Interval b) { return std::max({0.0, b.lo - a.hi, a.lo - b.hi}); }
 
-// |(x, y)| for the gaps above (finite or +inf, never huge enough to overflow the square): a plain
-// square root, several times cheaper than std::hypot in the builders' inner loops.
-inline double length(double x, double y) { return std::sqrt(x * x + y * y); }
-
 // Lowest value of x * y over x in a, y in b, with 0 * inf taken as 0 (a zero gradient component
 // contributes nothing however far away the cell is).
 inline double minProduct(Interval a, Interval b) {

@@ -279,7 +279,6 @@ struct Builder {
         int nx, ny;
         int16_t level;
         int8_t tx, ty;
-        bool operator>(const Node& o) const { return bound > o.bound; }
     };
 
     // Depth-first branch and bound over the pyramid nodes of every tile a cone can reach, the
@@ -333,7 +332,7 @@ struct Builder {
                 }
             order(first);
         }
-        return float(std::min(best / grow, double(kConeRatioMax)));
+        return down(std::min(best / grow, double(kConeRatioMax)));  // rounded down: never wider
     }
 };
 

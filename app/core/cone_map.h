@@ -17,8 +17,8 @@
 // How. c(P) = min over cells K that may hold such an exit of a lower bound on |X - a| / (h(X) -
 // h(a)) over a in P, X in K: the largest of dist(P, K) / (maxh(K) - minh(P)); 1 / Lip, with Lip
 // the largest gradient norm over the cells the segment a..X can cross (the block of cells from P
-// to K; the global Lip bounds it too); and 1 / spread, the spread (diameter) of the gradients over
-// that block: along the segment h rises by the integral of grad h . (X - a), at an exit
+// to K, taken as the hull over a cover of it by pyramid nodes, so somewhat larger; the global Lip
+// bounds it too); and 1 / spread, the spread (diameter) of the gradients over that cover: along the segment h rises by the integral of grad h . (X - a), at an exit
 // grad h . (X - a) < 0, so the rise is below |X - a| times the spread (a plane has no exit). K is
 // skipped when maxh(K) <= minh(P) (never above an apex) or when grad h . (X - a) >= 0 is certified
 // over K and every direction from P (interval arithmetic on the patch's gradient box, scaled to
