@@ -21,8 +21,6 @@ using detail::Interval;
 using detail::kInf;
 
 struct Builder {
-    const HeightMap& map;
-    Wrap wrap;
     const MaxPyramid& pyramid;
     bool repeat;
     int W, H, cellsX, cellsY;
@@ -49,57 +47,6 @@ struct Builder {
     static constexpr float kInfF = std::numeric_limits<float>::infinity();
     std::vector<std::vector<NodeInfo>> nodes;  // [level][ny * level width + nx]
 
-    static float down(double x) {
-        float f = float(x);
-        return double(f) > x ? std::nextafter(f, -kInfF) : f;
-    }
-    static float up(double x) {
-        float f = float(x);
-        return double(f) < x ? std::nextafter(f, kInfF) : f;
-    }
-
-    Builder(const HeightMap& m, Wrap w, const MaxPyramid& p)
-        : map(m), wrap(w), pyramid(p), repeat(w == Wrap::Repeat), W(m.width()), H(m.height()),
-          cellsX(p.level(0).width), cellsY(p.level(0).height), cells(detail::cellInfos(m, w, cellsX, cellsY)) {
-        for (const CellInfo& c : cells) lipGlobal = std::max(lipGlobal, c.gradNorm);
-        invLipGlobal = lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf;
-        buildSpans();
-        nodes.resize(size_t(p.levelCount()));
-        nodes[0].resize(cells.size());
-        for (size_t i = 0; i < cells.size(); ++i) {
-            const CellInfo& c = cells[i];
-            const double s = std::max({std::abs(c.gu.lo), std::abs(c.gu.hi), std::abs(c.gv.lo), std::abs(c.gv.hi)});
-            if (s == 0.0) continue;
-            nodes[0][i] = {c.hMax, down(c.gu.lo / s), up(c.gu.hi / s), down(c.gv.lo / s), up(c.gv.hi / s)};
-        }
-        grads.resize(size_t(p.levelCount()));
-        grads[0].resize(cells.size());
-        for (size_t i = 0; i < cells.size(); ++i) {
-            const CellInfo& c = cells[i];
-            grads[0][i] = {down(c.gu.lo), up(c.gu.hi), down(c.gv.lo), up(c.gv.hi)};
-        }
-        for (int k = 1; k < p.levelCount(); ++k) {
-            const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
-            grads[size_t(k)].resize(size_t(coarse.width) * size_t(coarse.height));
-            for (int y = 0; y < fine.height; ++y)
-                for (int x = 0; x < fine.width; ++x)
-                    grads[size_t(k)][size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)].add(
-                        grads[size_t(k - 1)][size_t(y) * size_t(fine.width) + size_t(x)]);
-        }
-        for (int k = 1; k < p.levelCount(); ++k) {
-            const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
-            nodes[size_t(k)].resize(size_t(coarse.width) * size_t(coarse.height));
-            for (int y = 0; y < fine.height; ++y)
-                for (int x = 0; x < fine.width; ++x) {
-                    const NodeInfo& f = nodes[size_t(k - 1)][size_t(y) * size_t(fine.width) + size_t(x)];
-                    if (f.empty()) continue;
-                    NodeInfo& n = nodes[size_t(k)][size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
-                    n.hMax = std::max(n.hMax, f.hMax);
-                    n.guLo = std::min(n.guLo, f.guLo), n.guHi = std::max(n.guHi, f.guHi);
-                    n.gvLo = std::min(n.gvLo, f.gvLo), n.gvHi = std::max(n.gvHi, f.gvHi);
-                }
-        }
-    }
     // The gradient boxes themselves (unscaled, rounded outward), of every cell, flat ones too, and
     // their hulls up the pyramid: for the gradient bounds over the cells a segment can cross.
     struct GradBox {
@@ -110,6 +57,51 @@ struct Builder {
         }
     };
     std::vector<std::vector<GradBox>> grads;  // [level][ny * level width + nx]
+
+    static float down(double x) {
+        float f = float(x);
+        return double(f) > x ? std::nextafter(f, -kInfF) : f;
+    }
+    static float up(double x) {
+        float f = float(x);
+        return double(f) < x ? std::nextafter(f, kInfF) : f;
+    }
+
+    Builder(const HeightMap& m, Wrap w, const MaxPyramid& p)
+        : pyramid(p), repeat(w == Wrap::Repeat), W(m.width()), H(m.height()),
+          cellsX(p.level(0).width), cellsY(p.level(0).height), cells(detail::cellInfos(m, w, cellsX, cellsY)) {
+        for (const CellInfo& c : cells) lipGlobal = std::max(lipGlobal, c.gradNorm);
+        invLipGlobal = lipGlobal > 0.0 ? 1.0 / lipGlobal : kInf;
+        buildSpans();
+        const size_t levels = size_t(p.levelCount());
+        nodes.resize(levels);
+        grads.resize(levels);
+        nodes[0].resize(cells.size());
+        grads[0].resize(cells.size());
+        for (size_t i = 0; i < cells.size(); ++i) {
+            const CellInfo& c = cells[i];
+            grads[0][i] = {down(c.gu.lo), up(c.gu.hi), down(c.gv.lo), up(c.gv.hi)};
+            const double s = std::max({std::abs(c.gu.lo), std::abs(c.gu.hi), std::abs(c.gv.lo), std::abs(c.gv.hi)});
+            if (s > 0.0) nodes[0][i] = {c.hMax, down(c.gu.lo / s), up(c.gu.hi / s), down(c.gv.lo / s), up(c.gv.hi / s)};
+        }
+        for (size_t k = 1; k < levels; ++k) {
+            const MaxPyramid::Level &fine = p.level(int(k) - 1), &coarse = p.level(int(k));
+            nodes[k].resize(size_t(coarse.width) * size_t(coarse.height));
+            grads[k].resize(nodes[k].size());
+            for (int y = 0; y < fine.height; ++y)
+                for (int x = 0; x < fine.width; ++x) {
+                    const size_t from = size_t(y) * size_t(fine.width) + size_t(x);
+                    const size_t to = size_t(y / 2) * size_t(coarse.width) + size_t(x / 2);
+                    grads[k][to].add(grads[k - 1][from]);
+                    const NodeInfo& f = nodes[k - 1][from];
+                    if (f.empty()) continue;
+                    NodeInfo& n = nodes[k][to];
+                    n.hMax = std::max(n.hMax, f.hMax);
+                    n.guLo = std::min(n.guLo, f.guLo), n.guHi = std::max(n.guHi, f.guHi);
+                    n.gvLo = std::min(n.gvLo, f.gvLo), n.gvHi = std::max(n.gvHi, f.gvHi);
+                }
+        }
+    }
 
     // A cover of the cells [x0, x1] x [y0, y1] (unwrapped cell indices, tiles side by side under
     // repeat): every node of one level that meets them, the level the least whose nodes are as
