@@ -60,21 +60,10 @@ vec2 plabCone(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
         t = min(t + step, s);
     }
     if (!below) return To + dir * (zTop - t);  // cap reached: the last point known above
-    // Binary search in [tPrev (above), t (on or below)]: one crossing inside by the relaxed cone.
-    float tA = tPrev;
-    float tB = t;
-    int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
-    for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
-        if (i >= refine || t == 0.0f) break;
-        float tM = 0.5f * (tA + tB);
-        float zM = zTop - tM;
-        vec2 uv = To + dir * zM;
-        float d = plabAbove(uv, zM, p);
-        steps += 1;
-        PLAB_RECORD(uv, zM);
-        if (d <= 0.0f) tB = tM;
-        else tA = tM;
-    }
     if (t == 0.0f) return To + dir * zTop;  // the slab top is already on the relief
-    return To + dir * (zTop - 0.5f * (tA + tB));
+    // Binary search in [tPrev (above), t (on or below)]: one crossing inside by the relaxed cone.
+    float zA = zTop - tPrev;
+    float zB = zTop - t;
+    plabBisect(To, dir, p.refineSteps, p, steps, zA, zB);
+    return To + dir * (0.5f * (zA + zB));
 }

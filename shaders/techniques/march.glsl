@@ -93,6 +93,24 @@ vec2 plabPom(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     return To + dir * mix(zA, zB, w);
 }
 
+// Binary search of the bracket [zA (above), zB (on or below)] with `refine` halvings (at most
+// PLAB_MAX_REFINE_CAP), one fetch each; the bracket keeps one crossing inside. Shared by relief
+// and cone.
+void plabBisect(vec2 To, vec2 dir, int refine, TechniqueParams p, PLAB_INOUT(int) steps, PLAB_INOUT(float) zA,
+                PLAB_INOUT(float) zB) {
+    int n = min(max(refine, 0), PLAB_MAX_REFINE_CAP);
+    for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
+        if (i >= n) break;
+        float zM = 0.5f * (zA + zB);
+        vec2 uv = To + dir * zM;
+        float d = plabAbove(uv, zM, p);
+        steps += 1;
+        PLAB_RECORD(uv, zM);
+        if (d <= 0.0f) zB = zM;
+        else zA = zM;
+    }
+}
+
 vec2 plabRelief(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
     int n = plabClampSteps(p.maxSteps, PLAB_MAX_STEPS_CAP);
@@ -102,17 +120,7 @@ vec2 plabRelief(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float zA, dA, zB, dB;
     if (!plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB) || !(dA > dB))
         return To + dir * zB;
-    int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
-    for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
-        if (i >= refine) break;
-        float zM = 0.5f * (zA + zB);
-        vec2 uv = To + dir * zM;
-        float d = plabAbove(uv, zM, p);
-        steps += 1;
-        PLAB_RECORD(uv, zM);
-        if (d <= 0.0f) zB = zM;
-        else zA = zM;
-    }
+    plabBisect(To, dir, p.refineSteps, p, steps, zA, zB);
     // Policarpo et al. return the last depth found below; the midpoint of the final bracket halves
     // the worst-case error at no extra fetch.
     return To + dir * (0.5f * (zA + zB));
