@@ -125,7 +125,7 @@ double frameMs(Renderer& r) {
 // rather than against a flat measured once at the start of the elevation.
 Timing timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames) {
     auto frame = [&](const Preset& p) {
-        r.setView(p);
+        if (reference) r.setView(p);  // alternating; otherwise `view` is already set
         return frameMs(r);
     };
     for (int k = 0; k < warmup; ++k) {

@@ -32,8 +32,8 @@
 // search stops proving near-ties at a 2% slack (kConeSearchSlack): each ratio lies within 2%
 // below the brute-force minimum of the same bound, never above it (tested).
 // Measured (tests/bench/structures_bench.cpp, idle 2-core machine, two threads): see README.md
-// "Structures": 512^2 within 0.6 s for every built-in generator at its defaults, 0.8 s for the
-// slowest relief found (one hemisphere filling the tile), within the 2 s budget of issue 4.
+// "Structures": 512^2 in 0.02 to 0.67 s for every built-in generator at its defaults, 0.96 s for
+// the slowest relief found (one hemisphere filling the tile), within the 2 s budget of issue 4.
 // The builder's scratch is about 100 bytes a cell, freed after the build.
 #pragma once
 
