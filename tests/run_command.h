@@ -10,6 +10,9 @@
 
 namespace plab::test {
 
+// Prefix that runs a command on a fresh virtual X display (the gui tier's editor runs).
+inline constexpr const char* kXvfbRun = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+
 struct CommandOutput {
     int status = -1;  // exit status; -1 when it did not exit normally
     std::string out;

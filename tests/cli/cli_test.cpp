@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -18,12 +19,7 @@ using plab::test::CommandOutput;
 
 CommandOutput run(const std::string& args) { return plab::test::runPlab(args); }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "cli" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("cli", name); }
 
 std::string presetsDir() { return std::string(PLAB_SOURCE_DIR) + "/presets"; }
 

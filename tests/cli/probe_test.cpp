@@ -64,7 +64,7 @@ TEST(Probe, BackFacingEyeHasNoExactHitAndTechniquesReturnTo) {
 }
 
 TEST(Probe, BadArgumentsExitTwo) {
-    for (const std::string args : {"probe " + preset("default"), "probe " + preset("default") + " --uv 1,2",
+    for (const std::string& args : {"probe " + preset("default"), "probe " + preset("default") + " --uv 1,2",
                                    "probe " + preset("default") + " --pixel 9999,0",
                                    "probe " + preset("default") + " --uv 1,x --eye 0,0,1",
                                    "probe " + preset("default") + " --pixel 0,0 --technique nope"}) {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -21,12 +22,7 @@ Result plab(const std::string& args) { return plab::test::runPlab(args); }
 
 std::string preset(const std::string& name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "cli-variants" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("cli-variants", name); }
 
 std::string readFile(const std::string& path) {
     std::ifstream in(path);

@@ -13,6 +13,7 @@
 #include "core/limits.h"
 #include "platform/file_watcher.h"
 #include "ui/editor_state.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -71,12 +72,7 @@ TEST(FileHash, DistinguishesContentNotTime) {
     EXPECT_FALSE(plab::hashFile("/nonexistent/plab/file"));
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("gui", name); }
 
 void writeFile(const fs::path& p, const std::string& text) {
     std::ofstream(p, std::ios::binary | std::ios::trunc) << text;

@@ -23,11 +23,11 @@
 
 #include "io/image_io.h"
 #include "run_command.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
 
 bool haveXvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
@@ -35,14 +35,9 @@ using CommandResult = plab::test::CommandOutput;
 
 CommandResult runShell(const std::string& cmd) { return plab::test::runCommand(cmd); }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("gui", name); }
 
-std::string preset(const char* name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
+std::string preset(const char* name) { return plab::test::presetPath(name); }
 
 struct Rect {
     int x = 0, y = 0, w = 0, h = 0;
@@ -80,7 +75,7 @@ TEST(Editor, ScreenshotHoldsTheRenderedSceneAndThePanels) {
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
     const fs::path dir = scratch("screenshot");
     const std::string shot = (dir / "editor.png").string();
-    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") +
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("default.json") +
                                      " --window 1280x720 --frames 4 --log-reloads --screenshot " + shot);
     ASSERT_EQ(r.status, 0) << r.out;
     ASSERT_TRUE(fs::exists(shot)) << r.out;
@@ -117,7 +112,7 @@ TEST(Editor, ASavedPresetRendersHeadlesslyAsTheEditorShowedIt) {
     const fs::path dir = scratch("save");
     const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
     // --spin turns the camera every frame, so the saved camera is not the opened one.
-    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("steep_pillars.json") +
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("steep_pillars.json") +
                                      " --window 900x600 --frames 5 --spin --log-reloads --screenshot " + shot +
                                      " --save-as " + saved);
     ASSERT_EQ(r.status, 0) << r.out;
@@ -142,7 +137,7 @@ TEST(Editor, ASavedPresetRendersHeadlesslyAsTheEditorShowedIt) {
 
 TEST(Editor, DrawsNothingWhileIdle) {
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
-    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") + " --idle-test 2");
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("default.json") + " --idle-test 2");
     ASSERT_EQ(r.status, 0) << r.out;
     std::smatch m;
     static const std::regex re(R"(frames drawn: (\d+))");
@@ -157,7 +152,7 @@ class LiveEditor {
 public:
     LiveEditor(const fs::path& shaders, const fs::path& shot, const std::string& extraArgs = "") {
         // `timeout` bounds a hung editor: reads then hit end of file and the test fails.
-        const std::string cmd = "timeout 300 " + std::string(kXvfb) + PLAB_EXE + " --shaders " + shaders.string() +
+        const std::string cmd = "timeout 300 " + std::string(plab::test::kXvfbRun) + PLAB_EXE + " --shaders " + shaders.string() +
                                 " edit " + preset("default.json") + " --log-reloads --screenshot " +
                                 shot.string() + " " + extraArgs + " 2>&1";
         mPipe = popen(cmd.c_str(), "r");
@@ -392,7 +387,7 @@ TEST(VariantsPanel, TogglingEffectsSwitchesTheVariantLiveAsPlabVariantsSaysForTh
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
     const fs::path dir = scratch("variants");
     const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
-    const CommandResult r = runShell(std::string(kXvfb) + PLAB_EXE + " edit " + preset("default.json") +
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("default.json") +
                                      " --window 900x600 --frames 6 --log-reloads --toggle-effect "
                                      "self_shadow,silhouette_clip --screenshot " + shot + " --save-as " + saved);
     ASSERT_EQ(r.status, 0) << r.out;

@@ -14,28 +14,23 @@
 
 #include "io/image_io.h"
 #include "run_command.h"
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-const char* const kXvfb = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
 const char* const kPin = "470,420";
 
 using CommandResult = plab::test::CommandOutput;
 
 CommandResult runShell(const std::string& cmd) { return plab::test::runCommand(cmd); }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "gui" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("gui", name); }
 
-std::string preset(const char* name) { return std::string(PLAB_SOURCE_DIR) + "/presets/" + name; }
+std::string preset(const char* name) { return plab::test::presetPath(name); }
 
 std::string editor(const std::string& args) {
-    return std::string(kXvfb) + PLAB_EXE + " edit " + preset("pom_grazing_noise.json") +
+    return std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("pom_grazing_noise.json") +
            " --window 1280x720 --frames 5 --log-probe --log-reloads " + args;
 }
 

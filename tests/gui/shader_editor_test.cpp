@@ -9,18 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "test_paths.h"
 
 namespace {
 namespace fs = std::filesystem;
 using plab::ui::DiskEvent;
 using plab::ui::ShaderDocument;
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(PLAB_TEST_OUTPUT_DIR) / "shader_editor" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch(const std::string& name) { return plab::test::scratchDir("shader_editor", name); }
 std::string readText(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::stringstream s;
