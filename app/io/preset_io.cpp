@@ -450,22 +450,21 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
                  fmt::format("unknown technique {} (known: {})", shown(*f), techniqueNameList()));
         t.kind = *kind;
     }
-    if (const Json* f = find(o, kHeightScaleRange.key))
-        t.heightScale = rangedFloat(*f, child(ptr, kHeightScaleRange.key), kHeightScaleRange);
-    if (const Json* f = find(o, kReferencePlaneRange.key))
-        t.referencePlane = rangedFloat(*f, child(ptr, kReferencePlaneRange.key), kReferencePlaneRange);
-    if (const Json* f = find(o, kMinStepsRange.key))
-        t.minSteps = integer(*f, child(ptr, kMinStepsRange.key), kMinStepsRange);
-    if (const Json* f = find(o, kMaxStepsRange.key))
-        t.maxSteps = integer(*f, child(ptr, kMaxStepsRange.key), kMaxStepsRange);
-    if (const Json* f = find(o, kRefineStepsRange.key))
-        t.refineSteps = integer(*f, child(ptr, kRefineStepsRange.key), kRefineStepsRange);
-    if (const Json* f = find(o, kConeStepsRange.key))
-        t.coneSteps = integer(*f, child(ptr, kConeStepsRange.key), kConeStepsRange);
-    if (const Json* f = find(o, kDistanceStepsRange.key))
-        t.distanceSteps = integer(*f, child(ptr, kDistanceStepsRange.key), kDistanceStepsRange);
-    if (const Json* f = find(o, kMaxmipStepsRange.key))
-        t.maxmipSteps = integer(*f, child(ptr, kMaxmipStepsRange.key), kMaxmipStepsRange);
+    // Each optional number in its documented range (core/limits.h), named by its key.
+    auto readFloat = [&](const auto& range, float& field) {
+        if (const Json* f = find(o, range.key)) field = rangedFloat(*f, child(ptr, range.key), range);
+    };
+    auto readInt = [&](const auto& range, int& field) {
+        if (const Json* f = find(o, range.key)) field = integer(*f, child(ptr, range.key), range);
+    };
+    readFloat(kHeightScaleRange, t.heightScale);
+    readFloat(kReferencePlaneRange, t.referencePlane);
+    readInt(kMinStepsRange, t.minSteps);
+    readInt(kMaxStepsRange, t.maxSteps);
+    readInt(kRefineStepsRange, t.refineSteps);
+    readInt(kConeStepsRange, t.coneSteps);
+    readInt(kDistanceStepsRange, t.distanceSteps);
+    readInt(kMaxmipStepsRange, t.maxmipSteps);
     // [u, v, height] voxels, or one integer for all three.
     if (const Json* f = find(o, kDistanceVolumeSizeRange.key)) {
         const std::string vptr = child(ptr, kDistanceVolumeSizeRange.key);
