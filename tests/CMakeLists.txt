@@ -1,6 +1,7 @@
-# Test tiers (STYLE.md): pure core (no context, fast), io (files), gl (an OSMesa context on
-# llvmpipe), cli (the plab binary end to end: replay, exit codes). Each tier is one GoogleTest
-# executable over the *_test.cpp files of its folder, so adding a test needs no edit here.
+# Test tiers (docs/design.md "Code habits"): pure core (no context, fast), io (files), gl (an
+# OSMesa context on llvmpipe), cli (the plab binary end to end: replay, exit codes). Each tier is
+# one GoogleTest executable over the *_test.cpp files of its folder, so adding a test needs no
+# edit here.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -1,5 +1,5 @@
 // `plab probe PRESET (--pixel X,Y | --uv U,V --eye X,Y,Z) [--technique T]`: one fragment as JSON
-// (DESIGN.md "plab probe output"): the exact hit and each technique's uv, error, steps, samples.
+// (docs/design.md "plab probe output"): the exact hit and each technique's uv, error, steps, samples.
 // --pixel renders the preset (as `plab render` does) and takes To and E from the shader's float
 // targets at that pixel, so the probe runs on exactly what the GPU saw.
 #include <cmath>

@@ -1,5 +1,5 @@
 // The bench's arithmetic, pure and unit-tested: percentiles, per-pixel error classes, how a
-// setting's runs aggregate (DESIGN.md "plab bench --json"), and the Pareto frontier.
+// setting's runs aggregate (docs/design.md "plab bench --json output"), and the Pareto frontier.
 #pragma once
 
 #include <map>

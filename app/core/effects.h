@@ -1,6 +1,7 @@
-// The effects a scene may call for (DESIGN.md "Effects"): one bit each, with its cost and when it
-// can show, plus the debug views (an enum: one colour output, so at most one). The filter drops what
-// cannot show in a scene and says why (Filament's filterVariant()). Pure: GLM + std, no GL.
+// The effects a scene may call for (docs/design.md "Effects and variants"): one bit each, with
+// its cost and when it can show, plus the debug views (an enum: one colour output, so at most one).
+// The filter drops what cannot show in a scene and says why (Filament's filterVariant()). Pure:
+// GLM + std, no GL.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The exact hit B (DESIGN.md "Units and spaces"): max-height pyramid, patch walk in crossing
+// The exact hit B (docs/design.md "Units and spaces"): max-height pyramid, patch walk in crossing
 // counts relative to the ray's first patch, and the per-patch quadratic. Double precision, CPU
 // only; the GPU techniques are measured against it, it never runs in a shader.
 //

@@ -1,8 +1,9 @@
-// The exact hit B of DESIGN.md, in double precision: the first point, coming from the eye, where
-// the ray p(z) = (To + z * E.xy / E.z, z) meets the relief z = s * (h(u, v) - r), h bilinear
-// between texel centres. Walks the bilinear patches the ray crosses (2D DDA in patch-relative
-// coordinates), solves each patch's quadratic along the ray exactly (Ramsey, Potter & Hansen, JGT
-// 2004), and skips empty space with a max-height pyramid. Stops at a documented work budget.
+// The exact hit B of docs/design.md "Units and spaces", in double precision: the first point,
+// coming from the eye, where the ray p(z) = (To + z * E.xy / E.z, z) meets the relief
+// z = s * (h(u, v) - r), h bilinear between texel centres. Walks the bilinear patches the ray
+// crosses (2D DDA in patch-relative coordinates), solves each patch's quadratic along the ray
+// exactly (Ramsey, Potter & Hansen, JGT 2004), and skips empty space with a max-height pyramid.
+// Stops at a documented work budget.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The height field h(u, v) of DESIGN.md "Units and spaces": W x H texels in [0, 1], texel (i, j) is
+// The height field h(u, v) of docs/design.md "Units and spaces": W x H texels in [0, 1], texel (i, j) is
 // column i, row j (row 0 = the file's top row, v grows down), centred at ((i + .5)/W, (j + .5)/H),
 // bilinear between texel centres, wrapped by `repeat` or clamped like GL_CLAMP_TO_EDGE.
 // Pure data + sampling; no file or GL access.

@@ -1,6 +1,7 @@
-// The documented ranges of every user-facing number (DESIGN.md "Out-of-range input"). One table
-// read by the preset reader (error, exit 2), the command line, the UI sliders and the core's own
-// clamps, so no caller can push a technique outside what its shader and CPU twin are proven for.
+// The documented ranges of every user-facing number (docs/design.md "Out-of-range input and
+// stability"). One table read by the preset reader (error, exit 2), the command line, the UI
+// sliders and the core's own clamps, so no caller can push a technique outside what its shader and
+// CPU twin are proven for.
 #pragma once
 
 #include <algorithm>

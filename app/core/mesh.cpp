@@ -1,5 +1,6 @@
-// Plane and sphere meshes with analytic tangent frames (dP/du, dP/dv per uv unit, so uv stretch
-// is kept), and DESIGN.md's texture-space transform. Pure geometry: GL buffers live in app/gl.
+// Plane and sphere meshes with analytic tangent frames (dP/du, dP/dv per uv unit, so uv stretch is
+// kept), and the texture-space transform of docs/design.md "Units and spaces". Pure geometry: GL
+// buffers live in app/gl.
 #include "core/mesh.h"
 
 #include <algorithm>

@@ -1,5 +1,6 @@
-// Meshes with per-vertex tangent frames, and the texture-space eye vector of DESIGN.md:
-// E = normalize(inverse([dP/du, dP/dv, n * sqrt(|dP/du| |dP/dv|)]) * e). Pure geometry.
+// Meshes with per-vertex tangent frames, and the texture-space eye vector of docs/design.md
+// "Units and spaces": E = normalize(inverse([dP/du, dP/dv, n * sqrt(|dP/du| |dP/dv|)]) * e).
+// Pure geometry.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +42,7 @@ Mesh makePlane(const MeshSettings& settings);
 Mesh makeSphere(const MeshSettings& settings);
 Mesh makeMesh(const MeshSettings& settings);
 
-// DESIGN.md's texture-space transform of a world-space vector, normalised. A degenerate frame
+// The texture-space transform (docs/design.md) of a world-space vector, normalised. A degenerate frame
 // (zero or parallel dP/du, dP/dv) or a zero vector returns (0, 0, 0): techniques treat that as
 // unusable and return To.
 glm::vec3 toTextureSpace(glm::vec3 dPdu, glm::vec3 dPdv, glm::vec3 normal, glm::vec3 worldVector);

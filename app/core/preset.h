@@ -1,4 +1,4 @@
-// A preset: everything needed to reproduce one frame (DESIGN.md "Presets"). Plain data with the
+// A preset: everything needed to reproduce one frame (docs/design.md "Presets"). Plain data with the
 // documented defaults; reading and writing JSON lives in io/preset_io (nlohmann-json), so the
 // core stays GLM + std. Paths here are already resolved (absolute or relative to the cwd).
 #pragma once

@@ -1,4 +1,4 @@
-// probeFragment and the error metrics of DESIGN.md.
+// probeFragment and the error metrics of docs/design.md "Error of a technique".
 #include "core/probe.h"
 
 #include <cmath>

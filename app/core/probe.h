@@ -1,5 +1,5 @@
 // One fragment, looked at closely: the exact hit B and, for each technique asked for, its answer,
-// steps, samples and error against B (DESIGN.md "Error of a technique"). What `plab probe`
+// steps, samples and error against B (docs/design.md "Error of a technique"). What `plab probe`
 // prints, what the bench aggregates and what the editor's cross-section draws.
 #pragma once
 

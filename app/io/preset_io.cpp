@@ -1,4 +1,4 @@
-// Presets to and from JSON (DESIGN.md "Presets", format reference in docs/presets.md): strict
+// Presets to and from JSON (docs/design.md "Presets", format reference in docs/presets.md): strict
 // reading with one-line errors naming the file and JSON pointer, writing every field in a stable
 // order, atomic saves. Files a preset names are only checked for readability; io/image_io decodes.
 //

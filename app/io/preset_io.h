@@ -1,4 +1,4 @@
-// Presets to and from JSON files (DESIGN.md "Presets"): versioned, every key but the version
+// Presets to and from JSON files (docs/design.md "Presets"): versioned, every key but the version
 // optional with its documented default, unknown keys and bad values refused with the file and JSON
 // path named, paths resolved relative to the preset, saves atomic (temporary file + rename).
 #pragma once

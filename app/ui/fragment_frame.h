@@ -17,7 +17,7 @@ struct FragmentFrame {
     glm::vec3 position{0.0f};  // world
     glm::vec3 dPdu{0.0f}, dPdv{0.0f}, normal{0.0f, 0.0f, 1.0f};  // world, interpolated like the shader's
     glm::vec2 uv{0.0f};          // To, interpolated
-    glm::vec3 eyeTS{0.0f};       // toward the eye, texture space (DESIGN.md transform)
+    glm::vec3 eyeTS{0.0f};       // toward the eye, texture space (docs/design.md "Units and spaces")
     glm::vec3 lightTS{0.0f};     // toward the light, texture space; zero without a light
 };
 

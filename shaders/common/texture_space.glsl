@@ -1,5 +1,6 @@
-// DESIGN.md's texture space: E = normalize(inverse([dP/du, dP/dv, n * sqrt(|dP/du| |dP/dv|)]) * e),
-// by Cramer's rule (cross products) so a degenerate frame is detected instead of inverted.
+// Texture space (docs/design.md "Units and spaces"):
+// E = normalize(inverse([dP/du, dP/dv, n * sqrt(|dP/du| |dP/dv|)]) * e), by Cramer's rule (cross
+// products) so a degenerate frame is detected instead of inverted.
 // Mirrors plab::toTextureSpace (app/core/mesh.cpp). Returns vec3(0) when degenerate.
 vec3 plabToTextureSpace(vec3 dPdu, vec3 dPdv, vec3 n, vec3 e) {
     float lu = length(dPdu), lv = length(dPdv);

@@ -1,7 +1,7 @@
 // Effect `depth_offset` (core/effects.h bit 3): gl_FragDepth from the hit's depth along the view
 // ray. The hit lies z = s (h(uv) - r) texture units off the polygon; the point of the eye ray at that
 // height is P + z / E.z * M E, where M = [dP/du, dP/dv, n sqrt(|dP/du| |dP/dv|)] maps texture
-// space to world (DESIGN.md), and M E is parallel to the direction toward the eye. z <= 0 (r = 1)
+// space to world (docs/design.md), and M E is parallel to the direction toward the eye. z <= 0 (r = 1)
 // only moves away from the eye, z >= 0 (r = 0) only toward it: gl_FragDepth is declared below
 // with the matching conservative layout (PLAB_DEPTH_LAYOUT), and the result is clamped to the
 // polygon's own depth on the side the layout promises, so rounding cannot break the promise.

@@ -8,7 +8,7 @@
 // range), `float maxAt(int level, ivec2 node)` (max pyramid, core/max_pyramid.h),
 // `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
 // `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
-// Conventions: DESIGN.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).
+// Conventions: docs/design.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).
 
 #define PLAB_TECH_FLAT 0
 #define PLAB_TECH_PARALLAX 1

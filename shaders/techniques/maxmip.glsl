@@ -1,7 +1,7 @@
 // maxmip: hierarchical traversal of the max-height pyramid (Tevs, Ihrke & Seidel, "Maximum
 // mipmaps for fast, accurate, and scalable dynamic height field rendering", I3D 2008; quadtree
 // displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
-// the answer is the exact hit B (DESIGN.md) up to float rounding wherever the cap is not reached.
+// the answer is the exact hit B (docs/design.md) up to float rounding wherever the cap is not reached.
 // Includer supplies: float maxAt(int level, ivec2 node) (pyramid, core/max_pyramid.h layout) and
 // float texelAt(ivec2 texel) (height texel, indices already in range). Everything is computed in
 // texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or absolute (clamp), from the

@@ -1,5 +1,5 @@
 // Parallax mapping (Kaneko et al., ICAT 2001) and offset limiting (Welsh, Infiscape 2004), with the
-// reference plane r of DESIGN.md: Tn = To + s*(h(To) - r) * E.xy / E.z, and without the 1/E.z term
+// reference plane r of docs/design.md: Tn = To + s*(h(To) - r) * E.xy / E.z, and without the 1/E.z term
 // for offset limiting. (The excerpt writes heightAt(Tn) where it means heightAt(To).)
 
 // flat: no offset.

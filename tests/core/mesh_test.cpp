@@ -1,5 +1,5 @@
 // Plane and sphere meshes (unit normals, tangent frames, dP/du and dP/dv against the triangles'
-// own uv -> position maps, winding, uvScale/uvOffset) and DESIGN.md's texture-space transform.
+// own uv -> position maps, winding, uvScale/uvOffset) and the texture-space transform of docs/design.md.
 #include "core/mesh.h"
 
 #include <gtest/gtest.h>
@@ -265,7 +265,7 @@ TEST(TextureSpaceRay, StretchedUvFollowsTheWorldRay) {
     // A plane whose u is stretched: dP/du = (2, 0, 0) (half a repeat per world unit along X),
     // dP/dv = (0, -1, 0), normal +Z. The world ray from the surface point toward the eye, p(t) =
     // t e, is at uv offset (e.x / 2, -e.y) t and at height e.z t in world units, i.e. e.z t /
-    // sqrt(|dP/du| |dP/dv|) in texture units (DESIGN.md). E must give the same uv per unit height:
+    // sqrt(|dP/du| |dP/dv|) in texture units (docs/design.md). E must give the same uv per unit height:
     // E.xy / E.z = (e.x / 2, -e.y) * sqrt(2) / e.z, and be unit length.
     const glm::vec3 t(2, 0, 0), b(0, -1, 0), n(0, 0, 1);
     for (const glm::vec3& world :

@@ -46,7 +46,7 @@ inline Preset makePreset(TechniqueKind technique, const std::string& generator, 
     return p;
 }
 
-// Texel distance between two uv in a W x H map (DESIGN.md's error metric).
+// Texel distance between two uv in a W x H map (docs/design.md "Error of a technique").
 inline double texelDistance(double du, double dv, int width, int height) {
     return std::hypot(du * width, dv * height);
 }
