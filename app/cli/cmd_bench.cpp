@@ -19,6 +19,7 @@
 #include "cli/common.h"
 #include "core/bench_stats.h"
 #include "core/probe.h"
+#include "io/atomic_file.h"
 #include "io/plot.h"
 
 namespace plab::cli {
@@ -312,7 +313,7 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
             md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {} |\n", techniqueName(c.setting.kind),
                               c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio,
                               c.worstP99 <= 0.5 ? "yes" : "no");
-        std::ofstream(markdownPath) << md;
+        writeFileAtomically(markdownPath, md);
         fmt::print("wrote {}\n", markdownPath);
     }
     if (!plotPath.empty()) {
@@ -366,7 +367,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"time_ratio_to_flat", f.timeRatio}});
         }
         j["frontier"] = jf;
-        std::ofstream(jsonPath) << j.dump(1) << "\n";
+        writeFileAtomically(jsonPath, j.dump(1) + "\n");
         fmt::print("wrote {}\n", jsonPath);
     }
 

@@ -15,8 +15,18 @@ namespace plab::cli {
 LoadedScene loadScene(const std::string& presetPath) {
     LoadedScene scene;
     scene.preset = loadPreset(presetPath);
-    scene.heightMap = loadHeightMap(scene.preset.heightMap);
-    scene.albedo = loadAlbedo(scene.preset.albedo, scene.heightMap);
+    // An unreadable image is named with the preset and the key that point at it.
+    const auto named = [&](const char* pointer, auto load) {
+        try {
+            return load();
+        } catch (const ImageError& e) {
+            throw ImageError(fmt::format("{}: {}: {}", presetPath, pointer, e.what()));
+        }
+    };
+    scene.heightMap = named(scene.preset.heightMap.file ? "/height_map/file" : "/height_map",
+                            [&] { return loadHeightMap(scene.preset.heightMap); });
+    scene.albedo = named(scene.preset.albedo.file ? "/albedo/file" : "/albedo",
+                         [&] { return loadAlbedo(scene.preset.albedo, scene.heightMap); });
     return scene;
 }
 

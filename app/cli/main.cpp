@@ -10,6 +10,7 @@
 
 #include "cli/common.h"
 #include "gl/shader_source.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
 
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
     } catch (const plab::PresetError& e) {
         fmt::print(stderr, "{}\n", e.what());
         return kExitBadInput;
+    } catch (const plab::WriteError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return kExitFailure;
     } catch (const plab::ImageError& e) {
         fmt::print(stderr, "{}\n", e.what());
         return kExitBadInput;

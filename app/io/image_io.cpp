@@ -5,76 +5,165 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <functional>
+#include <cstdio>
+#include <mutex>
 #include <system_error>
 
 #include <unistd.h>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "core/generators.h"
+#include "io/atomic_file.h"
 
 namespace plab {
 namespace fs = std::filesystem;
 using namespace OIIO;
 
-Image readImage(const std::string& path) {
+namespace {
+
+// OpenImageIO's format plugins (libpng's default error handler among them) print to stderr on
+// their own, and OIIO prints errors nobody retrieved when a reader closes. plab speaks in one line
+// per problem, so while a codec runs, file descriptor 2 points at a scratch file; whatever landed
+// there is folded into plab's own message (or dropped when the call succeeded). Process-wide, so
+// captures are serialised; another thread's stderr output in that window is kept, not lost.
+class StderrCapture {
+public:
+    StderrCapture() : mLock(sMutex) {
+        std::fflush(stderr);
+        mScratch = std::tmpfile();
+        mSaved = ::dup(2);
+        if (mScratch && mSaved >= 0) ::dup2(::fileno(mScratch), 2);
+    }
+    ~StderrCapture() { release(); }
+    StderrCapture(const StderrCapture&) = delete;
+    StderrCapture& operator=(const StderrCapture&) = delete;
+
+    // Restores stderr and returns what was written meanwhile, as one line.
+    std::string release() {
+        if (mSaved < 0) return {};
+        std::fflush(stderr);
+        ::dup2(mSaved, 2);
+        ::close(mSaved);
+        mSaved = -1;
+        std::string text;
+        if (mScratch) {
+            std::rewind(mScratch);
+            char buf[512];
+            size_t n;
+            while ((n = std::fread(buf, 1, sizeof buf, mScratch)) > 0 && text.size() < 4096) text.append(buf, n);
+            std::fclose(mScratch);
+            mScratch = nullptr;
+        }
+        return oneLine(text);
+    }
+    static std::string oneLine(std::string s) {
+        for (char& c : s)
+            if (c == '\n' || c == '\r') c = ' ';
+        while (!s.empty() && s.back() == ' ') s.pop_back();
+        return s;
+    }
+
+private:
+    static inline std::mutex sMutex;
+    std::lock_guard<std::mutex> mLock;
+    std::FILE* mScratch = nullptr;
+    int mSaved = -1;
+};
+
+std::string reasonOf(std::string oiio, const std::string& printed) {
+    oiio = StderrCapture::oneLine(oiio);
+    if (oiio.empty()) oiio = printed;
+    return oiio.empty() ? "unknown error" : oiio;
+}
+
+}  // namespace
+
+Image readImage(const std::string& path, int firstChannel, int channelCount) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: cannot read image: it is a folder", path));
+    StderrCapture capture;
     auto in = ImageInput::open(path);
-    if (!in) throw ImageError(fmt::format("{}: cannot read image: {}", path, OIIO::geterror()));
+    if (!in) {
+        const std::string why = OIIO::geterror();
+        throw ImageError(fmt::format("{}: cannot read image: {}", path, reasonOf(why, capture.release())));
+    }
+    // The header's claims are checked before a single pixel is allocated (an image bomb's header
+    // says 100000 x 100000; its file is a few hundred bytes).
     const ImageSpec& spec = in->spec();
-    Image image(spec.width, spec.height, spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, image.pixels.data()))
-        throw ImageError(fmt::format("{}: cannot decode image: {}", path, in->geterror()));
+    const int64_t pixels = int64_t(spec.width) * int64_t(spec.height);
+    if (spec.width < 1 || spec.height < 1 || spec.width > kImageMaxSide || spec.height > kImageMaxSide ||
+        pixels > kImageMaxPixels || spec.depth > 1)
+        throw ImageError(fmt::format("{}: {} x {} pixels{}; plab reads images up to {} pixels a side and {} "
+                                     "pixels in all",
+                                     path, spec.width, spec.height, spec.depth > 1 ? " (a volume)" : "",
+                                     kImageMaxSide, kImageMaxPixels));
+    if (spec.nchannels < 1) throw ImageError(fmt::format("{}: the image has no channels", path));
+    if (firstChannel < 0 || firstChannel >= spec.nchannels)
+        throw ImageError(fmt::format("{}: channel {} requested but the image has {}", path, firstChannel,
+                                     spec.nchannels));
+    const int available = spec.nchannels - firstChannel;
+    const int count = std::min(channelCount < 0 ? available : std::min(channelCount, available), 4);
+    Image image(spec.width, spec.height, count);
+    const bool ok =
+        in->read_image(0, 0, firstChannel, firstChannel + count, TypeDesc::FLOAT, image.pixels.data());
+    const std::string why = ok ? std::string() : in->geterror();
+    in.reset();                     // closing may print, too
+    (void)OIIO::geterror();         // nothing left for OIIO to print at exit
+    const std::string printed = capture.release();
+    if (!ok) throw ImageError(fmt::format("{}: cannot decode image: {}", path, reasonOf(why, printed)));
     return image;
 }
 
-static void writeAtomically(const std::string& path, const std::function<bool(const std::string&)>& write) {
-    const fs::path target(path);
-    if (target.has_parent_path()) {
-        std::error_code ec;
-        fs::create_directories(target.parent_path(), ec);
+namespace {
+
+// Encodes `image` into memory in the format `path`'s extension names; the bytes then go to disk
+// through writeFileAtomically, which checks every write (OpenImageIO's own file writers do not
+// report a full disk: they left an empty file and said nothing).
+std::vector<unsigned char> encode(const Image& image, const std::string& path, TypeDesc type, bool sRGB) {
+    StderrCapture capture;
+    auto out = ImageOutput::create(path);
+    if (!out) {
+        const std::string why = OIIO::geterror();
+        throw WriteError(fmt::format("{}: cannot write: {}", path, reasonOf(why, capture.release())));
     }
-    // Keep the extension so OpenImageIO picks the format from the temporary name.
-    const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp-{}{}", target.stem().string(),
-                                                           ::getpid(), target.extension().string());
-    if (!write(tmp.string())) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw ImageError(fmt::format("{}: cannot write image: {}", path, OIIO::geterror()));
-    }
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw ImageError(fmt::format("{}: cannot write image: {}", path, ec.message()));
-    }
+    if (!out->supports("ioproxy"))
+        throw WriteError(fmt::format("{}: cannot write: the {} writer cannot encode to memory; use .png or .exr",
+                                     path, out->format_name()));
+    std::vector<unsigned char> bytes;
+    Filesystem::IOVecOutput memory(bytes);
+    ImageSpec spec(image.width, image.height, image.channels, type);
+    if (sRGB) spec.attribute("oiio:ColorSpace", "sRGB");
+    bool ok = out->set_ioproxy(&memory) && out->open(path, spec);
+    ok = ok && out->write_image(TypeDesc::FLOAT, image.pixels.data());
+    ok = out->close() && ok;
+    const std::string why = ok ? std::string() : out->geterror();
+    out.reset();
+    (void)OIIO::geterror();
+    const std::string printed = capture.release();
+    if (!ok) throw WriteError(fmt::format("{}: cannot write: {}", path, reasonOf(why, printed)));
+    return bytes;
 }
 
+void writeEncoded(const std::vector<unsigned char>& bytes, const std::string& path) {
+    writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                        {.createParents = true});
+}
+
+}  // namespace
+
 void writePng8(const Image& image, const std::string& path) {
-    writeAtomically(path, [&](const std::string& tmp) {
-        ImageSpec spec(image.width, image.height, image.channels, TypeDesc::UINT8);
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        std::vector<float> clamped(image.pixels.size());
-        std::transform(image.pixels.begin(), image.pixels.end(), clamped.begin(),
-                       [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; });
-        auto out = ImageOutput::create(tmp);
-        if (!out || !out->open(tmp, spec)) return false;
-        const bool ok = out->write_image(TypeDesc::FLOAT, clamped.data());
-        return out->close() && ok;
-    });
+    Image clamped = image;
+    for (float& v : clamped.pixels) v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+    writeEncoded(encode(clamped, path, TypeDesc::UINT8, true), path);
 }
 
 void writeImage(const Image& image, const std::string& path) {
-    writeAtomically(path, [&](const std::string& tmp) {
-        ImageSpec spec(image.width, image.height, image.channels, TypeDesc::FLOAT);
-        auto out = ImageOutput::create(tmp);
-        if (!out || !out->open(tmp, spec)) return false;
-        const bool ok = out->write_image(TypeDesc::FLOAT, image.pixels.data());
-        return out->close() && ok;
-    });
+    writeEncoded(encode(image, path, TypeDesc::FLOAT, false), path);
 }
 
 HeightMap loadHeightMap(const HeightMapSource& source) {
@@ -86,15 +175,12 @@ HeightMap loadHeightMap(const HeightMapSource& source) {
         }
     }
     const std::string& path = *source.file;
-    const Image image = readImage(path);
-    if (source.channel < 0 || source.channel >= image.channels)
-        throw ImageError(fmt::format("{}: channel {} requested but the image has {}", path, source.channel,
-                                     image.channels));
+    const Image image = readImage(path, source.channel, 1);
     std::vector<float> texels(size_t(image.width) * image.height);
     float lo = INFINITY, hi = -INFINITY;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
-            const float v = image.at(x, y, source.channel);
+            const float v = image.at(x, y, 0);
             if (!std::isfinite(v))
                 throw ImageError(fmt::format("{}: non-finite height at texel ({}, {})", path, x, y));
             lo = std::min(lo, v);
@@ -114,7 +200,7 @@ HeightMap loadHeightMap(const HeightMapSource& source) {
 
 Image loadAlbedo(const AlbedoSource& source, const HeightMap& heightMap) {
     if (source.file) {
-        Image image = readImage(*source.file);
+        Image image = readImage(*source.file, 0, 3);
         Image rgb(image.width, image.height, 3);
         for (int y = 0; y < image.height; ++y)
             for (int x = 0; x < image.width; ++x)

@@ -16,11 +16,20 @@ struct ImageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// All channels as float; 8/16-bit normalised to [0, 1] by OpenImageIO.
-Image readImage(const std::string& path);
-// Writes 8-bit RGB(A) PNG (values clamped to [0, 1], taken as already encoded) via a temporary file.
+// What an image file may be, checked from its header before any pixel is allocated: at most
+// kImageMaxSide pixels a side and kImageMaxPixels in all (a 4096 x 4096 map), so reading one costs
+// at most 4 x 4 x kImageMaxPixels bytes (256 MiB) for the float pixels plus the codec's buffers.
+inline constexpr int kImageMaxSide = 16384;
+inline constexpr int64_t kImageMaxPixels = int64_t(4096) * 4096;
+
+// Channels [firstChannel, firstChannel + channelCount) (-1: all there are; at most 4) as float;
+// 8/16-bit normalised to [0, 1] by OpenImageIO. Errors (ImageError) name the file and say why in
+// one line; nothing is printed (the codecs' own stderr output is folded into the message).
+Image readImage(const std::string& path, int firstChannel = 0, int channelCount = -1);
+// Writes 8-bit RGB(A) PNG (values clamped to [0, 1], taken as already encoded): encoded in memory,
+// then written by writeFileAtomically (io/atomic_file.h; WriteError on failure, old file kept).
 void writePng8(const Image& image, const std::string& path);
-// Writes float EXR/TIFF etc. by extension (debug and diff outputs).
+// Writes float images by extension (.exr; any format OpenImageIO can encode to memory), likewise.
 void writeImage(const Image& image, const std::string& path);
 
 // The height map a preset asks for: generated, or read from file (channel chosen; float files

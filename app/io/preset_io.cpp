@@ -10,17 +10,12 @@
 // [SECTION] Public API: load, parse, toJson, save
 #include "io/preset_io.h"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cerrno>
 #include <charconv>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +28,7 @@
 
 #include "core/effects.h"
 #include "core/limits.h"
+#include "io/atomic_file.h"
 
 namespace plab {
 namespace {
@@ -147,19 +143,23 @@ std::string lineColumn(std::string_view text, size_t offset) {
 struct DuplicateKey {
     std::string pointer;
 };
+struct TooDeep {
+    std::string pointer;
+};
 
 // nlohmann keeps the last of repeated keys silently; a preset with two "height_scale"s would be
 // misread, so the parse callback tracks each open object's keys and the pointer to the value.
+// It also refuses nesting deeper than kMaxJsonDepth before the tree grows (a preset needs four
+// levels; a hundred thousand nested arrays overflowed the stack).
 class DuplicateKeyCheck {
 public:
     bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed) {
         using E = nlohmann::json::parse_event_t;
         switch (event) {
             case E::object_start:
-                mFrames.push_back({false, 0, {}, {}});
-                break;
             case E::array_start:
-                mFrames.push_back({true, 0, {}, {}});
+                if (mFrames.size() >= kMaxJsonDepth) throw TooDeep{pointer()};
+                mFrames.push_back({event == E::array_start, 0, {}, {}});
                 break;
             case E::key: {
                 Frame& f = mFrames.back();
@@ -203,6 +203,9 @@ Json parseJsonText(const std::string& text, const std::string& file) {
     } catch (const DuplicateKey& d) {
         throw PresetError(
             oneLine(fmt::format("{}: {}: duplicate key (each key may appear once)", file, d.pointer)));
+    } catch (const TooDeep& d) {
+        throw PresetError(oneLine(fmt::format("{}: {}: nested more than {} levels deep", file,
+                                              d.pointer.empty() ? "/" : d.pointer, kMaxJsonDepth)));
     } catch (const nlohmann::json::parse_error& e) {
         // what(): "[json.exception.parse_error.101] parse error at line 3, column 7: <detail>";
         // `byte` is the 1-based offset of the last character read.
@@ -833,27 +836,16 @@ void writeText(std::string& out, const Json& v, int indent) {
 // [SECTION] Public API: load, parse, toJson, save
 // ----------------------------------------------------------------------------------------------
 
-[[noreturn]] void saveFailed(const std::string& path, const std::string& what, int err) {
-    throw PresetError(oneLine(fmt::format("{}: cannot save: {}: {}", path, what, errnoText(err))));
-}
-
-bool writeAll(int fd, const std::string& text) {
-    size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        done += size_t(n);
-    }
-    return true;
-}
-
 }  // namespace
 
 Preset loadPreset(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec))
         throw PresetError(oneLine(fmt::format("{}: cannot read: {}", path, errnoText(EISDIR))));
+    const auto bytes = fs::file_size(path, ec);
+    if (!ec && bytes > kMaxPresetBytes)
+        throw PresetError(oneLine(fmt::format("{}: {} bytes; a preset may be at most {} bytes", path, bytes,
+                                              kMaxPresetBytes)));
     errno = 0;
     std::ifstream in(path, std::ios::binary);
     if (!in)
@@ -889,52 +881,7 @@ void savePreset(const Preset& preset, const std::string& path) {
         throw PresetError(oneLine(fmt::format("{}: not saved, the preset is invalid: {}", path, why)));
     }
 
-    // Saving through a symbolic link replaces the file it points to and keeps the link.
-    fs::path target(path);
-    std::error_code ec;
-    if (fs::is_symlink(target, ec)) {
-        const fs::path resolved = fs::weakly_canonical(target, ec);
-        if (!ec) target = resolved;
-    }
-    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-
-    // A unique name in the same directory (same filesystem, so the rename is atomic).
-    static std::atomic<unsigned> sCounter{0};
-    fs::path tmp;
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-        const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-        tmp =
-            dir / fmt::format(".{}.{}-{}-{}.tmp", target.filename().string(), ::getpid(), sCounter++, ticks);
-        fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd < 0 && errno != EEXIST) break;
-    }
-    if (fd < 0)
-        saveFailed(path, fmt::format("cannot create a temporary file in \"{}\"", dir.string()), errno);
-
-    // Keep an existing file's permissions (a new one gets 0666 less the umask, as open gives).
-    struct stat old {};
-    if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) (void)::fchmod(fd, old.st_mode & 07777);
-
-    const auto abandon = [&](const std::string& what) {
-        const int err = errno ? errno : EIO;
-        if (fd >= 0) ::close(fd);
-        ::unlink(tmp.c_str());
-        saveFailed(path, what, err);
-    };
-    if (!writeAll(fd, text)) abandon("cannot write \"" + tmp.string() + "\"");
-    if (::fsync(fd) != 0) abandon("cannot flush \"" + tmp.string() + "\"");
-    const int closed = ::close(fd);
-    fd = -1;
-    if (closed != 0) abandon("cannot close \"" + tmp.string() + "\"");
-    if (::rename(tmp.c_str(), target.c_str()) != 0) abandon("cannot replace the file");
-
-    // Make the rename itself durable; failing here loses nothing, so it is not an error.
-    const int dirFd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dirFd >= 0) {
-        (void)::fsync(dirFd);
-        ::close(dirFd);
-    }
+    writeFileAtomically(path, text);
 }
 
 }  // namespace plab

@@ -15,6 +15,12 @@ struct PresetError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// What a preset file may be, checked before it is parsed (a bigger or deeper one is refused, so
+// reading one costs at most a few times kMaxPresetBytes of memory): a preset needs about 2 KB and
+// four levels of nesting.
+inline constexpr size_t kMaxPresetBytes = size_t(4) << 20;
+inline constexpr size_t kMaxJsonDepth = 32;
+
 // Reads and validates a preset file; relative paths inside are resolved against its directory and
 // files it names must exist and be readable.
 Preset loadPreset(const std::string& path);
@@ -24,8 +30,8 @@ Preset parsePreset(const std::string& jsonText, const std::string& path, bool ch
 // Serialises every field (defaults included, stable key order) with paths relative to `path`'s
 // directory. Does not validate; non-finite numbers come out as null.
 std::string presetToJson(const Preset& preset, const std::string& path);
-// Writes presetToJson to a temporary file beside `path`, then renames it over `path`: a failed
-// save leaves the old file untouched. Refuses (PresetError) a preset that would not load again.
+// Writes presetToJson through writeFileAtomically (io/atomic_file.h): a failed save leaves the old
+// file untouched and throws WriteError. Refuses (PresetError) a preset that would not load again.
 void savePreset(const Preset& preset, const std::string& path);
 
 }  // namespace plab

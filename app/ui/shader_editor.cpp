@@ -4,17 +4,14 @@
 // [SECTION] panel drawing
 #include "ui/shader_editor.h"
 
-#include <fcntl.h>
+#include "io/atomic_file.h"
+
 #include <imgui.h>
 #include <imgui_internal.h>  // SetNextWindowScroll: scroll a child in the frame that asks
 #include <imgui_stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -36,49 +33,16 @@ std::optional<std::string> readWholeFile(const std::string& path) {
     return s.str();
 }
 
-std::string errnoText(const std::string& what) {
-    return what + ": " + std::strerror(errno);
-}
-
 }  // namespace
 
 std::string writeFileAtomic(const std::string& path, const std::string& text) {
-    const fs::path target(path);
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string name = target.filename().string();  // ".NAME.plab-XXXXXX": hidden, same directory
-    name.insert(name.begin(), '.');
-    name += ".plab-XXXXXX";
-    std::string tmp = (dir / name).string();
-    const int fd = ::mkstemp(tmp.data());
-    if (fd < 0) return errnoText("cannot create a temporary file in " + dir.string());
-    size_t written = 0;
-    while (written < text.size()) {
-        const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const std::string error = errnoText("cannot write " + tmp);
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            return error;
-        }
-        written += size_t(n);
+    try {
+        writeFileAtomically(path, text);
+        return "";
+    } catch (const WriteError& e) {
+        return e.what();
     }
-    std::error_code ec;
-    const fs::perms perms = fs::status(target, ec).permissions();  // keep the file's mode
-    if (!ec && perms != fs::perms::unknown) ::fchmod(fd, mode_t(perms));
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        const std::string error = errnoText("cannot write " + tmp);
-        ::unlink(tmp.c_str());
-        return error;
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string error = errnoText("cannot rename onto " + path);
-        ::unlink(tmp.c_str());
-        return error;
-    }
-    return "";
 }
-
 const char* diskEventName(DiskEvent e) {
     switch (e) {
         case DiskEvent::None:

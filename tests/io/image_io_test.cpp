@@ -9,6 +9,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 
 namespace plab {
@@ -122,8 +123,62 @@ TEST(ImageIo, PngWriteIsAtomicAndRoundTrips) {
     // No temporary left beside it.
     for (const auto& e : fs::directory_iterator(dir())) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
     // A write into a missing, uncreatable place throws and leaves the old file alone.
-    EXPECT_THROW(writePng8(img, "/proc/plab-cannot-write/x.png"), ImageError);
+    EXPECT_THROW(writePng8(img, "/proc/plab-cannot-write/x.png"), WriteError);
     EXPECT_TRUE(fs::exists(p));
+}
+
+// A PNG from chunks: signature, IHDR (8-bit grey, W x H), the given IDAT payload, IEND.
+std::string pngBytes(uint32_t w, uint32_t h, const std::string& idat) {
+    const auto be32 = [](uint32_t v) {
+        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+    };
+    const auto crc = [](const std::string& data) {
+        uint32_t c = 0xFFFFFFFFu;
+        for (unsigned char byte : data) {
+            c ^= byte;
+            for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+        }
+        return c ^ 0xFFFFFFFFu;
+    };
+    const auto chunk = [&](const std::string& type, const std::string& data) {
+        return be32(uint32_t(data.size())) + type + data + be32(crc(type + data));
+    };
+    const std::string ihdr = be32(w) + be32(h) + std::string{8, 0, 0, 0, 0};
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", idat) + chunk("IEND", "");
+}
+
+std::string errorOfRead(const std::string& path) {
+    try {
+        readImage(path);
+    } catch (const ImageError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no ImageError for " << path;
+    return "";
+}
+
+TEST(ImageIo, AHeaderClaimingHugeDimensionsIsRefusedBeforeAllocating) {
+    // 100000 x 100000 in the header, a few bytes of data: refused from the header alone (it was a
+    // std::bad_alloc after trying to allocate 40 GB).
+    const std::string p = (dir() / "bomb.png").string();
+    std::ofstream(p, std::ios::binary) << pngBytes(100000, 100000, std::string(16, '\0'));
+    EXPECT_EQ(errorOfRead(p), p + ": 100000 x 100000 pixels; plab reads images up to 16384 pixels a side and "
+                                  "16777216 pixels in all");
+    // One past the pixel budget with both sides allowed is refused too.
+    std::ofstream(p, std::ios::binary) << pngBytes(16384, 1025, std::string(16, '\0'));
+    EXPECT_NE(errorOfRead(p).find("16384 x 1025 pixels"), std::string::npos);
+}
+
+TEST(ImageIo, ACorruptImageIsOneLineAndNothingElseIsPrinted) {
+    const std::string p = (dir() / "corrupt.png").string();
+    std::ofstream(p, std::ios::binary) << pngBytes(4, 4, "garbage, not zlib");
+    testing::internal::CaptureStderr();
+    const std::string message = errorOfRead(p);
+    const std::string printed = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(printed, "");  // libpng printed "libpng error: IDAT: incorrect header check" on its own
+    EXPECT_EQ(message.rfind(p + ": cannot decode image: ", 0), 0u) << message;
+    EXPECT_NE(message.find("incorrect header check"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
 TEST(ImageIo, CompareCountsFailingPixels) {

@@ -1,6 +1,7 @@
 // Presets to and from JSON (io/preset_io): a table of bad presets and the one-line message each
 // must give, defaults, round trips, relative paths and atomic saves. Files are written under
 // PLAB_TEST_OUTPUT_DIR/preset_io/<test name>; nothing here renders or decodes images.
+#include "io/atomic_file.h"
 #include "io/preset_io.h"
 
 #include <gtest/gtest.h>
@@ -122,8 +123,10 @@ std::string errorOf(F&& f) {
         f();
     } catch (const PresetError& e) {
         return e.what();
+    } catch (const WriteError& e) {  // saves: the file could not be written
+        return e.what();
     }
-    ADD_FAILURE() << "no PresetError thrown";
+    ADD_FAILURE() << "no PresetError or WriteError thrown";
     return "";
 }
 
@@ -291,6 +294,14 @@ std::vector<BadCase> badCases() {
          "/albedo/file: cannot read \"@DIR@/maps/nowhere.png\": No such file or directory"},
         {"height_file_is_directory", v1(R"("height_map": {"file": "."})"),
          "/height_map/file: cannot read \"@DIR@/\": Is a directory"},
+        // Nesting is refused before the tree is built (100000 levels overflowed the stack).
+        {"nested_too_deep", v1(R"("description": )" + std::string(100000, '[') + std::string(100000, ']')),
+         "/description/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0: nested more than 32 levels deep"},
+        {"nested_objects_too_deep", [] {
+             std::string t = R"({"plab_preset": 1, "x": )";
+             for (int i = 0; i < 5000; ++i) t += R"({"a": )";
+             return t + "0" + std::string(5000, '}') + "}";
+         }(), ": nested more than 32 levels deep"},
     };
 
     // Generator parameters, from the generator's own table (so the case follows its ranges).
@@ -610,6 +621,15 @@ TEST(PresetLoad, ReadsTheFileAndNamesItInErrors) {
     EXPECT_EQ(errorOf([&] { loadPreset(dir.string()); }), dir.string() + ": cannot read: Is a directory");
 }
 
+TEST(PresetLoad, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+    const fs::path file = testDir() / "huge.json";
+    const std::string text = R"({"plab_preset": 1, "description": ")" + std::string(kMaxPresetBytes, 'x') + "\"}";
+    writeFile(file, text);
+    EXPECT_EQ(errorOf([&] { loadPreset(file.string()); }),
+              file.string() + ": " + std::to_string(text.size()) + " bytes; a preset may be at most " +
+                  std::to_string(kMaxPresetBytes) + " bytes");
+}
+
 TEST(PresetLoad, EmptyFileIsASyntaxErrorAtLine1) {
     const fs::path dir = testDir();
     const std::string file = (dir / "empty.json").string();
@@ -657,7 +677,7 @@ TEST(PresetSave, IntoAMissingDirectoryThrowsAndCreatesNothing) {
     const fs::path dir = testDir();
     const fs::path target = dir / "no/such/dir/p.json";
     const std::string message = errorOf([&] { savePreset(Preset{}, target.string()); });
-    EXPECT_EQ(message.rfind(target.string() + ": cannot save: ", 0), 0u) << message;
+    EXPECT_EQ(message.rfind(target.string() + ": cannot write: ", 0), 0u) << message;
     EXPECT_NE(message.find("No such file or directory"), std::string::npos) << message;
     EXPECT_FALSE(fs::exists(dir / "no"));
     EXPECT_TRUE(entries(dir).empty());
@@ -667,7 +687,7 @@ TEST(PresetSave, UnderAFileThrows) {
     const fs::path dir = testDir();
     writeFile(dir / "plain", "a file, not a directory");
     const std::string message = errorOf([&] { savePreset(Preset{}, (dir / "plain/p.json").string()); });
-    EXPECT_NE(message.find("cannot save"), std::string::npos) << message;
+    EXPECT_NE(message.find("cannot write"), std::string::npos) << message;
     EXPECT_EQ(readFile(dir / "plain"), "a file, not a directory");
     EXPECT_EQ(entries(dir), std::set<std::string>{"plain"});
 }
@@ -677,7 +697,7 @@ TEST(PresetSave, FailedRenameRemovesTheTemporary) {
     const fs::path dir = testDir();
     writeFile(dir / "p.json/inside", "keep");
     const std::string message = errorOf([&] { savePreset(Preset{}, (dir / "p.json").string()); });
-    EXPECT_NE(message.find("cannot save: cannot replace the file"), std::string::npos) << message;
+    EXPECT_NE(message.find("cannot write: cannot replace the file: Is a directory"), std::string::npos) << message;
     EXPECT_EQ(entries(dir), std::set<std::string>{"p.json"});
     EXPECT_EQ(readFile(dir / "p.json/inside"), "keep");
 }
