@@ -50,13 +50,14 @@ void main() {
     vec3 toEye = uOrthographic ? uViewToEye : normalize(uEyePosition - vWorldPos);
     vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, toEye);
     int steps = 0;
+    bool capReached = false;
 #if PLAB_EFFECT_LOD_FADE
     float fade = plabLodFade(vUv, uParams);
     vec2 uv = vUv;
-    if (fade < 1.0f) uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps);
+    if (fade < 1.0f) uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps, capReached);
     uv = mix(uv, vUv, fade);
 #else
-    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps);
+    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps, capReached);
 #endif
 #if PLAB_EFFECT_SILHOUETTE_CLIP
     if (plabOutsideMap(uv)) discard;

@@ -31,7 +31,7 @@ enum class Bound {
 struct TechniqueBound {
     TechniqueKind kind;
     Bound bound;
-    bool errorShrinksWithSteps;  // statistically: mean error over random rays does not grow with steps
+    bool errorShrinksWithSteps;  // mean error over random rays never grows with steps and falls below a quarter
     bool exactWhereCapNotReached;
 };
 
@@ -43,7 +43,9 @@ inline const TechniqueBound kBounds[] = {
     {TechniqueKind::Pom, Bound::OnRayInSlab, true, false},
     {TechniqueKind::Relief, Bound::OnRayInSlab, true, false},
     {TechniqueKind::Secant, Bound::OnRayInSlab, true, false},
-    {TechniqueKind::Cone, Bound::OnRayInSlab, false, false},
+    {TechniqueKind::Cone, Bound::OnRayInSlab, true, false},
+    // distance is left out of the falls-with-steps test: at 5 degrees its quarter-resolution volume
+    // stalls (mean 13.4 texels at 4 steps, 6.3 at 256; 0.73 -> 0.16 at 20 degrees).
     {TechniqueKind::Distance, Bound::OnRayInSlab, false, false},
     {TechniqueKind::Maxmip, Bound::OnRayInSlab, false, true},
 };
@@ -51,6 +53,7 @@ static_assert(std::size(kBounds) == size_t(kTechniqueCount), "every technique ne
 
 inline constexpr float kParallaxMinEz = 1e-3f;  // PLAB_PARALLAX_MIN_EZ (shaders/techniques/common.glsl)
 inline constexpr float kMinEz = 1e-7f;          // PLAB_MIN_EZ
+inline constexpr double kMaxExactPatches = 4194304.0;  // PLAB_MAXMIP_MAX_PATCHES (techniques/maxmip.glsl)
 
 // [SECTION] the factors and an all-pairs covering design -----------------------------------------
 struct Factor {
@@ -200,6 +203,17 @@ inline std::optional<std::string> checkResult(const Case& c, const TechniqueBoun
     if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) return "non-finite";
     if (steps < 0 || steps > stepCap(c.settings)) return "step cap";
     if (!usable && tb.bound != Bound::Identity && !(uv == c.To && steps == 0)) return "unusable eye";
+    // No fetch at all is the documented answer only for an unusable eye, s = 0 (and flat), and for
+    // cone and maxmip on a ray that crosses more than 2^22 patches (PLAB_MAXMIP_MAX_PATCHES, cone's
+    // cell-index limit: float patch indices are no longer exact; maxmip reports its cap reached):
+    // a technique that returns without looking at the map is broken, not stable.
+    const double spanPatches = usable ? double(s.heightScale) * std::hypot(double(E.x), double(E.y)) / E.z *
+                                            std::max(c.map->width(), c.map->height())
+                                      : 0.0;
+    const bool beyondIndexRange = (tb.kind == TechniqueKind::Cone || tb.kind == TechniqueKind::Maxmip) &&
+                                  spanPatches >= kMaxExactPatches / 2.0;
+    if (usable && s.heightScale > 0.0f && tb.bound != Bound::Identity && steps == 0 && !beyondIndexRange)
+        return "no fetch";
     const glm::dvec2 off = glm::dvec2(uv) - glm::dvec2(c.To);
     const double offLen = glm::length(off);
     const double exy = std::hypot(double(E.x), double(E.y));

@@ -60,7 +60,11 @@ struct Twin {
 constexpr std::array<const char*, kTechniqueCount> kNames = {
     "flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant", "cone", "distance", "maxmip"};
 static_assert(PLAB_TECH_MAXMIP + 1 == kTechniqueCount, "technique ids out of step with common.glsl");
-static_assert(PLAB_TECH_CONE == int(TechniqueKind::Cone) && PLAB_TECH_DISTANCE == int(TechniqueKind::Distance) &&
+static_assert(PLAB_TECH_FLAT == int(TechniqueKind::Flat) && PLAB_TECH_PARALLAX == int(TechniqueKind::Parallax) &&
+                  PLAB_TECH_OFFSET_LIMITED == int(TechniqueKind::OffsetLimited) &&
+                  PLAB_TECH_STEEP == int(TechniqueKind::Steep) && PLAB_TECH_POM == int(TechniqueKind::Pom) &&
+                  PLAB_TECH_RELIEF == int(TechniqueKind::Relief) && PLAB_TECH_SECANT == int(TechniqueKind::Secant) &&
+                  PLAB_TECH_CONE == int(TechniqueKind::Cone) && PLAB_TECH_DISTANCE == int(TechniqueKind::Distance) &&
                   PLAB_TECH_MAXMIP == int(TechniqueKind::Maxmip),
               "technique ids out of step with common.glsl");
 static_assert(PLAB_MAX_STEPS_CAP == kMaxStepsCap && PLAB_MAX_REFINE_CAP == kMaxRefineCap &&
@@ -203,13 +207,7 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
                                   resources.pyramid ? resources.pyramid->levelCount() : 0,
                                   volume ? volume->heightScale() : 0.0f,
                                   volume ? volume->voxel() : vec3(0.0f)};
-    if (s.kind == TechniqueKind::Maxmip) {
-        bool capReached = false;
-        result.uv = twin.plabMaxmipTrace(To, eyeTS, p, result.steps, capReached);
-        result.capReached = capReached;
-        return result;
-    }
-    result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps);
+    result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps, result.capReached);
     return result;
 }
 

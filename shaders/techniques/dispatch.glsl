@@ -1,5 +1,8 @@
-// One entry point for every technique. In GLSL `technique` is the variant's compile-time constant
-// (PLAB_TECHNIQUE), so the branches fold away; the C++ twin passes it at run time.
+// The one entry point for every technique, on the GPU and in the CPU twin alike: it normalises E
+// (plabNormalizeEye) before any technique sees it. In GLSL `technique` is the variant's
+// compile-time constant (PLAB_TECHNIQUE), so the branches fold away; the C++ twin passes it at
+// run time. `capReached`: maxmip ran out of its work cap before the hit (uv: the last point
+// known to lie above the relief); false for every other technique.
 #include "techniques/common.glsl"
 #include "techniques/parallax.glsl"
 #include "techniques/march.glsl"
@@ -7,8 +10,10 @@
 #include "techniques/distance.glsl"
 #include "techniques/maxmip.glsl"
 
-vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_OUT(int) steps) {
+vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_OUT(int) steps,
+                      PLAB_OUT(bool) capReached) {
     steps = 0;
+    capReached = false;
     vec3 E = plabNormalizeEye(eye);
     if (technique == PLAB_TECH_PARALLAX) return plabParallax(To, E, p, steps);
     if (technique == PLAB_TECH_OFFSET_LIMITED) return plabOffsetLimited(To, E, p, steps);
@@ -18,6 +23,6 @@ vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_
     if (technique == PLAB_TECH_SECANT) return plabSecant(To, E, p, steps);
     if (technique == PLAB_TECH_CONE) return plabCone(To, E, p, steps);
     if (technique == PLAB_TECH_DISTANCE) return plabDistance(To, E, p, steps);
-    if (technique == PLAB_TECH_MAXMIP) return plabMaxmip(To, E, p, steps);
+    if (technique == PLAB_TECH_MAXMIP) return plabMaxmipTrace(To, E, p, steps, capReached);
     return plabFlat(To);
 }

@@ -190,8 +190,3 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     capReached = true;
     return To + dir * (z0 - t);
 }
-
-vec2 plabMaxmip(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
-    bool capReached;
-    return plabMaxmipTrace(To, E, p, steps, capReached);
-}

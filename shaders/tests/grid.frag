@@ -16,6 +16,7 @@ void main() {
     vec4 to = texelFetch(uCases, ivec2(k, 0), 0);
     vec4 eye = texelFetch(uCases, ivec2(k, 1), 0);
     int steps = 0;
-    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vec2(to.x, to.y), vec3(eye.x, eye.y, eye.z), uParams, steps);
+    bool capReached = false;
+    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vec2(to.x, to.y), vec3(eye.x, eye.y, eye.z), uParams, steps, capReached);
     oResult = vec4(uv, float(steps), 0.0f);
 }

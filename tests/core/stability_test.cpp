@@ -74,8 +74,10 @@ TEST(StabilityGrid, CoversEveryPairOfLevels) {
 
 // Statistically over rays: with the mean error against the exact hit (texels) over 400 random
 // fragments at 20 and 5 degrees, doubling the steps never makes a marching technique worse by more
-// than 2% (sampling noise of a layer boundary moving across a feature).
-TEST(StabilityGrid, MeanErrorDoesNotGrowWithSteps) {
+// than 2% (sampling noise of a layer boundary moving across a feature), and 256 steps bring it
+// below kMinErrorFall of the 4-step error (measured: 0.031 for relief at 5 degrees, the weakest).
+constexpr double kMinErrorFall = 0.25;
+TEST(StabilityGrid, MeanErrorFallsWithSteps) {
     GeneratorSpec spec;
     spec.name = "noise";
     spec.width = spec.height = 64;
@@ -84,12 +86,12 @@ TEST(StabilityGrid, MeanErrorDoesNotGrowWithSteps) {
     for (const TechniqueBound& tb : kBounds) {
         if (!tb.errorShrinksWithSteps) continue;
         for (double elDeg : {20.0, 5.0}) {
-            double previous = INFINITY;
+            double previous = INFINITY, first = NAN;
             for (int n : {4, 8, 16, 32, 64, 128, 256}) {
                 TechniqueSettings s;
                 s.kind = tb.kind;
                 s.heightScale = 0.05f;
-                s.minSteps = s.maxSteps = n;
+                s.minSteps = s.maxSteps = s.coneSteps = s.distanceSteps = n;
                 s.refineSteps = 4;
                 double sum = 0.0;
                 int count = 0;
@@ -113,9 +115,13 @@ TEST(StabilityGrid, MeanErrorDoesNotGrowWithSteps) {
                 EXPECT_LE(mean, previous * 1.02 + 1e-6)
                     << techniqueName(tb.kind) << " at " << elDeg << " deg: " << n << " steps";
                 previous = mean;
+                if (std::isnan(first)) first = mean;
             }
-            std::printf("[stability] %-7s %4.0f deg: mean error at 256 steps %.4f texels\n", techniqueName(tb.kind),
-                        elDeg, previous);
+            // Not merely "does not grow": more steps must buy accuracy (a technique that ignores
+            // its step count, or returns To, fails here).
+            EXPECT_LT(previous, kMinErrorFall * first) << techniqueName(tb.kind) << " at " << elDeg << " deg";
+            std::printf("[stability] %-7s %4.0f deg: mean error at 4 steps %.4f, at 256 steps %.4f texels\n",
+                        techniqueName(tb.kind), elDeg, first, previous);
         }
     }
 }

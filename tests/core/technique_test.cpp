@@ -1,8 +1,13 @@
 // The marching techniques against the exact hit on analytic cases, their ids against the shared
 // GLSL, and the one place they knowingly depart from their paper: relief mapping returns the
 // midpoint of its final bracket, not the last depth found below (Policarpo et al. 2005); measured.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
 
 #include <glm/glm.hpp>
 #include <gtest/gtest.h>
@@ -22,6 +27,57 @@ TEST(Techniques, NamesRoundTrip) {
         EXPECT_EQ(int(*kind), k);
     }
     EXPECT_FALSE(techniqueFromName("bogus").has_value());
+}
+
+// Every PLAB_TECH_* id of the shared GLSL names the technique with that enum value, and every
+// technique has one: a swapped pair of ids (pom's and steep's) fails here.
+TEST(Techniques, EveryGlslIdMatchesTheEnum) {
+    std::ifstream in(std::string(PLAB_SOURCE_DIR) + "/shaders/techniques/common.glsl");
+    ASSERT_TRUE(in.good());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string source = text.str();
+    const std::regex define(R"(#define PLAB_TECH_([A-Z_]+) (\d+))");
+    std::map<std::string, int> ids;
+    for (auto it = std::sregex_iterator(source.begin(), source.end(), define); it != std::sregex_iterator(); ++it) {
+        std::string name = (*it)[1];
+        for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+        ids[name] = std::stoi((*it)[2]);
+    }
+    ASSERT_EQ(int(ids.size()), kTechniqueCount);
+    for (const auto& [name, id] : ids) {
+        const auto kind = techniqueFromName(name);
+        ASSERT_TRUE(kind.has_value()) << name;
+        EXPECT_EQ(int(*kind), id) << name;
+    }
+}
+
+// The entry point normalises E for every technique: an eye vector of length 5e-8 or 1e6 gives the
+// answer of the unit vector (the maxmip twin once skipped the entry point and returned To, 0 steps).
+TEST(Techniques, EveryTechniqueIgnoresTheEyeVectorsLength) {
+    GeneratorSpec spec;
+    spec.name = "noise";
+    spec.width = spec.height = 64;
+    const HeightMap map = generateHeightMap(spec);
+    const glm::vec3 unit(0.6f, 0.0f, 0.8f);
+    for (int k = 0; k < kTechniqueCount; ++k) {
+        TechniqueSettings s;
+        s.kind = TechniqueKind(k);
+        s.heightScale = 0.05f;
+        const TechniqueResources resources = techniqueResources(s, map, Wrap::Repeat);
+        for (const glm::vec2& To : {glm::vec2(0.3f, 0.4f), glm::vec2(0.71f, 0.13f)}) {
+            const TechniqueResult ref = runTechnique(s, map, Wrap::Repeat, To, unit, resources);
+            if (k != int(TechniqueKind::Flat)) {
+                EXPECT_GT(ref.steps, 0) << techniqueName(s.kind);
+            }
+            for (float scale : {5e-8f, 1e6f}) {
+                const TechniqueResult r = runTechnique(s, map, Wrap::Repeat, To, unit * scale, resources);
+                EXPECT_EQ(r.steps, ref.steps) << techniqueName(s.kind) << " |E| = " << scale;
+                EXPECT_LT(errorTexels(glm::dvec2(r.uv), glm::dvec2(ref.uv), 64, 64), 1e-3)
+                    << techniqueName(s.kind) << " |E| = " << scale;
+            }
+        }
+    }
 }
 
 // On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).

@@ -1,8 +1,9 @@
 // The stability grid on the GPU (llvmpipe): the same all-pairs cases and bounds table as the CPU
 // run (tests/stability_grid.h), each fragment evaluated by the shader through
 // Renderer::evaluateCases (the technique with To and E given), and checked by the same function.
-// Also: where the CPU twin and the GPU both meet the bounds, they agree (same steps, same uv
-// within the twin tolerance) except where a comparison flips, counted and printed.
+// Also: where both meet the bounds, the CPU twin and the GPU agree on every case: the same step
+// count and the same uv within the twin tolerance (the one case that differed, maxmip with a tiny
+// unnormalised E, came from the twin skipping the shared entry point; it now goes through it).
 #include <cstdio>
 #include <map>
 
@@ -49,7 +50,7 @@ TEST(StabilityGridGpu, EveryTechniqueHoldsItsBoundsOnTheGpu) {
                 runTechnique(c.settings, *c.map, c.wrap, c.To, c.eye, techniqueResources(c.settings, *c.map, c.wrap));
             if (cpu.steps != gpu[0].steps) {
                 ++flipped;
-                continue;
+                ADD_FAILURE() << "CPU " << cpu.steps << " steps, GPU " << gpu[0].steps << ": " << describe(c);
             }
             const double e = texelDistance(double(cpu.uv.x) - gpu[0].uv.x, double(cpu.uv.y) - gpu[0].uv.y,
                                            c.map->width(), c.map->height());
@@ -65,7 +66,7 @@ TEST(StabilityGridGpu, EveryTechniqueHoldsItsBoundsOnTheGpu) {
     for (const auto& [k, f] : failures)
         for (const auto& [kind, n] : f)
             std::printf("[stability-gpu] %s: %s x%d\n", techniqueName(TechniqueKind(k)), kind.c_str(), n);
-    EXPECT_LE(flipped, runs / 20);
+    EXPECT_EQ(flipped, 0);
 }
 
 }  // namespace

@@ -5,9 +5,10 @@
 // Tolerance: kTwinTolTexels = 1e-3 texels. Both sides fetch heights bilinearly in float (llvmpipe
 // filters R32F to ~1e-7); what remains is float rounding in the march arithmetic (GLSL on llvmpipe
 // may fuse multiply-adds and divides differently), a few ulps of uv = To + dir*z, measured at most 7e-5 texels on a
-// 64^2 map for the rays here. A pixel where the two sides took a different number of steps made a
-// comparison that flipped at a discontinuity of the technique (a layer boundary); those are counted
-// and reported separately and must stay rare (kMaxFlippedFraction).
+// 64^2 map for the rays here. Every covered pixel is compared; none is dropped. Separately, the two
+// sides must take the same number of steps, except for cone, where a comparison in the refinement
+// can flip at a cell boundary without moving the answer (measured: 33 of 5877 and 12 of 4556
+// pixels, each within the uv tolerance): kMaxConeStepMismatchFraction bounds it.
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -20,7 +21,7 @@ namespace plab::test {
 namespace {
 
 constexpr double kTwinTolTexels = 1e-3;
-constexpr double kMaxFlippedFraction = 0.01;
+constexpr double kMaxConeStepMismatchFraction = 0.01;
 
 struct TwinCase {
     const char* name;
@@ -64,7 +65,6 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
             if (cpu.steps != gpuSteps) {
                 ++flipped;
                 worstFlip = std::max(worstFlip, e);
-                continue;
             }
             errors.push_back(e);
         }
@@ -75,7 +75,10 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     std::printf("[twin] %-28s pixels %6d  max %.2e  p99 %.2e texels  flipped %d (worst %.3f texels)\n", c.name,
                 covered, maxErr, p99, flipped, worstFlip);
     EXPECT_LE(maxErr, kTwinTolTexels);
-    EXPECT_LE(double(flipped), kMaxFlippedFraction * covered);
+    if (c.technique == TechniqueKind::Cone)
+        EXPECT_LE(double(flipped), kMaxConeStepMismatchFraction * covered);
+    else
+        EXPECT_EQ(flipped, 0) << "pixels where the CPU twin and the GPU took different step counts";
 }
 
 const TwinCase kCases[] = {
