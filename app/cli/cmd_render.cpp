@@ -1,7 +1,9 @@
-// `plab render PRESET -o OUT.png [--size WxH]`: one frame through OSMesa, 8-bit sRGB PNG.
+// `plab render PRESET -o OUT.png [--size WxH] [--time-limit S]`: one frame through OSMesa, 8-bit
+// sRGB PNG. A frame that does not finish within the limit stops the command (exit 3, one line).
 #include <fmt/format.h>
 
 #include "cli/common.h"
+#include "cli/frame_deadline.h"
 #include "io/image_io.h"
 
 namespace plab::cli {
@@ -11,6 +13,7 @@ struct RenderOptions {
     std::string preset;
     std::string output;
     std::string size;
+    double timeLimit = kDefaultFrameTimeLimitSeconds;
 };
 
 int runRender(const RenderOptions& o, const GlobalOptions& global) {
@@ -18,8 +21,13 @@ int runRender(const RenderOptions& o, const GlobalOptions& global) {
     if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
     Headless gl(global);
     gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
-    gl.renderer.render();
-    writePng8(rgbOf(gl.renderer.readback(false).color), o.output);
+    Image color;
+    {
+        const FrameDeadline deadline(o.timeLimit, o.preset);
+        gl.renderer.render();
+        color = gl.renderer.readback(false).color;
+    }
+    writePng8(rgbOf(color), o.output);
     fmt::print("wrote {} ({}x{}, {}, {})\n", o.output, scene.preset.renderSize.x, scene.preset.renderSize.y,
                techniqueName(scene.preset.technique.kind), gl.renderer.rendererName());
     return kExitOk;
@@ -32,6 +40,7 @@ void registerRender(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("preset", opts->preset, "Preset JSON file")->required();
     sub->add_option("-o,--output", opts->output, "PNG file to write")->required();
     sub->add_option("--size", opts->size, "Render size WIDTHxHEIGHT (default: the preset's)");
+    addTimeLimitOption(sub, opts->timeLimit, kDefaultFrameTimeLimitSeconds);
     sub->callback([opts, &global, &exitCode] { exitCode = runRender(*opts, global); });
 }
 

@@ -1,13 +1,16 @@
-// `plab replay [PRESET...] [--out DIR] [--update]`: renders each preset and compares it with the
-// reference image named by its check block, within that block's tolerances (OpenImageIO compare).
+// `plab replay [PRESET...] [--out DIR] [--update] [--time-limit S]`: renders each preset and
+// compares it with the reference image named by its check block, within that block's tolerances
+// (OpenImageIO compare).
 // On a mismatch writes <out>/<name>.actual.png and .diff.png and prints their paths; exit 1.
 // With no preset named, every *.json under presets/ (recursively). `--update` (re)writes the references and records the renderer string in each preset.
+// Each preset's frame has --time-limit seconds; one that does not finish stops replay (exit 3).
 #include <algorithm>
 #include <filesystem>
 
 #include <fmt/format.h>
 
 #include "cli/common.h"
+#include "cli/frame_deadline.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
 
@@ -19,6 +22,7 @@ struct ReplayOptions {
     std::vector<std::string> presets;
     std::string out;
     bool update = false;
+    double timeLimit = kDefaultFrameTimeLimitSeconds;
 };
 
 fs::path defaultPresetDir() {
@@ -54,8 +58,13 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
             std::replace(name.begin(), name.end(), '/', '-');
         }
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
-        gl.renderer.render();
-        const Image actual = rgbOf(gl.renderer.readback(false).color);
+        Image color;
+        {
+            const FrameDeadline deadline(o.timeLimit, presets[k]);
+            gl.renderer.render();
+            color = gl.renderer.readback(false).color;
+        }
+        const Image actual = rgbOf(color);
 
         if (o.update) {
             CheckBlock check = scene.preset.check.value_or(CheckBlock{});
@@ -118,6 +127,7 @@ void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("presets", opts->presets, "Preset files (default: every presets/*.json)");
     sub->add_option("--out", opts->out, "Where actual and diff images go on a mismatch (default: build/replay)");
     sub->add_flag("--update", opts->update, "Rewrite the reference images (and record the renderer)");
+    addTimeLimitOption(sub, opts->timeLimit, kDefaultFrameTimeLimitSeconds);
     sub->callback([opts, &global, &exitCode] { exitCode = runReplay(*opts, global); });
 }
 
