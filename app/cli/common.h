@@ -13,6 +13,7 @@
 #include "core/image.h"
 #include "core/preset.h"
 #include "gl/renderer.h"
+#include "io/scene_io.h"
 #include "platform/osmesa_context.h"
 
 namespace plab::cli {
@@ -30,14 +31,6 @@ struct UsageError : std::runtime_error {
 struct GlobalOptions {
     std::optional<std::string> shaders;
 };
-
-struct LoadedScene {
-    Preset preset;
-    HeightMap heightMap;
-    Image albedo;
-};
-// loadPreset + maps; PresetError / ImageError propagate (exit 2).
-LoadedScene loadScene(const std::string& presetPath);
 
 // An OSMesa context and a renderer for one or more scenes.
 struct Headless {

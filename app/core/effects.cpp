@@ -129,39 +129,61 @@ SceneFacts sceneFacts(const Preset& preset) {
     return f;
 }
 
+namespace {
+
+// The rules that hold whatever the scene: what a variant's own technique and debug view leave no
+// room for. filterEffects drops by them (saying why) and isProducible refuses a variant that breaks
+// one, so the two cannot disagree. `drop(effect, reason)` is called for each effect still in `kept`
+// that a rule removes, in order, and takes it out of `kept`.
+template <class Drop>
+void applyVariantRules(TechniqueKind technique, DebugView debug, EffectMask& kept, Drop&& drop) {
+    auto rule = [&](Effect e, const std::string& reason) {
+        if ((kept & effectBit(e)) == 0) return;
+        kept &= ~effectBit(e);
+        drop(e, reason);
+    };
+    if (debug != DebugView::None) {
+        const std::string why = std::string("the debug view ") + debugViewName(debug) + " replaces the colour";
+        rule(Effect::Lighting, why);
+        rule(Effect::SelfShadow, why);
+    }
+    if (technique == TechniqueKind::Flat) {
+        const std::string why = "technique flat has no relief hit (uv = To, depth 0)";
+        rule(Effect::SelfShadow, why);
+        rule(Effect::DepthOffset, why);
+        rule(Effect::LodFade, "technique flat is what lod_fade fades to");
+    }
+    if ((kept & effectBit(Effect::Lighting)) == 0)
+        rule(Effect::SelfShadow, "lighting is not kept (self_shadow darkens the lit term only)");
+}
+
+}  // namespace
+
 EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& scene) {
     EffectSelection s;
     s.kept = request.effects & kAllEffects;
     s.debug = request.debug;
+    auto dropped = [&](Effect e, const std::string& reason) { s.dropped.push_back({effectName(e), reason}); };
     auto drop = [&](Effect e, const std::string& reason) {
         if (!s.has(e)) return;
         s.kept &= ~effectBit(e);
-        s.dropped.push_back({effectName(e), reason});
+        dropped(e, reason);
     };
+    // What this scene leaves no room for.
     const bool flat = scene.technique == TechniqueKind::Flat;
     const bool noRelief = !(scene.heightScale > 0.0f);
     if (!scene.hasLight) {
         drop(Effect::Lighting, "the scene has no light (\"light\": null)");
         drop(Effect::SelfShadow, "the scene has no light (\"light\": null)");
     }
-    if (s.debug != DebugView::None) {
-        const std::string why = std::string("the debug view ") + debugViewName(s.debug) + " replaces the colour";
-        drop(Effect::Lighting, why);
-        drop(Effect::SelfShadow, why);
-    }
-    if (flat) {
-        const std::string why = "technique flat has no relief hit (uv = To, depth 0)";
-        drop(Effect::SelfShadow, why);
-        drop(Effect::DepthOffset, why);
-        drop(Effect::LodFade, "technique flat is what lod_fade fades to");
-    }
-    if (noRelief) {
+    if (noRelief && !flat) {
         const std::string why = "height_scale is 0: there is no relief";
         drop(Effect::SelfShadow, why);
         drop(Effect::DepthOffset, why);
         drop(Effect::LodFade, why);
     }
-    if (!s.has(Effect::Lighting)) drop(Effect::SelfShadow, "lighting is not kept (self_shadow darkens the lit term only)");
+    // What no variant of this technique and debug view could show.
+    applyVariantRules(scene.technique, s.debug, s.kept, dropped);
     if (scene.wrap == Wrap::Repeat)
         drop(Effect::SilhouetteClip, "wrap is repeat: uv never leave the map (no edge to clip at)");
     if ((flat || noRelief) && scene.meshUvInsideUnitSquare)
@@ -177,13 +199,11 @@ EffectSelection selectEffects(const Preset& preset) {
 bool isProducible(const ShaderVariant& v) {
     if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
     if ((v.effects & ~kAllEffects) != 0) return false;
-    if (v.has(Effect::SelfShadow) && !v.has(Effect::Lighting)) return false;
-    if (v.debug != DebugView::None && (v.has(Effect::Lighting) || v.has(Effect::SelfShadow))) return false;
-    if (v.technique == TechniqueKind::Flat &&
-        (v.has(Effect::SelfShadow) || v.has(Effect::DepthOffset) || v.has(Effect::LodFade)))
-        return false;
     if (!v.has(Effect::DepthOffset) && v.depthLayout != DepthLayout::Any) return false;
-    return true;
+    bool breaksARule = false;
+    EffectMask kept = v.effects;
+    applyVariantRules(v.technique, v.debug, kept, [&](Effect, const std::string&) { breaksARule = true; });
+    return !breaksARule;
 }
 
 std::vector<ShaderVariant> allVariants(TechniqueKind technique) {

@@ -5,11 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <glm/geometric.hpp>
+#include <glm/glm.hpp>
 
 #include "core/limits.h"
 
 namespace plab {
+// The shader's transform compiled as C++ over GLM: one source, one threshold (texture_space.glsl).
+namespace texture_space_glsl {
+using namespace glm;
+#include "common/texture_space.glsl"
+}  // namespace texture_space_glsl
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -133,25 +139,8 @@ Mesh makeMesh(const MeshSettings& settings) {
     return makePlane(settings);
 }
 
-// inverse(M) e with M = [T, B, N'] by the adjugate: the rows of inverse(M) are (B x N', N' x T,
-// T x B) / det. Only the direction is returned, so det enters through its sign. Degenerate when
-// |det| <= 1e-6 |T| |B| |N'| (det relative to the product of the column lengths, i.e. the sine of
-// the frame's angles), or anything non-finite, or e = 0.
 glm::vec3 toTextureSpace(glm::vec3 dPdu, glm::vec3 dPdv, glm::vec3 normal, glm::vec3 worldVector) {
-    const glm::dvec3 t(dPdu), b(dPdv), n(normal), e(worldVector);
-    const double lu = glm::length(t), lv = glm::length(b), ln = glm::length(n), le = glm::length(e);
-    if (!std::isfinite(lu * lv * ln * le) || !(lu > 0.0 && lv > 0.0 && ln > 0.0 && le > 0.0))
-        return glm::vec3(0.0f);
-    const double scale = std::sqrt(lu * lv);
-    const glm::dvec3 nScaled = n * (scale / ln);
-    const glm::dvec3 c0 = glm::cross(b, nScaled), c1 = glm::cross(nScaled, t), c2 = glm::cross(t, b);
-    const double det = glm::dot(t, c0);
-    if (!(std::abs(det) > 1e-6 * lu * lv * scale)) return glm::vec3(0.0f);
-    const glm::dvec3 x =
-        glm::dvec3(glm::dot(c0, e), glm::dot(c1, e), glm::dot(c2, e)) * (det < 0.0 ? -1.0 : 1.0);
-    const double len = glm::length(x);
-    if (!(len > 0.0) || !std::isfinite(len)) return glm::vec3(0.0f);
-    return glm::vec3(x / len);
+    return texture_space_glsl::plabToTextureSpace(dPdu, dPdv, normal, worldVector);
 }
 
 }  // namespace plab

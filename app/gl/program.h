@@ -2,6 +2,8 @@
 // at the author's file and line. Needs a current GL 4.5 context.
 #pragma once
 
+#include <stdexcept>
+
 #include <string>
 #include <vector>
 
@@ -27,6 +29,14 @@ public:
 private:
     friend struct ProgramBuild;
     GLuint mId = 0;
+};
+
+// A variant that does not compile or link: the compiler's messages as data (file, line, severity,
+// text), so the editor's log panel shows them as they came, not re-parsed from a string.
+struct ShaderBuildError : std::runtime_error {
+    ShaderBuildError(const std::string& what, std::vector<CompileMessage> compilerMessages)
+        : std::runtime_error(what), messages(std::move(compilerMessages)) {}
+    std::vector<CompileMessage> messages;
 };
 
 struct ProgramBuild {

@@ -116,7 +116,8 @@ const Program& Renderer::programFor(const ShaderVariant& variant) {
     if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
     ProgramBuild build = buildVariant(variant);
     if (!build.program.valid())
-        throw std::runtime_error(fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log()));
+        throw ShaderBuildError(fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log()),
+                               std::move(build.messages));
     return mPrograms.emplace(variant.key(), std::move(build.program)).first->second;
 }
 

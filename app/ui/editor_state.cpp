@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
-#include <sstream>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -20,25 +18,6 @@ std::string formatLogMessage(const LogMessage& m) {
     std::string out;
     if (!m.file.empty()) out += m.file + ":" + std::to_string(m.line) + ": ";
     out += m.severity + ": " + m.text;
-    return out;
-}
-
-std::vector<LogMessage> parseFormattedLog(const std::string& text) {
-    static const std::regex re(R"(^(.+?):(\d+): (error|warning): (.*)$)");
-    static const std::regex bare(R"(^(error|warning): (.*)$)");
-    std::vector<LogMessage> out;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        std::smatch m;
-        if (std::regex_match(line, m, re))
-            out.push_back({m[1].str(), std::stoi(m[2].str()), m[3].str(), m[4].str()});
-        else if (std::regex_match(line, m, bare))
-            out.push_back({"", 0, m[1].str(), m[2].str()});
-        else
-            out.push_back({"", 0, "error", line});
-    }
     return out;
 }
 

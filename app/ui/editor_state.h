@@ -1,7 +1,7 @@
 // The editor's state, free of GL and of any window: the preset being edited (the document), its
 // saved form (for the '*' in the title), what changed this frame (view / scene / maps), the
 // last shader build's messages, the recent list, and the orbit camera's mouse mapping.
-// The panels (ui/panels.h) read and change this; app/cli/cmd_edit.cpp turns it into GL work.
+// The panels (ui/panels.h) read and change this; the editor (app/editor/editor.cpp) turns it into GL work.
 #pragma once
 
 #include <optional>
@@ -38,9 +38,6 @@ struct LogMessage {
 };
 // "file:line: severity: text" (or "severity: text").
 std::string formatLogMessage(const LogMessage& m);
-// Parses "file:line: severity: text" lines (formatCompileMessages' output, which is what a
-// failed Renderer::setView/setScene throws); other lines are kept as errors with no file.
-std::vector<LogMessage> parseFormattedLog(const std::string& text);
 
 struct ShaderStatus {
     bool ok = true;   // the program on screen is the one the files on disk build

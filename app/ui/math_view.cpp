@@ -29,21 +29,41 @@ double FrameStats::avgMs() const {
 
 std::optional<glm::ivec2> probedPixel(const MathView& view) { return view.pinned ? view.pinned : view.hovered; }
 
+namespace {
+// The panels `--show` opens, by name: the one list the option, its help and its error read.
+struct PanelName {
+    const char* name;
+    void (*open)(MathView&);
+};
+constexpr PanelName kPanels[] = {
+    {"eye", [](MathView& v) { v.showEye = true; }},
+    {"cross-section", [](MathView& v) { v.showSection = true; }},
+    {"stats", [](MathView& v) { v.showStats = true; }},
+    {"accuracy", [](MathView& v) { v.showAccuracy = true; }},
+    {"shader-editor", [](MathView& v) { v.showShaderEditor = true; }},
+    {"variants", [](MathView& v) { v.showVariants = true; }},
+    {"heatmap-steps", [](MathView& v) { v.heatMap = HeatMapView::Steps; }},
+    {"heatmap-error", [](MathView& v) { v.heatMap = HeatMapView::Error; }},
+    {"all-answers", [](MathView& v) { v.allAnswers = true; }},
+};
+}  // namespace
+
+std::string panelNameList() {
+    std::string s;
+    for (const PanelName& p : kPanels) s += (s.empty() ? "" : ", ") + std::string(p.name);
+    return s;
+}
+
 std::vector<std::string> applyShowList(MathView& view, const std::string& list) {
     std::vector<std::string> unknown;
     std::stringstream in(list);
     std::string name;
     while (std::getline(in, name, ',')) {
         if (name.empty()) continue;
-        if (name == "eye") view.showEye = true;
-        else if (name == "cross-section") view.showSection = true;
-        else if (name == "stats") view.showStats = true;
-        else if (name == "accuracy") view.showAccuracy = true;
-        else if (name == "shader-editor") view.showShaderEditor = true;
-        else if (name == "variants") view.showVariants = true;
-        else if (name == "heatmap-steps") view.heatMap = HeatMapView::Steps;
-        else if (name == "heatmap-error") view.heatMap = HeatMapView::Error;
-        else if (name == "all-answers") view.allAnswers = true;
+        const PanelName* found = nullptr;
+        for (const PanelName& p : kPanels)
+            if (name == p.name) found = &p;
+        if (found) found->open(view);
         else unknown.push_back(name);
     }
     return unknown;

@@ -92,8 +92,9 @@ struct MathView {
 // The probed pixel: pinned, else the hovered one.
 std::optional<glm::ivec2> probedPixel(const MathView& view);
 
-// Parses "--show" names (comma-separated: eye, cross-section, stats, accuracy, shader-editor, variants,
-// heatmap-steps, heatmap-error, all-answers) into `view`; returns the unknown ones.
+// "eye, cross-section, stats, ...": every panel name `--show` knows.
+std::string panelNameList();
+// Parses "--show" names (comma-separated) into `view`; returns the unknown ones.
 std::vector<std::string> applyShowList(MathView& view, const std::string& list);
 
 // Panels and overlays (between NewFrame and Render). The viewport rectangle in ImGui coordinates.

@@ -6,9 +6,10 @@
 // filters R32F to ~1e-7); what remains is float rounding in the march arithmetic (GLSL on llvmpipe
 // may fuse multiply-adds and divides differently), a few ulps of uv = To + dir*z, measured at most 7e-5 texels on a
 // 64^2 map for the rays here. Every covered pixel is compared; none is dropped. Separately, the two
-// sides must take the same number of steps, except for cone, where a comparison in the refinement
-// can flip at a cell boundary without moving the answer (measured: 33 of 5877 and 12 of 4556
-// pixels, each within the uv tolerance): kMaxConeStepMismatchFraction bounds it.
+// sides must take the same number of steps, except for cone and distance, whose early exits compare
+// a distance to the relief against a threshold, which a last-ulp difference can flip without
+// moving the answer (measured: cone 33 of 5877 and 12 of 4556 pixels, distance 1 of 5363, each
+// within the uv tolerance): kMaxStepMismatchFraction bounds those two.
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -21,7 +22,7 @@ namespace plab::test {
 namespace {
 
 constexpr double kTwinTolTexels = 1e-3;
-constexpr double kMaxConeStepMismatchFraction = 0.01;
+constexpr double kMaxStepMismatchFraction = 0.01;
 
 struct TwinCase {
     const char* name;
@@ -75,8 +76,8 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     std::printf("[twin] %-28s pixels %6d  max %.2e  p99 %.2e texels  flipped %d (worst %.3f texels)\n", c.name,
                 covered, maxErr, p99, flipped, worstFlip);
     EXPECT_LE(maxErr, kTwinTolTexels);
-    if (c.technique == TechniqueKind::Cone)
-        EXPECT_LE(double(flipped), kMaxConeStepMismatchFraction * covered);
+    if (c.technique == TechniqueKind::Cone || c.technique == TechniqueKind::Distance)
+        EXPECT_LE(double(flipped), kMaxStepMismatchFraction * covered);
     else
         EXPECT_EQ(flipped, 0) << "pixels where the CPU twin and the GPU took different step counts";
 }

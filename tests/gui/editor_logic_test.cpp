@@ -121,22 +121,10 @@ TEST_P(Watcher, SeesInPlaceWritesAndRenamesIgnoresIdenticalRewrites) {
 INSTANTIATE_TEST_SUITE_P(Gui, Watcher, ::testing::Values(false, true),
                          [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Polling" : "Inotify"; });
 
-TEST(EditorLog, ParsesFormattedCompileMessages) {
-    const auto log = plab::ui::parseFormattedLog(
-        "shader variant 0x104 does not build:\n"
-        "techniques/march.glsl:41: error: syntax error\n"
-        "parallax.frag:7: warning: unused\n"
-        "error: no file\n");
-    ASSERT_EQ(log.size(), 4u);
-    EXPECT_EQ(log[0].file, "");
-    EXPECT_EQ(log[1].file, "techniques/march.glsl");
-    EXPECT_EQ(log[1].line, 41);
-    EXPECT_EQ(log[1].severity, "error");
-    EXPECT_EQ(log[1].text, "syntax error");
-    EXPECT_EQ(log[2].severity, "warning");
-    EXPECT_EQ(log[3].file, "");
-    EXPECT_EQ(log[3].text, "no file");
-    EXPECT_EQ(plab::ui::formatLogMessage(log[1]), "techniques/march.glsl:41: error: syntax error");
+TEST(EditorLog, FormatsAMessageAsFileLineSeverityText) {
+    EXPECT_EQ(plab::ui::formatLogMessage({"techniques/march.glsl", 41, "error", "syntax error"}),
+              "techniques/march.glsl:41: error: syntax error");
+    EXPECT_EQ(plab::ui::formatLogMessage({"", 0, "warning", "no file"}), "warning: no file");
 }
 
 TEST(EditorState, TitleMarksUnsavedChanges) {

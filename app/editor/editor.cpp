@@ -1,0 +1,793 @@
+// The live editor (editor/editor.h). Wires the GLFW window,
+// the renderer (scene into its framebuffer, blitted into the viewport), Dear ImGui's backends, the
+// ui panels and the shader file watcher. Panels change a core state; GL work happens only here.
+// [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
+// [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <glad/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "editor/editor.h"
+
+#include "gl/renderer.h"
+#include "io/scene_io.h"
+#include "platform/osmesa_context.h"
+#include "core/bench_stats.h"
+#include "core/camera.h"
+#include "core/cross_section.h"
+#include "core/heat_map.h"
+#include "core/probe.h"
+#include "gl/shader_source.h"
+#include "io/image_io.h"
+#include "io/preset_io.h"
+#include "platform/file_watcher.h"
+#include "platform/glfw_window.h"
+#include "ui/editor_state.h"
+#include "ui/panels.h"
+#include "ui/variants_panel.h"
+
+namespace plab::editor {
+
+// [SECTION] options ------------------------------------------------------------------------------
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+int64_t nsOf(Clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
+double msBetween(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+
+
+volatile std::sig_atomic_t gSignalled = 0;
+extern "C" void onQuitSignal(int) { gSignalled = 1; }
+
+std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages) {
+    std::vector<ui::LogMessage> out;
+    for (const auto& m : messages) out.push_back({m.file, m.line, m.severity, m.text});
+    return out;
+}
+
+// ImGui context and backends for one window; torn down before the window goes.
+struct ImGuiSession {
+    explicit ImGuiSession(GLFWwindow* window) {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the user's directory
+        ImGui::StyleColorsDark();
+        ImGui_ImplGlfw_InitForOpenGL(window, true);
+        ImGui_ImplOpenGL3_Init("#version 450");
+    }
+    ~ImGuiSession() {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+    ImGuiSession(const ImGuiSession&) = delete;
+    ImGuiSession& operator=(const ImGuiSession&) = delete;
+};
+
+class Editor {
+public:
+    Editor(const EditorOptions& options, LoadedScene scene);
+    int run();
+
+private:
+    void adoptScene(LoadedScene scene);
+    bool tryOpen(const std::string& path);
+    bool save(const std::string& path);
+    void updateDirty();
+    void applyChanges(const ui::Changes& changes);
+    void reloadShaders(const std::vector<FileChange>& changes);
+    void noteBuildFailure(const std::exception& e);
+    void handleRequests(bool& quit);
+    void drawFrame(const std::string& capturePath);
+    void writeScreenshot(const std::string& path);
+    void updatePixelProbe();
+    void updateHeatMap();
+    void runAccuracy();
+    void sceneChanged();
+    void log(const std::string& line) const;
+    void logShaderEditorEvents();
+    void runShaderScript();
+    void noteVariant();
+    glm::ivec2 framebufferSize() const {
+        const GlfwWindow::Size s = mWindow.framebufferSize();
+        return {s.width, s.height};
+    }
+
+    EditorOptions mOptions;
+    GlfwWindow mWindow;
+    ImGuiSession mImGui;
+    Renderer mRenderer;
+    std::unique_ptr<FileWatcher> mWatcher;
+    std::vector<std::string> mWatchedFiles;
+
+    ui::EditorState mState;
+    ui::PanelState mPanels;
+    ui::ShortcutKeys mKeys;
+    HeightMap mHeightMap;
+    Image mAlbedo;
+    Preset mUploaded;  // the preset whose maps are on the GPU: restored when new maps fail to load
+    bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
+
+    // Seeing the math: what the probe and the heat maps are computed from.
+    std::unique_ptr<ExactHitSolver> mSolver;  // for mHeightMap and the document's wrap
+    Mesh mMesh;                               // the document's mesh (CPU ray casts)
+    uint64_t mRenderGeneration = 0;           // bumped by every render of the scene
+    std::optional<std::pair<glm::ivec2, uint64_t>> mProbedAt;  // pixel and generation of panels.math.pixel
+    uint64_t mHeatGeneration = ~uint64_t(0);
+    GLuint mHeatTexture = 0;
+    std::unique_ptr<Renderer> mBench;  // the accuracy check's own low-resolution renderer
+    TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
+    std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
+
+    struct PendingReloadLog {
+        bool ok = false;
+        Clock::time_point event, confirmed, compileStart, compiled;
+        std::vector<ui::LogMessage> errors;
+    };
+    std::optional<PendingReloadLog> mPendingLog;  // printed once a frame with the result is drawn
+};
+
+// [SECTION] editor: document ---------------------------------------------------------------------
+Editor::Editor(const EditorOptions& options, LoadedScene scene)
+    : mOptions(options),
+      mWindow("plab", options.windowSize.x, options.windowSize.y),
+      mImGui(mWindow.handle()),
+      mRenderer(findShaderDir(options.shaders)) {
+    mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q};
+    mState.presetPath = scene.preset.path;
+    adoptScene(std::move(scene));
+    FileWatcherOptions watch;
+    watch.forcePolling = options.watchPolling;
+    mWatchedFiles = mRenderer.shaderFiles();
+    mWatcher = std::make_unique<FileWatcher>(mWatchedFiles, [] { GlfwWindow::postEmptyEvent(); }, watch);
+    if (options.pinPixel) mPanels.math.pinned = *options.pinPixel;
+    const std::vector<std::string> unknown = ui::applyShowList(mPanels.math, options.show);
+    if (!unknown.empty())
+        throw OptionError(fmt::format("--show {}: unknown panel (known: {})", unknown.front(), ui::panelNameList()));
+    mPanels.math.accuracyRequested = options.runAccuracy;
+
+    ui::ShaderEditor& shader = mPanels.shaderEditor;
+    shader.files = mWatchedFiles;
+    shader.shaderDir = mRenderer.shaderDir();
+    shader.saveKey = GLFW_KEY_S;
+    if (!options.editShader.empty()) {
+        const std::string file = ui::matchShaderFile(options.editShader, mWatchedFiles, shader.shaderDir);
+        if (file.empty()) {
+            std::string known;
+            for (const auto& f : mWatchedFiles) known += (known.empty() ? "" : ", ") + ui::shaderLabel(f, shader.shaderDir);
+            throw OptionError(fmt::format("--edit-shader {}: not a file of the current shader variant ({})",
+                                         options.editShader, known));
+        }
+        if (!shader.openFile(file)) throw OptionError(fmt::format("--edit-shader {}: cannot read it", file));
+        mPanels.math.showShaderEditor = true;
+    } else if (!options.appendShaderLine.empty() || options.saveShader) {
+        throw OptionError("--append-shader-line and --save-shader need --edit-shader FILE");
+    }
+}
+
+void Editor::logShaderEditorEvents() {
+    for (const std::string& e : mPanels.shaderEditor.takeEvents()) {
+        log("shader editor: " + e);
+        mState.statusLine = "shader editor: " + e;
+    }
+}
+
+// Scripted edit (tests): append a line to the buffer and save it through the panel's save path.
+void Editor::runShaderScript() {
+    ui::ShaderEditor& shader = mPanels.shaderEditor;
+    if (!mOptions.appendShaderLine.empty()) {
+        const int line = shader.doc.appendLine(mOptions.appendShaderLine);
+        log(fmt::format("shader editor: appended line {} to {} ({})", line,
+                        ui::shaderLabel(shader.doc.path(), shader.shaderDir), shader.doc.dirty() ? "unsaved" : "saved"));
+    }
+    if (mOptions.saveShader) shader.save();
+    logShaderEditorEvents();
+    if (!mOptions.toggleEffects.empty()) {  // as the Variants panel's checkboxes do
+        std::stringstream names(mOptions.toggleEffects);
+        for (std::string name; std::getline(names, name, ',');)
+            if (!ui::setEffectRequested(mState.preset, name, !ui::effectRequested(mState.preset, name)))
+                throw OptionError(fmt::format("--toggle-effect {}: not an effect or debug view", name));
+        ui::Changes changes;
+        changes.view = true;
+        applyChanges(changes);
+    }
+}
+
+// The variant the renderer draws, for the Variants panel; logged when it changes.
+void Editor::noteVariant() {
+    mState.rendererVariantKey = mRenderer.variant().key();
+    if (mLoggedVariant == mState.rendererVariantKey) return;
+    mLoggedVariant = mState.rendererVariantKey;
+    log("variant " + ui::variantSummary(mRenderer.variant(), mRenderer.effects()));
+}
+
+void Editor::log(const std::string& line) const {
+    if (!mOptions.logReloads) return;
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+}
+
+// Makes a loaded scene the document. Shader build failures leave the last good program drawing.
+void Editor::adoptScene(LoadedScene scene) {
+    mState.preset = scene.preset;
+    mState.homeCamera = scene.preset.camera;
+    mState.savedJson = presetToJson(scene.preset, mState.presetPath);
+    mState.dirty = false;
+    mHeightMap = std::move(scene.heightMap);
+    mAlbedo = std::move(scene.albedo);
+    mUploaded = mState.preset;
+    sceneChanged();
+    if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
+    try {
+        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+    } catch (const std::runtime_error& e) {
+        noteBuildFailure(e);
+    }
+    mSceneStale = true;
+    mWindow.setTitle(ui::windowTitle(mState));
+}
+
+bool Editor::tryOpen(const std::string& path) {
+    try {
+        LoadedScene scene = loadScene(path);
+        mState.presetPath = path;
+        adoptScene(std::move(scene));
+        mState.statusLine = "opened " + path;
+        return true;
+    } catch (const std::exception& e) {
+        mState.statusLine = fmt::format("cannot open: {}", e.what());
+        return false;
+    }
+}
+
+bool Editor::save(const std::string& path) {
+    try {
+        savePreset(mState.preset, path);  // temporary file + rename; refuses what would not load
+        mState.presetPath = path;
+        mState.savedJson = presetToJson(mState.preset, path);
+        ui::pushRecent(mState.recent, path);
+        mState.statusLine = "saved " + path;
+        updateDirty();
+        log("saved " + path);
+        return true;
+    } catch (const std::exception& e) {
+        mState.statusLine = fmt::format("not saved: {}", e.what());
+        return false;
+    }
+}
+
+void Editor::updateDirty() {
+    mState.dirty = presetToJson(mState.preset, mState.presetPath) != mState.savedJson;
+    mWindow.setTitle(ui::windowTitle(mState));
+}
+
+void Editor::applyChanges(const ui::Changes& changes) {
+    if (!changes.any()) return;
+    try {
+        if (changes.maps) {
+            try {
+                mHeightMap = loadHeightMap(mState.preset.heightMap);
+                mAlbedo = loadAlbedo(mState.preset.albedo, mHeightMap);
+            } catch (const std::exception& e) {
+                mState.statusLine = fmt::format("height map: {}", e.what());
+                mState.preset.heightMap = mUploaded.heightMap;
+                mState.preset.albedo = mUploaded.albedo;
+                return;
+            }
+        }
+        if (changes.maps || changes.scene) {
+            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+            sceneChanged();
+        }
+        else
+            mRenderer.setView(ui::viewPreset(mState));
+        mUploaded = mState.preset;
+    } catch (const std::runtime_error& e) {
+        noteBuildFailure(e);
+    }
+    mSceneStale = true;
+    updateDirty();
+}
+
+// [SECTION] editor: hot reload -------------------------------------------------------------------
+void Editor::noteBuildFailure(const std::exception& e) {
+    mState.shaders.ok = false;
+    const auto* build = dynamic_cast<const ShaderBuildError*>(&e);
+    mState.shaders.messages = build ? toLog(build->messages)
+                                    : std::vector<ui::LogMessage>{{"", 0, "error", e.what()}};
+    ++mState.shaders.failures;
+    mPanels.shaderEditor.setMessages(mState.shaders.messages);
+}
+
+// Rebuilds the current variant; the renderer keeps the last good program on failure.
+void Editor::reloadShaders(const std::vector<FileChange>& changes) {
+    PendingReloadLog pending;
+    pending.compileStart = Clock::now();
+    pending.event = pending.confirmed = pending.compileStart;  // on demand: no file event
+    for (const auto& c : changes) {
+        pending.event = std::min(pending.event, c.firstEvent);
+        pending.confirmed = std::min(pending.confirmed, c.confirmed);
+    }
+    const Renderer::Reload reload = mRenderer.rebuildProgram();
+    mPanels.math.frames.reset();  // a new program: new stats
+    pending.compiled = Clock::now();
+    pending.ok = reload.ok;
+    mState.shaders.ok = reload.ok;
+    mState.shaders.messages = toLog(reload.messages);
+    reload.ok ? ++mState.shaders.reloads : ++mState.shaders.failures;
+    mPanels.shaderEditor.setMessages(mState.shaders.messages);
+    for (const auto& m : mState.shaders.messages)
+        if (m.severity == "error") pending.errors.push_back(m);
+    mPendingLog = pending;
+    mSceneStale = true;
+    mState.statusLine = reload.ok ? "shaders reloaded" : "shader build failed: last good program kept";
+    if (mRenderer.shaderFiles() != mWatchedFiles) {  // an #include was added or removed
+        mWatchedFiles = mRenderer.shaderFiles();
+        mWatcher->setFiles(mWatchedFiles);
+        mPanels.shaderEditor.files = mWatchedFiles;
+    }
+}
+
+// [SECTION] editor: seeing the math --------------------------------------------------------------
+// The exact-hit solver and the mesh follow the document's height map, wrap and mesh.
+void Editor::sceneChanged() {
+    mSolver = std::make_unique<ExactHitSolver>(mHeightMap, mState.preset.wrap);
+    mMesh = makeMesh(mState.preset.mesh);
+    mProbedAt.reset();
+    mPanels.math.heatDirty = true;
+    mPanels.math.frames.reset();
+}
+
+// To, E, uv and steps at the probed pixel from the renderer's float targets (attachments 1 and 2,
+// one texel each), then the CPU probe of every technique and the cross-section built from it.
+void Editor::updatePixelProbe() {
+    ui::MathView& math = mPanels.math;
+    const std::optional<glm::ivec2> pixel = ui::probedPixel(math);
+    const glm::ivec2 size = mRenderer.framebufferSize();
+    if (!pixel || pixel->x >= size.x || pixel->y >= size.y) {
+        math.pixel.reset();
+        mProbedAt.reset();
+        return;
+    }
+    if (mProbedAt && mProbedAt->first == *pixel && mProbedAt->second == mRenderGeneration &&
+        math.pixel && math.pixel->pinned == bool(math.pinned))
+        return;
+    mProbedAt = std::make_pair(*pixel, mRenderGeneration);
+    float uvTo[4] = {}, eyeSteps[4] = {};
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, mRenderer.framebuffer());
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    const int glRow = size.y - 1 - pixel->y;  // GL rows count from the bottom
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT1);
+    glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, uvTo);
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT2);
+    glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, eyeSteps);
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+
+    ui::PixelProbe p;
+    p.pixel = *pixel;
+    p.pinned = bool(math.pinned);
+    p.current = mState.preset.technique.kind;
+    p.mapWidth = mHeightMap.width();
+    p.mapHeight = mHeightMap.height();
+    p.surface = std::isfinite(uvTo[0]) && std::isfinite(uvTo[2]) && std::isfinite(eyeSteps[2]);
+    if (p.surface) {
+        p.gpuUv = {uvTo[0], uvTo[1]};
+        p.To = {uvTo[2], uvTo[3]};
+        p.eyeTS = {eyeSteps[0], eyeSteps[1], eyeSteps[2]};
+        p.gpuSteps = int(eyeSteps[3]);
+        const Preset view = ui::viewPreset(mState);
+        const CameraFrame camera = cameraFrame(view.camera, float(size.x) / float(size.y));
+        std::optional<glm::vec3> light;
+        if (view.light) light = view.light->direction;
+        p.frame = ui::fragmentFrame(mMesh, camera, size, *pixel, light);
+        std::vector<TechniqueKind> kinds;
+        for (int k = 0; k < kTechniqueCount; ++k) kinds.push_back(TechniqueKind(k));
+        p.probe = probeFragment(mState.preset.technique, *mSolver, p.To, p.eyeTS, kinds);
+        p.section = buildCrossSection(p.probe, mState.preset.technique, mHeightMap, mState.preset.wrap);
+    }
+    if (mOptions.logProbe) {
+        if (!p.surface) {
+            fmt::print("probe pixel={},{} viewport={}x{} background\n", pixel->x, pixel->y, size.x, size.y);
+        } else {
+            const ProbedTechnique& cpu = p.probe.techniques[size_t(p.current)];
+            const auto& x = p.section;
+            const SectionAnswer& tn = x.answers[size_t(TechniqueKind::Parallax)];
+            fmt::print("probe pixel={},{} viewport={}x{} technique={} to={:.7f},{:.7f} eye={:.6f},{:.6f},{:.6f} "
+                       "gpu_uv={:.7f},{:.7f} cpu_uv={:.7f},{:.7f} gpu_steps={} cpu_steps={} exact={} "
+                       "error_texels={:.4f} signed_error_texels={:+.4f} tn_signed_error_texels={:+.4f} "
+                       "section_samples={} profile={}\n",
+                       pixel->x, pixel->y, size.x, size.y, techniqueName(p.current), p.To.x, p.To.y, p.eyeTS.x,
+                       p.eyeTS.y, p.eyeTS.z, p.gpuUv.x, p.gpuUv.y, cpu.result.uv.x, cpu.result.uv.y, p.gpuSteps,
+                       cpu.result.steps, x.exact ? "found" : "none", cpu.errorTexels.value_or(NAN),
+                       cpu.signedErrorTexels.value_or(NAN), tn.signedErrorTexels.value_or(NAN),
+                       x.answers[size_t(p.current)].samples.size(), x.profile.size());
+        }
+        std::fflush(stdout);
+    }
+    math.pixel = std::move(p);
+}
+
+// The heat map over the viewport: built on the CPU from a full readback of the float targets,
+// only when the frame or the heat map's settings changed; uploaded as an RGBA float texture.
+void Editor::updateHeatMap() {
+    ui::MathView& math = mPanels.math;
+    if (math.heatMap == ui::HeatMapView::Off) return;
+    if (!math.heatDirty && mHeatGeneration == mRenderGeneration) return;
+    const RenderTargets t = mRenderer.readback(true);
+    HeatMapOptions options;
+    options.alpha = math.heatAlpha;
+    HeatMapImage image;
+    if (math.heatMap == ui::HeatMapView::Steps) {
+        options.kind = HeatMapKind::Steps;
+        image = buildHeatMap(t.eyeSteps, nullptr, options);
+    } else {
+        options.kind = HeatMapKind::Error;
+        options.legendMax = math.errorLegendMax;
+        const TechniqueSettings s = mState.preset.technique.sanitized();
+        const ExactField exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane,
+                                            math.errorStride);
+        const ErrorField errors = errorField(t.uvTo, t.eyeSteps, exact, mHeightMap.width(), mHeightMap.height());
+        image = buildHeatMap(t.eyeSteps, &errors, options);
+    }
+    if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
+    glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
+                 image.rgba.pixels.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+    math.heatTexture = mHeatTexture;
+    image.rgba = Image();
+    math.heatLegend = std::move(image);
+    math.heatDirty = false;
+    mHeatGeneration = mRenderGeneration;
+    if (mOptions.logProbe)
+        fmt::print("heatmap {} {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
+                   options.kind == HeatMapKind::Error ? "error" : "steps", t.eyeSteps.width, t.eyeSteps.height,
+                   math.heatLegend.legendMin, math.heatLegend.legendMax, math.heatLegend.dataMax,
+                   math.heatLegend.pixels, math.heatLegend.undefined);
+}
+
+std::string settingKey(const TechniqueSettings& t) {
+    switch (t.kind) {
+    case TechniqueKind::Flat:
+    case TechniqueKind::Parallax:
+    case TechniqueKind::OffsetLimited: return "-";
+    case TechniqueKind::Steep:
+    case TechniqueKind::Pom: return fmt::format("steps={}..{}", t.minSteps, t.maxSteps);
+    case TechniqueKind::Relief:
+    case TechniqueKind::Secant: return fmt::format("steps={}..{} refine={}", t.minSteps, t.maxSteps, t.refineSteps);
+    case TechniqueKind::Cone: return fmt::format("cone_steps={}", t.coneSteps);
+    case TechniqueKind::Distance: return fmt::format("distance_steps={}", t.distanceSteps);
+    case TechniqueKind::Maxmip: return fmt::format("maxmip_steps={}", t.maxmipSteps);
+    }
+    return "?";
+}
+
+// The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique at
+// the document's settings: time (glFinish + steady clock, median of a few frames; timer queries lie
+// on llvmpipe) and every pixel's error against B, summarised and put on a Pareto frontier as
+// `plab bench` does (core/bench_stats.h).
+void Editor::runAccuracy() {
+    ui::MathView& math = mPanels.math;
+    math.accuracyRequested = false;
+    constexpr int kWarmup = 1, kFrames = 3;
+    Preset p = ui::viewPreset(mState);
+    p.renderSize = glm::clamp(p.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
+    p.effects = {};
+    ui::AccuracyReport report;
+    report.size = p.renderSize;
+    report.frames = kFrames;
+    try {
+        if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
+        mBench->setScene(p, mHeightMap, mAlbedo);
+        std::optional<ExactField> exact;
+        double flatMs = 0.0;
+        std::vector<FrontierCandidate> candidates;
+        for (int k = 0; k < kTechniqueCount; ++k) {
+            p.technique.kind = TechniqueKind(k);
+            mBench->setView(p);
+            for (int i = 0; i < kWarmup; ++i) mBench->render(true);
+            std::vector<double> ms;
+            for (int i = 0; i < kFrames; ++i) {
+                const Clock::time_point t0 = Clock::now();
+                mBench->render(true);
+                ms.push_back(msBetween(t0, Clock::now()));
+            }
+            const RenderTargets t = mBench->readback(true);
+            const TechniqueSettings s = p.technique.sanitized();
+            if (!exact) exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane, 1);
+            const ErrorField f = errorField(t.uvTo, t.eyeSteps, *exact, mHeightMap.width(), mHeightMap.height());
+            std::vector<double> errors, signedErrors;
+            for (size_t i = 0; i < f.error.size(); ++i)
+                if (std::isfinite(f.error[i])) {
+                    errors.push_back(f.error[i]);
+                    signedErrors.push_back(f.signedError[i]);
+                }
+            ui::AccuracyRow row;
+            row.kind = TechniqueKind(k);
+            row.setting = settingKey(s);
+            row.errors = summarizeErrors(std::move(errors), signedErrors, f.undefined);
+            row.medianMs = percentile(ms, 0.5);
+            if (k == 0) flatMs = row.medianMs;
+            row.timeRatio = flatMs > 0.0 ? row.medianMs / flatMs : 0.0;
+            candidates.push_back({techniqueName(row.kind), row.setting, row.errors.p99, row.timeRatio});
+            report.rows.push_back(std::move(row));
+        }
+        for (const FrontierCandidate& f : paretoFrontier(candidates))
+            for (ui::AccuracyRow& row : report.rows)
+                if (f.technique == techniqueName(row.kind)) row.onFrontier = true;
+    } catch (const std::exception& e) {
+        report.note = fmt::format("accuracy check failed: {}", e.what());
+    }
+    if (mOptions.logProbe) {
+        for (const ui::AccuracyRow& row : report.rows)
+            fmt::print("accuracy {} {} p50={:.4f} p99={:.4f} ms={:.3f} ratio={:.3f} frontier={}\n",
+                       techniqueName(row.kind), row.setting, row.errors.p50, row.errors.p99, row.medianMs,
+                       row.timeRatio, row.onFrontier ? 1 : 0);
+        std::fflush(stdout);
+    }
+    math.accuracy = std::move(report);
+}
+
+// [SECTION] editor: frame ------------------------------------------------------------------------
+void Editor::drawFrame(const std::string& capturePath) {
+    const Clock::time_point frameStart = Clock::now();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    const glm::ivec2 oldViewport = mState.viewportSize;
+    noteVariant();
+    ui::Changes changes = ui::drawEditor(mState, mPanels);
+    changes |= ui::applyShortcuts(mState, mPanels, mKeys);
+    if (mState.viewportSize != oldViewport) changes.view = true;
+    if (mOptions.spin) {
+        ui::orbitCamera(mState.preset.camera, {-float(mState.viewportSize.x) / 360.0f, 0.0f}, mState.viewportSize);
+        changes.view = true;
+    }
+    applyChanges(changes);
+    const TechniqueSettings technique = mState.preset.technique.sanitized();
+    const auto same = [](const TechniqueSettings& a, const TechniqueSettings& b) {
+        return a.kind == b.kind && a.heightScale == b.heightScale && a.referencePlane == b.referencePlane &&
+               a.minSteps == b.minSteps && a.maxSteps == b.maxSteps && a.refineSteps == b.refineSteps &&
+               a.coneSteps == b.coneSteps && a.distanceSteps == b.distanceSteps && a.maxmipSteps == b.maxmipSteps &&
+               a.distanceVolumeSize == b.distanceVolumeSize;
+    };
+    if (changes.maps || changes.scene || !same(technique, mStatsTechnique)) {
+        mPanels.math.frames.reset();  // a parameter changed: new stats
+        mStatsTechnique = technique;
+    }
+
+    // The scene is drawn before the math panels, which read its targets at the probed pixel.
+    if (mSceneStale) {
+        mRenderer.render();
+        mSceneStale = false;
+        ++mRenderGeneration;
+    }
+    updatePixelProbe();
+    updateHeatMap();
+    if (mPanels.math.accuracyRequested) runAccuracy();
+    ui::drawMathPanels(mState, mPanels);
+    logShaderEditorEvents();
+    noteVariant();
+    ImGui::Render();
+    const glm::ivec2 fb = framebufferSize();
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb.x, fb.y);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0.06f, 0.06f, 0.07f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const glm::ivec2 src = mRenderer.framebufferSize();
+    const glm::ivec2 pos = mState.viewportPos;
+    glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT0);
+    // Window rows count from the bottom; the viewport's position from the top.
+    glBlitNamedFramebuffer(mRenderer.framebuffer(), 0, 0, 0, src.x, src.y, pos.x, fb.y - pos.y - src.y,
+                           pos.x + src.x, fb.y - pos.y, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!capturePath.empty())
+        writeScreenshot(capturePath);
+    else if (mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty())
+        writeScreenshot(mOptions.screenshot);  // live runs: the first frame after each reload
+    mWindow.swapBuffers();
+    if (mPanels.math.showStats) {
+        glFinish();  // the frame's GPU work counts (llvmpipe: no meaningful timer queries)
+        mPanels.math.frames.add(msBetween(frameStart, Clock::now()));
+    }
+
+    if (mPendingLog) {
+        glFinish();  // "drawn" = the frame with the new program has been executed
+        const PendingReloadLog& p = *mPendingLog;
+        const Clock::time_point drawn = Clock::now();
+        log(fmt::format("reload {} event_ns={} confirmed_ns={} compiled_ns={} drawn_ns={} detect_ms={:.2f} "
+                        "compile_ms={:.2f} total_ms={:.2f}",
+                        p.ok ? "ok" : "failed", nsOf(p.event), nsOf(p.confirmed), nsOf(p.compiled), nsOf(drawn),
+                        msBetween(p.event, p.compileStart), msBetween(p.compileStart, p.compiled),
+                        msBetween(p.event, drawn)));
+        for (const auto& m : p.errors) log("reload error: " + ui::formatLogMessage(m));
+        mPendingLog.reset();
+    }
+}
+
+// The whole window as drawn (scene and panels), from the back buffer before it is swapped.
+void Editor::writeScreenshot(const std::string& path) {
+    const glm::ivec2 fb = framebufferSize();
+    std::vector<float> rows(size_t(fb.x) * size_t(fb.y) * 3);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, fb.x, fb.y, GL_RGB, GL_FLOAT, rows.data());
+    Image image(fb.x, fb.y, 3);
+    const size_t stride = size_t(fb.x) * 3;
+    for (int y = 0; y < fb.y; ++y)
+        std::copy_n(rows.begin() + ptrdiff_t(size_t(fb.y - 1 - y) * stride), stride,
+                    image.pixels.begin() + ptrdiff_t(size_t(y) * stride));
+    try {
+        writePng8(image, path);
+        mState.statusLine = "screenshot " + path;
+        log(fmt::format("screenshot {} {}x{} viewport {},{} {}x{}", path, fb.x, fb.y, mState.viewportPos.x,
+                        mState.viewportPos.y, mState.viewportSize.x, mState.viewportSize.y));
+    } catch (const std::exception& e) {
+        mState.statusLine = fmt::format("screenshot failed: {}", e.what());
+        fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
+    }
+}
+
+// [SECTION] editor: loop -------------------------------------------------------------------------
+void Editor::handleRequests(bool& quit) {
+    ui::Requests r = std::exchange(mState.requests, {});
+    const bool scripted = mOptions.frames > 0 || mOptions.idleTestSeconds > 0.0;
+    if (r.reload) reloadShaders({});
+    if (r.open) tryOpen(*r.open);
+    if (r.saveAs) save(*r.saveAs);
+    if (r.save) {
+        if (mState.presetPath.empty()) {
+            mPanels.saveAsOpen = true;
+            r.quitNow = false;  // nothing saved yet: stay
+        } else if (!save(mState.presetPath)) {
+            r.quitNow = false;
+        }
+    }
+    if (r.quitNow) quit = true;
+    if (r.quit) {
+        if ((mState.dirty || mPanels.shaderEditor.doc.dirty()) && !scripted)
+            mState.showQuitDialog = true;
+        else
+            quit = true;
+    }
+    if (r.screenshot) {
+        const std::time_t now = std::time(nullptr);
+        char stamp[32];
+        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+        drawFrame(fmt::format("plab-{}.png", stamp));
+    }
+}
+
+int Editor::run() {
+    constexpr int kFramesAfterEvent = 3;  // ImGui settles hover and popups within a few frames
+    int framesToDraw = kFramesAfterEvent;
+    int framesDrawn = 0;
+    uint64_t seenEvents = mWindow.eventCount();
+    bool quit = false;
+    bool ready = false;
+    std::optional<Clock::time_point> idleStart;
+    int idleFrames = 0;
+    std::vector<double> frameMs;  // scripted runs: wall time per frame (swap to swap)
+    Clock::time_point frameStart = Clock::now();
+    while (!quit) {
+        const bool scripted = mOptions.frames > 0;
+        GlfwWindow::waitEvents(scripted || framesToDraw > 0 ? 0.0 : 0.25);
+        if (gSignalled) break;
+        if (mWindow.eventCount() != seenEvents) {
+            seenEvents = mWindow.eventCount();
+            framesToDraw = kFramesAfterEvent;
+        }
+        if (auto changes = mWatcher->takeChanges(); !changes.empty()) {
+            // The editor's buffer first: it follows the disk, or keeps unsaved edits and asks.
+            for (const FileChange& c : changes)
+                if (c.path == mPanels.shaderEditor.doc.path()) mPanels.shaderEditor.onDiskChanged();
+            reloadShaders(changes);
+            framesToDraw = std::max(framesToDraw, 1);
+        }
+        if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
+            tryOpen(dropped.back());
+            framesToDraw = kFramesAfterEvent;
+        }
+        if (mWindow.closeRequested()) {
+            mWindow.clearCloseRequest();
+            mState.requests.quit = true;
+            framesToDraw = kFramesAfterEvent;
+        }
+        if (scripted || framesToDraw > 0) {
+            const bool last = scripted && framesDrawn + 1 >= mOptions.frames;
+            drawFrame(last ? mOptions.screenshot : std::string());
+            ++framesDrawn;
+            if (idleStart) ++idleFrames;
+            framesToDraw = std::max(framesToDraw - 1, 0);
+            handleRequests(quit);
+            if (last) {
+                quit = true;
+                if (!mOptions.saveAs.empty() && !save(mOptions.saveAs)) {
+                    fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
+                    return kEditorFailure;
+                }
+            }
+            if (scripted) frameMs.push_back(msBetween(frameStart, Clock::now()));
+            frameStart = Clock::now();
+            if (!ready) {
+                ready = true;
+                log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
+                                mWatcher->polling() ? "polling" : "inotify"));
+                runShaderScript();
+                framesToDraw = std::max(framesToDraw, 1);
+            }
+        }
+        if (mOptions.idleTestSeconds > 0.0) {
+            if (!idleStart && framesToDraw == 0) idleStart = Clock::now();
+            if (idleStart && Clock::now() - *idleStart >= std::chrono::duration<double>(mOptions.idleTestSeconds)) {
+                fmt::print("frames drawn: {}\n", idleFrames);
+                break;
+            }
+        }
+    }
+    if (frameMs.size() > 2) {
+        frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
+        std::sort(frameMs.begin(), frameMs.end());
+        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} viewport {}x{}", frameMs.size(),
+                        frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], mState.viewportSize.x,
+                        mState.viewportSize.y));
+    }
+    return 0;
+}
+
+}  // namespace
+
+int runEditor(const EditorOptions& options) {
+    const char* display = std::getenv("DISPLAY");
+    const char* wayland = std::getenv("WAYLAND_DISPLAY");
+    if ((!display || !*display) && (!wayland || !*wayland)) {
+        fmt::print(stderr, "plab edit: no display (DISPLAY is unset); use `plab render PRESET -o OUT.png`\n");
+        return kEditorFailure;
+    }
+    LoadedScene scene = loadScene(options.preset);
+    std::unique_ptr<Editor> editor;
+    try {
+        editor = std::make_unique<Editor>(options, std::move(scene));
+    } catch (const ContextError& e) {
+        fmt::print(stderr, "plab edit: {}\n", e.what());
+        return kEditorFailure;
+    }
+    struct sigaction action {};
+    action.sa_handler = onQuitSignal;
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    return editor->run();
+}
+
+
+}  // namespace plab::editor

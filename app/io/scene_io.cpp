@@ -1,0 +1,29 @@
+// Loading a preset's scene (io/scene_io.h).
+#include "io/scene_io.h"
+
+#include <fmt/format.h>
+
+#include "io/image_io.h"
+#include "io/preset_io.h"
+
+namespace plab {
+
+LoadedScene loadScene(const std::string& presetPath) {
+    LoadedScene scene;
+    scene.preset = loadPreset(presetPath);
+    // An unreadable image is named with the preset and the key that point at it.
+    const auto named = [&](const char* pointer, auto load) {
+        try {
+            return load();
+        } catch (const ImageError& e) {
+            throw ImageError(fmt::format("{}: {}: {}", presetPath, pointer, e.what()));
+        }
+    };
+    scene.heightMap = named(scene.preset.heightMap.file ? "/height_map/file" : "/height_map",
+                            [&] { return loadHeightMap(scene.preset.heightMap); });
+    scene.albedo = named(scene.preset.albedo.file ? "/albedo/file" : "/albedo",
+                         [&] { return loadAlbedo(scene.preset.albedo, scene.heightMap); });
+    return scene;
+}
+
+}  // namespace plab
