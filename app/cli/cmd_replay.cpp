@@ -39,6 +39,12 @@ std::vector<std::string> defaultPresets() {
     return files;
 }
 
+// The largest channel difference allowed on the renderer a reference was recorded on: 1.5 8-bit
+// steps. Measured over all 23 presets, re-rendered on the recording llvmpipe: every pixel 0 or
+// exactly 1/255 off; a technique swapped or weakened (tests/cli/cli_test.cpp) moves hundreds of
+// pixels by 0.6 or more.
+constexpr double kSameRendererMaxError = 1.5 / 255.0;
+
 int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
     const std::vector<std::string> presets = o.presets.empty() ? defaultPresets() : o.presets;
     // Load every preset first: a bad one is an input error (exit 2) before any rendering.
@@ -93,15 +99,24 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
             continue;
         }
         const Image reference = readImage(check.reference);
-        const ImageComparison c = compareImages(actual, reference, check.failThreshold);
-        const bool pass = !c.sizeMismatch && c.failFraction <= check.maxFailFraction && c.maxError <= check.maxError;
+        // On the renderer that recorded the reference, a frame is the reference to within one
+        // 8-bit step (kSameRendererMaxError); the preset's own, looser tolerances are for another
+        // renderer (another Mesa, LLVM or vector width, or a GPU).
+        const bool sameRenderer = !check.renderer.empty() && check.renderer == renderer;
+        const double failThreshold = sameRenderer ? kSameRendererMaxError : check.failThreshold;
+        const ImageComparison c = compareImages(actual, reference, failThreshold);
+        const bool pass = !c.sizeMismatch && (sameRenderer ? c.maxError <= kSameRendererMaxError
+                                                           : c.failFraction <= check.maxFailFraction &&
+                                                                 c.maxError <= check.maxError);
         const std::string numbers =
-            c.sizeMismatch
-                ? fmt::format("size {}x{} vs reference {}x{}", actual.width, actual.height, reference.width,
-                              reference.height)
-                : fmt::format("mean {:.5f} max {:.4f} (<= {}) failing {} px = {:.4f}% (<= {}% over {})",
-                              c.meanError, c.maxError, check.maxError, c.failCount, 100.0 * c.failFraction,
-                              100.0 * check.maxFailFraction, check.failThreshold);
+            c.sizeMismatch ? fmt::format("size {}x{} vs reference {}x{}", actual.width, actual.height,
+                                         reference.width, reference.height)
+            : sameRenderer ? fmt::format("mean {:.5f} max {:.4f} (<= {:.4f}, the recording renderer) failing {} px",
+                                         c.meanError, c.maxError, kSameRendererMaxError, c.failCount)
+                           : fmt::format("mean {:.5f} max {:.4f} (<= {}) failing {} px = {:.4f}% (<= {}% over {})",
+                                         c.meanError, c.maxError, check.maxError, c.failCount,
+                                         100.0 * c.failFraction, 100.0 * check.maxFailFraction,
+                                         check.failThreshold);
         fmt::print("{} {:<22} {}\n", pass ? "ok  " : "FAIL", name, numbers);
         if (!check.renderer.empty() && check.renderer != renderer)
             fmt::print("     note: reference made on \"{}\", this is \"{}\"\n", check.renderer, renderer);

@@ -54,6 +54,38 @@ TEST(Cli, PerturbedPresetFailsReplayAndLeavesDiffImages) {
     EXPECT_NE(r.out.find((dir / "out" / "perturbed.diff.png").string()), std::string::npos) << "diff path printed";
 }
 
+// On the renderer that recorded default.png, replay allows one 8-bit step: each of these small
+// changes of the technique (each would pass an eye test) fails it. With the preset's own
+// tolerances (for another renderer) only the larger ones would.
+TEST(Cli, ReplayOnTheRecordingRendererCatchesSmallTechniqueChanges) {
+    std::ifstream in(presetsDir() + "/default.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string original = ss.str();
+    const std::pair<std::string, std::string> changes[] = {
+        {"\"max_steps\": 32", "\"max_steps\": 28"},
+        {"\"min_steps\": 8", "\"min_steps\": 7"},
+        {"\"height_scale\": 0.06", "\"height_scale\": 0.061"},
+        {"\"name\": \"pom\"", "\"name\": \"secant\""},
+    };
+    const CommandOutput same = run("replay " + presetsDir() + "/default.json");
+    ASSERT_EQ(same.status, 0) << same.out;
+    if (same.out.find("the recording renderer") == std::string::npos)
+        GTEST_SKIP() << "default.png was recorded on another renderer: " << same.out;
+    int k = 0;
+    for (const auto& [from, to] : changes) {
+        const fs::path dir = scratch("small-change-" + std::to_string(k++));
+        std::string text = original;
+        ASSERT_NE(text.find(from), std::string::npos) << from;
+        text.replace(text.find(from), from.size(), to);
+        const std::string ref = "\"reference\": \"default.png\"";
+        text.replace(text.find(ref), ref.size(), "\"reference\": \"" + presetsDir() + "/default.png\"");
+        std::ofstream(dir / "changed.json") << text;
+        const CommandOutput r = run("replay " + (dir / "changed.json").string() + " --out " + (dir / "out").string());
+        EXPECT_EQ(r.status, 1) << to << ": " << r.out;
+    }
+}
+
 TEST(Cli, RenderWritesThePng) {
     const fs::path out = scratch("render") / "default.png";
     const CommandOutput r = run("render " + presetsDir() + "/default.json -o " + out.string() + " --size 64x48");

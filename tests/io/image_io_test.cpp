@@ -11,6 +11,7 @@
 
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "png_bytes.h"
 
 namespace plab {
 namespace {
@@ -127,25 +128,7 @@ TEST(ImageIo, PngWriteIsAtomicAndRoundTrips) {
     EXPECT_TRUE(fs::exists(p));
 }
 
-// A PNG from chunks: signature, IHDR (8-bit grey, W x H), the given IDAT payload, IEND.
-std::string pngBytes(uint32_t w, uint32_t h, const std::string& idat) {
-    const auto be32 = [](uint32_t v) {
-        return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
-    };
-    const auto crc = [](const std::string& data) {
-        uint32_t c = 0xFFFFFFFFu;
-        for (unsigned char byte : data) {
-            c ^= byte;
-            for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
-        }
-        return c ^ 0xFFFFFFFFu;
-    };
-    const auto chunk = [&](const std::string& type, const std::string& data) {
-        return be32(uint32_t(data.size())) + type + data + be32(crc(type + data));
-    };
-    const std::string ihdr = be32(w) + be32(h) + std::string{8, 0, 0, 0, 0};
-    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", idat) + chunk("IEND", "");
-}
+using plab::test::pngBytes;
 
 std::string errorOfRead(const std::string& path) {
     try {
