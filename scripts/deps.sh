@@ -8,6 +8,7 @@ PLAB_PACKAGES=(
   libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
   xvfb xauth fonts-dejavu-core
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PLAB_PACKAGES[@]}"; do

@@ -1,6 +1,7 @@
 // #include expansion with #line source indices, and compiler-log parsing back to file:line.
 #include "gl/shader_source.h"
 
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -98,18 +99,28 @@ std::vector<CompileMessage> parseCompileLog(const std::string& log, const std::v
     std::istringstream lines(log);
     std::string line;
     std::smatch m;
-    auto fileName = [&](const std::string& idx) {
-        const size_t k = size_t(std::stoul(idx));
-        return k < files.size() ? files[k] : fmt::format("<source {}>", idx);
+    // The log's digits as an int; nullopt when they do not fit (a log line like
+    // "30000000000000000000:2(5): error" made std::stoul throw out of here; found by fuzzing).
+    auto number = [](const std::string& digits) -> std::optional<int> {
+        int value = 0;
+        const char* end = digits.data() + digits.size();
+        const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
+        if (ec != std::errc() || ptr != end) return std::nullopt;
+        return value;
     };
+    auto fileName = [&](const std::string& idx) {
+        const std::optional<int> k = number(idx);
+        return k && size_t(*k) < files.size() ? files[size_t(*k)] : fmt::format("<source {}>", idx);
+    };
+    std::optional<int> lineNumber;
     while (std::getline(lines, line)) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         CompileMessage msg;
-        if (std::regex_match(line, m, mesaRe)) {
-            msg = {fileName(m[1].str()), std::stoi(m[2].str()), m[3].str(), m[4].str()};
-        } else if (std::regex_match(line, m, glslangRe)) {
-            msg = {fileName(m[2].str()), std::stoi(m[3].str()), m[1].str() == "ERROR" ? "error" : "warning",
-                   m[4].str()};
+        // A line number that does not fit an int leaves the line unparsed (file "", line 0).
+        if (std::regex_match(line, m, mesaRe) && (lineNumber = number(m[2].str()))) {
+            msg = {fileName(m[1].str()), *lineNumber, m[3].str(), m[4].str()};
+        } else if (std::regex_match(line, m, glslangRe) && (lineNumber = number(m[3].str()))) {
+            msg = {fileName(m[2].str()), *lineNumber, m[1].str() == "ERROR" ? "error" : "warning", m[4].str()};
         } else {
             msg = {"", 0, line.find("rror") != std::string::npos ? "error" : "info", line};
         }
