@@ -78,6 +78,10 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--toggle-effect", opts->editor.toggleEffects,
                     "Scripted: toggle these effects or debug views (comma-separated) in the preset once ready, "
                     "as the Variants panel does");
+    sub->add_option("--frame-limit", opts->editor.frameLimitSeconds,
+                    "A rebuilt shader program must draw a frame at the viewport's size within SECONDS in a trial "
+                    "process before it replaces the last good one (default 2; 0 = no trial)")
+        ->check(CLI::Range(0.0, 600.0));
     sub->add_flag("--watch-polling", opts->editor.watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

@@ -35,9 +35,11 @@
 #include "core/heat_map.h"
 #include "core/probe.h"
 #include "gl/shader_source.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
 #include "platform/file_watcher.h"
+#include "platform/frame_trial.h"
 #include "platform/glfw_window.h"
 #include "ui/editor_state.h"
 #include "ui/panels.h"
@@ -99,6 +101,12 @@ private:
     void updateDirty();
     void applyChanges(const ui::Changes& changes);
     void reloadShaders(const std::vector<FileChange>& changes);
+    struct PendingReloadLog;
+    struct PendingTrial;
+    void startTrial(PendingTrial trial);
+    bool pollTrial();
+    void refuseProgram(const PendingTrial& trial, const std::string& why);
+    void rebuildProgram(PendingReloadLog pending);
     void noteBuildFailure(const std::exception& e);
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath);
@@ -145,9 +153,22 @@ private:
     struct PendingReloadLog {
         bool ok = false;
         Clock::time_point event, confirmed, compileStart, compiled;
+        double trialMs = 0.0;  // the frame trial before the build (0: none)
         std::vector<ui::LogMessage> errors;
     };
     std::optional<PendingReloadLog> mPendingLog;  // printed once a frame with the result is drawn
+
+    // Hot reload's frame trial (platform/frame_trial.h): the rebuilt program draws one frame of
+    // the current view in a child process before it may replace the last good one, so a shader
+    // loop that does not end cannot hold the editor. The last good program draws meanwhile.
+    struct PendingTrial {
+        PendingReloadLog timing;         // the file events tried (a superseded trial's included)
+        std::vector<std::string> files;  // the changed files as named in messages
+        std::vector<std::pair<std::string, std::optional<uint64_t>>> sources;  // content as tried
+        glm::ivec2 size{0};
+    };
+    std::unique_ptr<FrameTrial> mTrial;
+    std::optional<PendingTrial> mPendingTrial;
 };
 
 // [SECTION] editor: document ---------------------------------------------------------------------
@@ -322,15 +343,130 @@ void Editor::noteBuildFailure(const std::exception& e) {
     mPanels.shaderEditor.setMessages(mState.shaders.messages);
 }
 
-// Rebuilds the current variant; the renderer keeps the last good program on failure.
+// A changed shader file as messages name it: relative to the working directory when it is under
+// it (shaders/techniques/march.glsl), else absolute.
+std::string changedFileName(const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::path abs = std::filesystem::absolute(path, ec).lexically_normal();
+    const std::filesystem::path rel = abs.lexically_relative(std::filesystem::current_path(ec));
+    if (!ec && !rel.empty() && *rel.begin() != "..") return rel.string();
+    return abs.string();
+}
+
+// Shader files changed (or F5): the rebuilt program is tried first when a frame limit is set, else
+// built at once. A change while a trial runs supersedes it; the trial then covers both changes.
 void Editor::reloadShaders(const std::vector<FileChange>& changes) {
-    PendingReloadLog pending;
-    pending.compileStart = Clock::now();
-    pending.event = pending.confirmed = pending.compileStart;  // on demand: no file event
+    PendingTrial trial;
+    PendingReloadLog& pending = trial.timing;
+    pending.event = pending.confirmed = Clock::now();  // on demand: no file event
+    if (mPendingTrial) {
+        pending.event = mPendingTrial->timing.event;
+        pending.confirmed = mPendingTrial->timing.confirmed;
+        trial.files = mPendingTrial->files;
+    }
     for (const auto& c : changes) {
         pending.event = std::min(pending.event, c.firstEvent);
         pending.confirmed = std::min(pending.confirmed, c.confirmed);
+        const std::string name = changedFileName(c.path);
+        if (std::find(trial.files.begin(), trial.files.end(), name) == trial.files.end()) trial.files.push_back(name);
     }
+    if (!(mOptions.frameLimitSeconds > 0.0)) {
+        rebuildProgram(pending);
+        return;
+    }
+    startTrial(std::move(trial));
+}
+
+void Editor::startTrial(PendingTrial trial) {
+    trial.timing.compileStart = Clock::now();
+    trial.sources.clear();
+    for (const std::string& f : mRenderer.shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
+    const Preset view = ui::viewPreset(mState);
+    trial.size = view.renderSize;
+    try {
+        if (!mTrial) mTrial = std::make_unique<FrameTrial>();
+        writeFileAtomically(mTrial->presetPath(), presetToJson(view, mTrial->presetPath()));
+        FrameTrialRequest request;
+        request.presetFile = mTrial->presetPath();
+        request.shaderDir = mRenderer.shaderDir();
+        request.width = view.renderSize.x;
+        request.height = view.renderSize.y;
+        request.timeLimitSeconds = mOptions.frameLimitSeconds;
+        mTrial->start(request);
+    } catch (const std::exception& e) {  // no trial possible (no temporary directory): build as before
+        log(fmt::format("trial unavailable: {}", e.what()));
+        mPendingTrial.reset();
+        rebuildProgram(trial.timing);
+        return;
+    }
+    log(fmt::format("trial started pid={} size {}x{} limit_s={:g}", mTrial->pid(), trial.size.x, trial.size.y,
+                    mOptions.frameLimitSeconds));
+    mState.statusLine = fmt::format("trying the new shaders: a {}x{} frame must finish within {:g} s", trial.size.x,
+                                    trial.size.y, mOptions.frameLimitSeconds);
+    mPendingTrial = std::move(trial);
+}
+
+// Once a frame: true when the trial ended (something to draw). Passed: the program is rebuilt as
+// before (unless the files changed meanwhile: then what is on disk now is tried). Failed with an
+// exit status: rebuilt too, so compile errors are listed at their file:line exactly as without a
+// trial (the build fails and keeps the last good program). Timed out or crashed: refused.
+bool Editor::pollTrial() {
+    if (!mPendingTrial || mTrial->poll() == FrameTrial::State::Running) return false;
+    PendingTrial trial = std::move(*mPendingTrial);
+    mPendingTrial.reset();
+    trial.timing.trialMs = mTrial->elapsedSeconds() * 1000.0;
+    log(fmt::format("trial {} pid={} trial_ms={:.0f}", frameTrialStateName(mTrial->state()), mTrial->pid(),
+                    trial.timing.trialMs));
+    switch (mTrial->state()) {
+        case FrameTrial::State::Passed:
+            for (const auto& [file, hash] : trial.sources)
+                if (hashFile(file) != hash) {
+                    startTrial(std::move(trial));
+                    return false;
+                }
+            rebuildProgram(trial.timing);
+            break;
+        case FrameTrial::State::Failed:
+            if (mTrial->signal() != 0) {
+                refuseProgram(trial, fmt::format("the new program crashed the {}x{} frame trial ({})", trial.size.x,
+                                                 trial.size.y, mTrial->message()));
+            } else {
+                rebuildProgram(trial.timing);
+                if (mState.shaders.ok)  // built here though the trial failed: say why it did
+                    log("trial failed: " + mTrial->message());
+            }
+            break;
+        case FrameTrial::State::TimedOut:
+            refuseProgram(trial, fmt::format("the new program did not finish a {}x{} frame within {:g} s",
+                                             trial.size.x, trial.size.y, mOptions.frameLimitSeconds));
+            break;
+        default: break;
+    }
+    return true;
+}
+
+// The last good program keeps drawing; the failure is listed as a build failure is.
+void Editor::refuseProgram(const PendingTrial& trial, const std::string& why) {
+    std::string files;
+    for (const std::string& f : trial.files) files += (files.empty() ? "" : ", ") + f;
+    if (files.empty()) files = "the shaders";
+    const ui::LogMessage message{"", 0, "error", fmt::format("{}: {}; last good program kept", files, why)};
+    PendingReloadLog pending = trial.timing;
+    pending.compileStart = pending.compiled = Clock::now();  // nothing built
+    pending.ok = false;
+    pending.errors = {message};
+    mState.shaders.ok = false;
+    mState.shaders.messages = {message};
+    ++mState.shaders.failures;
+    mPanels.shaderEditor.setMessages(mState.shaders.messages);
+    mPendingLog = pending;
+    mSceneStale = true;
+    mState.statusLine = message.text;
+}
+
+// Rebuilds the current variant; the renderer keeps the last good program on failure.
+void Editor::rebuildProgram(PendingReloadLog pending) {
+    pending.compileStart = Clock::now();
     const Renderer::Reload reload = mRenderer.rebuildProgram();
     mPanels.math.frames.reset();  // a new program: new stats
     pending.compiled = Clock::now();
@@ -625,10 +761,10 @@ void Editor::drawFrame(const std::string& capturePath) {
         const PendingReloadLog& p = *mPendingLog;
         const Clock::time_point drawn = Clock::now();
         log(fmt::format("reload {} event_ns={} confirmed_ns={} compiled_ns={} drawn_ns={} detect_ms={:.2f} "
-                        "compile_ms={:.2f} total_ms={:.2f}",
+                        "compile_ms={:.2f} total_ms={:.2f} trial_ms={:.0f}",
                         p.ok ? "ok" : "failed", nsOf(p.event), nsOf(p.confirmed), nsOf(p.compiled), nsOf(drawn),
-                        msBetween(p.event, p.compileStart), msBetween(p.compileStart, p.compiled),
-                        msBetween(p.event, drawn)));
+                        msBetween(p.event, p.compileStart) - p.trialMs, msBetween(p.compileStart, p.compiled),
+                        msBetween(p.event, drawn), p.trialMs));
         for (const auto& m : p.errors) log("reload error: " + ui::formatLogMessage(m));
         mPendingLog.reset();
     }
@@ -701,7 +837,8 @@ int Editor::run() {
     Clock::time_point frameStart = Clock::now();
     while (!quit) {
         const bool scripted = mOptions.frames > 0;
-        GlfwWindow::waitEvents(scripted || framesToDraw > 0 ? 0.0 : 0.25);
+        // A trial in flight is polled often; the last good program keeps drawing meanwhile.
+        GlfwWindow::waitEvents(scripted || framesToDraw > 0 ? 0.0 : mPendingTrial ? 0.02 : 0.25);
         if (gSignalled) break;
         if (mWindow.eventCount() != seenEvents) {
             seenEvents = mWindow.eventCount();
@@ -714,6 +851,7 @@ int Editor::run() {
             reloadShaders(changes);
             framesToDraw = std::max(framesToDraw, 1);
         }
+        if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
             tryOpen(dropped.back());
             framesToDraw = kFramesAfterEvent;
@@ -758,9 +896,9 @@ int Editor::run() {
     if (frameMs.size() > 2) {
         frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
         std::sort(frameMs.begin(), frameMs.end());
-        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} viewport {}x{}", frameMs.size(),
-                        frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], mState.viewportSize.x,
-                        mState.viewportSize.y));
+        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{}", frameMs.size(),
+                        frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
+                        mState.viewportSize.x, mState.viewportSize.y));
     }
     return 0;
 }

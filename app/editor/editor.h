@@ -38,6 +38,11 @@ struct EditorOptions {
     std::string appendShaderLine;        // scripted: append this line to the shader editor's buffer
     bool saveShader = false;             // scripted: then save it through the panel's save path
     std::string toggleEffects;           // scripted: "NAME,..." toggled in the Variants panel once ready
+    // Hot reload tries a rebuilt program first (platform/frame_trial.h: `plab render` of the
+    // current view at the viewport's size in a child process): "a frame must finish within" this
+    // many seconds, or the last good program is kept and the failure is listed at the changed
+    // files. 0: no trial, the rebuilt program replaces the last good one at once.
+    double frameLimitSeconds = 2.0;
 };
 
 // Opens the preset and runs the editor until its window closes (or `frames` are drawn). Returns

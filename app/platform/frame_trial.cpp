@@ -111,6 +111,7 @@ void FrameTrial::start(const FrameTrialRequest& request) {
     killChild();  // a newer trial supersedes the running one
     mRequest = request;
     mMessage.clear();
+    mSignal = 0;
     mStart = mEnd = Clock::now();
     std::error_code ec;
     fs::remove(mDir + "/frame.png", ec);
@@ -192,6 +193,7 @@ FrameTrial::State FrameTrial::poll() {
         }
     } else {
         const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+        mSignal = sig;
         std::string what = "the frame trial died of signal " + std::to_string(sig);
         if (sig > 0) what += std::string(" (") + ::strsignal(sig) + ")";
         finish(State::Failed, text.empty() ? what : what + ": " + text);

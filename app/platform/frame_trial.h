@@ -59,6 +59,9 @@ public:
     const std::string& message() const { return mMessage; }
     // The child's pid while Running, else the last child's (it has been reaped by then).
     pid_t pid() const { return mPid; }
+    // The signal that ended the last child (a crash in the driver), 0 when it exited or was
+    // killed here (superseded, dropped, past its allowance).
+    int signal() const { return mSignal; }
     const FrameTrialRequest& request() const { return mRequest; }
     // Seconds since start() (while running) or the trial's duration (once ended).
     double elapsedSeconds() const;
@@ -73,6 +76,7 @@ private:
     State mState = State::Idle;
     std::string mMessage;
     pid_t mPid = 0;
+    int mSignal = 0;
     bool mChildAlive = false;
     std::chrono::steady_clock::time_point mStart, mEnd;
 };

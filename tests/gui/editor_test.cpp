@@ -1,10 +1,12 @@
 // The real editor under Xvfb (`xvfb-run`, a real X display): scripted frames and screenshots
 // (scene in the viewport as `plab render` draws it, panels beside it), no redraws while idle, and
-// hot reload (write-and-rename, in place, broken, fixed, a burst of 100 saves) seen in the pixels;
+// hot reload (write-and-rename, in place, broken, fixed, a burst of 100 saves, a shader whose frame
+// never finishes refused after its trial) seen in the pixels;
 // the in-app shader editor's save path, its error marker (in the pixels) and its unsaved buffer.
 // Without xvfb-run these tests fail: scripts/deps.sh installs xvfb and xauth.
 #include <array>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <algorithm>
@@ -23,6 +25,7 @@
 
 #include "io/image_io.h"
 #include "run_command.h"
+#include "shader_copies.h"
 #include "test_paths.h"
 
 namespace {
@@ -271,6 +274,44 @@ TEST(Editor, HotReloadsKeepsTheLastGoodProgramAndReportsTheErrorLine) {
     while (!last && editor.waitFor("reload ok") != "")
         last = near(centreColour(shot, editor.log()), 1.0f, 0.5f, 0.0f);
     EXPECT_TRUE(last) << editor.log();
+    EXPECT_EQ(editor.close(), 0) << editor.log();
+}
+
+// A saved shader whose frame never finishes (the march's loop made endless) is tried in a child
+// process and refused at its file when that frame misses the limit: the editor keeps drawing the
+// last good program (magenta) and answers the next save, which replaces it as before. The trial's
+// child is gone afterwards.
+TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("endless");
+    const fs::path shaders = plab::test::copyShaders(dir / "shaders"), shot = dir / "shot.png";
+    const fs::path frag = shaders / "parallax.frag", march = shaders / "techniques" / "march.glsl";
+    const std::string original = readText(frag), marchText = readText(march);
+
+    LiveEditor editor(shaders, shot, "--frame-limit 2");
+    ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+    writeAndRename(frag, solid(original, 1.0f, 0.0f, 1.0f));
+    ASSERT_NE(editor.waitFor("reload ok"), "") << editor.log();
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+
+    writeAndRename(march, plab::test::endlessMarch(marchText));
+    std::string timedOut;  // the first "trial ..." line after "trial started"
+    do timedOut = editor.waitFor("trial "); while (timedOut.find("trial started") != std::string::npos);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(timedOut, m, std::regex(R"(trial timed out pid=(\d+))"))) << editor.log();
+    const pid_t child = std::stoi(m[1]);
+    ASSERT_NE(editor.waitFor("reload failed"), "") << editor.log();
+    const std::string error = editor.waitFor("reload error");
+    EXPECT_NE(error.find("techniques/march.glsl: the new program did not finish a "), std::string::npos) << error;
+    EXPECT_NE(error.find(" frame within 2 s; last good program kept"), std::string::npos) << error;
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+    EXPECT_TRUE(::kill(child, 0) == -1 && errno == ESRCH) << "the trial's child " << child << " is still there";
+
+    writeAndRename(march, marchText);  // fixed, and a new colour: both drawn
+    writeAndRename(frag, solid(original, 0.0f, 1.0f, 1.0f));
+    bool cyan = false;
+    while (!cyan && editor.waitFor("reload ok") != "") cyan = near(centreColour(shot, editor.log()), 0.0f, 1.0f, 1.0f);
+    EXPECT_TRUE(cyan) << editor.log();
     EXPECT_EQ(editor.close(), 0) << editor.log();
 }
 
