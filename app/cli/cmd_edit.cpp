@@ -82,6 +82,11 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "A rebuilt shader program must draw a frame at the viewport's size within SECONDS in a trial "
                     "process before it replaces the last good one (default 2; 0 = no trial)")
         ->check(CLI::Range(0.0, 600.0));
+    sub->add_option("--random-edits", opts->editor.randomEdits,
+                    "Load test: once ready, make N random edits as the controls do (a frame every 100), check "
+                    "every target for non-finite values, print memory, exit (3 on a non-finite value)")
+        ->check(CLI::Range(0, 1000000));
+    sub->add_option("--seed", opts->editor.randomEditSeed, "Seed of --random-edits (default 1)");
     sub->add_flag("--watch-polling", opts->editor.watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

@@ -11,6 +11,7 @@
 #include <thread>
 #include <tuple>
 
+#include "core/recent_cache.h"
 #include "core/cell_geometry.h"
 
 namespace plab {
@@ -369,16 +370,9 @@ ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid) {
 
 std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap) {
     using Key = std::tuple<uint64_t, int, int, int>;
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const ConeMap>> cache;
-    const Key key{map.contentHash(), map.width(), map.height(), int(wrap)};
-    {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (auto it = cache.find(key); it != cache.end()) return it->second;
-    }
-    auto built = std::make_shared<const ConeMap>(map, wrap, *cachedMaxPyramid(map, wrap));
-    std::lock_guard<std::mutex> lock(mutex);
-    return cache.emplace(key, std::move(built)).first->second;
+    static RecentCache<Key, ConeMap> cache;
+    return cache.get({map.contentHash(), map.width(), map.height(), int(wrap)},
+                     [&] { return std::make_shared<const ConeMap>(map, wrap, *cachedMaxPyramid(map, wrap)); });
 }
 
 }  // namespace plab

@@ -11,6 +11,7 @@
 #include <thread>
 #include <tuple>
 
+#include "core/recent_cache.h"
 #include "core/cell_geometry.h"
 
 namespace plab {
@@ -130,16 +131,10 @@ double DistanceVolume::bruteForceBound(const HeightMap& map, Wrap wrap, glm::ive
 std::shared_ptr<const DistanceVolume> cachedDistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size,
                                                            float heightScale) {
     using Key = std::tuple<uint64_t, int, int, int, int, int, int, float>;
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const DistanceVolume>> cache;
-    const Key key{map.contentHash(), map.width(), map.height(), int(wrap), size.x, size.y, size.z, heightScale};
-    {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (auto it = cache.find(key); it != cache.end()) return it->second;
-    }
-    auto built = std::make_shared<const DistanceVolume>(map, wrap, size, heightScale, *cachedMaxPyramid(map, wrap));
-    std::lock_guard<std::mutex> lock(mutex);
-    return cache.emplace(key, std::move(built)).first->second;
+    static RecentCache<Key, DistanceVolume> cache;
+    return cache.get({map.contentHash(), map.width(), map.height(), int(wrap), size.x, size.y, size.z, heightScale}, [&] {
+        return std::make_shared<const DistanceVolume>(map, wrap, size, heightScale, *cachedMaxPyramid(map, wrap));
+    });
 }
 
 }  // namespace plab

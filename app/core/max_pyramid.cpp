@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "core/recent_cache.h"
+
 namespace plab {
 
 MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
@@ -70,13 +72,9 @@ int MaxPyramid::paddedHeight() const { return nextPowerOfTwo(mLevels.front().hei
 
 std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap) {
     using Key = std::tuple<uint64_t, int, int, int>;
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const MaxPyramid>> cache;
-    const Key key{map.contentHash(), map.width(), map.height(), int(wrap)};
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& slot = cache[key];
-    if (!slot) slot = std::make_shared<const MaxPyramid>(map, wrap);
-    return slot;
+    static RecentCache<Key, MaxPyramid> cache;
+    return cache.get({map.contentHash(), map.width(), map.height(), int(wrap)},
+                     [&] { return std::make_shared<const MaxPyramid>(map, wrap); });
 }
 
 }  // namespace plab

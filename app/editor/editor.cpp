@@ -5,10 +5,12 @@
 // [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -43,6 +45,7 @@
 #include "platform/glfw_window.h"
 #include "ui/editor_state.h"
 #include "ui/panels.h"
+#include "ui/random_edits.h"
 #include "ui/variants_panel.h"
 
 namespace plab::editor {
@@ -118,6 +121,7 @@ private:
     void log(const std::string& line) const;
     void logShaderEditorEvents();
     void runShaderScript();
+    int runRandomEdits();
     void noteVariant();
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
@@ -824,6 +828,65 @@ void Editor::handleRequests(bool& quit) {
     }
 }
 
+namespace {
+
+// Covered pixels (uvTo.x not NaN) whose uv, To, E or steps are not finite, plus colour values
+// that are not finite anywhere.
+long long nonFiniteValues(const RenderTargets& t) {
+    long long bad = 0;
+    for (float v : t.color.pixels) bad += !std::isfinite(v);
+    for (int y = 0; y < t.uvTo.height; ++y)
+        for (int x = 0; x < t.uvTo.width; ++x) {
+            if (std::isnan(t.uvTo.at(x, y, 0))) continue;  // background
+            for (int c = 0; c < 4; ++c)
+                bad += !std::isfinite(t.uvTo.at(x, y, c)) + !std::isfinite(t.eyeSteps.at(x, y, c));
+        }
+    return bad;
+}
+
+long residentKb() {
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+    return 0;
+}
+
+}  // namespace
+
+// The load test (`--random-edits N`): N edits as the controls make them (ui::RandomEditor), each
+// through applyChanges, the editor's own change path, and a frame after every kRandomEditBatch;
+// every covered pixel of every target must hold finite values. One summary line with the
+// resident memory after the first, the middle and the last batch; exit kEditorFailure on any
+// non-finite value.
+int Editor::runRandomEdits() {
+    constexpr int kRandomEditBatch = 100;
+    ui::RandomEditor random(mOptions.randomEditSeed);
+    long long nonFinite = 0;
+    int frames = 0;
+    long rssFirst = 0, rssMiddle = 0, rssLast = 0;
+    std::string firstBad;
+    const int batches = (mOptions.randomEdits + kRandomEditBatch - 1) / kRandomEditBatch;
+    for (int done = 0; done < mOptions.randomEdits && !gSignalled;) {
+        for (int k = 0; k < kRandomEditBatch && done < mOptions.randomEdits; ++k, ++done)
+            applyChanges(random.apply(mState));
+        GlfwWindow::waitEvents(0.0);
+        drawFrame(std::string());
+        ++frames;
+        const long long bad = nonFiniteValues(mRenderer.readback(true));
+        if (bad > 0 && firstBad.empty())
+            firstBad = fmt::format(" first after edit {} ({})", done, random.lastEdit());
+        nonFinite += bad;
+        const long rss = residentKb();
+        if (frames == 1) rssFirst = rss;
+        if (frames == (batches + 1) / 2) rssMiddle = rss;
+        rssLast = rss;
+    }
+    fmt::print("random edits {} frames {} non_finite {}{} rss_kb first {} middle {} last {}\n", mOptions.randomEdits,
+               frames, nonFinite, firstBad, rssFirst, rssMiddle, rssLast);
+    std::fflush(stdout);
+    return nonFinite > 0 ? kEditorFailure : 0;
+}
+
 int Editor::run() {
     constexpr int kFramesAfterEvent = 3;  // ImGui settles hover and popups within a few frames
     int framesToDraw = kFramesAfterEvent;
@@ -882,6 +945,7 @@ int Editor::run() {
                 log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
                                 mWatcher->polling() ? "polling" : "inotify"));
                 runShaderScript();
+                if (mOptions.randomEdits > 0) return runRandomEdits();
                 framesToDraw = std::max(framesToDraw, 1);
             }
         }

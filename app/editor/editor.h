@@ -3,6 +3,7 @@
 // gl, io and core; `plab edit` (app/cli/cmd_edit.cpp) only parses the options and calls runEditor.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -38,6 +39,8 @@ struct EditorOptions {
     std::string appendShaderLine;        // scripted: append this line to the shader editor's buffer
     bool saveShader = false;             // scripted: then save it through the panel's save path
     std::string toggleEffects;           // scripted: "NAME,..." toggled in the Variants panel once ready
+    int randomEdits = 0;                 // load test: this many random edits once ready, then exit
+    uint32_t randomEditSeed = 1;
     // Hot reload tries a rebuilt program first (platform/frame_trial.h: `plab render` of the
     // current view at the viewport's size in a child process): "a frame must finish within" this
     // many seconds, or the last good program is kept and the failure is listed at the changed

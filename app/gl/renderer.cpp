@@ -104,7 +104,9 @@ Renderer::Reload Renderer::rebuildProgram() {
         reload.ok = build.program.valid();
         if (reload.ok) {
             mPrograms.clear();
+            mProgramUse.clear();
             mProgram = &mPrograms.emplace(mVariant.key(), std::move(build.program)).first->second;
+            mProgramUse[mVariant.key()] = ++mProgramClock;
         }
     } catch (const ShaderSourceError& e) {
         reload.messages.push_back({"", 0, "error", e.what()});
@@ -113,14 +115,31 @@ Renderer::Reload Renderer::rebuildProgram() {
 }
 
 const Program& Renderer::programFor(const ShaderVariant& variant) {
-    if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
+    if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) {
+        mProgramUse[variant.key()] = ++mProgramClock;
+        return it->second;
+    }
     ProgramBuild build = buildVariant(variant);
     if (!build.program.valid()) {
         // The text first: an argument list may move the messages out before it formats them.
         std::string what = fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log());
         throw ShaderBuildError(what, std::move(build.messages));
     }
-    return mPrograms.emplace(variant.key(), std::move(build.program)).first->second;
+    const Program& built = mPrograms.emplace(variant.key(), std::move(build.program)).first->second;
+    mProgramUse[variant.key()] = ++mProgramClock;
+    // Keep the kProgramCacheEntries most recently used programs (each costs llvmpipe a few MB of
+    // generated code), never the one drawing now nor the one just built.
+    while (mPrograms.size() > kProgramCacheEntries) {
+        uint32_t oldest = variant.key();
+        uint64_t oldestUse = UINT64_MAX;
+        for (const auto& [key, program] : mPrograms)
+            if (key != variant.key() && &program != mProgram && mProgramUse[key] < oldestUse)
+                oldest = key, oldestUse = mProgramUse[key];
+        if (oldest == variant.key()) break;
+        mPrograms.erase(oldest);
+        mProgramUse.erase(oldest);
+    }
+    return built;
 }
 
 // [SECTION] scene upload -------------------------------------------------------------------------

@@ -29,6 +29,10 @@ struct RenderTargets {
 
 class Renderer {
 public:
+    // Compiled variants kept (least recently used dropped first): an editing session that visits
+    // every variant stays bounded.
+    static constexpr size_t kProgramCacheEntries = 24;
+
     explicit Renderer(std::string shaderDir);
     ~Renderer();
     Renderer(const Renderer&) = delete;
@@ -93,7 +97,9 @@ private:
     Preset mPreset;
     ShaderVariant mVariant;
     EffectSelection mEffects;
-    std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key()
+    std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key(), kProgramCacheEntries at most
+    std::map<uint32_t, uint64_t> mProgramUse;  // last use of each cached program (mProgramClock)
+    uint64_t mProgramClock = 0;
     std::map<int, Program> mCasePrograms;   // evaluateCases, by technique
     const Program* mProgram = nullptr;
     std::vector<std::string> mShaderFiles;

@@ -1,0 +1,31 @@
+// The editor under load (issue: faults and hostile input): 10000 random edits as the controls make
+// them (ui::RandomEditor), each through the editor's own change path, a frame after every 100, in
+// a real window under Xvfb. No crash, no non-finite value in any target, and resident memory flat
+// over the second half (with unbounded structure and program caches it grew 150 MB there, and
+// from 300 MB to 1 GB overall; bounded, it moves by a few MB).
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "run_command.h"
+#include "test_paths.h"
+
+namespace {
+
+TEST(EditorLoad, TenThousandRandomEditsKeepEveryTargetFiniteAndMemoryFlat) {
+    const plab::test::CommandOutput r = plab::test::runCommand(
+        std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + plab::test::presetPath("default.json") +
+        " --window 480x320 --random-edits 10000 --seed 20261215");
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        r.out, m, std::regex(R"(random edits 10000 frames 100 non_finite (\d+).* rss_kb first (\d+) middle (\d+) last (\d+))")))
+        << r.out;
+    EXPECT_EQ(std::stoll(m[1]), 0) << r.out;
+    const long long middle = std::stoll(m[3]), last = std::stoll(m[4]);
+    std::printf("[load] %s", r.out.substr(size_t(m.position(0))).c_str());
+    EXPECT_LT(last - middle, 32 * 1024) << "resident memory grew over the second half: " << r.out;
+}
+
+}  // namespace
