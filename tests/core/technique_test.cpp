@@ -80,6 +80,28 @@ TEST(Techniques, EveryTechniqueIgnoresTheEyeVectorsLength) {
     }
 }
 
+// Plain parallax divides by max(E.z, 1e-3) (PLAB_PARALLAX_MIN_EZ, docs/design.md): just above the
+// floor the offset is the textbook s (h - r) E.xy / E.z; below it, the offset stops growing at the
+// floor's value. A changed floor (1e-2, say) moves one or the other.
+TEST(Techniques, ParallaxOffsetGrowsAsOneOverEzDownToTheDocumentedFloor) {
+    GeneratorSpec spec;
+    spec.name = "constant";
+    spec.params = {{"value", 0.25}};
+    spec.width = spec.height = 8;
+    const HeightMap map = generateHeightMap(spec);
+    TechniqueSettings s;
+    s.kind = TechniqueKind::Parallax;
+    s.heightScale = 1e-4f;
+    s.referencePlane = 1.0f;
+    const glm::vec2 To(0.5f, 0.5f);
+    for (const double ez : {2e-3, 1.5e-3, 5e-4, 1e-5}) {
+        const glm::dvec3 E(std::sqrt(1.0 - ez * ez), 0.0, ez);
+        const TechniqueResult r = runTechnique(s, map, Wrap::Repeat, To, glm::vec3(E));
+        const double expected = 1e-4 * (0.25 - 1.0) * E.x / std::max(ez, 1e-3);
+        EXPECT_NEAR(double(r.uv.x) - 0.5, expected, 1e-3 * std::abs(expected)) << "E.z = " << ez;
+    }
+}
+
 // On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).
 TEST(Techniques, ConstantMapGivesTheAnalyticHit) {
     GeneratorSpec spec;
