@@ -36,6 +36,7 @@ in vec3 vDpdv;
 layout(location = 0) out vec4 oColor;
 layout(location = 1) out vec4 oUvTo;
 layout(location = 2) out vec4 oEyeSteps;
+layout(location = 3) out vec4 oCost;  // fetches, iterations of the technique (attached when counted)
 
 vec3 plabLinearToSrgb(vec3 c) {
     c = clamp(c, 0.0f, 1.0f);
@@ -59,6 +60,9 @@ void main() {
 #else
     vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps, capReached);
 #endif
+    // The technique's own cost, before any effect reads the map again.
+    int techniqueFetches = plabFetchCount;
+    int techniqueIterations = plabIterationCount;
 #if PLAB_EFFECT_SILHOUETTE_CLIP
     if (plabOutsideMap(uv)) discard;
 #endif
@@ -83,4 +87,5 @@ void main() {
 #endif
     oUvTo = vec4(uv, vUv);
     oEyeSteps = vec4(E, float(steps));
+    oCost = vec4(float(techniqueFetches), float(techniqueIterations), 0.0f, 0.0f);
 }

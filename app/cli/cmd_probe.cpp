@@ -120,6 +120,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
                                              {"error_texels", nullable(p.errorTexels)},
                                              {"signed_error_texels", nullable(p.signedErrorTexels)},
                                              {"steps", p.result.steps},
+                                             {"fetches", p.result.fetches},
+                                             {"iterations", p.result.iterations},
                                              {"samples", samples}};
     }
     out["techniques"] = techniques;

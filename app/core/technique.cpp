@@ -26,23 +26,37 @@ struct Twin {
     std::vector<vec3>* samples = nullptr;
     const TechniqueResources* resources = nullptr;
 
-    float heightAt(vec2 uv) const { return sampleBilinearF(*map, wrap, uv); }
+    // The portable cost, as glsl_prelude.glsl declares it for the GPU: every fetch below adds one,
+    // every technique loop pass one; plabRunTechnique resets both.
+    mutable int plabFetchCount = 0;
+    mutable int plabIterationCount = 0;
+
+    float heightAt(vec2 uv) const {
+        ++plabFetchCount;
+        return sampleBilinearF(*map, wrap, uv);
+    }
     // The fetches of the structure-based techniques (GLSL: texelFetch / textureLod, parallax.frag).
     // Indices arrive in range from the shared code; they are clamped anyway so that no caller can
     // read outside the arrays.
-    float texelAt(ivec2 ij) const { return map->texel(ij.x, ij.y, Wrap::Clamp); }
+    float texelAt(ivec2 ij) const {
+        ++plabFetchCount;
+        return map->texel(ij.x, ij.y, Wrap::Clamp);
+    }
     float maxAt(int level, ivec2 node) const {
+        ++plabFetchCount;
         if (!resources || !resources->pyramid) return 1.0f;
         const MaxPyramid& p = *resources->pyramid;
         const MaxPyramid::Level& l = p.level(std::clamp(level, 0, p.levelCount() - 1));
         return l.at(std::clamp(node.x, 0, l.width - 1), std::clamp(node.y, 0, l.height - 1));
     }
     float coneAt(ivec2 cell) const {
+        ++plabFetchCount;
         if (!resources || !resources->coneMap) return 0.0f;
         const ConeMap& c = *resources->coneMap;
         return c.at(std::clamp(cell.x, 0, c.width() - 1), std::clamp(cell.y, 0, c.height() - 1));
     }
     float distanceAt(vec3 uvw) const {
+        ++plabFetchCount;
         if (!resources || !resources->distanceVolume) return 0.0f;
         return sampleDistanceF(*resources->distanceVolume, uvw);
     }
@@ -208,6 +222,8 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
                                   volume ? volume->heightScale() : 0.0f,
                                   volume ? volume->voxel() : vec3(0.0f)};
     result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps, result.capReached);
+    result.fetches = twin.plabFetchCount;
+    result.iterations = twin.plabIterationCount;
     return result;
 }
 

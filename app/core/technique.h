@@ -50,6 +50,8 @@ struct TechniqueResult {
     int steps = 0;                   // height fetches made (maxmip: nodes + patches visited)
     std::vector<glm::vec3> samples;  // ray position (u, v, z) at each fetch, when recorded
     bool capReached = false;         // maxmip: its cap ran out before the hit (uv: last point above)
+    int fetches = 0;                 // every texture read: height texel, pyramid node, cone cell, voxel
+    int iterations = 0;              // passes through the technique's loops
 };
 
 // The precomputed structures cone, distance and maxmip read (core/cone_map.h, distance_volume.h,

@@ -76,6 +76,7 @@ Renderer::~Renderer() {
     deleteTexture(mColorTex);
     deleteTexture(mUvToTex);
     deleteTexture(mEyeStepsTex);
+    deleteTexture(mCostTex);
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
 }
@@ -251,6 +252,7 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
     deleteTexture(mColorTex);
     deleteTexture(mUvToTex);
     deleteTexture(mEyeStepsTex);
+    deleteTexture(mCostTex);
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     auto target = [&](GLenum format) {
@@ -262,14 +264,15 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
     mColorTex = target(GL_RGBA8);
     mUvToTex = target(GL_RGBA32F);
     mEyeStepsTex = target(GL_RGBA32F);
+    mCostTex = target(GL_RGBA32F);
     mDepthTex = target(GL_DEPTH_COMPONENT32F);
     glCreateFramebuffers(1, &mFbo);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT0, mColorTex, 0);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT1, mUvToTex, 0);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT2, mEyeStepsTex, 0);
+    glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT3, mCostTex, 0);
     glNamedFramebufferTexture(mFbo, GL_DEPTH_ATTACHMENT, mDepthTex, 0);
-    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glNamedFramebufferDrawBuffers(mFbo, 3, buffers);
+    applyDrawBuffers();
     if (glCheckNamedFramebufferStatus(mFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("offscreen framebuffer incomplete");
     mFbSize = size;
@@ -320,6 +323,7 @@ void Renderer::render(bool finish) {
     glClearNamedFramebufferfv(mFbo, GL_COLOR, 0, glm::value_ptr(bg));
     glClearNamedFramebufferfv(mFbo, GL_COLOR, 1, glm::value_ptr(none));
     glClearNamedFramebufferfv(mFbo, GL_COLOR, 2, glm::value_ptr(none));
+    if (mCountCost) glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
     const float one = 1.0f;
     glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
 
@@ -353,12 +357,24 @@ void Renderer::render(bool finish) {
     if (finish) glFinish();
 }
 
+void Renderer::applyDrawBuffers() const {
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                              GLenum(mCountCost ? GL_COLOR_ATTACHMENT3 : GL_NONE)};
+    glNamedFramebufferDrawBuffers(mFbo, 4, buffers);
+}
+
+void Renderer::setCountCost(bool on) {
+    mCountCost = on;
+    if (mFbo) applyDrawBuffers();
+}
+
 RenderTargets Renderer::readback(bool debugTargets) const {
     RenderTargets out;
     out.color = readTexture(mFbo, GL_COLOR_ATTACHMENT0, mFbSize, GL_RGBA, 4);
     if (debugTargets) {
         out.uvTo = readTexture(mFbo, GL_COLOR_ATTACHMENT1, mFbSize, GL_RGBA, 4);
         out.eyeSteps = readTexture(mFbo, GL_COLOR_ATTACHMENT2, mFbSize, GL_RGBA, 4);
+        if (mCountCost) out.cost = readTexture(mFbo, GL_COLOR_ATTACHMENT3, mFbSize, GL_RGBA, 4);
         out.depth = readTexture(mFbo, GL_DEPTH_ATTACHMENT, mFbSize, GL_DEPTH_COMPONENT, 1);
     }
     return out;

@@ -25,6 +25,7 @@ struct RenderTargets {
     Image uvTo;       // technique uv (x, y), fragment To (z, w); background pixels hold NaN
     Image eyeSteps;   // texture-space E (x, y, z), steps (w); background pixels hold NaN
     Image depth;      // window-space depth (1 channel); 1 = background
+    Image cost;       // fetches (x), iterations (y) of the technique; background NaN; only while counted
 };
 
 class Renderer {
@@ -51,6 +52,10 @@ public:
     // when `finish`, for timing.
     void render(bool finish = false);
     RenderTargets readback(bool debugTargets = true) const;
+    // Whether frames also write each pixel's technique cost (fetches, iterations) into a fourth
+    // target that readback returns as `cost` (off by default: the bench turns it on for its
+    // readback frame, so timed frames do not pay for the extra float target).
+    void setCountCost(bool on);
 
     // Hot reload: rebuilds the current variant from disk. On success the new program replaces the
     // old one (and every other cached variant is dropped, to be rebuilt on use); on failure the
@@ -73,6 +78,7 @@ public:
     struct CaseResult {
         glm::vec2 uv{0.0f};
         int steps = 0;
+        int fetches = 0;  // every texture read the technique made
     };
     std::vector<CaseResult> evaluateCases(const std::vector<glm::vec2>& To, const std::vector<glm::vec3>& eyeTS);
 
@@ -112,7 +118,9 @@ private:
     GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLsizei mIndexCount = 0;
-    GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mDepthTex = 0;
+    GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mCostTex = 0, mDepthTex = 0;
+    bool mCountCost = false;
+    void applyDrawBuffers() const;
     glm::ivec2 mFbSize{0, 0};
 };
 

@@ -72,7 +72,7 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
     glDeleteTextures(1, &outTex);
     glDeleteTextures(1, &caseTex);
     if (err != GL_NO_ERROR) throw std::runtime_error(fmt::format("GL error 0x{:x} in evaluateCases", unsigned(err)));
-    for (size_t k = 0; k < To.size(); ++k) results[k] = {{out[k * 4], out[k * 4 + 1]}, int(out[k * 4 + 2])};
+    for (size_t k = 0; k < To.size(); ++k) results[k] = {{out[k * 4], out[k * 4 + 1]}, int(out[k * 4 + 2]), int(out[k * 4 + 3])};
     return results;
 }
 

@@ -3,3 +3,10 @@
 #define PLAB_OUT(T) out T
 #define PLAB_INOUT(T) inout T
 #define PLAB_RECORD(uv, z)
+
+// The portable cost of a technique (docs/design.md "Steps, fetches, iterations"): every texture
+// read (the fetch functions of heightfield.glsl and structures.glsl add one each) and every pass
+// through a technique's loops. plabRunTechnique resets both; the C++ twin has the same two as
+// members (app/core/technique.cpp).
+int plabFetchCount = 0;
+int plabIterationCount = 0;

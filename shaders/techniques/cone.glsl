@@ -35,6 +35,7 @@ vec2 plabCone(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     bool below = false;
     for (int i = 0; i < PLAB_MAX_STEPS_CAP; ++i) {
         if (i >= n) break;
+        plabIterationCount += 1;
         float z = zTop - t;
         vec2 uv = To + dir * z;
         float d = plabAbove(uv, z, p);

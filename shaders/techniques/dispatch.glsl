@@ -14,6 +14,8 @@ vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_
                       PLAB_OUT(bool) capReached) {
     steps = 0;
     capReached = false;
+    plabFetchCount = 0;
+    plabIterationCount = 0;
     vec3 E = plabNormalizeEye(eye);
     if (technique == PLAB_TECH_PARALLAX) return plabParallax(To, E, p, steps);
     if (technique == PLAB_TECH_OFFSET_LIMITED) return plabOffsetLimited(To, E, p, steps);

@@ -20,6 +20,7 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float t = 0.0f;  // descent below the slab top
     for (int i = 0; i < PLAB_MAX_STEPS_CAP; ++i) {
         if (i >= n) break;
+        plabIterationCount += 1;
         float z = zTop - t;
         vec2 uv = To + dir * z;
         float d = distanceAt(vec3(uv.x, uv.y, z / s + p.referencePlane)) * scale;
@@ -39,6 +40,7 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float dA = 1.0f;
     for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
         if (i >= refine) break;
+        plabIterationCount += 1;
         float tI = min(t + float(i) * stepT, s);
         float zI = zTop - tI;
         vec2 uv = To + dir * zI;

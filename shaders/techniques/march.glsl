@@ -32,6 +32,7 @@ bool plabLinearSearch(vec2 To, vec2 dir, float zTop, float dz, int n, TechniqueP
     float zBottom = -(p.heightScale * p.referencePlane);
     for (int i = 0; i <= PLAB_MAX_STEPS_CAP; ++i) {
         if (i > n) break;
+        plabIterationCount += 1;
         float z = (i == n) ? zBottom : zTop - float(i) * dz;
         vec2 uv = To + dir * z;
         float d = plabAbove(uv, z, p);
@@ -101,6 +102,7 @@ void plabBisect(vec2 To, vec2 dir, int refine, TechniqueParams p, PLAB_INOUT(int
     int n = min(max(refine, 0), PLAB_MAX_REFINE_CAP);
     for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
         if (i >= n) break;
+        plabIterationCount += 1;
         float zM = 0.5f * (zA + zB);
         vec2 uv = To + dir * zM;
         float d = plabAbove(uv, zM, p);
@@ -138,6 +140,7 @@ vec2 plabSecant(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
     for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
         if (i >= refine) break;
+        plabIterationCount += 1;
         // Secant (regula falsi) point of the bracket; dA > 0 >= dB so dA - dB > 0.
         float zM = mix(zA, zB, dA / (dA - dB));
         vec2 uv = To + dir * zM;

@@ -68,6 +68,7 @@ float plabPatchFirstRoot(float A, float B, float C) {
         // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1).
         float lo = 0.0f, hi = 1.0f;
         for (int k = 0; k < 32; ++k) {
+            plabIterationCount += 1;
             float mid = 0.5f * (lo + hi);
             if (C + mid * (B + mid * A) > 0.0f) lo = mid;
             else hi = mid;
@@ -119,6 +120,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     int level = top;
     for (int i = 1; i < PLAB_MAXMIP_CAP; ++i) {
         if (i >= cap) break;
+        plabIterationCount += 1;
         int cx = plabMaxmipCell(px, W, repeat);
         int cy = plabMaxmipCell(py, H, repeat);
         int L = level;

@@ -18,5 +18,5 @@ void main() {
     int steps = 0;
     bool capReached = false;
     vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vec2(to.x, to.y), vec3(eye.x, eye.y, eye.z), uParams, steps, capReached);
-    oResult = vec4(uv, float(steps), 0.0f);
+    oResult = vec4(uv, float(steps), float(plabFetchCount));
 }

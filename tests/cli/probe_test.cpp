@@ -25,12 +25,17 @@ TEST(Probe, UvEyeHasTheStableKeysForEveryTechnique) {
     ASSERT_TRUE(j["exact"].is_object());
     EXPECT_EQ(j["exact"]["uv"].size(), 2u);
     EXPECT_TRUE(j["exact"]["z"].is_number());
-    for (const char* t : {"flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant"}) {
+    EXPECT_EQ(j["techniques"].size(), 10u);
+    for (const char* t : {"flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant", "cone", "distance",
+                          "maxmip"}) {
         ASSERT_TRUE(j["techniques"].contains(t)) << t;
         const auto& tj = j["techniques"][t];
         EXPECT_EQ(tj["uv"].size(), 2u);
         EXPECT_TRUE(tj["error_texels"].is_number()) << t;
-        EXPECT_EQ(tj["samples"].size(), tj["steps"].get<size_t>()) << t << ": one sample per fetch";
+        EXPECT_TRUE(tj["signed_error_texels"].is_number()) << t;
+        EXPECT_EQ(tj["samples"].size(), tj["steps"].get<size_t>()) << t << ": one sample per step";
+        EXPECT_GE(tj["fetches"].get<int>(), tj["steps"].get<int>()) << t << ": every step reads at least once";
+        EXPECT_GE(tj["iterations"].get<int>(), 0) << t;
         for (const auto& s : tj["samples"]) EXPECT_EQ(s.size(), 3u);
     }
     EXPECT_EQ(j["techniques"]["flat"]["steps"], 0);

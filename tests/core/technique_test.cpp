@@ -102,6 +102,61 @@ TEST(Techniques, ParallaxOffsetGrowsAsOneOverEzDownToTheDocumentedFloor) {
     }
 }
 
+// The portable cost: every texture read and every loop pass, counted by the shared source.
+// flat reads nothing; parallax and offset limiting one height; the marching family one height per
+// step (a ray through an empty slab takes all n + 1 layers); cone one cone cell and one height per
+// step; maxmip one pyramid node per node visit and four texels per patch test.
+TEST(Techniques, FetchesAndIterationsCountEveryReadAndLoopPass) {
+    GeneratorSpec flat0;
+    flat0.name = "constant";
+    flat0.params = {{"value", 0.0}};
+    flat0.width = flat0.height = 16;
+    const HeightMap empty = generateHeightMap(flat0);  // h = 0: with r = 0 the ray reaches the bottom
+    const glm::vec3 E = glm::normalize(glm::vec3(0.3f, 0.2f, 0.9f));
+    const glm::vec2 To(0.4f, 0.6f);
+    auto run = [&](TechniqueKind kind, const HeightMap& map, int steps) {
+        TechniqueSettings s;
+        s.kind = kind;
+        s.heightScale = 0.05f;
+        s.referencePlane = 0.0f;
+        s.minSteps = s.maxSteps = s.coneSteps = s.distanceSteps = steps;
+        s.refineSteps = 3;
+        return runTechnique(s, map, Wrap::Repeat, To, E);
+    };
+    const TechniqueResult f = run(TechniqueKind::Flat, empty, 8);
+    EXPECT_EQ(f.fetches, 0);
+    EXPECT_EQ(f.iterations, 0);
+    for (TechniqueKind k : {TechniqueKind::Parallax, TechniqueKind::OffsetLimited}) {
+        const TechniqueResult r = run(k, empty, 8);
+        EXPECT_EQ(r.fetches, 1) << techniqueName(k);
+        EXPECT_EQ(r.iterations, 0) << techniqueName(k);
+    }
+    for (TechniqueKind k : {TechniqueKind::Steep, TechniqueKind::Pom, TechniqueKind::Relief, TechniqueKind::Secant}) {
+        const TechniqueResult r = run(k, empty, 8);
+        // Layers 0..8, the last on the slab bottom (where the relief is); relief and secant then
+        // refine the bracket [layer 7, layer 8] with their 3 steps.
+        const bool refines = k == TechniqueKind::Relief || k == TechniqueKind::Secant;
+        EXPECT_EQ(r.fetches, refines ? 12 : 9) << techniqueName(k);
+        EXPECT_EQ(r.iterations, refines ? 12 : 9) << techniqueName(k);
+        EXPECT_EQ(r.fetches, r.steps) << techniqueName(k);
+    }
+    GeneratorSpec noise;
+    noise.name = "noise";
+    noise.width = noise.height = 64;
+    const HeightMap rough = generateHeightMap(noise);
+    for (TechniqueKind k : {TechniqueKind::Steep, TechniqueKind::Pom, TechniqueKind::Relief, TechniqueKind::Secant,
+                            TechniqueKind::Distance}) {
+        const TechniqueResult r = run(k, rough, 16);
+        EXPECT_EQ(r.fetches, r.steps) << techniqueName(k);  // one read per step, none besides
+        EXPECT_GE(r.iterations, 1) << techniqueName(k);
+    }
+    const TechniqueResult cone = run(TechniqueKind::Cone, rough, 16);
+    EXPECT_GT(cone.fetches, cone.steps);  // a cone cell and a height per cone step
+    const TechniqueResult maxmip = run(TechniqueKind::Maxmip, rough, 16);
+    EXPECT_GT(maxmip.fetches, maxmip.steps);  // four texels per patch test
+    EXPECT_GE(maxmip.iterations, maxmip.steps - 1);
+}
+
 // On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).
 TEST(Techniques, ConstantMapGivesTheAnalyticHit) {
     GeneratorSpec spec;

@@ -48,9 +48,10 @@ TEST(StabilityGridGpu, EveryTechniqueHoldsItsBoundsOnTheGpu) {
             }
             const TechniqueResult cpu =
                 runTechnique(c.settings, *c.map, c.wrap, c.To, c.eye, techniqueResources(c.settings, *c.map, c.wrap));
-            if (cpu.steps != gpu[0].steps) {
+            if (cpu.steps != gpu[0].steps || cpu.fetches != gpu[0].fetches) {
                 ++flipped;
-                ADD_FAILURE() << "CPU " << cpu.steps << " steps, GPU " << gpu[0].steps << ": " << describe(c);
+                ADD_FAILURE() << "CPU " << cpu.steps << " steps " << cpu.fetches << " fetches, GPU " << gpu[0].steps
+                              << " steps " << gpu[0].fetches << " fetches: " << describe(c);
             }
             const double e = texelDistance(double(cpu.uv.x) - gpu[0].uv.x, double(cpu.uv.y) - gpu[0].uv.y,
                                            c.map->width(), c.map->height());

@@ -9,7 +9,8 @@
 // sides must take the same number of steps, except for cone and distance, whose early exits compare
 // a distance to the relief against a threshold, which a last-ulp difference can flip without
 // moving the answer (measured: cone 33 of 5877 and 12 of 4556 pixels, distance 1 of 5363, each
-// within the uv tolerance): kMaxStepMismatchFraction bounds those two.
+// within the uv tolerance): kMaxStepMismatchFraction bounds those two. The portable cost is
+// compared the same way: fetches and loop passes (the renderer's cost target) must match too.
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -43,8 +44,10 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     const HeightMap map = generateHeightMap(preset.heightMap.generator);
     Renderer& r = glRenderer();
     r.setScene(preset, map, deriveAlbedo(map));
+    r.setCountCost(true);
     r.render();
     const RenderTargets t = r.readback(true);
+    r.setCountCost(false);
 
     const TechniqueResources resources = techniqueResources(preset.technique, map, preset.wrap);
     std::vector<double> errors;
@@ -59,11 +62,13 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             const int gpuSteps = int(t.eyeSteps.at(x, y, 3));
+            const int gpuFetches = int(t.cost.at(x, y, 0)), gpuIterations = int(t.cost.at(x, y, 1));
             const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E, resources);
             const double e = texelDistance(double(cpu.uv.x) - gpuUv.x, double(cpu.uv.y) - gpuUv.y, map.width(),
                                            map.height());
             ASSERT_TRUE(std::isfinite(e)) << "pixel " << x << "," << y;
-            if (cpu.steps != gpuSteps) {
+            // The same steps, fetches and loop passes (the portable cost), or a counted flip.
+            if (cpu.steps != gpuSteps || cpu.fetches != gpuFetches || cpu.iterations != gpuIterations) {
                 ++flipped;
                 worstFlip = std::max(worstFlip, e);
             }
