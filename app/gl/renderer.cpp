@@ -115,9 +115,12 @@ Renderer::Reload Renderer::rebuildProgram() {
 const Program& Renderer::programFor(const ShaderVariant& variant) {
     if (auto it = mPrograms.find(variant.key()); it != mPrograms.end()) return it->second;
     ProgramBuild build = buildVariant(variant);
-    if (!build.program.valid())
-        throw ShaderBuildError(fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log()),
-                               std::move(build.messages));
+    if (!build.program.valid()) {
+        // The text first: the constructor's arguments may be evaluated in either order, and
+        // moving the messages first left "does not build:" with nothing after it.
+        std::string what = fmt::format("shader variant {:#x} does not build:\n{}", variant.key(), build.log());
+        throw ShaderBuildError(what, std::move(build.messages));
+    }
     return mPrograms.emplace(variant.key(), std::move(build.program)).first->second;
 }
 
