@@ -19,6 +19,7 @@
 #include "cli/common.h"
 #include "core/bench_stats.h"
 #include "core/probe.h"
+#include "core/technique_table.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
 
@@ -29,60 +30,60 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 // [SECTION] sweep definition ---------------------------------------------------------------------
-// One point of a technique's cost sweep: the parameters it sets (0 / -1: left at the preset's).
+// One point of a technique's cost sweep: its step settings (core/technique_table.h), in the
+// technique's order; the rest are left at the preset's.
 struct Setting {
     TechniqueKind kind;
-    int maxSteps = 0;
-    int refineSteps = -1;
-    int coneSteps = 0;
-    int distanceSteps = 0;
-    int maxmipSteps = 0;
+    SettingValues values;
 
-    // POM's view-dependent layer count runs from min_steps head-on to max_steps at grazing views.
-    int minSteps() const { return std::max(4, maxSteps / 4); }
     Json json() const {
         Json j = Json::object();
-        if (maxSteps > 0) j["max_steps"] = maxSteps;
-        if (kind == TechniqueKind::Pom && maxSteps > 0) j["min_steps"] = minSteps();
-        if (coneSteps > 0) j["cone_steps"] = coneSteps;
-        if (distanceSteps > 0) j["distance_steps"] = distanceSteps;
-        if (maxmipSteps > 0) j["maxmip_steps"] = maxmipSteps;
-        if (refineSteps >= 0) j["refine_steps"] = refineSteps;
+        for (const auto& [info, value] : values) j[info->key] = value;
         return j;
     }
-    std::string key() const {
-        const Json j = json();
-        std::string k;
-        for (auto it = j.begin(); it != j.end(); ++it) k += (k.empty() ? "" : ",") + it.key() + "=" + it.value().dump();
-        return k;
-    }
+    std::string key() const { return settingsKey(values); }
     std::string label() const { return fmt::format("{} {}", techniqueName(kind), key()); }
+    // The value it sets for `key`, or -1.
+    int value(std::string_view key) const {
+        for (const auto& [info, v] : values)
+            if (key == info->key) return v;
+        return -1;
+    }
     TechniqueSettings apply(TechniqueSettings s) const {
         s.kind = kind;
-        if (maxSteps > 0) s.maxSteps = maxSteps;
-        if (kind == TechniqueKind::Pom && maxSteps > 0) s.minSteps = minSteps();
-        if (refineSteps >= 0) s.refineSteps = refineSteps;
-        if (coneSteps > 0) s.coneSteps = coneSteps;
-        if (distanceSteps > 0) s.distanceSteps = distanceSteps;
-        if (maxmipSteps > 0) s.maxmipSteps = maxmipSteps;
+        for (const auto& [info, value] : values) info->set(s, value);
         return s;
     }
 };
 
+// Per technique, the product of its swept step settings (the first outermost), each point with the
+// derived ones (POM's min_steps) set from it; a technique with none is one point.
 std::vector<Setting> sweep(bool quick) {
-    using K = TechniqueKind;
-    auto pick = [quick](std::vector<int> full, std::vector<int> small) { return quick ? small : full; };
-    std::vector<Setting> s{{K::Flat}, {K::Parallax}, {K::OffsetLimited}};
-    for (int n : pick({4, 8, 16, 32, 64, 128, 256}, {8, 32})) s.push_back({K::Steep, n});
-    for (int n : pick({8, 16, 32, 64, 128, 256}, {8, 32})) s.push_back({K::Pom, n});
-    for (int n : pick({4, 8, 16, 32, 64}, {8}))
-        for (int r : pick({3, 6}, {4})) s.push_back({K::Relief, n, r});
-    for (int n : pick({4, 8, 16, 32, 64}, {8}))
-        for (int r : pick({2, 4}, {2})) s.push_back({K::Secant, n, r});
-    for (int n : pick({8, 16, 32, 64, 128}, {16})) s.push_back({K::Cone, 0, 6, n});
-    for (int n : pick({8, 16, 32, 64, 128}, {16})) s.push_back({K::Distance, 0, 6, 0, n});
-    for (int n : pick({64, 256, 1024}, {1024})) s.push_back({K::Maxmip, 0, -1, 0, 0, n});
-    return s;
+    std::vector<Setting> out;
+    for (const TechniqueInfo& t : techniques()) {
+        std::vector<const std::vector<int>*> axes;
+        std::vector<const SettingInfo*> swept;
+        for (const SettingUse& u : t.settings)
+            if (u.setting->role == SettingRole::Steps && !u.derive) {
+                axes.push_back(quick ? &u.quickSweep : &u.sweep);
+                swept.push_back(u.setting);
+            }
+        std::vector<size_t> at(axes.size(), 0);
+        for (;;) {
+            TechniqueSettings point;
+            point.kind = t.kind;
+            for (size_t a = 0; a < axes.size(); ++a) swept[a]->set(point, (*axes[a])[at[a]]);
+            Setting s{t.kind, {}};
+            for (const SettingUse& u : t.settings)
+                if (u.setting->role == SettingRole::Steps)
+                    s.values.emplace_back(u.setting, u.derive ? u.derive(point) : int(u.setting->get(point)));
+            out.push_back(std::move(s));
+            size_t a = axes.size();
+            while (a > 0 && ++at[a - 1] == axes[a - 1]->size()) at[--a] = 0;
+            if (a == 0) break;
+        }
+    }
+    return out;
 }
 
 std::vector<float> elevations(bool quick) {
@@ -243,7 +244,7 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands) {
         const bool pomKind = c.setting.kind == TechniqueKind::Pom;
         if (c.worstP99 <= kTarget && (!cheapest || c.meanRatio < cheapest->meanRatio)) cheapest = &c;
         if (pomKind && c.worstP99 <= kTarget && (!pom || c.meanRatio < pom->meanRatio)) pom = &c;
-        if (pomKind && c.setting.maxSteps == 32) pom32 = &c;
+        if (pomKind && c.setting.value("max_steps") == 32) pom32 = &c;
         if (c.setting.kind == TechniqueKind::Maxmip && c.worstP99 <= kTarget && (!maxmip || c.meanRatio < maxmip->meanRatio))
             maxmip = &c;
     }
@@ -404,13 +405,12 @@ int replotBench(const BenchOptions& o) {
     for (const Json& r : j["runs"]) {
         const auto kind = techniqueFromName(r["technique"].get<std::string>());
         if (!kind) throw UsageError(fmt::format("--replot {}: unknown technique {}", o.replot, r["technique"].dump()));
-        Setting s{*kind};
+        Setting s{*kind, {}};
         const Json& js = r["setting"];
-        s.maxSteps = js.value("max_steps", 0);
-        s.refineSteps = js.value("refine_steps", -1);
-        s.coneSteps = js.value("cone_steps", 0);
-        s.distanceSteps = js.value("distance_steps", 0);
-        s.maxmipSteps = js.value("maxmip_steps", 0);
+        for (auto it = js.begin(); it != js.end(); ++it) {
+            const SettingInfo* info = findSetting(it.key());
+            if (info && it.value().is_number_integer()) s.values.emplace_back(info, it.value().get<int>());
+        }
         Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}};
         run.errors.p50 = r["error_texels"]["p50"];
         run.errors.p99 = r["error_texels"]["p99"];

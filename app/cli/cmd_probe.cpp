@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/common.h"
-#include "core/limits.h"
 #include "core/probe.h"
+#include "core/technique_table.h"
 
 namespace plab::cli {
 
@@ -22,7 +22,8 @@ struct ProbeOptions {
     std::string eye;
     std::string technique;
     std::string size;
-    std::optional<int> maxSteps, minSteps, refineSteps, coneSteps, distanceSteps, maxmipSteps;
+    // --max-steps etc.: one per step setting of the technique table, by the setting's index there.
+    std::vector<std::optional<int>> steps = std::vector<std::optional<int>>(techniqueSettings().size());
 };
 
 std::vector<double> parseNumbers(const std::string& text, size_t count, const char* option) {
@@ -54,12 +55,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     if (!byPixel && (o.uv.empty() || o.eye.empty())) throw UsageError("probe: --uv and --eye go together");
     LoadedScene scene = loadScene(o.preset);
     if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
-    if (o.maxSteps) scene.preset.technique.maxSteps = *o.maxSteps;
-    if (o.minSteps) scene.preset.technique.minSteps = *o.minSteps;
-    if (o.refineSteps) scene.preset.technique.refineSteps = *o.refineSteps;
-    if (o.coneSteps) scene.preset.technique.coneSteps = *o.coneSteps;
-    if (o.distanceSteps) scene.preset.technique.distanceSteps = *o.distanceSteps;
-    if (o.maxmipSteps) scene.preset.technique.maxmipSteps = *o.maxmipSteps;
+    for (size_t i = 0; i < o.steps.size(); ++i)
+        if (o.steps[i]) techniqueSettings()[i].set(scene.preset.technique, *o.steps[i]);
 
     std::vector<TechniqueKind> kinds;
     if (!o.technique.empty()) {
@@ -137,18 +134,13 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--eye", opts->eye, "X,Y,Z: E in texture space (normalised inside)");
     sub->add_option("--technique", opts->technique, "Only this technique (default: all)");
     sub->add_option("--size", opts->size, "Render size for --pixel (default: the preset's)");
-    sub->add_option("--max-steps", opts->maxSteps, "Override the preset's max_steps")
-        ->check(CLI::Range(int(kMaxStepsRange.min), int(kMaxStepsRange.max)));
-    sub->add_option("--min-steps", opts->minSteps, "Override the preset's min_steps")
-        ->check(CLI::Range(int(kMinStepsRange.min), int(kMinStepsRange.max)));
-    sub->add_option("--refine-steps", opts->refineSteps, "Override the preset's refine_steps")
-        ->check(CLI::Range(int(kRefineStepsRange.min), int(kRefineStepsRange.max)));
-    sub->add_option("--cone-steps", opts->coneSteps, "Override the preset's cone_steps")
-        ->check(CLI::Range(int(kConeStepsRange.min), int(kConeStepsRange.max)));
-    sub->add_option("--distance-steps", opts->distanceSteps, "Override the preset's distance_steps")
-        ->check(CLI::Range(int(kDistanceStepsRange.min), int(kDistanceStepsRange.max)));
-    sub->add_option("--maxmip-steps", opts->maxmipSteps, "Override the preset's maxmip_steps")
-        ->check(CLI::Range(int(kMaxmipStepsRange.min), int(kMaxmipStepsRange.max)));
+    // The step counts of the technique table: --min-steps, --max-steps, ..., --maxmip-steps.
+    for (size_t i = 0; i < techniqueSettings().size(); ++i) {
+        const SettingInfo& s = techniqueSettings()[i];
+        if (s.role != SettingRole::Steps) continue;
+        sub->add_option(s.option(), opts->steps[i], fmt::format("Override the preset's {} ({})", s.key, s.doc))
+            ->check(CLI::Range(int(s.range.min), int(s.range.max)));
+    }
     sub->callback([opts, &global, &exitCode] { exitCode = runProbe(*opts, global); });
 }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/limits.h"
+#include "core/technique_table.h"
 #include "gl/shader_source.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
@@ -35,5 +36,27 @@ Image rgbOf(const Image& rgba) {
 }
 
 std::string buildOutputDir() { return PLAB_BINARY_DIR; }
+
+std::string techniqueHelp() {
+    std::string out = "Techniques (a preset's technique.name; plab probe --technique):\n";
+    for (const TechniqueInfo& t : techniques()) {
+        std::vector<std::string> reads;
+        for (const SettingUse& u : t.settings) reads.emplace_back(u.setting->key);
+        out += fmt::format("  {:<16}{}\n", t.name, t.summary);
+        if (!reads.empty()) out += fmt::format("  {:<16}reads {}\n", "", fmt::join(reads, ", "));
+    }
+    out += "Technique settings (a preset's technique keys; plab probe --max-steps N etc. override the step counts):\n";
+    for (const SettingInfo& s : techniqueSettings()) {
+        std::string value;
+        if (s.type == SettingType::Int3)
+            value = fmt::format("[u, v, height] integers in [{}, {}], default [{}, {}, {}]", s.range.min, s.range.max,
+                                s.defaultValue(0), s.defaultValue(1), s.defaultValue(2));
+        else
+            value = fmt::format("{} in [{}, {}], default {}", s.integer() ? "integer" : "number", s.range.min,
+                                s.range.max, float(s.defaultValue()));  // as the preset's float holds it
+        out += fmt::format("  {:<22}{}\n  {:<22}{}\n", s.key, value, "", s.doc);
+    }
+    return out;
+}
 
 }  // namespace plab::cli

@@ -47,6 +47,9 @@ Image rgbOf(const Image& rgba);
 // Where build outputs go by default (replay's actual/diff images): the build directory.
 std::string buildOutputDir();
 
+// `plab --help`'s footer: the techniques and their settings, from the technique table.
+std::string techniqueHelp();
+
 void registerRender(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode);

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     registerProbe(app, global, exitCode);
     registerBench(app, global, exitCode);
     registerVariants(app, global, exitCode);
+    app.footer(techniqueHelp());  // after the commands, which would otherwise inherit it
     try {
         // `plab [PRESET] [options]` is `plab edit [PRESET] [options]`.
         std::vector<std::string> args(argv + 1, argv + argc);

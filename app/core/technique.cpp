@@ -1,5 +1,6 @@
 // CPU twins of the techniques: shaders/techniques/*.glsl compiled as C++ over GLM inside a struct
-// that supplies heightAt() and sample recording. Also the technique names and settings clamps.
+// that supplies heightAt() and sample recording, and the structures each needs. Names, ranges,
+// caps and clamps come from the table (core/technique_table.cpp).
 #include "core/technique.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "core/limits.h"
+#include "core/technique_table.h"
 
 namespace plab {
 namespace {
@@ -57,8 +59,7 @@ struct Twin {
 #undef PLAB_INOUT
 #undef PLAB_RECORD
 
-constexpr std::array<const char*, kTechniqueCount> kNames = {
-    "flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant", "cone", "distance", "maxmip"};
+// The table's ids (its kinds) are the GLSL's.
 static_assert(PLAB_TECH_MAXMIP + 1 == kTechniqueCount, "technique ids out of step with common.glsl");
 static_assert(PLAB_TECH_FLAT == int(TechniqueKind::Flat) && PLAB_TECH_PARALLAX == int(TechniqueKind::Parallax) &&
                   PLAB_TECH_OFFSET_LIMITED == int(TechniqueKind::OffsetLimited) &&
@@ -72,42 +73,6 @@ static_assert(PLAB_MAX_STEPS_CAP == kMaxStepsCap && PLAB_MAX_REFINE_CAP == kMaxR
               "caps out of step with common.glsl");
 
 }  // namespace
-
-const char* techniqueName(TechniqueKind kind) {
-    const int k = int(kind);
-    return k >= 0 && k < kTechniqueCount ? kNames[size_t(k)] : "unknown";
-}
-
-std::optional<TechniqueKind> techniqueFromName(std::string_view name) {
-    for (int k = 0; k < kTechniqueCount; ++k)
-        if (name == kNames[size_t(k)]) return TechniqueKind(k);
-    return std::nullopt;
-}
-
-std::string_view techniqueNameList() {
-    static const std::string list = [] {
-        std::string s;
-        for (const char* n : kNames) s += (s.empty() ? "" : ", ") + std::string(n);
-        return s;
-    }();
-    return list;
-}
-
-TechniqueSettings TechniqueSettings::sanitized() const {
-    const TechniqueSettings d;
-    TechniqueSettings s = *this;
-    s.heightScale = float(kHeightScaleRange.clamp(heightScale, d.heightScale));
-    s.referencePlane = float(kReferencePlaneRange.clamp(referencePlane, d.referencePlane));
-    s.minSteps = int(kMinStepsRange.clamp(minSteps, d.minSteps));
-    s.maxSteps = int(kMaxStepsRange.clamp(maxSteps, d.maxSteps));
-    s.refineSteps = int(kRefineStepsRange.clamp(refineSteps, d.refineSteps));
-    s.coneSteps = int(kConeStepsRange.clamp(coneSteps, d.coneSteps));
-    s.distanceSteps = int(kDistanceStepsRange.clamp(distanceSteps, d.distanceSteps));
-    s.maxmipSteps = int(kMaxmipStepsRange.clamp(maxmipSteps, d.maxmipSteps));
-    for (int a = 0; a < 3; ++a)
-        s.distanceVolumeSize[a] = int(kDistanceVolumeSizeRange.clamp(distanceVolumeSize[a], d.distanceVolumeSize[a]));
-    return s;
-}
 
 float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv) {
     // GL 4.5 core spec 8.14.2: u' = u * W - 1/2, i0 = floor(u'), alpha = frac(u').
@@ -123,34 +88,15 @@ float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv) {
     return glm::mix(glm::mix(h00, h10, ax), glm::mix(h01, h11, ax), ay);
 }
 
-int stepCap(const TechniqueSettings& settings) {
-    const TechniqueSettings s = settings.sanitized();
-    switch (s.kind) {
-        case TechniqueKind::Flat: return 0;
-        case TechniqueKind::Parallax:
-        case TechniqueKind::OffsetLimited: return 1;
-        case TechniqueKind::Steep: return s.maxSteps + 1;
-        case TechniqueKind::Pom: return std::max(s.minSteps, s.maxSteps) + 1;
-        case TechniqueKind::Relief:
-        case TechniqueKind::Secant: return s.maxSteps + 1 + s.refineSteps;
-        case TechniqueKind::Cone: return s.coneSteps + s.refineSteps;
-        case TechniqueKind::Distance: return s.distanceSteps + s.refineSteps;
-        case TechniqueKind::Maxmip: return s.maxmipSteps;
-    }
-    return 0;
-}
-
-bool needsResources(TechniqueKind kind) {
-    return kind == TechniqueKind::Cone || kind == TechniqueKind::Distance || kind == TechniqueKind::Maxmip;
-}
-
 TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap) {
     const TechniqueSettings s = settings.sanitized();
     TechniqueResources r;
     if (map.empty()) return r;
-    if (s.kind == TechniqueKind::Maxmip) r.pyramid = cachedMaxPyramid(map, wrap);
-    if (s.kind == TechniqueKind::Cone) r.coneMap = cachedConeMap(map, wrap);
-    if (s.kind == TechniqueKind::Distance && s.heightScale > 0.0f)
+    const TechniqueInfo* info = findTechnique(s.kind);
+    const unsigned needs = info ? info->structures : kNoStructure;
+    if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap);
+    if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap);
+    if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
         r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceVolumeSize, s.heightScale);
     return r;
 }

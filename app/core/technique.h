@@ -1,6 +1,7 @@
 // The parallax techniques by name, their settings, and their CPU twins. The twins run the very
 // GLSL source in shaders/techniques/ (compiled as C++ over GLM, see technique.cpp), so the
-// algorithm exists once; tests/gl check GPU and CPU agree pixel for pixel.
+// algorithm exists once; tests/gl check GPU and CPU agree pixel for pixel. What each technique
+// reads, its ranges, labels and caps are one table: core/technique_table.h.
 #pragma once
 
 #include <memory>
@@ -24,11 +25,13 @@ enum class TechniqueKind : int {
 };
 inline constexpr int kTechniqueCount = 10;
 
+// From the table (core/technique_table.h).
 const char* techniqueName(TechniqueKind kind);
 std::optional<TechniqueKind> techniqueFromName(std::string_view name);
 // "flat, parallax, ..." for messages and help.
 std::string_view techniqueNameList();
 
+// The defaults here are the documented ones (docs/presets.md); the table reads them from here.
 struct TechniqueSettings {
     TechniqueKind kind = TechniqueKind::Pom;
     float heightScale = 0.05f;    // s, uv units; kHeightScaleRange
@@ -43,6 +46,7 @@ struct TechniqueSettings {
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.
     TechniqueSettings sanitized() const;
+    bool operator==(const TechniqueSettings&) const = default;
 };
 
 struct TechniqueResult {
@@ -60,7 +64,7 @@ struct TechniqueResources {
     std::shared_ptr<const DistanceVolume> distanceVolume;
 };
 
-// Whether the technique reads one of the structures.
+// Whether the technique reads one of the structures (the table's `structures`).
 bool needsResources(TechniqueKind kind);
 // What `settings` needs, from the in-memory caches (built on first use, keyed by the map's
 // content hash, so a second call or reopening a preset does not rebuild). Distance volumes are
@@ -85,7 +89,8 @@ float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw);
 // double-precision reference).
 float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv);
 
-// Upper bound on steps (height fetches) a technique may make with these settings.
+// Upper bound on steps (height fetches) a technique may make with these settings (the table's
+// `stepCap` of the sanitized settings; 0 for a kind outside the enum).
 int stepCap(const TechniqueSettings& settings);
 
 }  // namespace plab

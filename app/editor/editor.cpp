@@ -34,6 +34,7 @@
 #include "core/cross_section.h"
 #include "core/heat_map.h"
 #include "core/probe.h"
+#include "core/technique_table.h"
 #include "gl/shader_source.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
@@ -474,20 +475,10 @@ void Editor::updateHeatMap() {
                    math.heatLegend.pixels, math.heatLegend.undefined);
 }
 
+// The technique's step settings as `plab bench` names them (core/technique_table.h), "-" for none.
 std::string settingKey(const TechniqueSettings& t) {
-    switch (t.kind) {
-    case TechniqueKind::Flat:
-    case TechniqueKind::Parallax:
-    case TechniqueKind::OffsetLimited: return "-";
-    case TechniqueKind::Steep:
-    case TechniqueKind::Pom: return fmt::format("steps={}..{}", t.minSteps, t.maxSteps);
-    case TechniqueKind::Relief:
-    case TechniqueKind::Secant: return fmt::format("steps={}..{} refine={}", t.minSteps, t.maxSteps, t.refineSteps);
-    case TechniqueKind::Cone: return fmt::format("cone_steps={}", t.coneSteps);
-    case TechniqueKind::Distance: return fmt::format("distance_steps={}", t.distanceSteps);
-    case TechniqueKind::Maxmip: return fmt::format("maxmip_steps={}", t.maxmipSteps);
-    }
-    return "?";
+    const std::string key = settingsKey(stepSettings(t));
+    return key.empty() ? "-" : key;
 }
 
 // The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique at
@@ -573,13 +564,7 @@ void Editor::drawFrame(const std::string& capturePath) {
     }
     applyChanges(changes);
     const TechniqueSettings technique = mState.preset.technique.sanitized();
-    const auto same = [](const TechniqueSettings& a, const TechniqueSettings& b) {
-        return a.kind == b.kind && a.heightScale == b.heightScale && a.referencePlane == b.referencePlane &&
-               a.minSteps == b.minSteps && a.maxSteps == b.maxSteps && a.refineSteps == b.refineSteps &&
-               a.coneSteps == b.coneSteps && a.distanceSteps == b.distanceSteps && a.maxmipSteps == b.maxmipSteps &&
-               a.distanceVolumeSize == b.distanceVolumeSize;
-    };
-    if (changes.maps || changes.scene || !same(technique, mStatsTechnique)) {
+    if (changes.maps || changes.scene || technique != mStatsTechnique) {
         mPanels.math.frames.reset();  // a parameter changed: new stats
         mStatsTechnique = technique;
     }

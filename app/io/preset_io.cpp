@@ -28,6 +28,7 @@
 
 #include "core/effects.h"
 #include "core/limits.h"
+#include "core/technique_table.h"
 #include "io/atomic_file.h"
 
 namespace plab {
@@ -439,12 +440,12 @@ Preset Reader::read(const Json& root) {
     return p;
 }
 
+// The keys and ranges are the technique table's (core/technique_table.h), in its order.
 void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr,
-             {"name", kHeightScaleRange.key, kReferencePlaneRange.key, kMinStepsRange.key, kMaxStepsRange.key,
-              kRefineStepsRange.key, kConeStepsRange.key, kDistanceStepsRange.key, kDistanceVolumeSizeRange.key,
-              kMaxmipStepsRange.key});
+    std::vector<std::string> known{"name"};
+    for (const SettingInfo& s : techniqueSettings()) known.emplace_back(s.key);
+    onlyKeys(o, ptr, known);
     if (const Json* f = find(o, "name")) {
         const std::string name = string(*f, child(ptr, "name"));
         const auto kind = techniqueFromName(name);
@@ -453,31 +454,23 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
                  fmt::format("unknown technique {} (known: {})", shown(*f), techniqueNameList()));
         t.kind = *kind;
     }
-    // Each optional number in its documented range (core/limits.h), named by its key.
-    auto readFloat = [&](const auto& range, float& field) {
-        if (const Json* f = find(o, range.key)) field = rangedFloat(*f, child(ptr, range.key), range);
-    };
-    auto readInt = [&](const auto& range, int& field) {
-        if (const Json* f = find(o, range.key)) field = integer(*f, child(ptr, range.key), range);
-    };
-    readFloat(kHeightScaleRange, t.heightScale);
-    readFloat(kReferencePlaneRange, t.referencePlane);
-    readInt(kMinStepsRange, t.minSteps);
-    readInt(kMaxStepsRange, t.maxSteps);
-    readInt(kRefineStepsRange, t.refineSteps);
-    readInt(kConeStepsRange, t.coneSteps);
-    readInt(kDistanceStepsRange, t.distanceSteps);
-    readInt(kMaxmipStepsRange, t.maxmipSteps);
-    // [u, v, height] voxels, or one integer for all three.
-    if (const Json* f = find(o, kDistanceVolumeSizeRange.key)) {
-        const std::string vptr = child(ptr, kDistanceVolumeSizeRange.key);
-        if (f->is_number()) {
-            t.distanceVolumeSize = glm::ivec3(integer(*f, vptr, kDistanceVolumeSizeRange));
-        } else {
-            if (!f->is_array() || f->size() != 3)
-                fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
-            for (int a = 0; a < 3; ++a)
-                t.distanceVolumeSize[a] = integer((*f)[size_t(a)], child(vptr, size_t(a)), kDistanceVolumeSizeRange);
+    // Each optional number in its documented range, named by its key.
+    for (const SettingInfo& s : techniqueSettings()) {
+        const Json* f = find(o, s.key);
+        if (!f) continue;
+        const std::string vptr = child(ptr, s.key);
+        switch (s.type) {
+            case SettingType::Float: s.set(t, rangedFloat(*f, vptr, s.range)); break;
+            case SettingType::Int: s.set(t, integer(*f, vptr, s.range)); break;
+            case SettingType::Int3:  // [u, v, height], or one integer for all three
+                if (f->is_number()) {
+                    s.set(t, integer(*f, vptr, s.range));
+                } else {
+                    if (!f->is_array() || f->size() != 3)
+                        fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
+                    for (int a = 0; a < 3; ++a) s.set(t, integer((*f)[size_t(a)], child(vptr, size_t(a)), s.range), a);
+                }
+                break;
         }
     }
 }
@@ -706,24 +699,22 @@ Json toJsonTree(const Preset& p, const std::string& path) {
 
     Json& t = j["technique"];
     t["name"] = techniqueName(p.technique.kind);
-    t[kHeightScaleRange.key] = num(p.technique.heightScale);
-    t[kReferencePlaneRange.key] = num(p.technique.referencePlane);
-    t[kMinStepsRange.key] = p.technique.minSteps;
-    t[kMaxStepsRange.key] = p.technique.maxSteps;
-    t[kRefineStepsRange.key] = p.technique.refineSteps;
-    // The structure techniques' keys are written for the technique that reads them, or when they
-    // differ from the default (so that nothing a user set is lost, and older presets keep their text).
-    const TechniqueSettings defaults;
-    const TechniqueKind kind = p.technique.kind;
-    if (kind == TechniqueKind::Cone || p.technique.coneSteps != defaults.coneSteps)
-        t[kConeStepsRange.key] = p.technique.coneSteps;
-    if (kind == TechniqueKind::Distance || p.technique.distanceSteps != defaults.distanceSteps)
-        t[kDistanceStepsRange.key] = p.technique.distanceSteps;
-    if (kind == TechniqueKind::Distance || p.technique.distanceVolumeSize != defaults.distanceVolumeSize)
-        t[kDistanceVolumeSizeRange.key] = {p.technique.distanceVolumeSize.x, p.technique.distanceVolumeSize.y,
-                                           p.technique.distanceVolumeSize.z};
-    if (kind == TechniqueKind::Maxmip || p.technique.maxmipSteps != defaults.maxmipSteps)
-        t[kMaxmipStepsRange.key] = p.technique.maxmipSteps;
+    // In the table's order. A key that is not alwaysWritten (the structure techniques' own) is
+    // written for the technique that reads it, or when it differs from the default (so that nothing
+    // a user set is lost, and older presets keep their text).
+    const TechniqueInfo* technique = findTechnique(p.technique.kind);
+    for (const SettingInfo& s : techniqueSettings()) {
+        if (!s.alwaysWritten && !(technique && technique->reads(s)) && s.isDefault(p.technique)) continue;
+        switch (s.type) {
+            case SettingType::Float: t[s.key] = num(p.technique.*s.floatField); break;
+            case SettingType::Int: t[s.key] = p.technique.*s.intField; break;
+            case SettingType::Int3: {
+                const glm::ivec3 v = p.technique.*s.int3Field;
+                t[s.key] = {v.x, v.y, v.z};
+                break;
+            }
+        }
+    }
 
     Json& h = j["height_map"];
     if (p.heightMap.file) {

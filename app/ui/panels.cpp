@@ -1,5 +1,6 @@
 // Dear ImGui panels of the editor. Sliders are bounded by core/limits.h (the preset reader's and
-// the core's ranges) and clamp typed-in values too (ImGuiSliderFlags_AlwaysClamp).
+// the core's ranges) and clamp typed-in values too (ImGuiSliderFlags_AlwaysClamp); the technique's
+// come from the technique table (core/technique_table.h).
 // [SECTION] widgets   [SECTION] controls   [SECTION] dialogs   [SECTION] layout, viewport mouse
 #include "ui/panels.h"
 
@@ -18,6 +19,7 @@
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
+#include "core/technique_table.h"
 #include "ui/variants_panel.h"
 
 namespace plab::ui {
@@ -72,14 +74,37 @@ bool combo(const char* label, T& value, int count, NameOf nameOf) {
 }
 
 // [SECTION] controls -----------------------------------------------------------------------------
-bool techniqueControls(TechniqueSettings& t) {
-    bool changed = combo("Technique", t.kind, kTechniqueCount, techniqueName);
-    changed |= sliderFloat("Height scale", t.heightScale, kHeightScaleRange, true, "%.4f");
-    changed |= sliderFloat("Reference plane", t.referencePlane, kReferencePlaneRange);
-    changed |= sliderInt("Min steps", t.minSteps, kMinStepsRange, true);
-    changed |= sliderInt("Max steps", t.maxSteps, kMaxStepsRange, true);
-    changed |= sliderInt("Refine steps", t.refineSteps, kRefineStepsRange);
-    return changed;
+// One widget per setting of the technique table (core/technique_table.h) that the current technique
+// reads, and the relief's (s, r) always: lighting, the exact hit and the heat maps read them
+// whatever the technique. A structure's parameter (the distance volume's size) is taken when
+// typed in and entered, and rebuilds the structure (a scene change), not at every drag step.
+Changes techniqueControls(TechniqueSettings& t) {
+    Changes c;
+    c.view |= combo("Technique", t.kind, kTechniqueCount, techniqueName);
+    const TechniqueInfo* info = findTechnique(t.kind);
+    for (const SettingInfo& s : techniqueSettings()) {
+        if (s.role != SettingRole::Relief && !(info && info->reads(s))) continue;
+        switch (s.type) {
+            case SettingType::Float:
+                c.view |= sliderFloat(s.label, t.*s.floatField, s.range, s.logarithmic, s.format);
+                break;
+            case SettingType::Int: c.view |= sliderInt(s.label, t.*s.intField, s.range, s.logarithmic); break;
+            case SettingType::Int3: {
+                glm::ivec3& field = t.*s.int3Field;
+                int v[3] = {field.x, field.y, field.z};
+                if (ImGui::InputInt3(s.label, v, ImGuiInputTextFlags_EnterReturnsTrue)) {
+                    for (int a = 0; a < 3; ++a) v[a] = int(s.range.clamp(v[a], field[a]));
+                    if (glm::ivec3(v[0], v[1], v[2]) != field) {
+                        field = glm::ivec3(v[0], v[1], v[2]);
+                        c.scene = true;
+                    }
+                }
+                break;
+            }
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", s.key, s.doc);
+    }
+    return c;
 }
 
 // A path field and a button that sets `file` (absolute; relative paths are taken from the working
@@ -231,7 +256,7 @@ bool cameraControls(EditorState& state) {
 Changes drawControls(EditorState& state) {
     Changes c;
     Preset& p = state.preset;
-    if (ImGui::CollapsingHeader("Technique", ImGuiTreeNodeFlags_DefaultOpen)) c.view |= techniqueControls(p.technique);
+    if (ImGui::CollapsingHeader("Technique", ImGuiTreeNodeFlags_DefaultOpen)) c |= techniqueControls(p.technique);
     if (ImGui::CollapsingHeader("Height map", ImGuiTreeNodeFlags_DefaultOpen)) {
         c.maps |= heightMapControls(p.heightMap);
         c.maps |= albedoControls(p.albedo);

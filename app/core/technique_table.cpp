@@ -1,0 +1,210 @@
+// The technique table (core/technique_table.h) and what is derived from it alone: names, step
+// caps, the settings' clamps. The GLSL ids are checked against it in technique.cpp (static_assert)
+// and tests/core/technique_test.cpp.
+#include "core/technique_table.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace plab {
+namespace {
+
+using K = TechniqueKind;
+using S = TechniqueSettings;
+
+// [SECTION] settings, in preset order ------------------------------------------------------------
+enum SettingIndex { kHeightScale, kReferencePlane, kMinSteps, kMaxSteps, kRefineSteps, kConeSteps, kDistanceSteps,
+                    kDistanceVolumeSize, kMaxmipSteps, kSettingCount };
+
+const std::array<SettingInfo, kSettingCount>& settingTable() {
+    static const std::array<SettingInfo, kSettingCount> table = {{
+        {kHeightScaleRange.key, "Height scale", "s, in uv units (0.05 = a twentieth of a tile)", kHeightScaleRange,
+         SettingType::Float, SettingRole::Relief, true, true, "%.4f", &S::heightScale},
+        {kReferencePlaneRange.key, "Reference plane",
+         "r: the height lying on the polygon (1 carves the relief in, 0 raises it)", kReferencePlaneRange,
+         SettingType::Float, SettingRole::Relief, true, false, "%.3f", &S::referencePlane},
+        {kMinStepsRange.key, "Min steps", "fewest linear-search steps (pom: the layers seen head-on)", kMinStepsRange,
+         SettingType::Int, SettingRole::Steps, true, true, nullptr, nullptr, &S::minSteps},
+        {kMaxStepsRange.key, "Max steps", "most linear-search steps (pom: the layers at grazing angles)",
+         kMaxStepsRange, SettingType::Int, SettingRole::Steps, true, true, nullptr, nullptr, &S::maxSteps},
+        {kRefineStepsRange.key, "Refine steps",
+         "binary / secant refinement steps (cone: binary steps after the cone steps; distance: height fetches "
+         "of the final march)",
+         kRefineStepsRange, SettingType::Int, SettingRole::Steps, true, false, nullptr, nullptr, &S::refineSteps},
+        {kConeStepsRange.key, "Cone steps", "cone: relaxed cone steps", kConeStepsRange, SettingType::Int,
+         SettingRole::Steps, false, true, nullptr, nullptr, &S::coneSteps},
+        {kDistanceStepsRange.key, "Distance steps", "distance: sphere-tracing steps", kDistanceStepsRange,
+         SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::distanceSteps},
+        {kDistanceVolumeSizeRange.key, "Distance volume",
+         "distance: voxels (u, v, height) of the distance volume, built at load for the preset's height_scale",
+         kDistanceVolumeSizeRange, SettingType::Int3, SettingRole::Structure, false, false, nullptr, nullptr, nullptr,
+         &S::distanceVolumeSize},
+        {kMaxmipStepsRange.key, "Maxmip steps",
+         "maxmip: most pyramid nodes + patch tests per pixel (its cap); below it the answer is the exact hit",
+         kMaxmipStepsRange, SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::maxmipSteps},
+    }};
+    return table;
+}
+
+const SettingInfo* setting(SettingIndex i) { return &settingTable()[size_t(i)]; }
+
+// [SECTION] techniques, by id --------------------------------------------------------------------
+// POM's layer count runs from min_steps head-on to max_steps at grazing views; the bench sweeps
+// max_steps and keeps a quarter of it (at least 4) head-on.
+int pomBenchMinSteps(const S& s) { return std::max(4, s.maxSteps / 4); }
+
+const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
+    static const std::array<TechniqueInfo, kTechniqueCount> table = [] {
+        const SettingUse s{setting(kHeightScale), {}, {}};
+        const SettingUse r{setting(kReferencePlane), {}, {}};
+        const SettingUse refine6{setting(kRefineSteps), {6}, {6}};
+        return std::array<TechniqueInfo, kTechniqueCount>{{
+            {K::Flat, "flat", "no offset (uv = To)", {}, [](const S&) { return 0; }, kNoStructure},
+            {K::Parallax, "parallax", "one fetch: Tn = To + s (h(To) - r) E.xy / E.z (Kaneko et al. 2001)", {s, r},
+             [](const S&) { return 1; }, kNoStructure},
+            {K::OffsetLimited, "offset_limited", "parallax without the 1 / E.z (Welsh 2004)", {s, r},
+             [](const S&) { return 1; }, kNoStructure},
+            {K::Steep, "steep", "linear layers, the first sample below (McGuire & McGuire 2005)",
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}},
+             [](const S& t) { return t.maxSteps + 1; }, kNoStructure},
+            {K::Pom, "pom",
+             "view-dependent layer count, the last segment intersected linearly (Tatarchuk 2006)",
+             {s, r, {setting(kMaxSteps), {8, 16, 32, 64, 128, 256}, {8, 32}}, {setting(kMinSteps), {}, {}, pomBenchMinSteps}},
+             [](const S& t) { return std::max(t.minSteps, t.maxSteps) + 1; }, kNoStructure},
+            {K::Relief, "relief", "linear search, then binary search (Policarpo, Oliveira & Comba 2005)",
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}},
+             [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
+            {K::Secant, "secant", "linear search, then bracketing secant steps (Risser, Shah & Pattanaik 2007)",
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}},
+             [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
+            {K::Cone, "cone", "relaxed cone stepping over a cone map, then binary search (Policarpo & Oliveira 2007)",
+             {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},
+             [](const S& t) { return t.coneSteps + t.refineSteps; }, kNeedsConeMap},
+            {K::Distance, "distance", "sphere tracing a distance volume, then a short linear march (Donnelly 2005)",
+             {s, r, {setting(kDistanceSteps), {8, 16, 32, 64, 128}, {16}}, refine6,
+              {setting(kDistanceVolumeSize), {}, {}}},
+             [](const S& t) { return t.distanceSteps + t.refineSteps; }, kNeedsDistanceVolume},
+            {K::Maxmip, "maxmip",
+             "max-pyramid traversal with the exact patch test: B up to float rounding (Tevs, Ihrke & Seidel 2008)",
+             {s, r, {setting(kMaxmipSteps), {64, 256, 1024}, {1024}}}, [](const S& t) { return t.maxmipSteps; },
+             kNeedsMaxPyramid},
+        }};
+    }();
+    return table;
+}
+
+}  // namespace
+
+// [SECTION] settings -----------------------------------------------------------------------------
+double SettingInfo::get(const TechniqueSettings& s, int component) const {
+    switch (type) {
+        case SettingType::Float: return double(s.*floatField);
+        case SettingType::Int: return double(s.*intField);
+        case SettingType::Int3: return double((s.*int3Field)[std::clamp(component, 0, 2)]);
+    }
+    return 0.0;
+}
+
+void SettingInfo::set(TechniqueSettings& s, double value, int component) const {
+    switch (type) {
+        case SettingType::Float: s.*floatField = float(value); return;
+        case SettingType::Int: s.*intField = int(std::lround(value)); return;
+        case SettingType::Int3:
+            if (component < 0) s.*int3Field = glm::ivec3(int(std::lround(value)));
+            else (s.*int3Field)[std::min(component, 2)] = int(std::lround(value));
+            return;
+    }
+}
+
+bool SettingInfo::isDefault(const TechniqueSettings& s) const {
+    for (int c = 0; c < components(); ++c)
+        if (get(s, c) != defaultValue(c)) return false;
+    return true;
+}
+
+std::string SettingInfo::option() const {
+    std::string o = std::string("--") + key;
+    std::replace(o.begin(), o.end(), '_', '-');
+    return o;
+}
+
+const SettingUse* TechniqueInfo::use(const SettingInfo& s) const {
+    for (const SettingUse& u : settings)
+        if (u.setting == &s) return &u;
+    return nullptr;
+}
+
+std::span<const SettingInfo> techniqueSettings() { return settingTable(); }
+
+const SettingInfo* findSetting(std::string_view key) {
+    for (const SettingInfo& s : settingTable())
+        if (key == s.key) return &s;
+    return nullptr;
+}
+
+std::span<const TechniqueInfo> techniques() { return techniqueTable(); }
+
+const TechniqueInfo* findTechnique(TechniqueKind kind) {
+    const int k = int(kind);
+    return k >= 0 && k < kTechniqueCount ? &techniqueTable()[size_t(k)] : nullptr;
+}
+
+SettingValues stepSettings(const TechniqueSettings& s) {
+    SettingValues values;
+    if (const TechniqueInfo* info = findTechnique(s.kind))
+        for (const SettingUse& u : info->settings)
+            if (u.setting->role == SettingRole::Steps) values.emplace_back(u.setting, int(u.setting->get(s)));
+    return values;
+}
+
+std::string settingsKey(const SettingValues& values) {
+    std::string key;
+    for (const auto& [info, value] : values) {
+        if (!key.empty()) key += ',';
+        key.append(info->key).append("=").append(std::to_string(value));
+    }
+    return key;
+}
+
+// [SECTION] what technique.h declares, from the table --------------------------------------------
+const char* techniqueName(TechniqueKind kind) {
+    const TechniqueInfo* info = findTechnique(kind);
+    return info ? info->name : "unknown";
+}
+
+std::optional<TechniqueKind> techniqueFromName(std::string_view name) {
+    for (const TechniqueInfo& t : techniqueTable())
+        if (name == t.name) return t.kind;
+    return std::nullopt;
+}
+
+std::string_view techniqueNameList() {
+    static const std::string list = [] {
+        std::string s;
+        for (const TechniqueInfo& t : techniqueTable()) s += (s.empty() ? "" : ", ") + std::string(t.name);
+        return s;
+    }();
+    return list;
+}
+
+TechniqueSettings TechniqueSettings::sanitized() const {
+    TechniqueSettings s = *this;
+    for (const SettingInfo& info : settingTable())
+        for (int c = 0; c < info.components(); ++c)
+            info.set(s, info.range.clamp(info.get(*this, c), info.defaultValue(c)), info.type == SettingType::Int3 ? c : -1);
+    return s;
+}
+
+int stepCap(const TechniqueSettings& settings) {
+    const TechniqueInfo* info = findTechnique(settings.kind);
+    return info ? info->stepCap(settings.sanitized()) : 0;
+}
+
+bool needsResources(TechniqueKind kind) {
+    const TechniqueInfo* info = findTechnique(kind);
+    return info && info->structures != kNoStructure;
+}
+
+}  // namespace plab

@@ -1,0 +1,105 @@
+// The one table of the techniques and of the settings they read (docs/design.md "Techniques"):
+// per technique its id, name, settings, step cap and structures; per setting its JSON key, range,
+// default, UI label and the bench's sweep. The preset reader and writer, `plab probe`'s options,
+// the bench's sweep and labels, the editor's sliders and `plab --help` are generated from it.
+// Data only: no GL, no JSON, no UI (tests/core/technique_table_test.cpp checks it).
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "core/limits.h"
+#include "core/technique.h"
+
+namespace plab {
+
+enum class SettingType {
+    Float,
+    Int,
+    Int3,  // [u, v, height] integers; a preset may give one integer for all three
+};
+
+// What a setting is for, which decides who offers it.
+enum class SettingRole {
+    Relief,     // the relief itself (s, r): the exact hit, lighting and heat maps read it too
+    Steps,      // a step count, the technique's cost: swept by the bench, `plab probe --max-steps` etc.
+    Structure,  // a parameter of a structure built at load: changing it rebuilds the structure
+};
+
+struct SettingInfo {
+    const char* key;    // JSON key; "--" + key with '-' for '_' is its command-line option
+    const char* label;  // UI
+    const char* doc;    // one line: help text, schema description
+    ParamRange range;   // core/limits.h (every component of an Int3)
+    SettingType type;
+    SettingRole role;
+    // The preset writer writes it for every technique; otherwise only for a technique that reads
+    // it, or when it differs from the default (so nothing a user set is lost).
+    bool alwaysWritten;
+    bool logarithmic;     // UI slider scale
+    const char* format;   // UI number format (Float)
+    float TechniqueSettings::*floatField = nullptr;  // the member holding it, by type
+    int TechniqueSettings::*intField = nullptr;
+    glm::ivec3 TechniqueSettings::*int3Field = nullptr;
+
+    int components() const { return type == SettingType::Int3 ? 3 : 1; }
+    bool integer() const { return type != SettingType::Float; }
+    double get(const TechniqueSettings& s, int component = 0) const;
+    // Sets one component (Int3: component < 0 sets all three); integers are rounded.
+    void set(TechniqueSettings& s, double value, int component = -1) const;
+    // TechniqueSettings{}'s value: the default lives in the struct, the table reads it from there.
+    double defaultValue(int component = 0) const { return get(TechniqueSettings{}, component); }
+    bool isDefault(const TechniqueSettings& s) const;
+    std::string option() const;  // "--max-steps"
+};
+
+// How a technique uses one of its settings, in the bench.
+struct SettingUse {
+    const SettingInfo* setting;
+    std::vector<int> sweep;       // `plab bench`: the values swept (the technique's settings in
+    std::vector<int> quickSweep;  // product, the first outermost); `--quick`: the small sweep
+    // Set from the swept values instead of swept (POM's min_steps: max(4, max_steps / 4)).
+    int (*derive)(const TechniqueSettings& swept) = nullptr;
+};
+
+// The structures a technique reads (core/max_pyramid.h, cone_map.h, distance_volume.h).
+enum StructureFlags : unsigned {
+    kNoStructure = 0u,
+    kNeedsMaxPyramid = 1u << 0,
+    kNeedsConeMap = 1u << 1,
+    kNeedsDistanceVolume = 1u << 2,
+};
+
+struct TechniqueInfo {
+    TechniqueKind kind;   // its id: PLAB_TECH_* in shaders/techniques/common.glsl
+    const char* name;     // preset "name", --technique
+    const char* summary;  // one line, for help
+    std::vector<SettingUse> settings;  // what it reads, in the order its labels list them
+    int (*stepCap)(const TechniqueSettings& sanitized);  // most steps (fetches) it may make
+    unsigned structures;  // StructureFlags
+
+    const SettingUse* use(const SettingInfo& s) const;
+    bool reads(const SettingInfo& s) const { return use(s) != nullptr; }
+};
+
+// Every setting, in preset order (the reader's known keys, the writer's order).
+std::span<const SettingInfo> techniqueSettings();
+const SettingInfo* findSetting(std::string_view key);
+// All ten techniques, index = id.
+std::span<const TechniqueInfo> techniques();
+// Null for a kind outside the enum.
+const TechniqueInfo* findTechnique(TechniqueKind kind);
+
+// A technique's step settings and their values, in the technique's order: what the bench sets,
+// and what the editor's accuracy rows and the bench's tables name a setting by.
+using SettingValues = std::vector<std::pair<const SettingInfo*, int>>;
+SettingValues stepSettings(const TechniqueSettings& s);
+// "max_steps=128,min_steps=32"; "" for none.
+std::string settingsKey(const SettingValues& values);
+
+}  // namespace plab
