@@ -4,16 +4,17 @@
 // Variant defines (app/core/variant.h variantDefines): PLAB_TECHNIQUE, PLAB_EFFECT_* (0/1),
 // PLAB_DEBUG_VIEW (0-3), PLAB_DEPTH_LAYOUT. Only kept effects' code survives the preprocessor.
 // Texture units: 0 height, 1 albedo, 2 height gradient, 3 max pyramid, 4 cone map, 5 distance volume.
+// Uniform block binding 0: the technique parameters (common/params_block.glsl); the rest are plain uniforms.
 #include "common/glsl_prelude.glsl"
 #include "common/heightfield.glsl"
 #include "common/texture_space.glsl"
 
+#include "common/params_block.glsl"
 #include "common/structures.glsl"
 #include "techniques/dispatch.glsl"
 
 layout(binding = 1) uniform sampler2D uAlbedo;
 
-uniform TechniqueParams uParams;
 uniform vec3 uEyePosition;     // world
 uniform vec3 uViewToEye;       // world, unit: used when uOrthographic
 uniform bool uOrthographic;

@@ -1,9 +1,10 @@
 # plab_core: the pure core. GLM + the standard library only: no GL, no files, no JSON.
-# It compiles the shared technique source in shaders/techniques/ as C++ (the CPU twins).
+# It compiles the shared technique source in shaders/techniques/ as C++ (the CPU twins); the
+# shaders folder is public because core/technique_params.h compiles techniques/params.glsl, the
+# parameter struct GLSL and C++ share.
 file(GLOB PLAB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(plab_core STATIC ${PLAB_CORE_SOURCES})
-target_include_directories(plab_core PUBLIC ${PROJECT_SOURCE_DIR}/app
-                                     PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
+target_include_directories(plab_core PUBLIC ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(plab_core PUBLIC glm::glm)
 target_compile_options(plab_core PRIVATE ${PLAB_WARNINGS})
 target_compile_definitions(plab_core PUBLIC GLM_FORCE_CTOR_INIT)

@@ -1,6 +1,8 @@
 // CPU twins of the techniques: shaders/techniques/*.glsl compiled as C++ over GLM inside a struct
-// that supplies heightAt() and sample recording, and the structures each needs. Names, ranges,
-// caps and clamps come from the table (core/technique_table.cpp).
+// that supplies heightAt() and sample recording; the one function that fills their parameter
+// block; the structures each needs. The GLSL's #defines live in this translation unit only (no
+// header includes the shared source but technique_params.h, whose params.glsl defines nothing).
+// Names, ranges, caps and clamps come from the table (core/technique_table.cpp).
 #include "core/technique.h"
 
 #include <algorithm>
@@ -52,6 +54,9 @@ struct Twin {
         if (samples) samples->push_back(vec3(uv.x, uv.y, z));
     }
 
+    // The includer supplies the parameter struct (GLSL: common/params_block.glsl); here it is the
+    // header's, compiled from the same techniques/params.glsl.
+    using TechniqueParams = plab::TechniqueParams;
 #include "techniques/dispatch.glsl"
 };
 
@@ -101,6 +106,28 @@ TechniqueResources techniqueResources(const TechniqueSettings& settings, const H
     return r;
 }
 
+TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                                const TechniqueResources& resources) {
+    const TechniqueSettings s = settings.sanitized();
+    const DistanceVolume* volume = resources.distanceVolume.get();
+    TechniqueParams p{};
+    p.heightScale = s.heightScale;
+    p.referencePlane = s.referencePlane;
+    p.minSteps = s.minSteps;
+    p.maxSteps = s.maxSteps;
+    p.refineSteps = s.refineSteps;
+    p.coneSteps = s.coneSteps;
+    p.distanceSteps = s.distanceSteps;
+    p.maxmipSteps = s.maxmipSteps;
+    p.mapWidth = map.width();
+    p.mapHeight = map.height();
+    p.wrapRepeat = wrap == Wrap::Repeat ? 1 : 0;
+    p.pyramidLevels = resources.pyramid ? resources.pyramid->levelCount() : 0;
+    p.distanceVoxel = volume ? volume->voxel() : glm::vec3(0.0f);
+    p.distanceScale = volume ? volume->heightScale() : 0.0f;
+    return p;
+}
+
 float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw) {
     // GL 4.5 core spec 8.14.2 in three dimensions; w always clamps to the edge.
     const glm::ivec3 n = volume.size();
@@ -138,21 +165,7 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
     const TechniqueSettings s = settings.sanitized();
     TechniqueResult result;
     Twin twin{&map, wrap, recordSamples ? &result.samples : nullptr, &resources};
-    const DistanceVolume* volume = resources.distanceVolume.get();
-    const Twin::TechniqueParams p{s.heightScale,
-                                  s.referencePlane,
-                                  s.minSteps,
-                                  s.maxSteps,
-                                  s.refineSteps,
-                                  s.coneSteps,
-                                  s.distanceSteps,
-                                  s.maxmipSteps,
-                                  map.width(),
-                                  map.height(),
-                                  wrap == Wrap::Repeat ? 1 : 0,
-                                  resources.pyramid ? resources.pyramid->levelCount() : 0,
-                                  volume ? volume->heightScale() : 0.0f,
-                                  volume ? volume->voxel() : vec3(0.0f)};
+    const TechniqueParams p = techniqueParams(s, map, wrap, resources);
     result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps, result.capReached);
     return result;
 }

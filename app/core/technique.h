@@ -16,6 +16,7 @@
 #include "core/distance_volume.h"
 #include "core/heightmap.h"
 #include "core/max_pyramid.h"
+#include "core/technique_params.h"
 
 namespace plab {
 
@@ -70,6 +71,12 @@ bool needsResources(TechniqueKind kind);
 // content hash, so a second call or reopening a preset does not rebuild). Distance volumes are
 // built for settings.heightScale.
 TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap);
+
+// The parameter block every technique reads (shaders/techniques/params.glsl), for `settings.sanitized()`
+// on this map and wrap with these structures (a null one leaves its fields 0): what the twin runs
+// with and what the renderer uploads to the GPU, so the two cannot be filled differently.
+TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                                const TechniqueResources& resources);
 
 // The CPU twin: runs `settings.sanitized()` at fragment To with texture-space eye vector E
 // (unit, toward the eye), bilinear height fetches mirroring GL's (float, LOD 0, wrap as given).

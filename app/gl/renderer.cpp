@@ -78,6 +78,7 @@ Renderer::~Renderer() {
     deleteTexture(mEyeStepsTex);
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
+    if (mParamsUbo) glDeleteBuffers(1, &mParamsUbo);
 }
 
 std::string Renderer::rendererName() const {
@@ -148,6 +149,10 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     mGradientTex = makeTexture(heightGradient(heightMap, preset.wrap), GL_RG32F, preset.wrap, false);
     mHeightMap = heightMap;
     mWrap = preset.wrap;
+    if (!mParamsUbo) {
+        glCreateBuffers(1, &mParamsUbo);
+        glNamedBufferStorage(mParamsUbo, sizeof(TechniqueParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
 
     const Mesh mesh = makeMesh(preset.mesh);
     glCreateVertexArrays(1, &mVao);
@@ -259,27 +264,17 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
 }
 
 // [SECTION] frame --------------------------------------------------------------------------------
-// The technique's uniforms (uParams) and textures (height map, structures), shared by the mesh
-// program and the case-evaluation program.
-void Renderer::applyTechnique(const Program& program) const {
-    const TechniqueSettings t = mPreset.technique.sanitized();
-    glUniform1f(program.uniform("uParams.heightScale"), t.heightScale);
-    glUniform1f(program.uniform("uParams.referencePlane"), t.referencePlane);
-    glUniform1i(program.uniform("uParams.minSteps"), t.minSteps);
-    glUniform1i(program.uniform("uParams.maxSteps"), t.maxSteps);
-    glUniform1i(program.uniform("uParams.refineSteps"), t.refineSteps);
-    glUniform1i(program.uniform("uParams.coneSteps"), t.coneSteps);
-    glUniform1i(program.uniform("uParams.distanceSteps"), t.distanceSteps);
-    glUniform1i(program.uniform("uParams.maxmipSteps"), t.maxmipSteps);
-    glUniform1i(program.uniform("uParams.mapWidth"), mHeightMap.width());
-    glUniform1i(program.uniform("uParams.mapHeight"), mHeightMap.height());
-    glUniform1i(program.uniform("uParams.wrapRepeat"), mWrap == Wrap::Repeat ? 1 : 0);
-    glUniform1i(program.uniform("uParams.pyramidLevels"),
-                mResources.pyramid && mPyramidTex ? mResources.pyramid->levelCount() : 0);
-    const DistanceVolume* volume = mDistanceTex ? mResources.distanceVolume.get() : nullptr;
-    glUniform1f(program.uniform("uParams.distanceScale"), volume ? volume->heightScale() : 0.0f);
-    const glm::vec3 voxel = volume ? volume->voxel() : glm::vec3(0.0f);
-    glUniform3fv(program.uniform("uParams.distanceVoxel"), 1, glm::value_ptr(voxel));
+// The technique's parameter block and textures (height map, structures), shared by the mesh
+// program and the case-evaluation program: the block is core's techniqueParams, the very struct the
+// CPU twin runs with, uploaded as it is into the uniform buffer at kTechniqueParamsBinding.
+void Renderer::applyTechnique() const {
+    TechniqueResources uploaded;  // only what is on the GPU: a structure not uploaded reads as none
+    if (mPyramidTex) uploaded.pyramid = mResources.pyramid;
+    if (mConeTex) uploaded.coneMap = mResources.coneMap;
+    if (mDistanceTex) uploaded.distanceVolume = mResources.distanceVolume;
+    const TechniqueParams params = techniqueParams(mPreset.technique, mHeightMap, mWrap, uploaded);
+    glNamedBufferSubData(mParamsUbo, 0, sizeof params, &params);
+    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kTechniqueParamsBinding), mParamsUbo);
     glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(3, mPyramidTex);
     glBindTextureUnit(4, mConeTex);
@@ -309,7 +304,7 @@ void Renderer::render(bool finish) {
     glUseProgram(p);
     const CameraFrame cam = cameraFrame(mPreset.camera, float(size.x) / float(size.y));
     glUniformMatrix4fv(mProgram->uniform("uViewProjection"), 1, GL_FALSE, glm::value_ptr(cam.viewProjection));
-    applyTechnique(*mProgram);
+    applyTechnique();
     glUniform3fv(mProgram->uniform("uEyePosition"), 1, glm::value_ptr(cam.eye));
     const glm::vec3 toEye = -cam.forward;
     glUniform3fv(mProgram->uniform("uViewToEye"), 1, glm::value_ptr(toEye));

@@ -87,7 +87,7 @@ private:
     void ensureFramebuffer(glm::ivec2 size);
     void releaseScene();
     void uploadResources(const TechniqueSettings& technique);
-    void applyTechnique(const Program& program) const;
+    void applyTechnique() const;
 
     std::string mShaderDir;
     Preset mPreset;
@@ -105,6 +105,7 @@ private:
     TechniqueResources mResources;
     GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
+    GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;
     GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mDepthTex = 0;
     glm::ivec2 mFbSize{0, 0};

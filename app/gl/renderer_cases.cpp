@@ -56,7 +56,7 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
     glUseProgram(program.id());
-    applyTechnique(program);
+    applyTechnique();
     glBindTextureUnit(6, caseTex);
     glBindVertexArray(vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);

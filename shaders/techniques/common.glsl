@@ -1,9 +1,11 @@
 // Shared by GLSL and the C++ twins (app/core/technique.cpp includes this very file): the technique
-// ids, the parameter block, the hard caps and the guards every technique starts with.
+// ids, the hard caps and the guards every technique starts with.
 // Written in the common subset of GLSL 4.50 and C++/GLM: float literals carry `f`, no swizzles,
 // out-parameters through PLAB_OUT(T), sample recording through PLAB_RECORD(uv, z) (a no-op in
-// GLSL), heights through `float heightAt(vec2 uv)`, which the includer defines. The structure-based
-// techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
+// GLSL), heights through `float heightAt(vec2 uv)`, which the includer defines, as it defines the
+// parameter struct TechniqueParams (techniques/params.glsl: GLSL includes it through
+// common/params_block.glsl, its std140 uniform block; C++ through app/core/technique_params.h).
+// The structure-based techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
 // structures in technique.cpp's Twin): `float texelAt(ivec2 texel)` (a height texel, indices in
 // range), `float maxAt(int level, ivec2 node)` (max pyramid, core/max_pyramid.h),
 // `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
@@ -31,24 +33,6 @@
 // Below this E.z (or for a non-finite or zero E) a marching technique returns To with 0 steps:
 // the view is back-facing or so grazing that the ray never meets the slab within the map's range.
 #define PLAB_MIN_EZ 1e-7f
-
-struct TechniqueParams {
-    float heightScale;     // s >= 0, uv units
-    float referencePlane;  // r in [0, 1]: the height that lies on the polygon
-    int minSteps;          // POM: layer count seen head-on
-    int maxSteps;          // steep/relief/secant: linear steps; POM: layers at grazing angles
-    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: final march
-    int coneSteps;         // cone: relaxed cone steps
-    int distanceSteps;     // distance: sphere-tracing steps
-    int maxmipSteps;       // maxmip: node visits + patch tests
-    // Set by the includer from the structures it holds (0 where the technique needs none):
-    int mapWidth;          // height map texels W, H
-    int mapHeight;
-    int wrapRepeat;        // 1: repeat, 0: clamp to edge
-    int pyramidLevels;     // max pyramid level count (maxmip)
-    float distanceScale;   // the height scale the distance volume was built for (distance)
-    vec3 distanceVoxel;    // voxel size (u, v, height level) of the distance volume
-};
 
 // True when E can be marched: finite, E.z >= PLAB_MIN_EZ (E is expected to be unit length).
 bool plabEyeUsable(vec3 E) {

@@ -3,10 +3,10 @@
 // the same uniforms, textures and shared source as parallax.frag, writing (uv, steps).
 #include "common/glsl_prelude.glsl"
 #include "common/heightfield.glsl"
+#include "common/params_block.glsl"
 #include "common/structures.glsl"
 #include "techniques/dispatch.glsl"
 
-uniform TechniqueParams uParams;
 layout(binding = 6) uniform sampler2D uCases;  // (To.x, To.y) in .xy of row 0, E in row 1
 
 layout(location = 0) out vec4 oResult;

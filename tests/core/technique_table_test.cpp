@@ -1,7 +1,8 @@
 // The technique table (core/technique_table.h) against what it describes: its ids are the enum's
 // (and so the GLSL's, technique_test.cpp), every TechniqueSettings field is one of its settings,
 // each technique reads exactly the settings it lists (changing any other leaves every answer as it
-// was; changing a listed one changes some), and the bench's sweep covers every step setting.
+// was; changing a listed one changes some), the bench's sweep covers every step setting, and the
+// shared GLSL's #defines do not reach the headers.
 #include <cmath>
 #include <set>
 #include <string>
@@ -12,6 +13,13 @@
 #include "core/generators.h"
 #include "core/technique.h"
 #include "core/technique_table.h"
+
+// The shared GLSL's own macros stay in the twin's translation unit (app/core/technique.cpp): the
+// headers above, technique_params.h among them, bring none of them here.
+#if defined(PLAB_TECH_FLAT) || defined(PLAB_MAX_STEPS_CAP) || defined(PLAB_MIN_EZ) || defined(PLAB_OUT) || \
+    defined(PLAB_RECORD)
+#error "a #define of the shared GLSL leaks out of the twin's translation unit"
+#endif
 
 namespace plab {
 namespace {
