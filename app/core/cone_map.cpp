@@ -285,7 +285,7 @@ struct Builder {
     float ratio(int ax, int ay, Leaf& hint, std::vector<Node>& stack) const {
         const Apex a = apex(ax, ay);
         constexpr double grow = 1.0 + kConeSearchSlack;
-        double best = kConeRatioMax * grow;  // so that the cap itself comes back as kConeRatioMax
+        double best = double(kConeRatioMax) * grow;  // so that the cap itself comes back as kConeRatioMax
         if (hint.nx >= 0) best = std::min(best, leafBound(a, hint.nx, hint.ny, hint.tx, hint.ty));
         stack.clear();
         // Pushes the nodes [first, stack.end()) were given in order, costliest first, so that the

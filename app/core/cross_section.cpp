@@ -28,7 +28,7 @@ CrossSection buildCrossSection(const ProbeResult& probe, const TechniqueSettings
     out.travelOrigin = glm::dvec2(probe.To);
     out.heightScale = s.heightScale;
     out.referencePlane = s.referencePlane;
-    out.zTop = s.heightScale * (1.0 - s.referencePlane);
+    out.zTop = double(s.heightScale) * (1.0 - double(s.referencePlane));
     out.zBottom = -s.heightScale * s.referencePlane;
     if (!(E.z > 0.0) || !std::isfinite(E.x) || !std::isfinite(E.y) || map.empty()) return out;
     out.valid = true;

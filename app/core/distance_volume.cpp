@@ -110,7 +110,7 @@ glm::vec3 DistanceVolume::voxel() const { return voxelOf(mSize); }
 float DistanceVolume::halfDiagonal() const {
     const glm::vec3 v = voxel();
     const double z = double(v.z) * double(mHeightScale);
-    return float(0.5 * std::sqrt(double(v.x) * v.x + double(v.y) * v.y + z * z));
+    return float(0.5 * std::sqrt(double(v.x) * double(v.x) + double(v.y) * double(v.y) + z * z));
 }
 
 double DistanceVolume::bruteForceBound(const HeightMap& map, Wrap wrap, glm::ivec3 size, float heightScale, int i,

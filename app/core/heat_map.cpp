@@ -98,7 +98,7 @@ HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const
             if (!surface[i]) continue;  // transparent
             glm::vec3 c(0.5f);
             if (std::isfinite(values[i])) {
-                c = heatColour((values[i] - out.legendMin) / (out.legendMax - out.legendMin));
+                c = heatColour((double(values[i]) - out.legendMin) / (out.legendMax - out.legendMin));
                 ++out.pixels;
             } else {
                 ++out.undefined;

@@ -2,9 +2,13 @@
 // (and so the GLSL's, technique_test.cpp), every TechniqueSettings field is one of its settings,
 // each technique reads exactly the settings it lists (changing any other leaves every answer as it
 // was; changing a listed one changes some), the bench's sweep covers every step setting, and the
-// shared GLSL's #defines do not reach the headers.
+// shared GLSL keeps to float literals (what -Werror=double-promotion cannot see).
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -180,6 +184,52 @@ TEST(TechniqueTable, EachTechniqueReadsExactlyTheSettingsItLists) {
             if (info.reads(s)) EXPECT_GT(differing, 0) << info.name << " lists " << s.key << " but ignores it";
             else EXPECT_EQ(differing, 0) << info.name << " reads " << s.key << ", which it does not list";
         }
+}
+
+// Float literals in the shared GLSL carry `f` (common.glsl's rule): compiled as C++ an unsuffixed
+// one is a double. -Werror=double-promotion (app/core/CMakeLists.txt) catches it in arithmetic
+// with a float; this catches the rest (`return 0.5;`, an argument, an initialiser).
+TEST(TechniqueTable, SharedGlslFloatLiteralsCarryF) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(fs::path(PLAB_SOURCE_DIR) / "shaders/techniques"))
+        if (e.path().extension() == ".glsl") files.push_back(e.path());
+    files.push_back(fs::path(PLAB_SOURCE_DIR) / "shaders/common/texture_space.glsl");
+    ASSERT_GE(files.size(), 8u);
+    for (const fs::path& file : files) {
+        std::ifstream in(file);
+        ASSERT_TRUE(in.good()) << file;
+        std::string line;
+        for (int n = 1; std::getline(in, line); ++n) {
+            if (const size_t c = line.find("//"); c != std::string::npos) line.resize(c);
+            for (size_t i = 0; i < line.size();) {
+                const char ch = line[i];
+                if (std::isalpha(static_cast<unsigned char>(ch)) || ch == '_') {  // an identifier: skip
+                    while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_')) ++i;
+                    continue;
+                }
+                const bool number = std::isdigit(static_cast<unsigned char>(ch)) ||
+                                    (ch == '.' && i + 1 < line.size() && std::isdigit(static_cast<unsigned char>(line[i + 1])));
+                if (!number) {
+                    ++i;
+                    continue;
+                }
+                const size_t start = i;
+                bool floating = false;
+                while (i < line.size() && (std::isdigit(static_cast<unsigned char>(line[i])) || line[i] == '.')) floating |= line[i++] == '.';
+                if (i < line.size() && (line[i] == 'e' || line[i] == 'E')) {
+                    floating = true;
+                    ++i;
+                    if (i < line.size() && (line[i] == '+' || line[i] == '-')) ++i;
+                    while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+                }
+                const bool suffixed = i < line.size() && (line[i] == 'f' || line[i] == 'F');
+                EXPECT_TRUE(!floating || suffixed) << file.filename().string() << ":" << n << ": "
+                                                   << line.substr(start, i - start) << " has no f";
+                if (suffixed) ++i;
+            }
+        }
+    }
 }
 
 }  // namespace
