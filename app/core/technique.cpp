@@ -1,5 +1,8 @@
 // CPU twins of the techniques: shaders/techniques/*.glsl compiled as C++ over GLM inside a struct
-// that supplies heightAt() and sample recording. Also the technique names and settings clamps.
+// that supplies heightAt() and sample recording; the one function that fills their parameter
+// block; the structures each needs. The GLSL's #defines live in this translation unit only (no
+// header includes the shared source but technique_params.h, whose params.glsl defines nothing).
+// Names, ranges, caps and clamps come from the table (core/technique_table.cpp).
 #include "core/technique.h"
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "core/limits.h"
+#include "core/technique_table.h"
 
 namespace plab {
 namespace {
@@ -64,6 +68,9 @@ struct Twin {
         if (samples) samples->push_back(vec3(uv.x, uv.y, z));
     }
 
+    // The includer supplies the parameter struct (GLSL: common/params_block.glsl); here it is the
+    // header's, compiled from the same techniques/params.glsl.
+    using TechniqueParams = plab::TechniqueParams;
 #include "techniques/dispatch.glsl"
 };
 
@@ -71,8 +78,7 @@ struct Twin {
 #undef PLAB_INOUT
 #undef PLAB_RECORD
 
-constexpr std::array<const char*, kTechniqueCount> kNames = {
-    "flat", "parallax", "offset_limited", "steep", "pom", "relief", "secant", "cone", "distance", "maxmip"};
+// The table's ids (its kinds) are the GLSL's.
 static_assert(PLAB_TECH_MAXMIP + 1 == kTechniqueCount, "technique ids out of step with common.glsl");
 static_assert(PLAB_TECH_FLAT == int(TechniqueKind::Flat) && PLAB_TECH_PARALLAX == int(TechniqueKind::Parallax) &&
                   PLAB_TECH_OFFSET_LIMITED == int(TechniqueKind::OffsetLimited) &&
@@ -86,42 +92,6 @@ static_assert(PLAB_MAX_STEPS_CAP == kMaxStepsCap && PLAB_MAX_REFINE_CAP == kMaxR
               "caps out of step with common.glsl");
 
 }  // namespace
-
-const char* techniqueName(TechniqueKind kind) {
-    const int k = int(kind);
-    return k >= 0 && k < kTechniqueCount ? kNames[size_t(k)] : "unknown";
-}
-
-std::optional<TechniqueKind> techniqueFromName(std::string_view name) {
-    for (int k = 0; k < kTechniqueCount; ++k)
-        if (name == kNames[size_t(k)]) return TechniqueKind(k);
-    return std::nullopt;
-}
-
-std::string_view techniqueNameList() {
-    static const std::string list = [] {
-        std::string s;
-        for (const char* n : kNames) s += (s.empty() ? "" : ", ") + std::string(n);
-        return s;
-    }();
-    return list;
-}
-
-TechniqueSettings TechniqueSettings::sanitized() const {
-    const TechniqueSettings d;
-    TechniqueSettings s = *this;
-    s.heightScale = float(kHeightScaleRange.clamp(heightScale, d.heightScale));
-    s.referencePlane = float(kReferencePlaneRange.clamp(referencePlane, d.referencePlane));
-    s.minSteps = int(kMinStepsRange.clamp(minSteps, d.minSteps));
-    s.maxSteps = int(kMaxStepsRange.clamp(maxSteps, d.maxSteps));
-    s.refineSteps = int(kRefineStepsRange.clamp(refineSteps, d.refineSteps));
-    s.coneSteps = int(kConeStepsRange.clamp(coneSteps, d.coneSteps));
-    s.distanceSteps = int(kDistanceStepsRange.clamp(distanceSteps, d.distanceSteps));
-    s.maxmipSteps = int(kMaxmipStepsRange.clamp(maxmipSteps, d.maxmipSteps));
-    for (int a = 0; a < 3; ++a)
-        s.distanceVolumeSize[a] = int(kDistanceVolumeSizeRange.clamp(distanceVolumeSize[a], d.distanceVolumeSize[a]));
-    return s;
-}
 
 float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv) {
     // GL 4.5 core spec 8.14.2: u' = u * W - 1/2, i0 = floor(u'), alpha = frac(u').
@@ -137,36 +107,39 @@ float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv) {
     return glm::mix(glm::mix(h00, h10, ax), glm::mix(h01, h11, ax), ay);
 }
 
-int stepCap(const TechniqueSettings& settings) {
-    const TechniqueSettings s = settings.sanitized();
-    switch (s.kind) {
-        case TechniqueKind::Flat: return 0;
-        case TechniqueKind::Parallax:
-        case TechniqueKind::OffsetLimited: return 1;
-        case TechniqueKind::Steep: return s.maxSteps + 1;
-        case TechniqueKind::Pom: return std::max(s.minSteps, s.maxSteps) + 1;
-        case TechniqueKind::Relief:
-        case TechniqueKind::Secant: return s.maxSteps + 1 + s.refineSteps;
-        case TechniqueKind::Cone: return s.coneSteps + s.refineSteps;
-        case TechniqueKind::Distance: return s.distanceSteps + s.refineSteps;
-        case TechniqueKind::Maxmip: return s.maxmipSteps;
-    }
-    return 0;
-}
-
-bool needsResources(TechniqueKind kind) {
-    return kind == TechniqueKind::Cone || kind == TechniqueKind::Distance || kind == TechniqueKind::Maxmip;
-}
-
 TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap) {
     const TechniqueSettings s = settings.sanitized();
     TechniqueResources r;
     if (map.empty()) return r;
-    if (s.kind == TechniqueKind::Maxmip) r.pyramid = cachedMaxPyramid(map, wrap);
-    if (s.kind == TechniqueKind::Cone) r.coneMap = cachedConeMap(map, wrap);
-    if (s.kind == TechniqueKind::Distance && s.heightScale > 0.0f)
+    const TechniqueInfo* info = findTechnique(s.kind);
+    const unsigned needs = info ? info->structures : kNoStructure;
+    if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap);
+    if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap);
+    if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
         r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceVolumeSize, s.heightScale);
     return r;
+}
+
+TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                                const TechniqueResources& resources) {
+    const TechniqueSettings s = settings.sanitized();
+    const DistanceVolume* volume = resources.distanceVolume.get();
+    TechniqueParams p{};
+    p.heightScale = s.heightScale;
+    p.referencePlane = s.referencePlane;
+    p.minSteps = s.minSteps;
+    p.maxSteps = s.maxSteps;
+    p.refineSteps = s.refineSteps;
+    p.coneSteps = s.coneSteps;
+    p.distanceSteps = s.distanceSteps;
+    p.maxmipSteps = s.maxmipSteps;
+    p.mapWidth = map.width();
+    p.mapHeight = map.height();
+    p.wrapRepeat = wrap == Wrap::Repeat ? 1 : 0;
+    p.pyramidLevels = resources.pyramid ? resources.pyramid->levelCount() : 0;
+    p.distanceVoxel = volume ? volume->voxel() : glm::vec3(0.0f);
+    p.distanceScale = volume ? volume->heightScale() : 0.0f;
+    return p;
 }
 
 float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw) {
@@ -206,21 +179,7 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
     const TechniqueSettings s = settings.sanitized();
     TechniqueResult result;
     Twin twin{&map, wrap, recordSamples ? &result.samples : nullptr, &resources};
-    const DistanceVolume* volume = resources.distanceVolume.get();
-    const Twin::TechniqueParams p{s.heightScale,
-                                  s.referencePlane,
-                                  s.minSteps,
-                                  s.maxSteps,
-                                  s.refineSteps,
-                                  s.coneSteps,
-                                  s.distanceSteps,
-                                  s.maxmipSteps,
-                                  map.width(),
-                                  map.height(),
-                                  wrap == Wrap::Repeat ? 1 : 0,
-                                  resources.pyramid ? resources.pyramid->levelCount() : 0,
-                                  volume ? volume->heightScale() : 0.0f,
-                                  volume ? volume->voxel() : vec3(0.0f)};
+    const TechniqueParams p = techniqueParams(s, map, wrap, resources);
     result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps, result.capReached);
     result.fetches = twin.plabFetchCount;
     result.iterations = twin.plabIterationCount;
