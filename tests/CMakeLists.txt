@@ -22,7 +22,7 @@ endfunction()
 
 plab_test_tier(core plab_core)
 plab_test_tier(io plab_io plab_core plab::oiio)
-plab_test_tier(gl plab_gl plab_platform plab_io plab_core)
+plab_test_tier(gl plab_measure plab_gl plab_platform plab_io plab_core)
 plab_test_tier(cli plab_platform plab_io plab_core)  # platform: frame trials run the binary
 if(TARGET plab_cli_tests)
   add_dependencies(plab_cli_tests plab)

@@ -2,10 +2,11 @@
 // time sweep. For each preset, technique, setting of its cost parameter and elevation, a plane seen
 // orthographically (E is the same at every pixel) is rendered through OSMesa: the time of N frames
 // (glFinish + steady clock: timer queries lie on llvmpipe), each right after a frame of `flat` for
-// the time ratio, and every pixel's uv (of the last frame) against the exact hit.
+// the time ratio, and every pixel's uv (of the last frame) against the exact hit. The sweep, the
+// views, the timing and the per-pixel error are measure/measure.h's (shared with the editor's
+// accuracy panel); this file runs them over presets and elevations and writes the outputs.
 // [SECTION] sweep definition   [SECTION] measuring   [SECTION] outputs   [SECTION] command
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,15 +14,14 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <glm/trigonometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cli/common.h"
 #include "core/bench_stats.h"
-#include "core/probe.h"
 #include "core/technique_table.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
+#include "measure/measure.h"
 
 namespace plab::cli {
 namespace fs = std::filesystem;
@@ -30,134 +30,20 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 // [SECTION] sweep definition ---------------------------------------------------------------------
-// One point of a technique's cost sweep: its step settings (core/technique_table.h), in the
-// technique's order; the rest are left at the preset's.
-struct Setting {
-    TechniqueKind kind;
-    SettingValues values;
+using Setting = BenchSetting;  // measure/measure.h: benchSweep
 
-    Json json() const {
-        Json j = Json::object();
-        for (const auto& [info, value] : values) j[info->key] = value;
-        return j;
-    }
-    std::string key() const { return settingsKey(values); }
-    std::string label() const { return fmt::format("{} {}", techniqueName(kind), key()); }
-    // The value it sets for `key`, or -1.
-    int value(std::string_view key) const {
-        for (const auto& [info, v] : values)
-            if (key == info->key) return v;
-        return -1;
-    }
-    TechniqueSettings apply(TechniqueSettings s) const {
-        s.kind = kind;
-        for (const auto& [info, value] : values) info->set(s, value);
-        return s;
-    }
-};
-
-// Per technique, the product of its swept step settings (the first outermost), each point with the
-// derived ones (POM's min_steps) set from it; a technique with none is one point.
-std::vector<Setting> sweep(bool quick) {
-    std::vector<Setting> out;
-    for (const TechniqueInfo& t : techniques()) {
-        std::vector<const std::vector<int>*> axes;
-        std::vector<const SettingInfo*> swept;
-        for (const SettingUse& u : t.settings)
-            if (u.setting->role == SettingRole::Steps && !u.derive) {
-                axes.push_back(quick ? &u.quickSweep : &u.sweep);
-                swept.push_back(u.setting);
-            }
-        std::vector<size_t> at(axes.size(), 0);
-        for (;;) {
-            TechniqueSettings point;
-            point.kind = t.kind;
-            for (size_t a = 0; a < axes.size(); ++a) swept[a]->set(point, (*axes[a])[at[a]]);
-            Setting s{t.kind, {}};
-            for (const SettingUse& u : t.settings)
-                if (u.setting->role == SettingRole::Steps)
-                    s.values.emplace_back(u.setting, u.derive ? u.derive(point) : int(u.setting->get(point)));
-            out.push_back(std::move(s));
-            size_t a = axes.size();
-            while (a > 0 && ++at[a - 1] == axes[a - 1]->size()) at[--a] = 0;
-            if (a == 0) break;
-        }
-    }
-    return out;
-}
-
-std::vector<float> elevations(bool quick) {
-    return quick ? std::vector<float>{60, 20, 5} : std::vector<float>{90, 60, 40, 20, 10, 5};
-}
-
-constexpr float kAzimuthDeg = 30.0f;
-
-// The preset's height map, wrap, scale and plane, seen orthographically at `elevationDeg`; the
-// view is sized so the plane covers the whole image at every elevation.
-Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size) {
-    Preset p = base;
-    p.mesh.kind = MeshKind::Plane;
-    p.camera.projection = Projection::Orthographic;
-    p.camera.azimuthDeg = kAzimuthDeg;
-    p.camera.elevationDeg = elevationDeg;
-    p.camera.target = glm::vec3(0.0f);
-    p.camera.distance = 3.0f;
-    p.camera.orthoHeight = 1.3f * std::sin(glm::radians(elevationDeg));
-    p.renderSize = size;
-    p.effects = {};  // unlit: the bench times the technique, not the shading
-    return p;
+Json settingJson(const Setting& s) {
+    Json j = Json::object();
+    for (const auto& [info, value] : s.values) j[info->key] = value;
+    return j;
 }
 
 // [SECTION] measuring ----------------------------------------------------------------------------
-struct Timing {
-    double medianMs = 0, iqrMs = 0;
-    double ratioToReference = 1;  // median over frame pairs of this frame's time / the reference's
-};
-
-double frameMs(Renderer& r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    r.render(true);
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Frames of `view`, each right after a frame of `reference` (the flat technique on the same scene)
-// when one is given: this machine's speed drifts by up to 2x over tens of seconds (two full runs
-// of the sweep, minutes apart, differed by 0.6x to 1.7x on a tenth of the runs each way, while a
-// run's own frames agree within ~4% IQR), so the time ratio is taken pair by pair, side by side,
-// rather than against a flat measured once at the start of the elevation.
-Timing timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames) {
-    auto frame = [&](const Preset& p) {
-        if (reference) r.setView(p);  // alternating; otherwise `view` is already set
-        return frameMs(r);
-    };
-    for (int k = 0; k < warmup; ++k) {
-        if (reference) frame(*reference);
-        frame(view);
-    }
-    std::vector<double> ms, ratios;
-    for (int k = 0; k < frames; ++k) {
-        const double ref = reference ? frame(*reference) : 0.0;
-        const double t = frame(view);
-        ms.push_back(t);
-        if (reference && ref > 0.0) ratios.push_back(t / ref);
-    }
-    Timing t;
-    t.medianMs = percentile(ms, 0.5);
-    t.iqrMs = percentile(ms, 0.75) - percentile(ms, 0.25);
-    if (!ratios.empty()) t.ratioToReference = percentile(ratios, 0.5);
-    return t;
-}
-
-struct PixelExact {
-    glm::vec2 To{NAN};
-    ExactHit exact;
-};
-
 struct Run {
     std::string preset;
     Setting setting;
     float elevationDeg;
-    Timing timing;
+    FrameTiming timing;
     double msPerMpix = 0, timeRatio = 0;
     double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
@@ -345,7 +231,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
         for (const Run& r : runs)
             jr.push_back({{"preset", r.preset},
                           {"technique", techniqueName(r.setting.kind)},
-                          {"setting", r.setting.json()},
+                          {"setting", settingJson(r.setting)},
                           {"elevation_deg", r.elevationDeg},
                           {"ms_per_mpix", r.msPerMpix},
                           {"ms_per_mpix_iqr", r.timing.medianMs > 0 ? r.msPerMpix * r.timing.iqrMs / r.timing.medianMs : 0.0},
@@ -363,7 +249,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
         for (const auto& f : frontier) {
             Json setting = Json::object();
             for (const Candidate& c : cands)
-                if (techniqueName(c.setting.kind) == f.technique && c.setting.key() == f.settingKey) setting = c.setting.json();
+                if (techniqueName(c.setting.kind) == f.technique && c.setting.key() == f.settingKey) setting = settingJson(c.setting);
             jf.push_back({{"technique", f.technique}, {"setting", setting}, {"error_texels", {{"p99", f.p99}}},
                           {"time_ratio_to_flat", f.timeRatio}});
         }
@@ -444,8 +330,8 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                                            : parseSize(o.size, "--size");
     const int frames = o.frames > 0 ? o.frames : (o.quick ? 3 : 9);
     const int warmup = o.quick ? 1 : 2;
-    const std::vector<Setting> settings = sweep(o.quick);
-    const std::vector<float> elevs = elevations(o.quick);
+    const std::vector<Setting> settings = benchSweep(o.quick);
+    const std::vector<float> elevs = benchElevations(o.quick);
 
     Headless gl(global);
     Json machine = {{"renderer", gl.renderer.rendererName()},
@@ -455,7 +341,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                     {"frames", frames},
                     {"warmup_frames", warmup},
                     {"elevations_deg", elevs},
-                    {"azimuth_deg", kAzimuthDeg}};
+                    {"azimuth_deg", kBenchAzimuthDeg}};
     Progress progress(scenes.size() * elevs.size() * settings.size());
     std::vector<Run> runs;
     for (size_t si = 0; si < scenes.size(); ++si) {
@@ -464,7 +350,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
         const ExactHitSolver solver(scene.heightMap, scene.preset.wrap);
         const TechniqueSettings base = scene.preset.technique.sanitized();
         for (float el : elevs) {
-            std::vector<PixelExact> exact;  // per pixel, from the first pass (flat)
+            ExactHits exact(solver, base.heightScale, base.referencePlane);  // per pixel, from the first pass (flat)
             std::optional<Preset> flatView;  // the reference each later setting is timed against
             bool first = true;
             for (const Setting& s : settings) {
@@ -478,40 +364,16 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
                 if (isFlat) flatView = view;
                 const RenderTargets t = gl.renderer.readback(true);
-                const size_t npx = size_t(size.x) * size.y;
-                if (exact.empty()) exact.resize(npx);
-                std::vector<double> errors, signedErrors;
-                long long undefinedPixels = 0, covered = 0, capped = 0;
-                const int cap = stepCap(view.technique);
-                for (int y = 0; y < size.y; ++y)
-                    for (int x = 0; x < size.x; ++x) {
-                        if (std::isnan(t.uvTo.at(x, y, 0))) continue;
-                        ++covered;
-                        capped += cap > 0 && int(t.eyeSteps.at(x, y, 3)) >= cap;
-                        const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
-                        const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
-                        PixelExact& pe = exact[size_t(y) * size.x + x];
-                        if (pe.To != To) {  // same raster every pass; recomputed only if not
-                            pe.To = To;
-                            pe.exact = solver.intersect(glm::dvec2(To), glm::dvec3(E), base.heightScale,
-                                                        base.referencePlane);
-                        }
-                        if (!pe.exact.found()) {
-                            ++undefinedPixels;
-                            continue;
-                        }
-                        const glm::dvec2 uv(t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1));
-                        const double e = errorTexels(uv, pe.exact.uv, scene.heightMap.width(), scene.heightMap.height());
-                        errors.push_back(e);
-                        signedErrors.push_back(signedErrorTexels(uv, pe.exact.uv, glm::dvec3(E),
-                                                                 scene.heightMap.width(), scene.heightMap.height()));
-                        // A few pixels spelled out, so the numbers can be checked with `plab probe`.
-                        if ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4))
-                            run.samples.push_back({{"pixel", {x, y}}, {"to", {To.x, To.y}}, {"eye", {E.x, E.y, E.z}},
-                                                   {"uv", {uv.x, uv.y}}, {"error_texels", e}});
-                    }
-                run.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
-                run.capFraction = covered ? double(capped) / double(covered) : 0.0;
+                const Accuracy a = measureAccuracy(t, exact, {scene.heightMap.width(), scene.heightMap.height()},
+                                                   stepCap(view.technique), true);
+                // A few pixels spelled out, so the numbers can be checked with `plab probe`.
+                for (const PixelError& e : a.samples)
+                    run.samples.push_back({{"pixel", {e.pixel.x, e.pixel.y}}, {"to", {e.To.x, e.To.y}},
+                                           {"eye", {e.E.x, e.E.y, e.E.z}}, {"uv", {e.uv.x, e.uv.y}},
+                                           {"error_texels", e.errorTexels}});
+                run.errors = a.errors;
+                run.capFraction = a.capFraction;
+                const long long covered = a.coveredPixels;
                 run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
                 run.timeRatio = isFlat ? 1.0 : flatView ? run.timing.ratioToReference : 0.0;
                 runs.push_back(std::move(run));

@@ -28,6 +28,7 @@
 
 #include "gl/renderer.h"
 #include "io/scene_io.h"
+#include "measure/measure.h"
 #include "platform/osmesa_context.h"
 #include "core/bench_stats.h"
 #include "core/camera.h"
@@ -483,8 +484,8 @@ std::string settingKey(const TechniqueSettings& t) {
 
 // The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique at
 // the document's settings: time (glFinish + steady clock, median of a few frames; timer queries lie
-// on llvmpipe) and every pixel's error against B, summarised and put on a Pareto frontier as
-// `plab bench` does (core/bench_stats.h).
+// on llvmpipe) and every pixel's error against B, measured as `plab bench` measures them
+// (measure/measure.h), summarised and put on a Pareto frontier (core/bench_stats.h).
 void Editor::runAccuracy() {
     ui::MathView& math = mPanels.math;
     math.accuracyRequested = false;
@@ -498,34 +499,22 @@ void Editor::runAccuracy() {
     try {
         if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
         mBench->setScene(p, mHeightMap, mAlbedo);
-        std::optional<ExactField> exact;
+        const TechniqueSettings document = p.technique.sanitized();
+        ExactHits exact(*mSolver, document.heightScale, document.referencePlane);  // B once, for every technique
         double flatMs = 0.0;
         std::vector<FrontierCandidate> candidates;
         for (int k = 0; k < kTechniqueCount; ++k) {
             p.technique.kind = TechniqueKind(k);
             mBench->setView(p);
-            for (int i = 0; i < kWarmup; ++i) mBench->render(true);
-            std::vector<double> ms;
-            for (int i = 0; i < kFrames; ++i) {
-                const Clock::time_point t0 = Clock::now();
-                mBench->render(true);
-                ms.push_back(msBetween(t0, Clock::now()));
-            }
+            const FrameTiming timing = timeFrames(*mBench, p, nullptr, kWarmup, kFrames);
             const RenderTargets t = mBench->readback(true);
             const TechniqueSettings s = p.technique.sanitized();
-            if (!exact) exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane, 1);
-            const ErrorField f = errorField(t.uvTo, t.eyeSteps, *exact, mHeightMap.width(), mHeightMap.height());
-            std::vector<double> errors, signedErrors;
-            for (size_t i = 0; i < f.error.size(); ++i)
-                if (std::isfinite(f.error[i])) {
-                    errors.push_back(f.error[i]);
-                    signedErrors.push_back(f.signedError[i]);
-                }
+            const Accuracy accuracy = measureAccuracy(t, exact, {mHeightMap.width(), mHeightMap.height()}, 0);
             ui::AccuracyRow row;
             row.kind = TechniqueKind(k);
             row.setting = settingKey(s);
-            row.errors = summarizeErrors(std::move(errors), signedErrors, f.undefined);
-            row.medianMs = percentile(ms, 0.5);
+            row.errors = accuracy.errors;
+            row.medianMs = timing.medianMs;
             if (k == 0) flatMs = row.medianMs;
             row.timeRatio = flatMs > 0.0 ? row.medianMs / flatMs : 0.0;
             candidates.push_back({techniqueName(row.kind), row.setting, row.errors.p99, row.timeRatio});

@@ -1,0 +1,153 @@
+// The bench's measuring (measure/measure.h): the sweep from the technique table, frame timing and
+// the per-pixel error against the exact hit, for `plab bench` (app/cli/cmd_bench.cpp) and the
+// editor's accuracy panel (app/editor/editor.cpp).
+// [SECTION] sweep   [SECTION] frame timing   [SECTION] accuracy
+#include "measure/measure.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <glm/trigonometric.hpp>
+
+#include "core/probe.h"
+
+namespace plab {
+
+// [SECTION] sweep ---------------------------------------------------------------------------------
+std::string BenchSetting::label() const { return std::string(techniqueName(kind)) + " " + key(); }
+
+int BenchSetting::value(std::string_view key) const {
+    for (const auto& [info, v] : values)
+        if (key == info->key) return v;
+    return -1;
+}
+
+TechniqueSettings BenchSetting::apply(TechniqueSettings s) const {
+    s.kind = kind;
+    for (const auto& [info, v] : values) info->set(s, v);
+    return s;
+}
+
+std::vector<BenchSetting> benchSweep(bool quick) {
+    std::vector<BenchSetting> out;
+    for (const TechniqueInfo& t : techniques()) {
+        std::vector<const std::vector<int>*> axes;
+        std::vector<const SettingInfo*> swept;
+        for (const SettingUse& u : t.settings)
+            if (u.setting->role == SettingRole::Steps && !u.derive) {
+                axes.push_back(quick ? &u.quickSweep : &u.sweep);
+                swept.push_back(u.setting);
+            }
+        std::vector<size_t> at(axes.size(), 0);
+        for (;;) {
+            TechniqueSettings point;
+            point.kind = t.kind;
+            for (size_t a = 0; a < axes.size(); ++a) swept[a]->set(point, (*axes[a])[at[a]]);
+            BenchSetting s{t.kind, {}};
+            for (const SettingUse& u : t.settings)
+                if (u.setting->role == SettingRole::Steps)
+                    s.values.emplace_back(u.setting, u.derive ? u.derive(point) : int(u.setting->get(point)));
+            out.push_back(std::move(s));
+            size_t a = axes.size();  // the next point: the last axis fastest
+            while (a > 0 && ++at[a - 1] == axes[a - 1]->size()) at[--a] = 0;
+            if (a == 0) break;
+        }
+    }
+    return out;
+}
+
+std::vector<float> benchElevations(bool quick) {
+    return quick ? std::vector<float>{60, 20, 5} : std::vector<float>{90, 60, 40, 20, 10, 5};
+}
+
+Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size) {
+    Preset p = base;
+    p.mesh.kind = MeshKind::Plane;
+    p.camera.projection = Projection::Orthographic;
+    p.camera.azimuthDeg = kBenchAzimuthDeg;
+    p.camera.elevationDeg = elevationDeg;
+    p.camera.target = glm::vec3(0.0f);
+    p.camera.distance = 3.0f;
+    p.camera.orthoHeight = 1.3f * std::sin(glm::radians(elevationDeg));
+    p.renderSize = size;
+    p.effects = {};  // unlit: the bench times the technique, not the shading
+    return p;
+}
+
+// [SECTION] frame timing ----------------------------------------------------------------------------
+double frameMs(Renderer& r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    r.render(true);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+FrameTiming timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames) {
+    auto frame = [&](const Preset& p) {
+        if (reference) r.setView(p);  // alternating; otherwise `view` is already set
+        return frameMs(r);
+    };
+    for (int k = 0; k < warmup; ++k) {
+        if (reference) frame(*reference);
+        frame(view);
+    }
+    std::vector<double> ms, ratios;
+    for (int k = 0; k < frames; ++k) {
+        const double ref = reference ? frame(*reference) : 0.0;
+        const double t = frame(view);
+        ms.push_back(t);
+        if (reference && ref > 0.0) ratios.push_back(t / ref);
+    }
+    FrameTiming t;
+    t.medianMs = percentile(ms, 0.5);
+    t.iqrMs = percentile(ms, 0.75) - percentile(ms, 0.25);
+    if (!ratios.empty()) t.ratioToReference = percentile(ratios, 0.5);
+    return t;
+}
+
+// [SECTION] accuracy ------------------------------------------------------------------------------
+const ExactHit& ExactHits::at(glm::ivec2 size, glm::ivec2 pixel, glm::vec2 To, glm::vec3 E) {
+    if (size != mSize) {
+        mSize = size;
+        mPixels.assign(size_t(size.x) * size_t(size.y), Pixel{});
+    }
+    Pixel& p = mPixels[size_t(pixel.y) * size_t(size.x) + size_t(pixel.x)];
+    if (p.To != To) {  // the same raster every pass; recomputed only if not
+        p.To = To;
+        p.exact = mSolver->intersect(glm::dvec2(To), glm::dvec3(E), mHeightScale, mReferencePlane);
+    }
+    return p.exact;
+}
+
+Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
+                         bool recordSamples) {
+    Accuracy a;
+    const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
+    std::vector<double> errors, signedErrors;
+    long long undefinedPixels = 0, capped = 0;
+    for (int y = 0; y < size.y; ++y)
+        for (int x = 0; x < size.x; ++x) {
+            if (std::isnan(t.uvTo.at(x, y, 0))) continue;
+            ++a.coveredPixels;
+            capped += stepCap > 0 && int(t.eyeSteps.at(x, y, 3)) >= stepCap;
+            const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
+            const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+            const ExactHit& b = exact.at(size, {x, y}, To, E);
+            if (!b.found()) {
+                ++undefinedPixels;
+                continue;
+            }
+            const glm::dvec2 uv(t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1));
+            const double e = errorTexels(uv, b.uv, mapSize.x, mapSize.y);
+            errors.push_back(e);
+            signedErrors.push_back(signedErrorTexels(uv, b.uv, glm::dvec3(E), mapSize.x, mapSize.y));
+            if (recordSamples &&
+                ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4)))
+                a.samples.push_back({{x, y}, To, E, uv, e});
+        }
+    a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
+    a.capFraction = a.coveredPixels ? double(capped) / double(a.coveredPixels) : 0.0;
+    return a;
+}
+
+}  // namespace plab

@@ -1,0 +1,102 @@
+// What `plab bench` measures and the editor's accuracy panel measures too (README "plab bench"):
+// the sweep of each technique's step settings (from the technique table), frames timed with
+// glFinish and a steady clock (GL timer queries are meaningless on llvmpipe), and every pixel's
+// uv against the exact hit. Needs a current GL context for the Renderer; writes no files.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/bench_stats.h"
+#include "core/exact_hit.h"
+#include "core/preset.h"
+#include "core/technique_table.h"
+#include "gl/renderer.h"
+
+namespace plab {
+
+// [SECTION] sweep ---------------------------------------------------------------------------------
+// One point of a technique's cost sweep: its step settings, in the technique's order; the others
+// are left at the preset's.
+struct BenchSetting {
+    TechniqueKind kind = TechniqueKind::Flat;
+    SettingValues values;
+
+    std::string key() const { return settingsKey(values); }  // "max_steps=32,min_steps=8"; "" for none
+    std::string label() const;                                // "pom max_steps=32,min_steps=8"
+    int value(std::string_view key) const;                    // the value it sets for `key`, or -1
+    TechniqueSettings apply(TechniqueSettings s) const;
+};
+
+// Per technique of the table, the product of its swept step settings (the first outermost) with the
+// derived ones (POM's min_steps) set from each point; a technique with none is one point.
+std::vector<BenchSetting> benchSweep(bool quick);
+// 90, 60, 40, 20, 10, 5 degrees; --quick: 60, 20, 5.
+std::vector<float> benchElevations(bool quick);
+inline constexpr float kBenchAzimuthDeg = 30.0f;
+// The preset's height map, wrap, scale and plane, on a plane seen orthographically at
+// `elevationDeg` (azimuth kBenchAzimuthDeg, so E is the same at every pixel), unlit, sized so the
+// plane covers the whole image at every elevation.
+Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size);
+
+// [SECTION] frame timing ----------------------------------------------------------------------------
+struct FrameTiming {
+    double medianMs = 0, iqrMs = 0;
+    double ratioToReference = 1;  // median over frame pairs of this frame's time / the reference's
+};
+
+// One frame of the renderer's current view, ended by glFinish, in milliseconds.
+double frameMs(Renderer& r);
+
+// `frames` frames of `view` after `warmup` ones. With a `reference` (the flat technique on the same
+// scene) each frame comes right after a frame of it and the ratio is taken pair by pair: this
+// machine's speed drifts by up to 2x over tens of seconds, while a run's own frames agree within
+// ~4% IQR. Without one, `view` must already be the renderer's view.
+FrameTiming timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames);
+
+// [SECTION] accuracy ------------------------------------------------------------------------------
+// B for each pixel of one raster, kept across passes over it (every technique of one view sees the
+// same To and E): a pixel's B is computed again only where its To differs from the last pass's.
+class ExactHits {
+public:
+    ExactHits(const ExactHitSolver& solver, double heightScale, double referencePlane)
+        : mSolver(&solver), mHeightScale(heightScale), mReferencePlane(referencePlane) {}
+    const ExactHit& at(glm::ivec2 size, glm::ivec2 pixel, glm::vec2 To, glm::vec3 E);
+
+private:
+    struct Pixel {
+        glm::vec2 To{NAN};
+        ExactHit exact;
+    };
+    const ExactHitSolver* mSolver;
+    double mHeightScale, mReferencePlane;
+    glm::ivec2 mSize{0, 0};
+    std::vector<Pixel> mPixels;
+};
+
+struct PixelError {  // one pixel spelled out, for `plab probe` to reproduce
+    glm::ivec2 pixel{0};
+    glm::vec2 To{0.0f};
+    glm::vec3 E{0.0f};
+    glm::dvec2 uv{0.0};
+    double errorTexels = 0;
+};
+
+struct Accuracy {
+    ErrorSummary errors;        // over the pixels with a B (core/bench_stats.h)
+    long long coveredPixels = 0;
+    double capFraction = 0;     // of covered pixels whose steps reached `stepCap` (0: not counted)
+    std::vector<PixelError> samples;  // with recordSamples: the pixels (W/2, H/4), (W/2, H/2), (W/5, 3H/4)
+};
+
+// Every covered pixel of `targets` (Renderer::readback(true)): its uv against B, in texels of a
+// `mapSize` map (docs/design.md "Error of a technique").
+Accuracy measureAccuracy(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
+                         bool recordSamples = false);
+
+}  // namespace plab

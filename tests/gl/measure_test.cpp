@@ -1,0 +1,112 @@
+// The bench's measuring layer (app/measure): the sweep is the one `plab bench` has always run (every
+// setting, in order), and the per-pixel accuracy agrees with the heat maps' error field
+// (core/heat_map.h), which the editor's accuracy panel computed before it used this layer.
+// Nothing about time is asserted.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/generators.h"
+#include "core/heat_map.h"
+#include "gl_fixture.h"
+#include "measure/measure.h"
+
+namespace plab::test {
+namespace {
+
+std::vector<std::string> labels(const std::vector<BenchSetting>& sweep) {
+    std::vector<std::string> out;
+    for (const BenchSetting& s : sweep) out.push_back(s.label());
+    return out;
+}
+
+TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
+    std::vector<std::string> full = {"flat ", "parallax ", "offset_limited "};
+    for (int n : {4, 8, 16, 32, 64, 128, 256}) full.push_back("steep max_steps=" + std::to_string(n));
+    for (int n : {8, 16, 32, 64, 128, 256})
+        full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)));
+    for (int n : {4, 8, 16, 32, 64})
+        for (int r : {3, 6}) full.push_back("relief max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r));
+    for (int n : {4, 8, 16, 32, 64})
+        for (int r : {2, 4}) full.push_back("secant max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r));
+    for (int n : {8, 16, 32, 64, 128}) full.push_back("cone cone_steps=" + std::to_string(n) + ",refine_steps=6");
+    for (int n : {8, 16, 32, 64, 128}) full.push_back("distance distance_steps=" + std::to_string(n) + ",refine_steps=6");
+    for (int n : {64, 256, 1024}) full.push_back("maxmip maxmip_steps=" + std::to_string(n));
+    EXPECT_EQ(labels(benchSweep(false)), full);
+    const std::vector<std::string> quick = {"flat ",
+                                            "parallax ",
+                                            "offset_limited ",
+                                            "steep max_steps=8",
+                                            "steep max_steps=32",
+                                            "pom max_steps=8,min_steps=4",
+                                            "pom max_steps=32,min_steps=8",
+                                            "relief max_steps=8,refine_steps=4",
+                                            "secant max_steps=8,refine_steps=2",
+                                            "cone cone_steps=16,refine_steps=6",
+                                            "distance distance_steps=16,refine_steps=6",
+                                            "maxmip maxmip_steps=1024"};
+    EXPECT_EQ(labels(benchSweep(true)), quick);
+    // apply() sets exactly the listed values and leaves the rest at the preset's.
+    TechniqueSettings base;
+    base.heightScale = 0.07f;
+    base.coneSteps = 5;
+    const std::vector<BenchSetting> sweep = benchSweep(false);
+    const auto it = std::find_if(sweep.begin(), sweep.end(),
+                                 [](const BenchSetting& s) { return s.label() == "pom max_steps=32,min_steps=8"; });
+    ASSERT_NE(it, sweep.end());
+    EXPECT_EQ(it->value("max_steps"), 32);
+    EXPECT_EQ(it->value("cone_steps"), -1);
+    const TechniqueSettings pom = it->apply(base);
+    EXPECT_EQ(pom.kind, TechniqueKind::Pom);
+    EXPECT_EQ(pom.maxSteps, 32);
+    EXPECT_EQ(pom.minSteps, 8);
+    EXPECT_EQ(pom.heightScale, 0.07f);
+    EXPECT_EQ(pom.coneSteps, 5);
+}
+
+TEST(Measure, AccuracyAgreesWithTheErrorField) {
+    Preset p = makePreset(TechniqueKind::Pom, "noise", MeshKind::Plane, 35.0f, 0.08f, 1.0f, {80, 64});
+    p = benchView(p, 25.0f, {80, 64});
+    const HeightMap map = generateHeightMap(p.heightMap.generator);
+    Renderer& r = glRenderer();
+    r.setScene(p, map, deriveAlbedo(map));
+    const ExactHitSolver solver(map, p.wrap);
+    ExactHits exact(solver, p.technique.heightScale, p.technique.referencePlane);
+    for (TechniqueKind kind : {TechniqueKind::Flat, TechniqueKind::Pom, TechniqueKind::Maxmip}) {
+        SCOPED_TRACE(techniqueName(kind));
+        p.technique.kind = kind;
+        r.setView(p);
+        r.render(true);
+        const RenderTargets t = r.readback(true);
+        const Accuracy a = measureAccuracy(t, exact, {map.width(), map.height()}, stepCap(p.technique), true);
+        const ExactField field = exactField(t.uvTo, t.eyeSteps, solver, p.technique.heightScale, p.technique.referencePlane);
+        const ErrorField f = errorField(t.uvTo, t.eyeSteps, field, map.width(), map.height());
+        std::vector<double> errors, signedErrors;
+        for (size_t i = 0; i < f.error.size(); ++i)
+            if (std::isfinite(f.error[i])) {
+                errors.push_back(f.error[i]);
+                signedErrors.push_back(f.signedError[i]);
+            }
+        const ErrorSummary e = summarizeErrors(errors, signedErrors, f.undefined);
+        EXPECT_EQ(a.coveredPixels, 80 * 64);  // the bench view covers the image
+        EXPECT_EQ(a.errors.pixels, e.pixels);
+        EXPECT_EQ(a.errors.undefinedPixels, e.undefinedPixels);
+        // The field keeps errors as float; the measure keeps double.
+        for (const auto& [x, y] : {std::pair{a.errors.p50, e.p50}, {a.errors.p99, e.p99}, {a.errors.max, e.max}})
+            EXPECT_NEAR(x, y, 1e-6 * (1.0 + y));
+        EXPECT_EQ(a.errors.missFraction, e.missFraction);
+        EXPECT_EQ(a.samples.size(), 3u);
+        if (kind == TechniqueKind::Flat) {
+            EXPECT_GT(a.errors.p99, 1.0);
+        }
+        if (kind == TechniqueKind::Maxmip) {
+            EXPECT_LT(a.errors.p99, 1e-2);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace plab::test
