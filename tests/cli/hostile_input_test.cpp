@@ -20,17 +20,12 @@
 
 namespace {
 namespace fs = std::filesystem;
+using plab::test::readFile;
 using plab::test::CommandOutput;
 
 CommandOutput run(const std::string& args) { return plab::test::runPlab(args); }
 fs::path scratch(const std::string& name) { return plab::test::scratchDir("cli-hostile", name); }
 
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 // Exit 2 and exactly one line holding every one of `parts`.

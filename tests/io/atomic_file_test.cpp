@@ -30,19 +30,8 @@
 namespace plab {
 namespace {
 namespace fs = std::filesystem;
-
-std::string readFile(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::set<std::string> entries(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
-}
+using plab::test::entries;
+using plab::test::readFile;
 
 template <class F>
 std::string writeErrorOf(F&& f) {

@@ -17,11 +17,14 @@
 #include <vector>
 
 #include "core/generators.h"
+#include "test_paths.h"
 
 namespace plab {
 namespace {
 
 namespace fs = std::filesystem;
+using plab::test::entries;
+using plab::test::readFile;
 
 // A fresh directory for the running test (ctest runs tests as parallel processes: one each).
 fs::path testDir() {
@@ -40,19 +43,6 @@ void writeFile(const fs::path& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
     out << text;
     ASSERT_TRUE(out.good()) << path;
-}
-
-std::string readFile(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::set<std::string> entries(const fs::path& dir) {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-    return names;
 }
 
 // The params a parsed preset holds for a generator: its whole table, defaults filled in.
