@@ -10,6 +10,7 @@
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
+#include "core/technique_table.h"
 #include "ui/variants_panel.h"
 
 namespace plab::ui {
@@ -26,41 +27,26 @@ Changes RandomEditor::apply(EditorState& state) {
     Preset& p = state.preset;
     TechniqueSettings& t = p.technique;
     Changes c;
-    const auto setInt = [&](const ParamRange& range, int& field) {
-        field = int(std::lround(logUniform(range.min, range.max)));
-        field = int(range.clamp(field, field));
-        mLast = std::string("technique.") + range.key + " = " + std::to_string(field);
-        c.view = true;
-    };
     const int kind = integer(0, 99);
     if (kind < 10) {  // the technique combo
         t.kind = TechniqueKind(integer(0, kTechniqueCount - 1));
         mLast = std::string("technique = ") + techniqueName(t.kind);
         c.view = true;
-    } else if (kind < 40) {  // the technique's sliders
-        switch (integer(0, 7)) {
-            case 0:
-                // Height scale, log slider; now and then a zero (the slider's left end).
-                t.heightScale = integer(0, 9) == 0 ? 0.0f : float(logUniform(1e-4, kHeightScaleRange.max));
-                mLast = "technique.height_scale = " + std::to_string(t.heightScale);
-                c.view = true;
-                break;
-            case 1:
-                t.referencePlane = float(uniform(0.0, 1.0));
-                mLast = "technique.reference_plane = " + std::to_string(t.referencePlane);
-                c.view = true;
-                break;
-            case 2: setInt(kMinStepsRange, t.minSteps); break;
-            case 3: setInt(kMaxStepsRange, t.maxSteps); break;
-            case 4:
-                t.refineSteps = integer(int(kRefineStepsRange.min), int(kRefineStepsRange.max));
-                mLast = "technique.refine_steps = " + std::to_string(t.refineSteps);
-                c.view = true;
-                break;
-            case 5: setInt(kConeStepsRange, t.coneSteps); break;
-            case 6: setInt(kDistanceStepsRange, t.distanceSteps); break;
-            default: setInt(kMaxmipStepsRange, t.maxmipSteps); break;
-        }
+    } else if (kind < 40) {  // the technique's sliders: any setting of the table, within its range
+        const auto all = techniqueSettings();
+        const SettingInfo& info = all[size_t(integer(0, int(all.size()) - 1))];
+        double v;
+        if (info.type == SettingType::Int3)  // structure size: kept small, as the map sizes are
+            v = integer(int(info.range.min), std::min(int(info.range.max), 64));
+        else if (info.role == SettingRole::Relief && info.range.min == 0.0 && integer(0, 9) == 0)
+            v = 0.0;  // the slider's left end: no relief
+        else if (info.logarithmic)
+            v = logUniform(std::max(info.range.min, info.integer() ? 1.0 : 1e-4), info.range.max);
+        else
+            v = uniform(info.range.min, info.range.max);
+        info.set(t, info.range.clamp(info.integer() ? std::round(v) : v, v));
+        mLast = std::string("technique.") + info.key + " = " + std::to_string(info.get(t));
+        c.view = true;
     } else if (kind < 50) {  // the Variants panel's checkboxes
         static constexpr std::array<std::string_view, 8> kToggles = {
             "lighting", "self_shadow", "silhouette_clip", "depth_offset", "lod_fade",
