@@ -9,5 +9,8 @@ target_link_libraries(plab_core PUBLIC glm::glm)
 # -Werror=double-promotion holds the shared GLSL's rule that float literals carry `f`: compiled as
 # C++, `0.5 * x` promotes x to double and fails the build (tests/core/technique_table_test.cpp also scans
 # the shared source for unsuffixed literals, which `return 0.5;` would slip past the compiler).
-target_compile_options(plab_core PRIVATE ${PLAB_WARNINGS} -Wdouble-promotion -Werror=double-promotion)
+# GCC's warning is the one the project builds with; clang's (the fuzz preset) also flags every
+# float passed to a double parameter in the double-precision core code, so it is GCC's check only.
+target_compile_options(plab_core PRIVATE ${PLAB_WARNINGS}
+                       $<$<CXX_COMPILER_ID:GNU>:-Wdouble-promotion -Werror=double-promotion>)
 target_compile_definitions(plab_core PUBLIC GLM_FORCE_CTOR_INIT)
