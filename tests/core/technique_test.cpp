@@ -20,6 +20,15 @@
 namespace plab {
 namespace {
 
+// A size x size map of one height (the analytic cases: the relief is a plane).
+HeightMap constantMap(double value, int size) {
+    GeneratorSpec spec;
+    spec.name = "constant";
+    spec.params = {{"value", value}};
+    spec.width = spec.height = size;
+    return generateHeightMap(spec);
+}
+
 TEST(Techniques, NamesRoundTrip) {
     for (int k = 0; k < kTechniqueCount; ++k) {
         const auto kind = techniqueFromName(techniqueName(TechniqueKind(k)));
@@ -84,11 +93,7 @@ TEST(Techniques, EveryTechniqueIgnoresTheEyeVectorsLength) {
 // floor the offset is the textbook s (h - r) E.xy / E.z; below it, the offset stops growing at the
 // floor's value. A changed floor (1e-2, say) moves one or the other.
 TEST(Techniques, ParallaxOffsetGrowsAsOneOverEzDownToTheDocumentedFloor) {
-    GeneratorSpec spec;
-    spec.name = "constant";
-    spec.params = {{"value", 0.25}};
-    spec.width = spec.height = 8;
-    const HeightMap map = generateHeightMap(spec);
+    const HeightMap map = constantMap(0.25, 8);
     TechniqueSettings s;
     s.kind = TechniqueKind::Parallax;
     s.heightScale = 1e-4f;
@@ -107,11 +112,7 @@ TEST(Techniques, ParallaxOffsetGrowsAsOneOverEzDownToTheDocumentedFloor) {
 // step (a ray through an empty slab takes all n + 1 layers); cone one cone cell and one height per
 // step; maxmip one pyramid node per node visit and four texels per patch test.
 TEST(Techniques, FetchesAndIterationsCountEveryReadAndLoopPass) {
-    GeneratorSpec flat0;
-    flat0.name = "constant";
-    flat0.params = {{"value", 0.0}};
-    flat0.width = flat0.height = 16;
-    const HeightMap empty = generateHeightMap(flat0);  // h = 0: with r = 0 the ray reaches the bottom
+    const HeightMap empty = constantMap(0.0, 16);  // h = 0: with r = 0 the ray reaches the bottom
     const glm::vec3 E = glm::normalize(glm::vec3(0.3f, 0.2f, 0.9f));
     const glm::vec2 To(0.4f, 0.6f);
     auto run = [&](TechniqueKind kind, const HeightMap& map, int steps) {
@@ -159,11 +160,7 @@ TEST(Techniques, FetchesAndIterationsCountEveryReadAndLoopPass) {
 
 // On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).
 TEST(Techniques, ConstantMapGivesTheAnalyticHit) {
-    GeneratorSpec spec;
-    spec.name = "constant";
-    spec.params = {{"value", 0.25}};
-    spec.width = spec.height = 16;
-    const HeightMap map = generateHeightMap(spec);
+    const HeightMap map = constantMap(0.25, 16);
     const glm::vec3 E = glm::normalize(glm::vec3(0.5f, -0.3f, 0.4f));
     const glm::vec2 To(0.3f, 0.7f);
     // (relief is left out: bisection stops a 2^-(refine+1) layer short of exact, by design.)
