@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -47,6 +48,7 @@ struct Run {
     double msPerMpix = 0, timeRatio = 0;
     double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
+    CountSummary fetches, iterations;  // per covered pixel (measure/measure.h)
     Json samples = Json::array();
 };
 
@@ -66,31 +68,43 @@ private:
 };
 
 // [SECTION] outputs ------------------------------------------------------------------------------
+// What the frontier, the Markdown and the plot rank by (--cost): the time ratio to flat measured
+// side by side, or the mean texture fetches per pixel the shader counted (the same on any machine).
+enum class Cost { Time, Fetches };
+
 struct Candidate {
     Setting setting;
     double worstP99 = 0, meanRatio = 0;
+    double meanFetches = 0, meanIterations = 0;  // means over elevations of the per-pixel means
+    double cost(Cost c) const { return c == Cost::Time ? meanRatio : meanFetches; }
 };
 
-// Each setting's worst per-elevation p99 and mean time ratio, over `preset`'s runs (all when empty).
+// Each setting's worst per-elevation p99 and mean time ratio and counts, over `preset`'s runs (all
+// when empty).
 std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vector<Setting>& settings,
                                   const std::string& preset = "") {
     std::vector<Candidate> out;
     for (const Setting& s : settings) {
-        Candidate c{s, 0.0, 0.0};
+        Candidate c{s};
         int n = 0;
         for (const Run& r : runs)
             if (r.setting.key() == s.key() && r.setting.kind == s.kind && (preset.empty() || r.preset == preset)) {
                 c.worstP99 = std::max(c.worstP99, r.errors.p99);
                 c.meanRatio += r.timeRatio;
+                c.meanFetches += r.fetches.mean;
+                c.meanIterations += r.iterations.mean;
                 ++n;
             }
         if (n) {
             c.meanRatio /= n;
+            c.meanFetches /= n;
+            c.meanIterations /= n;
             out.push_back(c);
         }
     }
     return out;
 }
+
 
 std::array<float, 3> colorOf(TechniqueKind k) {
     static const std::array<float, 3> palette[] = {{0.55f, 0.55f, 0.55f}, {0.89f, 0.10f, 0.11f}, {1.0f, 0.5f, 0.0f},
@@ -103,24 +117,37 @@ std::array<float, 3> colorOf(TechniqueKind k) {
 // Floor for log axes: p99 = 0 (an exact technique) is drawn at this value and said so.
 constexpr double kPlotErrorFloor = 1e-4;
 
-std::vector<FrontierCandidate> frontierOf(const std::vector<Candidate>& cands) {
+// The frontier by `cost` (FrontierCandidate::timeRatio then holds that cost).
+std::vector<FrontierCandidate> frontierOf(const std::vector<Candidate>& cands, Cost cost) {
     std::vector<FrontierCandidate> fc;
-    for (const Candidate& c : cands) fc.push_back({techniqueName(c.setting.kind), c.setting.key(), c.worstP99, c.meanRatio});
+    for (const Candidate& c : cands)
+        fc.push_back({techniqueName(c.setting.kind), c.setting.key(), c.worstP99, c.cost(cost)});
     return paretoFrontier(fc);
 }
 
-std::string frontierTable(const std::vector<FrontierCandidate>& frontier) {
-    std::string md = "| technique | setting | p99 error (texels, worst over elevations) | time / flat (mean) |\n"
-                     "|---|---|---:|---:|\n";
-    for (const auto& f : frontier)
-        md += fmt::format("| {} | {} | {:.3g} | {:.2f} |\n", f.technique, f.settingKey.empty() ? "-" : f.settingKey,
-                          f.p99, f.timeRatio);
+const Candidate* findCandidate(const std::vector<Candidate>& cands, const FrontierCandidate& f) {
+    for (const Candidate& c : cands)
+        if (techniqueName(c.setting.kind) == f.technique && c.setting.key() == f.settingKey) return &c;
+    return nullptr;
+}
+
+std::string frontierTable(const std::vector<Candidate>& cands, Cost cost) {
+    std::string md = fmt::format("Frontier by {}.\n\n| technique | setting | p99 error (texels, worst over elevations) | "
+                                 "time / flat (mean) | fetches / pixel (mean) | iterations / pixel (mean) |\n"
+                                 "|---|---|---:|---:|---:|---:|\n",
+                                 cost == Cost::Time ? "time" : "fetches");
+    for (const auto& f : frontierOf(cands, cost)) {
+        const Candidate* c = findCandidate(cands, f);
+        md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {:.1f} | {:.1f} |\n", f.technique,
+                          f.settingKey.empty() ? "-" : f.settingKey, f.p99, c->meanRatio, c->meanFetches,
+                          c->meanIterations);
+    }
     return md;
 }
 
 // The matched-accuracy summary of issue 6: at p99 <= 0.5 texel over every elevation, the cheapest
 // setting against the cheapest POM that gets there, and exact maxmip against POM with 32 steps.
-std::string matchedAccuracy(const std::vector<Candidate>& cands) {
+std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost) {
     constexpr double kTarget = 0.5;
     const Candidate* cheapest = nullptr;
     const Candidate* pom = nullptr;
@@ -128,32 +155,34 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands) {
     const Candidate* maxmip = nullptr;
     for (const Candidate& c : cands) {
         const bool pomKind = c.setting.kind == TechniqueKind::Pom;
-        if (c.worstP99 <= kTarget && (!cheapest || c.meanRatio < cheapest->meanRatio)) cheapest = &c;
-        if (pomKind && c.worstP99 <= kTarget && (!pom || c.meanRatio < pom->meanRatio)) pom = &c;
+        if (c.worstP99 <= kTarget && (!cheapest || c.cost(cost) < cheapest->cost(cost))) cheapest = &c;
+        if (pomKind && c.worstP99 <= kTarget && (!pom || c.cost(cost) < pom->cost(cost))) pom = &c;
         if (pomKind && c.setting.value("max_steps") == 32) pom32 = &c;
-        if (c.setting.kind == TechniqueKind::Maxmip && c.worstP99 <= kTarget && (!maxmip || c.meanRatio < maxmip->meanRatio))
+        if (c.setting.kind == TechniqueKind::Maxmip && c.worstP99 <= kTarget && (!maxmip || c.cost(cost) < maxmip->cost(cost)))
             maxmip = &c;
     }
     auto name = [](const Candidate* c) {
-        return c ? fmt::format("{} {} ({:.2f}x flat, p99 {:.3g})", techniqueName(c->setting.kind), c->setting.key(),
-                               c->meanRatio, c->worstP99)
+        return c ? fmt::format("{} {} ({:.2f}x flat, {:.1f} fetches/px, p99 {:.3g})", techniqueName(c->setting.kind),
+                               c->setting.key(), c->meanRatio, c->meanFetches, c->worstP99)
                  : std::string("none within its cap");
     };
-    std::string md = fmt::format("- cheapest at p99 <= {}: {}\n- cheapest POM at p99 <= {}: {}\n", kTarget,
-                                 name(cheapest), kTarget, name(pom));
-    if (cheapest && pom) md += fmt::format("- cheapest / tuned POM: {:.2f}x\n", cheapest->meanRatio / pom->meanRatio);
+    const char* unit = cost == Cost::Time ? "time" : "fetches";
+    std::string md = fmt::format("- cheapest at p99 <= {} (by {}): {}\n- cheapest POM at p99 <= {}: {}\n", kTarget,
+                                 unit, name(cheapest), kTarget, name(pom));
+    if (cheapest && pom)
+        md += fmt::format("- cheapest / tuned POM ({}): {:.2f}x\n", unit, cheapest->cost(cost) / pom->cost(cost));
     if (maxmip && pom32)
-        md += fmt::format("- maxmip ({}) / POM with 32 steps: {:.2f}x\n", maxmip->setting.key(),
-                          maxmip->meanRatio / pom32->meanRatio);
+        md += fmt::format("- maxmip ({}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n", maxmip->setting.key(),
+                          maxmip->meanRatio / pom32->meanRatio, maxmip->meanFetches / pom32->meanFetches);
     return md;
 }
 
-PlotSpec plotOf(const std::vector<Candidate>& cands, const std::vector<FrontierCandidate>& frontier,
-                const Json& machine, const std::string& title) {
+PlotSpec plotOf(const std::vector<Candidate>& cands, Cost cost, const Json& machine, const std::string& title) {
+    const std::vector<FrontierCandidate> frontier = frontierOf(cands, cost);
     PlotSpec plot;
     plot.title = title;
     plot.xLabel = "p99 error against the exact hit, texels (worst over elevations)";
-    plot.yLabel = "time / flat";
+    plot.yLabel = cost == Cost::Time ? "time / flat" : "texture fetches / pixel";
     PlotSeries f;
     f.label = "Pareto frontier";
     f.color = {0.72f, 0.72f, 0.72f};
@@ -165,7 +194,7 @@ PlotSpec plotOf(const std::vector<Candidate>& cands, const std::vector<FrontierC
         s.label = techniqueName(TechniqueKind(k));
         s.color = colorOf(TechniqueKind(k));
         for (const Candidate& c : cands)
-            if (int(c.setting.kind) == k) s.points.push_back({std::max(c.worstP99, kPlotErrorFloor), c.meanRatio});
+            if (int(c.setting.kind) == k) s.points.push_back({std::max(c.worstP99, kPlotErrorFloor), c.cost(cost)});
         // A technique's curve runs from its cheapest setting to its dearest.
         std::sort(s.points.begin(), s.points.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
         if (!s.points.empty()) plot.series.push_back(s);
@@ -180,7 +209,7 @@ PlotSpec plotOf(const std::vector<Candidate>& cands, const std::vector<FrontierC
 
 // Markdown and plots: over all presets run, and per preset when there are several (plots
 // <stem>-<preset>.png beside the main one).
-void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine,
+void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
                  const std::string& plotPath, const std::string& markdownPath) {
     std::vector<std::string> presets;
     for (const Run& r : runs)
@@ -188,23 +217,25 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
     const std::vector<Candidate> all = candidates(runs, settings);
     if (!markdownPath.empty()) {
         std::string md = fmt::format("Frontier over {} (worst p99 over presets and elevations):\n\n", fmt::join(presets, ", "));
-        md += frontierTable(frontierOf(all)) + "\n" + matchedAccuracy(all);
+        md += frontierTable(all, cost) + "\n" + matchedAccuracy(all, cost);
         if (presets.size() > 1)
             for (const auto& p : presets) {
                 const std::vector<Candidate> c = candidates(runs, settings, p);
-                md += fmt::format("\n### {}\n\n", p) + frontierTable(frontierOf(c)) + "\n" + matchedAccuracy(c);
+                md += fmt::format("\n### {}\n\n", p) + frontierTable(c, cost) + "\n" + matchedAccuracy(c, cost);
             }
-        md += "\nEvery setting (all presets):\n\n| technique | setting | p99 (worst) | time / flat | reaches 0.5 texel |\n"
-              "|---|---|---:|---:|---|\n";
+        md += "\nEvery setting (all presets):\n\n| technique | setting | p99 (worst) | time / flat | fetches / pixel | "
+              "iterations / pixel | reaches 0.5 texel |\n|---|---|---:|---:|---:|---:|---|\n";
         for (const Candidate& c : all)
-            md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {} |\n", techniqueName(c.setting.kind),
-                              c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio,
-                              c.worstP99 <= 0.5 ? "yes" : "no");
+            md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {:.1f} | {:.1f} | {} |\n", techniqueName(c.setting.kind),
+                              c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio, c.meanFetches,
+                              c.meanIterations, c.worstP99 <= 0.5 ? "yes" : "no");
         writeFileAtomically(markdownPath, md);
         fmt::print("wrote {}\n", markdownPath);
     }
     if (!plotPath.empty()) {
-        writePlot(plotOf(all, frontierOf(all), machine, "Accuracy versus time, all presets (lower left is better)"),
+        writePlot(plotOf(all, cost, machine,
+                         fmt::format("Accuracy versus {}, all presets (lower left is better)",
+                                     cost == Cost::Time ? "time" : "fetches")),
                   plotPath);
         fmt::print("wrote {}\n", plotPath);
         if (presets.size() > 1)
@@ -212,16 +243,20 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
                 const fs::path out = fs::path(plotPath).parent_path() /
                                      (fs::path(plotPath).stem().string() + "-" + p + fs::path(plotPath).extension().string());
                 const std::vector<Candidate> c = candidates(runs, settings, p);
-                writePlot(plotOf(c, frontierOf(c), machine, fmt::format("Accuracy versus time: {}", p)), out.string());
+                writePlot(plotOf(c, cost, machine,
+                                 fmt::format("Accuracy versus {}: {}", cost == Cost::Time ? "time" : "fetches", p)),
+                          out.string());
                 fmt::print("wrote {}\n", out.string());
             }
     }
 }
 
-void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine,
+Json countJson(const CountSummary& c) { return {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
+
+void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
                   const std::string& jsonPath, const std::string& plotPath, const std::string& markdownPath) {
     const std::vector<Candidate> cands = candidates(runs, settings);
-    const std::vector<FrontierCandidate> frontier = frontierOf(cands);
+    const std::vector<FrontierCandidate> frontier = frontierOf(cands, Cost::Time);
 
     if (!jsonPath.empty()) {
         Json j;
@@ -243,26 +278,39 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"pixels", r.errors.pixels},
                           {"undefined_pixels", r.errors.undefinedPixels},
                           {"cap_fraction", r.capFraction},
+                          {"fetches_per_pixel", countJson(r.fetches)},
+                          {"iterations_per_pixel", countJson(r.iterations)},
                           {"samples", r.samples}});
         j["runs"] = jr;
         Json jf = Json::array();
         for (const auto& f : frontier) {
-            Json setting = Json::object();
-            for (const Candidate& c : cands)
-                if (techniqueName(c.setting.kind) == f.technique && c.setting.key() == f.settingKey) setting = settingJson(c.setting);
-            jf.push_back({{"technique", f.technique}, {"setting", setting}, {"error_texels", {{"p99", f.p99}}},
-                          {"time_ratio_to_flat", f.timeRatio}});
+            const Candidate* c = findCandidate(cands, f);
+            jf.push_back({{"technique", f.technique}, {"setting", settingJson(c->setting)}, {"error_texels", {{"p99", f.p99}}},
+                          {"time_ratio_to_flat", f.timeRatio}, {"fetches_per_pixel", c->meanFetches}});
         }
         j["frontier"] = jf;
+        // The same frontier ranked by the portable cost.
+        Json jff = Json::array();
+        for (const auto& f : frontierOf(cands, Cost::Fetches)) {
+            const Candidate* c = findCandidate(cands, f);
+            jff.push_back({{"technique", f.technique}, {"setting", settingJson(c->setting)},
+                           {"error_texels", {{"p99", f.p99}}}, {"time_ratio_to_flat", c->meanRatio},
+                           {"fetches_per_pixel", c->meanFetches}});
+        }
+        j["frontier_by_fetches"] = jff;
         writeFileAtomically(jsonPath, j.dump(1) + "\n");
         fmt::print("wrote {}\n", jsonPath);
     }
 
-    writeReport(runs, settings, machine, plotPath, markdownPath);
+    writeReport(runs, settings, machine, cost, plotPath, markdownPath);
 
-    fmt::print("frontier (p99 texels, worst over elevations; time / flat, mean):\n");
-    for (const auto& f : frontier)
-        fmt::print("  {:<15} {:<28} p99 {:>9.4g}  time {:>6.2f}x\n", f.technique, f.settingKey, f.p99, f.timeRatio);
+    fmt::print("frontier by {} (p99 texels, worst over elevations; time / flat and fetches / pixel, means):\n",
+               cost == Cost::Time ? "time" : "fetches");
+    for (const auto& f : frontierOf(cands, cost)) {
+        const Candidate* c = findCandidate(cands, f);
+        fmt::print("  {:<15} {:<28} p99 {:>9.4g}  time {:>6.2f}x  fetches {:>7.1f}\n", f.technique, f.settingKey, f.p99,
+                   c->meanRatio, c->meanFetches);
+    }
 }
 
 // [SECTION] command ------------------------------------------------------------------------------
@@ -272,6 +320,8 @@ struct BenchOptions {
     std::string json, plot, markdown, size;
     std::string replot;  // a previous --json: rewrite --plot / --markdown from it, measuring nothing
     int frames = 0;
+    Cost cost = Cost::Time;
+    std::vector<std::string> techniques;  // --techniques: only these (flat always runs: the time reference)
 };
 
 // Reads back what writeOutputs wrote (--replot).
@@ -297,7 +347,14 @@ int replotBench(const BenchOptions& o) {
             const SettingInfo* info = findSetting(it.key());
             if (info && it.value().is_number_integer()) s.values.emplace_back(info, it.value().get<int>());
         }
-        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}};
+        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}, {}, {}};
+        for (auto [key, count] : {std::pair{"fetches_per_pixel", &run.fetches}, {"iterations_per_pixel", &run.iterations}})
+            if (r.contains(key) && r[key].is_object()) {
+                count->counted = true;
+                count->mean = r[key].value("mean", 0.0);
+                count->p99 = r[key].value("p99", 0.0);
+                count->max = r[key].value("max", 0.0);
+            }
         run.errors.p50 = r["error_texels"]["p50"];
         run.errors.p99 = r["error_texels"]["p99"];
         run.errors.max = r["error_texels"]["max"];
@@ -306,7 +363,7 @@ int replotBench(const BenchOptions& o) {
                          [&](const Setting& x) { return x.kind == s.kind && x.key() == s.key(); }))
             settings.push_back(s);
     }
-    writeReport(runs, settings, j["machine"], o.plot, o.markdown);
+    writeReport(runs, settings, j["machine"], o.cost, o.plot, o.markdown);
     return kExitOk;
 }
 
@@ -330,7 +387,16 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                                            : parseSize(o.size, "--size");
     const int frames = o.frames > 0 ? o.frames : (o.quick ? 3 : 9);
     const int warmup = o.quick ? 1 : 2;
-    const std::vector<Setting> settings = benchSweep(o.quick);
+    std::vector<Setting> settings = benchSweep(o.quick);
+    if (!o.techniques.empty()) {
+        std::vector<TechniqueKind> kinds{TechniqueKind::Flat};
+        for (const std::string& name : o.techniques) {
+            const auto kind = techniqueFromName(name);
+            if (!kind) throw UsageError(fmt::format("--techniques: unknown technique \"{}\"", name));
+            kinds.push_back(*kind);
+        }
+        std::erase_if(settings, [&](const Setting& s) { return std::find(kinds.begin(), kinds.end(), s.kind) == kinds.end(); });
+    }
     const std::vector<float> elevs = benchElevations(o.quick);
 
     Headless gl(global);
@@ -359,20 +425,23 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo);
                 else gl.renderer.setView(view);
                 first = false;
-                Run run{name, s, el, {}, 0, 0, 0, {}, Json::array()};
+                Run run{name, s, el, {}, 0, 0, 0, {}, {}, {}, Json::array()};
                 const bool isFlat = s.kind == TechniqueKind::Flat;
                 run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
                 if (isFlat) flatView = view;
-                const RenderTargets t = gl.renderer.readback(true);
+                const RenderTargets t = countedReadback(gl.renderer);
                 const Accuracy a = measureAccuracy(t, exact, {scene.heightMap.width(), scene.heightMap.height()},
                                                    stepCap(view.technique), true);
                 // A few pixels spelled out, so the numbers can be checked with `plab probe`.
                 for (const PixelError& e : a.samples)
                     run.samples.push_back({{"pixel", {e.pixel.x, e.pixel.y}}, {"to", {e.To.x, e.To.y}},
                                            {"eye", {e.E.x, e.E.y, e.E.z}}, {"uv", {e.uv.x, e.uv.y}},
-                                           {"error_texels", e.errorTexels}});
+                                           {"error_texels", e.errorTexels}, {"fetches", e.fetches},
+                                           {"iterations", e.iterations}});
                 run.errors = a.errors;
                 run.capFraction = a.capFraction;
+                run.fetches = a.fetches;
+                run.iterations = a.iterations;
                 const long long covered = a.coveredPixels;
                 run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
                 run.timeRatio = isFlat ? 1.0 : flatView ? run.timing.ratioToReference : 0.0;
@@ -381,7 +450,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
             }
         }
     }
-    writeOutputs(runs, settings, machine, o.json, o.plot, o.markdown);
+    writeOutputs(runs, settings, machine, o.cost, o.json, o.plot, o.markdown);
     return kExitOk;
 }
 
@@ -398,6 +467,13 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--size", opts->size, "Resolution WIDTHxHEIGHT (default 512x512; --quick 64x64)");
     sub->add_option("--replot", opts->replot, "Rewrite --plot/--markdown from a previous --json, measuring nothing");
     sub->add_option("--frames", opts->frames, "Timed frames per run (default 9; --quick 3)")->check(CLI::Range(1, 1000));
+    sub->add_option("--cost", opts->cost,
+                    "What the frontier, Markdown and plot rank by: time (ratio to flat, side by side) or fetches "
+                    "(texture reads per pixel, counted in the shader; the same on every machine)")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, Cost>{{"time", Cost::Time}, {"fetches", Cost::Fetches}}));
+    sub->add_option("--techniques", opts->techniques,
+                    "Sweep only these techniques, comma-separated (flat always runs: it is the time reference)")
+        ->delimiter(',');
     sub->callback([opts, &global, &exitCode] { exitCode = runBench(*opts, global); });
 }
 

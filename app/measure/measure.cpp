@@ -105,7 +105,29 @@ FrameTiming timeFrames(Renderer& r, const Preset& view, const Preset* reference,
     return t;
 }
 
+RenderTargets countedReadback(Renderer& r) {
+    r.setCountCost(true);
+    r.render(true);
+    RenderTargets t = r.readback(true);
+    r.setCountCost(false);
+    return t;
+}
+
 // [SECTION] accuracy ------------------------------------------------------------------------------
+namespace {
+CountSummary summarizeCounts(bool counted, std::vector<double>& values) {
+    CountSummary c;
+    c.counted = counted;
+    if (!counted || values.empty()) return c;
+    double sum = 0;
+    for (double v : values) sum += v;
+    c.mean = sum / double(values.size());
+    c.p99 = percentile(values, 0.99);
+    c.max = values.back();  // percentile sorted them
+    return c;
+}
+}  // namespace
+
 const ExactHit& ExactHits::at(glm::ivec2 size, glm::ivec2 pixel, glm::vec2 To, glm::vec3 E) {
     if (size != mSize) {
         mSize = size;
@@ -123,7 +145,8 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
                          bool recordSamples) {
     Accuracy a;
     const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
-    std::vector<double> errors, signedErrors;
+    std::vector<double> errors, signedErrors, fetches, iterations;
+    const bool counted = t.cost.width == size.x && t.cost.height == size.y;
     long long undefinedPixels = 0, capped = 0;
     for (int y = 0; y < size.y; ++y)
         for (int x = 0; x < size.x; ++x) {
@@ -132,6 +155,10 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             capped += stepCap > 0 && int(t.eyeSteps.at(x, y, 3)) >= stepCap;
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+            if (counted) {
+                fetches.push_back(double(t.cost.at(x, y, 0)));
+                iterations.push_back(double(t.cost.at(x, y, 1)));
+            }
             const ExactHit& b = exact.at(size, {x, y}, To, E);
             if (!b.found()) {
                 ++undefinedPixels;
@@ -143,10 +170,13 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             signedErrors.push_back(signedErrorTexels(uv, b.uv, glm::dvec3(E), mapSize.x, mapSize.y));
             if (recordSamples &&
                 ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4)))
-                a.samples.push_back({{x, y}, To, E, uv, e});
+                a.samples.push_back({{x, y}, To, E, uv, e, counted ? int(t.cost.at(x, y, 0)) : -1,
+                                     counted ? int(t.cost.at(x, y, 1)) : -1});
         }
     a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
     a.capFraction = a.coveredPixels ? double(capped) / double(a.coveredPixels) : 0.0;
+    a.fetches = summarizeCounts(counted, fetches);
+    a.iterations = summarizeCounts(counted, iterations);
     return a;
 }
 

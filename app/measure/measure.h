@@ -59,6 +59,10 @@ double frameMs(Renderer& r);
 // ~4% IQR. Without one, `view` must already be the renderer's view.
 FrameTiming timeFrames(Renderer& r, const Preset& view, const Preset* reference, int warmup, int frames);
 
+// Renders the current view once more with the per-pixel cost counted and reads it back (the
+// renderer's counting is switched off again after; timed frames never write the cost target).
+RenderTargets countedReadback(Renderer& r);
+
 // [SECTION] accuracy ------------------------------------------------------------------------------
 // B for each pixel of one raster, kept across passes over it (every technique of one view sees the
 // same To and E): a pixel's B is computed again only where its To differs from the last pass's.
@@ -85,17 +89,27 @@ struct PixelError {  // one pixel spelled out, for `plab probe` to reproduce
     glm::vec3 E{0.0f};
     glm::dvec2 uv{0.0};
     double errorTexels = 0;
+    int fetches = -1, iterations = -1;  // the technique's counts there (-1: not counted)
+};
+
+// A per-pixel count (fetches or iterations, docs/design.md "Steps, fetches and iterations") over the
+// covered pixels.
+struct CountSummary {
+    bool counted = false;  // false: the frame was rendered without Renderer::setCountCost
+    double mean = 0, p99 = 0, max = 0;
 };
 
 struct Accuracy {
     ErrorSummary errors;        // over the pixels with a B (core/bench_stats.h)
     long long coveredPixels = 0;
     double capFraction = 0;     // of covered pixels whose steps reached `stepCap` (0: not counted)
+    CountSummary fetches, iterations;  // from targets.cost where the frame counted them
     std::vector<PixelError> samples;  // with recordSamples: the pixels (W/2, H/4), (W/2, H/2), (W/5, 3H/4)
 };
 
 // Every covered pixel of `targets` (Renderer::readback(true)): its uv against B, in texels of a
-// `mapSize` map (docs/design.md "Error of a technique").
+// `mapSize` map (docs/design.md "Error of a technique"), and its fetches and iterations where the
+// frame counted them.
 Accuracy measureAccuracy(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
                          bool recordSamples = false);
 

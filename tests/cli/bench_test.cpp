@@ -8,8 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "run_command.h"
@@ -57,6 +60,18 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
             ASSERT_TRUE(r.contains(k)) << k;
         for (const char* k : {"p50", "p99", "max"}) ASSERT_TRUE(r["error_texels"][k].is_number()) << k;
         EXPECT_GT(r["ms_per_mpix"].get<double>(), 0.0);
+        // The portable cost: flat reads nothing; every other technique reads the height map at least
+        // once a pixel; the tail is no lower than the mean's floor and the max no lower than p99.
+        for (const char* k : {"fetches_per_pixel", "iterations_per_pixel"}) {
+            ASSERT_TRUE(r.contains(k)) << k;
+            const double mean = r[k]["mean"], p99 = r[k]["p99"], max = r[k]["max"];
+            EXPECT_GE(max, p99) << k;
+            EXPECT_GE(max, mean) << k;
+            EXPECT_GE(p99, 0.0) << k;
+        }
+        const double fetches = r["fetches_per_pixel"]["mean"];
+        if (r["technique"] == "flat") EXPECT_EQ(fetches, 0.0);
+        else EXPECT_GE(fetches, 1.0) << r["technique"];
     }
     ASSERT_FALSE(j["frontier"].empty());
     for (const auto& f : j["frontier"])
@@ -67,7 +82,10 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
 
 std::string joined(const nlohmann::json& values) {
     std::string out;
-    for (const auto& v : values) out += (out.empty() ? "" : ",") + nlohmann::json(v.get<double>()).dump();
+    for (const auto& v : values) {
+        if (!out.empty()) out += ',';
+        out += nlohmann::json(v.get<double>()).dump();
+    }
     return out;
 }
 
@@ -96,10 +114,38 @@ TEST(Bench, PerPixelErrorsAgreeWithProbe) {
             // flipped (then the steps differ and the answers may be a layer apart).
             ASSERT_TRUE(t["error_texels"].is_number()) << args;
             EXPECT_NEAR(t["error_texels"].get<double>(), s["error_texels"].get<double>(), 2e-3) << args;
+            // The GPU's counts read back from the cost target are the twin's.
+            EXPECT_EQ(t["fetches"], s["fetches"]) << args;
+            EXPECT_EQ(t["iterations"], s["iterations"]) << args;
             ++checked;
         }
     }
     EXPECT_GE(checked, 18);
+}
+
+TEST(Bench, TechniquesAndCostChooseWhatIsSweptAndRanked) {
+    const fs::path d = outDir();
+    const std::string preset = fs::path(PLAB_SOURCE_DIR) / "presets" / "bench" / "smooth.json";
+    const Output r = plab(fmt::format("bench --quick {} --techniques steep,pom --cost fetches --json {} --markdown {}", preset,
+                                      (d / "two.json").string(), (d / "two.md").string()));
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::ifstream in(d / "two.json");
+    const auto j = nlohmann::json::parse(in);
+    std::set<std::string> seen;
+    for (const auto& run : j["runs"]) seen.insert(run["technique"].get<std::string>());
+    EXPECT_EQ(seen, (std::set<std::string>{"flat", "steep", "pom"}));  // flat: the time reference
+    // Ranked by fetches, the frontier's costs rise along it.
+    std::ifstream md(d / "two.md");
+    const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("Frontier by fetches"), std::string::npos) << text;
+    double last = -1;
+    for (const auto& f : j["frontier_by_fetches"]) {
+        EXPECT_GE(f["fetches_per_pixel"].get<double>(), last);
+        last = f["fetches_per_pixel"];
+    }
+    const Output bad = plab("bench --quick --techniques steep,nope");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.out.find("nope"), std::string::npos) << bad.out;
 }
 
 TEST(Bench, FlatOnATiltedPlaneIsOffByTheAnalyticOffset) {
