@@ -82,6 +82,32 @@ float plabPatchFirstRoot(float A, float B, float C) {
     return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
 }
 
+// After the node [xLo, xHi] x [yLo, yHi] of level L (cell cx, cy) was left at tExit: step into the
+// next node along the ray (the exiting axis moves past the box edge, the other follows the ray but
+// never backwards) and choose the level to test it at.
+void plabMaxmipAdvance(float x0, float y0, float gx, float gy, float tx, float ty, float tExit, int xLo, int xHi,
+                       int yLo, int yHi, int L, int cx, int cy, int top, int W, int H, bool repeat,
+                       PLAB_INOUT(float) t, PLAB_INOUT(int) px, PLAB_INOUT(int) py, PLAB_OUT(int) level) {
+    t = tExit;
+    int nx = plabDirFloor(x0 + gx * t, gx);
+    int ny = plabDirFloor(y0 + gy * t, gy);
+    if (tx <= ty) nx = gx > 0.0f ? xHi + 1 : xLo - 1;
+    if (ty <= tx) ny = gy > 0.0f ? yHi + 1 : yLo - 1;
+    nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
+    ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
+    // Ascend only when the ray leaves the parent node (Tevs et al. 2008 go up one level after every
+    // advance): inside the same parent, that parent's exit is still below its max, so testing it
+    // again would only send the walk back down.
+    int up = min(L + 1, top);
+    int pxLo, pxHi, pyLo, pyHi;
+    plabMaxmipBox(px, cx, up, W, repeat, pxLo, pxHi);
+    plabMaxmipBox(py, cy, up, H, repeat, pyLo, pyHi);
+    bool sameParent = nx >= pxLo && nx <= pxHi && ny >= pyLo && ny <= pyHi;
+    px = nx;
+    py = ny;
+    level = sameParent ? L : up;
+}
+
 // The traversal. capReached is true when the loop ran out (or the ray is too long for float patch
 // indices); the uv is then the ray's deepest point known to lie above the relief.
 vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PLAB_OUT(bool) capReached) {
@@ -117,77 +143,83 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     float t = max(0.0f, s * (1.0f - globalMax));
     int px = plabDirFloor(x0 + gx * t, gx);
     int py = plabDirFloor(y0 + gy * t, gy);
-    int level = top;
-    for (int i = 1; i < PLAB_MAXMIP_CAP; ++i) {
-        if (i >= cap) break;
-        plabIterationCount += 1;
-        int cx = plabMaxmipCell(px, W, repeat);
-        int cy = plabMaxmipCell(py, H, repeat);
-        int L = level;
-        int xLo, xHi, yLo, yHi;
-        plabMaxmipBox(px, cx, L, W, repeat, xLo, xHi);
-        plabMaxmipBox(py, cy, L, H, repeat, yLo, yHi);
-        float tx = plabMaxmipExit(x0, gx, xLo, xHi);
-        float ty = plabMaxmipExit(y0, gy, yLo, yHi);
-        float tExit = max(min(tx, ty), t);
-        steps += 1;
-        PLAB_RECORD(To + dir * (z0 - t), z0 - t);
-        bool advance = false;
-        if (L > 0) {
-            float maxH = maxAt(L, ivec2(cx >> L, cy >> L));
+    // Start at the level whose nodes are as wide as the ray's footprint over the rest of the slab
+    // (it crosses at most two of them per axis), not at the root: the root's descent to that level
+    // would only find each ancestor's max above the ray (at 90 degrees the footprint is under one
+    // texel and the walk starts at the patch). Any start level gives the same answer.
+    float footprint = max(abs(gx), abs(gy)) * (s - t);
+    int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))));
+    // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
+    // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
+    // enters): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
+    // to the next patch that the ray leaves below its max; the outer one tests that patch exactly.
+    // `steps` counts both and stops both at the cap.
+    for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
+        if (steps >= cap) break;
+        bool candidate = false;
+        int cx = 0, cy = 0, xLo = 0, xHi = 0, yLo = 0, yHi = 0;
+        float tx = 0.0f, ty = 0.0f, tExit = 0.0f;
+        for (int k = 0; k < PLAB_MAXMIP_CAP; ++k) {
+            if (steps >= cap) break;
+            plabIterationCount += 1;
+            cx = plabMaxmipCell(px, W, repeat);
+            cy = plabMaxmipCell(py, H, repeat);
+            plabMaxmipBox(px, cx, level, W, repeat, xLo, xHi);
+            plabMaxmipBox(py, cy, level, H, repeat, yLo, yHi);
+            tx = plabMaxmipExit(x0, gx, xLo, xHi);
+            ty = plabMaxmipExit(y0, gy, yLo, yHi);
+            tExit = max(min(tx, ty), t);
+            steps += 1;
+            PLAB_RECORD(To + dir * (z0 - t), z0 - t);
+            float maxH = maxAt(level, ivec2(cx >> level, cy >> level));
             // tExit >= s: the node holds the slab bottom, never above the relief.
-            if (tExit < s && z0 - tExit > s * (maxH - r)) advance = true;
-            else level = L - 1;
-        } else {
-            // Level 0: the exact test of this patch over the t-interval the ray spends in it.
-            int i0 = repeat ? cx : max(cx - 1, 0);
-            int i1 = repeat ? (cx + 1 == W ? 0 : cx + 1) : min(cx, W - 1);
-            int j0 = repeat ? cy : max(cy - 1, 0);
-            int j1 = repeat ? (cy + 1 == H ? 0 : cy + 1) : min(cy, H - 1);
-            bool boundedX = repeat || (cx != 0 && cx != W);
-            bool boundedY = repeat || (cy != 0 && cy != H);
-            float tOut = min(tExit, s);
-            float h00 = texelAt(ivec2(i0, j0));
-            float h10 = texelAt(ivec2(i1, j0));
-            float h01 = texelAt(ivec2(i0, j1));
-            float h11 = texelAt(ivec2(i1, j1));
-            float aIn = boundedX ? clamp(x0 + gx * t - float(px), 0.0f, 1.0f) : 0.0f;
-            float bIn = boundedY ? clamp(y0 + gy * t - float(py), 0.0f, 1.0f) : 0.0f;
-            float da = boundedX ? clamp(x0 + gx * tOut - float(px), 0.0f, 1.0f) - aIn : 0.0f;
-            float db = boundedY ? clamp(y0 + gy * tOut - float(py), 0.0f, 1.0f) - bIn : 0.0f;
-            float dt = tOut - t;
-            float c1 = h10 - h00;
-            float c2 = h01 - h00;
-            float c3 = (h00 - h10) - (h01 - h11);
-            float hIn = mix(mix(h00, h10, aIn), mix(h01, h11, aIn), bIn);
-            float patchMax = max(max(h00, h10), max(h01, h11));
-            float sigma = -1.0f;
-            if (z0 - tOut <= s * (patchMax - r)) {  // else the ray stays above the whole patch
-                float C = (z0 - t) - s * (hIn - r);
-                float B = -dt - s * ((c1 + c3 * bIn) * da + (c2 + c3 * aIn) * db);
-                float A = -s * c3 * da * db;
-                sigma = plabPatchFirstRoot(A, B, C);
+            if (tExit < s && z0 - tExit > s * (maxH - r)) {
+                int L = level;
+                plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, xLo, xHi, yLo, yHi, L, cx, cy, top, W, H, repeat, t,
+                                  px, py, level);
+            } else if (level == 0) {
+                candidate = true;
+                break;
+            } else {
+                level -= 1;
             }
-            // The slab bottom is never above the relief (h >= 0).
-            if (sigma < 0.0f && tOut >= s) sigma = 1.0f;
-            if (sigma >= 0.0f) {
-                float tHit = min(t + sigma * dt, s);
-                return To + dir * (z0 - tHit);
-            }
-            advance = true;
         }
-        if (advance) {
-            // Step into the next node along the ray: the exiting axis moves past the box edge,
-            // the other follows the ray but never backwards.
-            t = tExit;
-            int nx = plabDirFloor(x0 + gx * t, gx);
-            int ny = plabDirFloor(y0 + gy * t, gy);
-            if (tx <= ty) nx = gx > 0.0f ? xHi + 1 : xLo - 1;
-            if (ty <= tx) ny = gy > 0.0f ? yHi + 1 : yLo - 1;
-            px = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
-            py = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
-            level = min(L + 1, top);
+        if (!candidate || steps >= cap) break;
+        // The exact test of this patch over the t-interval the ray spends in it.
+        plabIterationCount += 1;
+        steps += 1;
+        int i0 = repeat ? cx : max(cx - 1, 0);
+        int i1 = repeat ? (cx + 1 == W ? 0 : cx + 1) : min(cx, W - 1);
+        int j0 = repeat ? cy : max(cy - 1, 0);
+        int j1 = repeat ? (cy + 1 == H ? 0 : cy + 1) : min(cy, H - 1);
+        bool boundedX = repeat || (cx != 0 && cx != W);
+        bool boundedY = repeat || (cy != 0 && cy != H);
+        float tOut = min(tExit, s);
+        float h00 = texelAt(ivec2(i0, j0));
+        float h10 = texelAt(ivec2(i1, j0));
+        float h01 = texelAt(ivec2(i0, j1));
+        float h11 = texelAt(ivec2(i1, j1));
+        float aIn = boundedX ? clamp(x0 + gx * t - float(px), 0.0f, 1.0f) : 0.0f;
+        float bIn = boundedY ? clamp(y0 + gy * t - float(py), 0.0f, 1.0f) : 0.0f;
+        float da = boundedX ? clamp(x0 + gx * tOut - float(px), 0.0f, 1.0f) - aIn : 0.0f;
+        float db = boundedY ? clamp(y0 + gy * tOut - float(py), 0.0f, 1.0f) - bIn : 0.0f;
+        float dt = tOut - t;
+        float c1 = h10 - h00;
+        float c2 = h01 - h00;
+        float c3 = (h00 - h10) - (h01 - h11);
+        float hIn = mix(mix(h00, h10, aIn), mix(h01, h11, aIn), bIn);
+        float C = (z0 - t) - s * (hIn - r);
+        float B = -dt - s * ((c1 + c3 * bIn) * da + (c2 + c3 * aIn) * db);
+        float A = -s * c3 * da * db;
+        float sigma = plabPatchFirstRoot(A, B, C);
+        // The slab bottom is never above the relief (h >= 0).
+        if (sigma < 0.0f && tOut >= s) sigma = 1.0f;
+        if (sigma >= 0.0f) {
+            float tHit = min(t + sigma * dt, s);
+            return To + dir * (z0 - tHit);
         }
+        plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, xLo, xHi, yLo, yHi, 0, cx, cy, top, W, H, repeat, t, px, py,
+                          level);
     }
     capReached = true;
     return To + dir * (z0 - t);
