@@ -22,9 +22,15 @@ int plabDirFloor(float x, float g) { return g >= 0.0f ? int(floor(x)) : int(ceil
 
 // Level-0 cell of relative patch index pIdx along an axis of n texels.
 int plabMaxmipCell(int pIdx, int n, bool repeat) {
-    // GLSL leaves % of negative operands undefined: shift by a multiple of n first (|pIdx| stays
-    // below PLAB_MAXMIP_MAX_PATCHES + n, so the sum is positive and fits in int).
-    if (repeat) return (pIdx + n * (PLAB_MAXMIP_UNBOUNDED / n)) % n;
+    if (repeat) {
+        // pIdx mod n without an integer division (a SIMD machine has none: it would divide lane by
+        // lane). |pIdx| < PLAB_MAXMIP_MAX_PATCHES + n < 2^23, so float(pIdx) is exact and the float
+        // quotient is off by at most one; the two corrections make the result exact.
+        int c = pIdx - n * int(floor(float(pIdx) / float(n)));
+        if (c < 0) c += n;
+        if (c >= n) c -= n;
+        return c;
+    }
     return clamp(pIdx, -1, n - 1) + 1;
 }
 
