@@ -42,9 +42,14 @@ struct Twin {
     // The fetches of the structure-based techniques (GLSL: texelFetch / textureLod, parallax.frag).
     // Indices arrive in range from the shared code; they are clamped anyway so that no caller can
     // read outside the arrays.
-    float texelAt(ivec2 ij) const {
+    vec4 patchCornersAt(ivec2 cell, bool repeat) const {  // GLSL: one textureGather, the same order
         ++plabFetchCount;
-        return map->texel(ij.x, ij.y, Wrap::Clamp);
+        const Wrap w = repeat ? Wrap::Repeat : Wrap::Clamp;
+        int64_t i0, i1, j0, j1;
+        cellCorners(cell.x, map->width(), w, i0, i1);
+        cellCorners(cell.y, map->height(), w, j0, j1);
+        return vec4(map->texel(i0, j1, Wrap::Clamp), map->texel(i1, j1, Wrap::Clamp), map->texel(i1, j0, Wrap::Clamp),
+                    map->texel(i0, j0, Wrap::Clamp));
     }
     float maxAt(int level, ivec2 node) const {
         ++plabFetchCount;

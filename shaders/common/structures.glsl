@@ -3,9 +3,16 @@
 layout(binding = 3) uniform sampler2D uMaxPyramid;   // R32F, level k = pyramid level k, texelFetch
 layout(binding = 4) uniform sampler2D uConeMap;      // R32F, one ratio per patch cell, texelFetch
 layout(binding = 5) uniform sampler3D uDistanceMap;  // R32F, trilinear, wrap u,v as the map, clamp w
-float texelAt(ivec2 texel) {
+// The four corner texels of level-0 patch cell (core/max_pyramid.h layout) in one textureGather,
+// counted as one fetch: x = (i0, j1), y = (i1, j1), z = (i1, j0), w = (i0, j0) (the GL order), with
+// i0, i1 and j0, j1 the cell's corner indices (cellCorners). The gather point sits halfway between
+// texel centres i0 and i1 (repeat: cell c + 1 texels in; clamp: c texels in, the sampler's
+// clamp-to-edge giving the outer cells' repeated corner), so rounding cannot move it to a neighbour.
+vec4 patchCornersAt(ivec2 cell, bool repeat) {
     plabFetchCount += 1;
-    return texelFetch(uHeightMap, texel, 0).r;
+    vec2 size = vec2(textureSize(uHeightMap, 0));
+    vec2 at = (vec2(cell) + (repeat ? 1.0f : 0.0f)) / size;
+    return textureGather(uHeightMap, at, 0);
 }
 float maxAt(int level, ivec2 node) {
     plabFetchCount += 1;

@@ -6,8 +6,8 @@
 // parameter struct TechniqueParams (techniques/params.glsl: GLSL includes it through
 // common/params_block.glsl, its std140 uniform block; C++ through app/core/technique_params.h).
 // The structure-based techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
-// structures in technique.cpp's Twin): `float texelAt(ivec2 texel)` (a height texel, indices in
-// range), `float maxAt(int level, ivec2 node)` (max pyramid, core/max_pyramid.h),
+// structures in technique.cpp's Twin): `vec4 patchCornersAt(ivec2 cell, bool repeat)` (the four
+// corner heights of a level-0 patch cell, one textureGather), `float maxAt(int level, ivec2 node)` (max pyramid, core/max_pyramid.h),
 // `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
 // `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
 // Conventions: docs/design.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).

@@ -3,7 +3,7 @@
 // displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
 // the answer is the exact hit B (docs/design.md) up to float rounding wherever the cap is not reached.
 // Includer supplies: float maxAt(int level, ivec2 node) (pyramid, core/max_pyramid.h layout) and
-// float texelAt(ivec2 texel) (height texel, indices already in range). Everything is computed in
+// vec4 patchCornersAt(ivec2 cell, bool repeat) (the cell's four corner heights, GL gather order). Everything is computed in
 // texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or absolute (clamp), from the
 // ray's t (descent below the slab top) and the integer patch indices the walk keeps: positions are
 // never accumulated, and each advance moves the patch index by at least one, so the walk always
@@ -194,17 +194,14 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
         // The exact test of this patch over the t-interval the ray spends in it.
         plabIterationCount += 1;
         steps += 1;
-        int i0 = repeat ? cx : max(cx - 1, 0);
-        int i1 = repeat ? (cx + 1 == W ? 0 : cx + 1) : min(cx, W - 1);
-        int j0 = repeat ? cy : max(cy - 1, 0);
-        int j1 = repeat ? (cy + 1 == H ? 0 : cy + 1) : min(cy, H - 1);
         bool boundedX = repeat || (cx != 0 && cx != W);
         bool boundedY = repeat || (cy != 0 && cy != H);
         float tOut = min(tExit, s);
-        float h00 = texelAt(ivec2(i0, j0));
-        float h10 = texelAt(ivec2(i1, j0));
-        float h01 = texelAt(ivec2(i0, j1));
-        float h11 = texelAt(ivec2(i1, j1));
+        vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
+        float h00 = corners.w;
+        float h10 = corners.z;
+        float h01 = corners.x;
+        float h11 = corners.y;
         float aIn = boundedX ? clamp(x0 + gx * t - float(px), 0.0f, 1.0f) : 0.0f;
         float bIn = boundedY ? clamp(y0 + gy * t - float(py), 0.0f, 1.0f) : 0.0f;
         float da = boundedX ? clamp(x0 + gx * tOut - float(px), 0.0f, 1.0f) - aIn : 0.0f;
