@@ -48,10 +48,11 @@ void plabMaxmipBox(int pIdx, int c, int level, int n, bool repeat, PLAB_OUT(int)
     }
 }
 
-// t at which the ray x(t) = x0 + g*t leaves the patch range [lo, hi]; 3e38 for never.
-float plabMaxmipExit(float x0, float g, int lo, int hi) {
-    if (g > 0.0f && hi != PLAB_MAXMIP_UNBOUNDED) return (float(hi + 1) - x0) / g;
-    if (g < 0.0f && lo != -PLAB_MAXMIP_UNBOUNDED) return (float(lo) - x0) / g;
+// t at which the ray x(t) = x0 + g*t leaves the patch range [lo, hi]; 3e38 for never. invG = 1/g
+// (a per-ray constant: no division in the walk).
+float plabMaxmipExit(float x0, float g, float invG, int lo, int hi) {
+    if (g > 0.0f && hi != PLAB_MAXMIP_UNBOUNDED) return (float(hi + 1) - x0) * invG;
+    if (g < 0.0f && lo != -PLAB_MAXMIP_UNBOUNDED) return (float(lo) - x0) * invG;
     return 3.0e38f;
 }
 
@@ -141,6 +142,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     }
     int top = p.pyramidLevels - 1;
     int cap = min(max(p.maxmipSteps, 1), PLAB_MAXMIP_CAP);
+    float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
+    float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
 
     // No relief above the map's max: start where the ray comes down to it.
     float globalMax = maxAt(top, ivec2(0, 0));
@@ -172,8 +175,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             cy = plabMaxmipCell(py, H, repeat);
             plabMaxmipBox(px, cx, level, W, repeat, xLo, xHi);
             plabMaxmipBox(py, cy, level, H, repeat, yLo, yHi);
-            tx = plabMaxmipExit(x0, gx, xLo, xHi);
-            ty = plabMaxmipExit(y0, gy, yLo, yHi);
+            tx = plabMaxmipExit(x0, gx, invGx, xLo, xHi);
+            ty = plabMaxmipExit(y0, gy, invGy, yLo, yHi);
             tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
