@@ -12,6 +12,16 @@
 // `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
 // Conventions: docs/design.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).
 
+// i mod n in [0, n) for |i| < 2^23 and 1 <= n <= 2^23, without an integer division (a SIMD machine
+// has none and divides lane by lane; GLSL's % of negatives is undefined anyway): float(i) is exact,
+// the float quotient's floor is off by at most one, and the two corrections make the result exact.
+int plabWrapIndex(int i, int n) {
+    int c = i - n * int(floor(float(i) / float(n)));
+    if (c < 0) c += n;
+    if (c >= n) c -= n;
+    return c;
+}
+
 #define PLAB_TECH_FLAT 0
 #define PLAB_TECH_PARALLAX 1
 #define PLAB_TECH_OFFSET_LIMITED 2

@@ -14,7 +14,7 @@
 // The cone cell (level-0 pyramid layout) holding texel-space x along an axis of n texels.
 int plabConeCell(float x, int n, bool repeat) {
     int i = int(floor(x));
-    if (repeat) return (i + n * (1073741824 / n)) % n;  // shifted: % of negatives is undefined
+    if (repeat) return plabWrapIndex(i, n);  // |i| < 4194304 (plabCone checks)
     return clamp(i, -1, n - 1) + 1;
 }
 

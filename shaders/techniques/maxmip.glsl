@@ -22,15 +22,7 @@ int plabDirFloor(float x, float g) { return g >= 0.0f ? int(floor(x)) : int(ceil
 
 // Level-0 cell of relative patch index pIdx along an axis of n texels.
 int plabMaxmipCell(int pIdx, int n, bool repeat) {
-    if (repeat) {
-        // pIdx mod n without an integer division (a SIMD machine has none: it would divide lane by
-        // lane). |pIdx| < PLAB_MAXMIP_MAX_PATCHES + n < 2^23, so float(pIdx) is exact and the float
-        // quotient is off by at most one; the two corrections make the result exact.
-        int c = pIdx - n * int(floor(float(pIdx) / float(n)));
-        if (c < 0) c += n;
-        if (c >= n) c -= n;
-        return c;
-    }
+    if (repeat) return plabWrapIndex(pIdx, n);
     return clamp(pIdx, -1, n - 1) + 1;
 }
 
@@ -197,6 +189,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
         // The exact test of this patch over the t-interval the ray spends in it.
         plabIterationCount += 1;
         steps += 1;
+        PLAB_RECORD(To + dir * (z0 - t), z0 - t);
         bool boundedX = repeat || (cx != 0 && cx != W);
         bool boundedY = repeat || (cy != 0 && cy != H);
         float tOut = min(tExit, s);
