@@ -126,9 +126,13 @@ TEST(AtomicWrite, AProcessKilledAtAnyMomentLeavesTheOldOrTheNewFileWhole) {
     // 200 writers killed (SIGKILL) at random moments: half at once or within a few ms of starting
     // (mostly before their first rename), half a random moment after they said their first write
     // was done (mid-way through a later one). The file is always `a` or `b`, whole.
-    const fs::path dir = test::scratchDir("atomic_file", "killed");
+    // In a tmpfs where one can be mounted (the rename is as atomic there) and with 64 KiB files: 3.3 s
+    // instead of 7.2 s on disk with 1 MiB ones. Still sharp: a writer that truncates and writes the
+    // file in place leaves "neither file" by round 7.
+    SmallFileSystem memory("killed", 64 * 1024);
+    const fs::path dir = memory.mounted() ? memory.dir() : test::scratchDir("atomic_file", "killed-disk");
     const fs::path target = dir / "big.bin";
-    const std::string a(1 << 20, 'a'), b(1 << 20, 'b');
+    const std::string a(1 << 16, 'a'), b(1 << 16, 'b');
     std::mt19937 rng(12345);
     std::uniform_int_distribution<int> delayUs(0, 4000);
     int sawOld = 0, sawNew = 0;
