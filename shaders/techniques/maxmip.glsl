@@ -144,12 +144,15 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     float t = max(0.0f, s * (1.0f - globalMax));
     int px = plabDirFloor(x0 + gx * t, gx);
     int py = plabDirFloor(y0 + gy * t, gy);
-    // Start at the level whose nodes are as wide as the ray's footprint over the rest of the slab
-    // (it crosses at most two of them per axis), not at the root: the root's descent to that level
-    // would only find each ancestor's max above the ray (at 90 degrees the footprint is under one
-    // texel and the walk starts at the patch). Any start level gives the same answer.
+    // Start low, not at the root: at the level whose nodes are about the square root of the ray's
+    // footprint over the rest of the slab wide (half its log2; at 90 degrees the footprint is under
+    // one texel and the walk starts at the patch). A descent from higher up mostly finds each
+    // ancestor's max above the ray, while the walk climbs cheaply where the relief is low (one
+    // level per parent it leaves). Mean iterations over presets/bench (128x128, every elevation):
+    // from the root 16.7, from the footprint's level 12.9, from half of it 11.1, from level 0 11.4.
+    // Any start level gives the same answer.
     float footprint = max(abs(gx), abs(gy)) * (s - t);
-    int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))));
+    int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))) / 2);
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
     // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
     // enters): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
