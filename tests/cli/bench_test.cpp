@@ -18,7 +18,11 @@
 #include "run_command.h"
 #include <nlohmann/json.hpp>
 
+#include "core/exact_hit.h"
 #include "core/image.h"
+#include "core/probe.h"
+#include "core/technique_table.h"
+#include "io/scene_io.h"
 #include "io/image_io.h"
 
 namespace {
@@ -89,38 +93,56 @@ std::string joined(const nlohmann::json& values) {
     return out;
 }
 
+// Every sampled pixel of every run: the bench measured the GPU's uv and counts; the CPU twin on the
+// same To and E (probeFragment, what `plab probe` prints) agrees within the twin tolerance (1e-3
+// texels, tests/gl/twin_test.cpp) and on the counts exactly. In process for all of them (81 pixels),
+// and through `plab probe` itself for one pixel of each technique below 30 degrees.
 TEST(Bench, PerPixelErrorsAgreeWithProbe) {
     const auto& j = quickRun();
+    const std::string presetPath = std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json";
+    const plab::LoadedScene scene = plab::loadScene(presetPath);
+    const plab::ExactHitSolver solver(scene.heightMap, scene.preset.wrap);
     int checked = 0;
+    std::set<std::string> probedByCli;
     for (const auto& r : j["runs"]) {
-        // One sample per run below 60 degrees: every technique and setting, 18 probes.
-        if (r["elevation_deg"].get<double>() > 30 || r["samples"].empty()) continue;
-        for (const auto& s : {r["samples"][0]}) {
-            std::string args = "probe " + std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json --technique " +
-                               r["technique"].get<std::string>() + " --uv " + joined(s["to"]) + " --eye " +
-                               joined(s["eye"]);
-            for (const char* k : {"max_steps", "min_steps", "refine_steps", "cone_steps", "distance_steps", "maxmip_steps"})
-                if (r["setting"].contains(k)) {
-                    std::string opt = k;
-                    std::replace(opt.begin(), opt.end(), '_', '-');
-                    args += " --" + opt + " " + r["setting"][k].dump();
-                }
-            const Output p = plab(args);
-            ASSERT_EQ(p.status, 0) << args << "\n" << p.out;
-            const auto pj = nlohmann::json::parse(p.out);
-            const auto& t = pj["techniques"][r["technique"].get<std::string>()];
-            // The bench measured the GPU's uv; probe runs the CPU twin on the same To and E: they agree
-            // within the twin tolerance (1e-3 texels, tests/gl/twin_test.cpp), unless a comparison
-            // flipped (then the steps differ and the answers may be a layer apart).
-            ASSERT_TRUE(t["error_texels"].is_number()) << args;
-            EXPECT_NEAR(t["error_texels"].get<double>(), s["error_texels"].get<double>(), 2e-3) << args;
-            // The GPU's counts read back from the cost target are the twin's.
-            EXPECT_EQ(t["fetches"], s["fetches"]) << args;
-            EXPECT_EQ(t["iterations"], s["iterations"]) << args;
+        const std::string technique = r["technique"];
+        const auto kind = plab::techniqueFromName(technique);
+        ASSERT_TRUE(kind) << technique;
+        plab::TechniqueSettings settings = scene.preset.technique;
+        std::string options;
+        for (auto it = r["setting"].begin(); it != r["setting"].end(); ++it) {
+            const plab::SettingInfo* info = plab::findSetting(it.key());
+            ASSERT_NE(info, nullptr) << it.key();
+            info->set(settings, it.value().get<int>());
+            std::string opt = it.key();
+            std::replace(opt.begin(), opt.end(), '_', '-');
+            options += " --" + opt + " " + it.value().dump();
+        }
+        for (const auto& s : r["samples"]) {
+            const glm::vec2 To(s["to"][0].get<float>(), s["to"][1].get<float>());
+            const glm::vec3 E(s["eye"][0].get<float>(), s["eye"][1].get<float>(), s["eye"][2].get<float>());
+            const plab::ProbeResult p = plab::probeFragment(settings, solver, To, E, {*kind});
+            const plab::ProbedTechnique& t = p.techniques.at(0);
+            const std::string where = technique + options + " at " + s.dump();
+            ASSERT_TRUE(t.errorTexels) << where;
+            EXPECT_NEAR(*t.errorTexels, s["error_texels"].get<double>(), 2e-3) << where;
+            EXPECT_EQ(t.result.fetches, s["fetches"].get<int>()) << where;
+            EXPECT_EQ(t.result.iterations, s["iterations"].get<int>()) << where;
             ++checked;
+            if (r["elevation_deg"].get<double>() > 30 || !probedByCli.insert(technique).second) continue;
+            const std::string args =
+                "probe " + presetPath + " --technique " + technique + " --uv " + joined(s["to"]) + " --eye " + joined(s["eye"]) + options;
+            const Output cli = plab(args);
+            ASSERT_EQ(cli.status, 0) << args << "\n" << cli.out;
+            const nlohmann::json probed = nlohmann::json::parse(cli.out);
+            const nlohmann::json& c = probed["techniques"][technique];
+            EXPECT_EQ(c["error_texels"].get<double>(), *t.errorTexels) << args;
+            EXPECT_EQ(c["fetches"], t.result.fetches) << args;
+            EXPECT_EQ(c["iterations"], t.result.iterations) << args;
         }
     }
-    EXPECT_GE(checked, 18);
+    EXPECT_GE(checked, 81);  // 27 runs (9 settings, 3 elevations), 3 pixels each
+    EXPECT_EQ(probedByCli.size(), 10u);
 }
 
 TEST(Bench, TechniquesAndCostChooseWhatIsSweptAndRanked) {
