@@ -56,5 +56,6 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerVariants(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerTune(CLI::App& app, const GlobalOptions& global, int& exitCode);
 
 }  // namespace plab::cli

@@ -1,0 +1,50 @@
+// The cheapest technique setting that meets an error budget (`plab tune`; issue 16 asks the editor's
+// accuracy panel for the same): every setting of the bench's sweep (benchSweep, from the technique
+// table) rendered over a few views of one preset, each pixel's uv against the exact hit, and the
+// setting with the fewest texture fetches per pixel (docs/design.md "Steps, fetches, iterations")
+// whose worst p99 over the views is within the budget. Fetches, not time: they are the same on
+// every machine and do not drift with its load. Needs a current GL context; writes no files.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "core/heightmap.h"
+#include "core/image.h"
+#include "core/preset.h"
+#include "gl/renderer.h"
+#include "measure/measure.h"
+
+namespace plab {
+
+struct TuneCandidate {
+    BenchSetting setting;
+    double worstP99 = 0;          // texels, worst over the views
+    double fetches = 0;           // per covered pixel, mean over the views
+    double iterations = 0;        // likewise
+    double worstCapFraction = 0;  // pixels whose steps reached the technique's cap, worst view
+    bool meets = false;           // worstP99 <= the budget
+};
+
+struct TuneResult {
+    std::vector<float> elevationsDeg;      // the camera elevation of each view
+    glm::ivec2 size{0};                    // each view's resolution
+    std::vector<TuneCandidate> candidates;  // in sweep order
+    int chosen = -1;                        // the cheapest that meets, or -1
+    int mostAccurate = -1;                  // the lowest worstP99 (for the message when none meets)
+};
+
+// The preset's camera elevation and `bandDeg` either side, clamped to [2, 90] degrees, without
+// repeats (a band of 0 is the preset's view alone).
+std::vector<float> tuneElevations(float presetElevationDeg, float bandDeg);
+
+// The preset's own view (mesh, camera, wrap, maps) at each elevation, at `size`, unlit (the uv and
+// the technique's counts do not depend on the shading). Cheapest: fewest mean fetches, then fewest
+// iterations, then sweep order. `progress` (may be empty) is called after each candidate.
+TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap& map, const Image& albedo,
+                      double maxErrorTexels, const std::vector<float>& elevationsDeg, glm::ivec2 size,
+                      const std::function<void(size_t done, size_t total)>& progress = {});
+
+}  // namespace plab
