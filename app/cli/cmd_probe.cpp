@@ -83,7 +83,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         gl.renderer.render();
         const RenderTargets t = gl.renderer.readback(true);
         const int x = int(p[0]), y = int(p[1]);
-        if (std::isnan(t.uvTo.at(x, y, 0)))
+        if (!t.covered(x, y))
             throw UsageError(fmt::format("--pixel {}: the background, no surface there", o.pixel));
         To = {t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)};
         E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};

@@ -811,7 +811,7 @@ long long nonFiniteValues(const RenderTargets& t) {
     for (float v : t.color.pixels) bad += !std::isfinite(v);
     for (int y = 0; y < t.uvTo.height; ++y)
         for (int x = 0; x < t.uvTo.width; ++x) {
-            if (std::isnan(t.uvTo.at(x, y, 0))) continue;  // background
+            if (!t.covered(x, y)) continue;  // background
             for (int c = 0; c < 4; ++c)
                 bad += !std::isfinite(t.uvTo.at(x, y, c)) + !std::isfinite(t.eyeSteps.at(x, y, c));
         }

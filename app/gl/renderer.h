@@ -3,6 +3,8 @@
 // current GL 4.5 core context (OSMesa or a window); owns every GL object it makes.
 #pragma once
 
+#include <cmath>
+
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -26,6 +28,16 @@ struct RenderTargets {
     Image eyeSteps;   // texture-space E (x, y, z), steps (w); background pixels hold NaN
     Image depth;      // window-space depth (1 channel); 1 = background
     Image cost;       // fetches (x), iterations (y) of the technique; background NaN; only while counted
+
+    // Whether a surface covers pixel (x, y) (row 0 = top) or pixel index i (row-major): the one
+    // test, the technique's uv in attachment 1 is NaN on the background.
+    bool covered(int x, int y) const { return !std::isnan(uvTo.at(x, y, 0)); }
+    bool covered(size_t i) const { return !std::isnan(uvTo.pixels[i * 4]); }
+    long long coveredPixels() const {
+        long long n = 0;
+        for (size_t i = 0; i < uvTo.pixels.size() / 4; ++i) n += covered(i);
+        return n;
+    }
 };
 
 class Renderer {

@@ -150,7 +150,7 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
     long long undefinedPixels = 0, capped = 0;
     for (int y = 0; y < size.y; ++y)
         for (int x = 0; x < size.x; ++x) {
-            if (std::isnan(t.uvTo.at(x, y, 0))) continue;
+            if (!t.covered(x, y)) continue;
             ++a.coveredPixels;
             capped += stepCap > 0 && int(t.eyeSteps.at(x, y, 3)) >= stepCap;
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));

@@ -54,7 +54,7 @@ TEST_P(PlaneOracle, FlatAndParallaxMatchTheRayPlaneUv) {
                 const glm::dvec3 P = ray.origin + tHit * ray.direction;
                 // Stay a pixel away from the plane's border, where coverage is a rasterisation call.
                 if (!(tHit > 0.0) || std::abs(P.x) > 0.97 || std::abs(P.y) > 0.97) continue;
-                ASSERT_FALSE(std::isnan(t.uvTo.at(x, y, 0))) << "pixel " << x << "," << y << " not covered";
+                ASSERT_TRUE(t.covered(x, y)) << "pixel " << x << "," << y << " not covered";
                 const glm::dvec2 To((P.x + 1.0) / 2.0 * c.uvScale.x, (1.0 - P.y) / 2.0 * c.uvScale.y);
                 glm::dvec2 expected = To;
                 if (kind == TechniqueKind::Parallax) {

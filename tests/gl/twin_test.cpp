@@ -55,8 +55,8 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     double worstFlip = 0.0;
     for (int y = 0; y < t.uvTo.height; ++y)
         for (int x = 0; x < t.uvTo.width; ++x) {
+            if (!t.covered(x, y)) continue;  // background
             const float gx = t.uvTo.at(x, y, 0);
-            if (std::isnan(gx)) continue;  // background
             ++covered;
             const glm::vec2 gpuUv(gx, t.uvTo.at(x, y, 1));
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));

@@ -190,11 +190,7 @@ TEST(Variants, DroppedEffectLeavesThePictureUnchanged) {
     EXPECT_FALSE(sameBits(plain.color, shadowed.color));
 }
 
-int coveredPixels(const RenderTargets& t) {
-    int n = 0;
-    for (size_t i = 0; i < t.uvTo.pixels.size(); i += 4) n += !std::isnan(t.uvTo.pixels[i]);
-    return n;
-}
+int coveredPixels(const RenderTargets& t) { return int(t.coveredPixels()); }
 
 TEST(Variants, EffectsKeepTheTechniquesUv) {
     const RenderTargets base = renderPreset(effectPreset(TechniqueKind::Relief, {}));
@@ -232,7 +228,7 @@ TEST(Variants, DepthOffsetKeepsItsConservativeLayout) {
         EXPECT_EQ(glRenderer().variant().depthLayout, depthLayoutFor(r));
         int greater = 0, less = 0;
         for (size_t i = 0; i < base.depth.pixels.size(); ++i) {
-            if (std::isnan(base.uvTo.pixels[i * 4])) continue;
+            if (!base.covered(i)) continue;
             greater += offset.depth.pixels[i] > base.depth.pixels[i];
             less += offset.depth.pixels[i] < base.depth.pixels[i];
         }
@@ -258,7 +254,7 @@ TEST(Variants, SilhouetteClipDiscardsWhereUvLeavesTheMap) {
     int outside = 0;
     for (size_t i = 0; i < base.uvTo.pixels.size(); i += 4) {
         const float u = base.uvTo.pixels[i], v = base.uvTo.pixels[i + 1];
-        outside += !std::isnan(u) && (u < 0.0f || v < 0.0f || u > 1.0f || v > 1.0f);
+        outside += base.covered(i / 4) && (u < 0.0f || v < 0.0f || u > 1.0f || v > 1.0f);
     }
     ASSERT_GT(outside, 20) << "the scene must have uv leaving the map";
     p.effects.push_back("silhouette_clip");
@@ -267,7 +263,7 @@ TEST(Variants, SilhouetteClipDiscardsWhereUvLeavesTheMap) {
     EXPECT_EQ(coveredPixels(clipped), coveredPixels(base) - outside);
     for (size_t i = 0; i < clipped.uvTo.pixels.size(); i += 4) {
         const float u = clipped.uvTo.pixels[i], v = clipped.uvTo.pixels[i + 1];
-        if (std::isnan(u)) continue;
+        if (!clipped.covered(i / 4)) continue;
         EXPECT_TRUE(u >= 0.0f && v >= 0.0f && u <= 1.0f && v <= 1.0f);
         EXPECT_EQ(u, base.uvTo.pixels[i]);  // kept fragments: the technique's uv unchanged
     }
@@ -283,7 +279,7 @@ TEST(Variants, LodFadeFadesToFlatWhereTheMapIsMinified) {
     const RenderTargets faded = renderPreset(p);
     int flatPixels = 0, covered = 0, marchedBase = 0;
     for (size_t i = 0; i < faded.uvTo.pixels.size(); i += 4) {
-        if (std::isnan(faded.uvTo.pixels[i])) continue;
+        if (!faded.covered(i / 4)) continue;
         ++covered;
         marchedBase += base.eyeSteps.pixels[i + 3] > 0.0f;
         const bool atTo = faded.uvTo.pixels[i] == faded.uvTo.pixels[i + 2] &&
