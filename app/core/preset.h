@@ -23,6 +23,7 @@ struct HeightMapSource {
     std::optional<std::string> file;  // resolved path; when absent, `generator` is used
     int channel = 0;                  // channel index in the file
     bool normalize = false;           // rescale float files to [0, 1] instead of refusing them
+    bool invert = false;              // h = 1 - the value (a depth map: 1 = deep), after normalize
     GeneratorSpec generator;
 };
 

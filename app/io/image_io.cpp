@@ -166,10 +166,26 @@ void writeImage(const Image& image, const std::string& path) {
     writeEncoded(encode(image, path, TypeDesc::FLOAT, false), path);
 }
 
+namespace {
+// A depth map (1 = deepest, as many bakers and tutorials write it) as a height map.
+HeightMap inverted(const HeightMap& m) {
+    std::vector<float> texels(size_t(m.width()) * size_t(m.height()));
+    for (int y = 0; y < m.height(); ++y)
+        for (int x = 0; x < m.width(); ++x) texels[size_t(y) * size_t(m.width()) + size_t(x)] = 1.0f - m.texel(x, y, Wrap::Clamp);
+    return HeightMap(m.width(), m.height(), std::move(texels));
+}
+
+// IEC 61966-2-1 sRGB decoding of one channel value in [0, 1].
+float srgbToLinear(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+}  // namespace
+
 HeightMap loadHeightMap(const HeightMapSource& source) {
     if (!source.file) {
         try {
-            return generateHeightMap(source.generator);
+            const HeightMap m = generateHeightMap(source.generator);
+            return source.invert ? inverted(m) : m;
         } catch (const std::invalid_argument& e) {
             throw ImageError(e.what());
         }
@@ -195,16 +211,21 @@ HeightMap loadHeightMap(const HeightMapSource& source) {
         const float range = hi - lo;
         for (float& v : texels) v = range > 0.0f ? (v - lo) / range : 0.0f;
     }
+    if (source.invert)
+        for (float& v : texels) v = 1.0f - v;
     return HeightMap(image.width, image.height, std::move(texels));
 }
 
 Image loadAlbedo(const AlbedoSource& source, const HeightMap& heightMap) {
     if (source.file) {
+        // Colour files are sRGB-encoded whatever their bit depth; the shader lights and blends in
+        // linear and encodes once at the end. (Heights and, later, normals stay as stored: linear.)
         Image image = readImage(*source.file, 0, 3);
         Image rgb(image.width, image.height, 3);
         for (int y = 0; y < image.height; ++y)
             for (int x = 0; x < image.width; ++x)
-                for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = image.at(x, y, std::min(c, image.channels - 1));
+                for (int c = 0; c < 3; ++c)
+                    rgb.at(x, y, c) = srgbToLinear(std::clamp(image.at(x, y, std::min(c, image.channels - 1)), 0.0f, 1.0f));
         return rgb;
     }
     if (source.generator == "constant") {

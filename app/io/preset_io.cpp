@@ -482,7 +482,7 @@ void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSourc
     if (file && gen) fail(ptr, "give either \"file\" or \"generator\", not both");
     if (!file && !gen) fail(ptr, "needs \"file\" (an image) or \"generator\" (a procedural map)");
     if (file) {
-        onlyKeys(o, ptr, {"file", "channel", "normalize"});
+        onlyKeys(o, ptr, {"file", "channel", "normalize", "invert"});
         h.file = readableFile(*file, child(ptr, "file"));
         if (const Json* c = find(o, "channel")) {
             const std::string cptr = child(ptr, "channel");
@@ -497,15 +497,17 @@ void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSourc
                      "expected a channel index 0-3 or one of \"r\", \"g\", \"b\", \"a\", got " + shown(*c));
         }
         if (const Json* n = find(o, "normalize")) h.normalize = boolean(*n, child(ptr, "normalize"));
+        if (const Json* n = find(o, "invert")) h.invert = boolean(*n, child(ptr, "invert"));
         return;
     }
     const std::string gptr = child(ptr, "generator");
     const std::string name = string(*gen, gptr);
     const GeneratorInfo* info = findGenerator(name);
     if (!info) fail(gptr, fmt::format("unknown generator {} (known: {})", shown(*gen), generatorNameList()));
-    std::vector<std::string> known = {"generator", kMapSizeRange.key};
+    std::vector<std::string> known = {"generator", kMapSizeRange.key, "invert"};
     for (const GeneratorParamInfo& param : info->params) known.emplace_back(param.key);
     onlyKeys(o, ptr, known);
+    if (const Json* n = find(o, "invert")) h.invert = boolean(*n, child(ptr, "invert"));
     h.generator.name = name;
     if (const Json* s = find(o, kMapSizeRange.key)) {
         const glm::ivec2 size = this->size(*s, child(ptr, kMapSizeRange.key), kMapSizeRange);
@@ -721,6 +723,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
         h["file"] = relativeName(*p.heightMap.file, path);
         h["channel"] = p.heightMap.channel;
         h["normalize"] = p.heightMap.normalize;
+        h["invert"] = p.heightMap.invert;
     } else {
         const GeneratorSpec& g = p.heightMap.generator;
         h["generator"] = g.name;
@@ -737,6 +740,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
             }
         for (const auto& [key, value] : g.params)
             if (!h.contains(key)) h[key] = num(value);
+        h["invert"] = p.heightMap.invert;
     }
 
     Json& a = j["albedo"];

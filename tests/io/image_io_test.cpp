@@ -7,6 +7,9 @@
 #include <fstream>
 
 #include <OpenImageIO/imageio.h>
+#include <array>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 #include "io/atomic_file.h"
@@ -93,6 +96,50 @@ TEST(ImageIo, ExrOutsideUnitRangeIsRefusedUnlessNormalised) {
     EXPECT_FLOAT_EQ(m.texel(0, 0, Wrap::Clamp), 0.0f);
     EXPECT_FLOAT_EQ(m.texel(1, 0, Wrap::Clamp), 0.5f);
     EXPECT_FLOAT_EQ(m.texel(2, 0, Wrap::Clamp), 1.0f);
+}
+
+TEST(ImageIo, InvertTurnsADepthMapIntoHeightsAfterNormalising) {
+    const std::string p = writeFile("depth8.png", 3, 1, 1, OIIO::TypeDesc::UINT8,
+                                    [](int x, int, int) { return float(x * 100) / 255.0f; });
+    HeightMapSource s = fileSource(p);
+    s.invert = true;
+    const HeightMap m = loadHeightMap(s);
+    EXPECT_FLOAT_EQ(m.texel(0, 0, Wrap::Clamp), 1.0f);
+    EXPECT_FLOAT_EQ(m.texel(2, 0, Wrap::Clamp), 1.0f - 200.0f / 255.0f);
+    // Normalised first, then inverted: -1, 1, 3 -> 0, 0.5, 1 -> 1, 0.5, 0.
+    const std::string wide = writeFile("wide-depth.exr", 3, 1, 1, OIIO::TypeDesc::FLOAT,
+                                       [](int x, int, int) { return -1.0f + 2.0f * float(x); });
+    HeightMapSource w = fileSource(wide, 0, true);
+    w.invert = true;
+    const HeightMap n = loadHeightMap(w);
+    EXPECT_FLOAT_EQ(n.texel(0, 0, Wrap::Clamp), 1.0f);
+    EXPECT_FLOAT_EQ(n.texel(1, 0, Wrap::Clamp), 0.5f);
+    EXPECT_FLOAT_EQ(n.texel(2, 0, Wrap::Clamp), 0.0f);
+    // A generated map too.
+    HeightMapSource g;
+    g.generator.name = "noise";
+    g.generator.width = g.generator.height = 8;
+    const HeightMap plain = loadHeightMap(g);
+    g.invert = true;
+    const HeightMap flipped = loadHeightMap(g);
+    EXPECT_FLOAT_EQ(flipped.texel(3, 5, Wrap::Clamp), 1.0f - plain.texel(3, 5, Wrap::Clamp));
+}
+
+TEST(ImageIo, AlbedoFilesAreDecodedFromSrgbWhateverTheirBitDepth) {
+    // 8-bit 128 and 16-bit 0.5: sRGB 0.5 is linear 0.2140; 0 and 1 stay; 0.04 is on the linear toe.
+    for (const auto& [name, type] : {std::pair{"albedo8.png", OIIO::TypeDesc::UINT8}, {"albedo16.png", OIIO::TypeDesc::UINT16}}) {
+        const std::string p = writeFile(name, 4, 1, 3, type, [](int x, int, int) {
+            return std::array<float, 4>{0.0f, 0.5f, 1.0f, 0.04f}[size_t(x)];
+        });
+        AlbedoSource a;
+        a.file = p;
+        const Image rgb = loadAlbedo(a, HeightMap());
+        const double q = type == OIIO::TypeDesc::UINT8 ? 1.0 / 255.0 : 1.0 / 65535.0;  // the file's rounding
+        EXPECT_NEAR(rgb.at(0, 0, 0), 0.0, 1e-7) << name;
+        EXPECT_NEAR(rgb.at(1, 0, 1), 0.21404, 0.0045 * q * 255.0 + 1e-4) << name;
+        EXPECT_NEAR(rgb.at(2, 0, 2), 1.0, 1e-6) << name;
+        EXPECT_NEAR(rgb.at(3, 0, 0), 0.04 / 12.92, q) << name;
+    }
 }
 
 TEST(ImageIo, NonFiniteExrIsRefusedEvenWhenNormalised) {

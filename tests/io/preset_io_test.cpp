@@ -67,6 +67,7 @@ void expectSamePreset(const Preset& a, const Preset& b) {
     EXPECT_EQ(a.heightMap.file, b.heightMap.file);
     EXPECT_EQ(a.heightMap.channel, b.heightMap.channel);
     EXPECT_EQ(a.heightMap.normalize, b.heightMap.normalize);
+    EXPECT_EQ(a.heightMap.invert, b.heightMap.invert);
     EXPECT_EQ(a.heightMap.generator.name, b.heightMap.generator.name);
     EXPECT_EQ(a.heightMap.generator.width, b.heightMap.generator.width);
     EXPECT_EQ(a.heightMap.generator.height, b.heightMap.generator.height);
@@ -179,7 +180,7 @@ std::vector<BadCase> badCases() {
         {"unknown_albedo_key", v1(R"("albedo": {"generator": "derived", "tint": 1})"),
          "/albedo/tint: unknown key"},
         {"unknown_height_file_key", v1(R"("height_map": {"file": "relief.png", "size": 4})"),
-         "/height_map/size: unknown key (known: file, channel, normalize)"},
+         "/height_map/size: unknown key (known: file, channel, normalize, invert)"},
         {"channel_with_generator", v1(R"("height_map": {"generator": "bricks", "channel": 1})"),
          "/height_map/channel: unknown key (known: generator, size, "},
         {"unknown_generator_param", v1(R"("height_map": {"generator": "bricks", "wobble": 1})"),
@@ -199,6 +200,8 @@ std::vector<BadCase> badCases() {
         {"effect_number", v1(R"("effects": ["lighting", 3])"), "/effects/1: expected a string, got 3"},
         {"normalize_string", v1(R"("height_map": {"file": "relief.png", "normalize": "yes"})"),
          "/height_map/normalize: expected true or false, got \"yes\""},
+        {"invert_number", v1(R"("height_map": {"generator": "noise", "invert": 1})"),
+         "/height_map/invert: expected true or false, got 1"},
         {"direction_short", v1(R"("light": {"direction": [0, 1]})"),
          "/light/direction: expected 3 numbers, got 2"},
         {"direction_scalar", v1(R"("light": {"direction": 1})"),
@@ -526,8 +529,8 @@ TEST(PresetToJson, WritesEveryKeyInAStableOrder) {
     EXPECT_EQ(j["render"].size(), 2u);
     EXPECT_EQ(j["check"].size(), 5u);
     EXPECT_EQ(j["check"]["reference"], "ref.png");
-    // Every generator parameter, defaults included.
-    EXPECT_EQ(j["height_map"].size(), 2u + findGenerator(p.heightMap.generator.name)->params.size());
+    // Every generator parameter, defaults included, and invert.
+    EXPECT_EQ(j["height_map"].size(), 3u + findGenerator(p.heightMap.generator.name)->params.size());  // + generator, size, invert
     // Arrays of numbers stay on one line.
     EXPECT_NE(text.find("\"size\": [384, 384]"), std::string::npos) << text;
 }
