@@ -44,9 +44,7 @@ inline const TechniqueBound kBounds[] = {
     {TechniqueKind::Relief, Bound::OnRayInSlab, true, false},
     {TechniqueKind::Secant, Bound::OnRayInSlab, true, false},
     {TechniqueKind::Cone, Bound::OnRayInSlab, true, false},
-    // distance is left out of the falls-with-steps test: at 5 degrees its quarter-resolution volume
-    // stalls (mean 13.4 texels at 4 steps, 6.3 at 256; 0.73 -> 0.16 at 20 degrees).
-    {TechniqueKind::Distance, Bound::OnRayInSlab, false, false},
+    {TechniqueKind::Distance, Bound::OnRayInSlab, true, false},
     {TechniqueKind::Maxmip, Bound::OnRayInSlab, false, true},
 };
 static_assert(std::size(kBounds) == size_t(kTechniqueCount), "every technique needs its row");

@@ -47,13 +47,9 @@ std::string techniqueHelp() {
     }
     out += "Technique settings (a preset's technique keys; plab probe --max-steps N etc. override the step counts):\n";
     for (const SettingInfo& s : techniqueSettings()) {
-        std::string value;
-        if (s.type == SettingType::Int3)
-            value = fmt::format("[u, v, height] integers in [{}, {}], default [{}, {}, {}]", s.range.min, s.range.max,
-                                s.defaultValue(0), s.defaultValue(1), s.defaultValue(2));
-        else
-            value = fmt::format("{} in [{}, {}], default {}", s.integer() ? "integer" : "number", s.range.min,
-                                s.range.max, float(s.defaultValue()));  // as the preset's float holds it
+        const std::string value =
+            fmt::format("{} in [{}, {}], default {}", s.integer() ? "integer" : "number", s.range.min,
+                        s.range.max, float(s.defaultValue()));  // as the preset's float holds it
         out += fmt::format("  {:<22}{}\n  {:<22}{}\n", s.key, value, "", s.doc);
     }
     return out;

@@ -1,4 +1,4 @@
-// Internal to the structure builders (cone_map.cpp, distance_volume.cpp): the uv boxes, height
+// Internal to the cone map builder (cone_map.cpp): the uv boxes, height
 // bounds and gradient intervals of max-pyramid cells, for branch-and-bound searches. Not an API.
 #pragma once
 

@@ -35,8 +35,9 @@ inline constexpr ParamRange kRefineStepsRange{"refine_steps", 0, kMaxRefineCap};
 inline constexpr ParamRange kConeStepsRange{"cone_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kDistanceStepsRange{"distance_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kMaxmipStepsRange{"maxmip_steps", 1, kMaxmipCap};
-// Distance volume voxels per axis (256^3 floats = 64 MiB at most).
-inline constexpr ParamRange kDistanceVolumeSizeRange{"distance_volume_size", 1, 256};
+// Height layers of the distance volume (its u, v resolution is the map's; core/distance_volume.h
+// caps its bytes).
+inline constexpr ParamRange kDistanceLayersRange{"distance_layers", 1, 256};
 
 inline constexpr ParamRange kMapSizeRange{"size", 1, 4096};  // texels per side, generators
 inline constexpr ParamRange kRenderSizeRange{"size", 1, 8192};  // pixels per side

@@ -116,7 +116,7 @@ TechniqueResources techniqueResources(const TechniqueSettings& settings, const H
     if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap);
     if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap);
     if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
-        r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceVolumeSize, s.heightScale);
+        r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceLayers, s.heightScale);
     return r;
 }
 

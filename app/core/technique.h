@@ -41,8 +41,8 @@ struct TechniqueSettings {
     int maxSteps = 32;
     int refineSteps = 6;
     int coneSteps = 32;                       // cone: relaxed cone steps
-    int distanceSteps = 32;                   // distance: sphere-tracing steps
-    glm::ivec3 distanceVolumeSize{64, 64, 16};  // distance: voxels (u, v, height)
+    int distanceSteps = 32;                   // distance: fetches of the trace (sphere and march steps)
+    int distanceLayers = 16;                  // distance: height layers of the distance volume (xy: the map's)
     int maxmipSteps = 512;                    // maxmip: node visits + patch tests (kMaxmipCap)
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.

@@ -16,7 +16,7 @@ using S = TechniqueSettings;
 
 // [SECTION] settings, in preset order ------------------------------------------------------------
 enum SettingIndex { kHeightScale, kReferencePlane, kMinSteps, kMaxSteps, kRefineSteps, kConeSteps, kDistanceSteps,
-                    kDistanceVolumeSize, kMaxmipSteps, kSettingCount };
+                    kDistanceLayers, kMaxmipSteps, kSettingCount };
 
 const std::array<SettingInfo, kSettingCount>& settingTable() {
     static const std::array<SettingInfo, kSettingCount> table = {{
@@ -31,16 +31,18 @@ const std::array<SettingInfo, kSettingCount>& settingTable() {
          kMaxStepsRange, SettingType::Int, SettingRole::Steps, true, true, nullptr, nullptr, &S::maxSteps},
         {kRefineStepsRange.key, "Refine steps",
          "binary / secant refinement steps (cone: binary steps after the cone steps; distance: height fetches "
-         "of the final march)",
+         "of the march and bisection after the trace, plus the trace's unused steps; 0 = sphere tracing only)",
          kRefineStepsRange, SettingType::Int, SettingRole::Steps, true, false, nullptr, nullptr, &S::refineSteps},
         {kConeStepsRange.key, "Cone steps", "cone: relaxed cone steps", kConeStepsRange, SettingType::Int,
          SettingRole::Steps, false, true, nullptr, nullptr, &S::coneSteps},
-        {kDistanceStepsRange.key, "Distance steps", "distance: sphere-tracing steps", kDistanceStepsRange,
+        {kDistanceStepsRange.key, "Distance steps",
+         "distance: fetches of the trace (sphere steps, and march steps near the relief)", kDistanceStepsRange,
          SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::distanceSteps},
-        {kDistanceVolumeSizeRange.key, "Distance volume",
-         "distance: voxels (u, v, height) of the distance volume, built at load for the preset's height_scale",
-         kDistanceVolumeSizeRange, SettingType::Int3, SettingRole::Structure, false, false, nullptr, nullptr, nullptr,
-         &S::distanceVolumeSize},
+        {kDistanceLayersRange.key, "Distance layers",
+         "distance: height layers of the distance volume (its u, v resolution is the map's), built at load for the "
+         "preset's height_scale",
+         kDistanceLayersRange, SettingType::Int, SettingRole::Structure, false, false, nullptr, nullptr,
+         &S::distanceLayers},
         {kMaxmipStepsRange.key, "Maxmip steps",
          "maxmip: most pyramid nodes + patch tests per pixel (its cap); below it the answer is the exact hit",
          kMaxmipStepsRange, SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::maxmipSteps},
@@ -82,9 +84,9 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
             {K::Cone, "cone", "relaxed cone stepping over a cone map, then binary search (Policarpo & Oliveira 2007)",
              {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},
              [](const S& t) { return t.coneSteps + t.refineSteps; }, kNeedsConeMap},
-            {K::Distance, "distance", "sphere tracing a distance volume, then a short linear march (Donnelly 2005)",
-             {s, r, {setting(kDistanceSteps), {8, 16, 32, 64, 128}, {16}}, refine6,
-              {setting(kDistanceVolumeSize), {}, {}}},
+            {K::Distance, "distance",
+             "sphere tracing a distance volume, a march near the relief, then bisection (Donnelly 2005)",
+             {s, r, {setting(kDistanceSteps), {8, 16, 32, 64, 128}, {16}}, refine6, {setting(kDistanceLayers), {}, {}}},
              [](const S& t) { return t.distanceSteps + t.refineSteps; }, kNeedsDistanceVolume},
             {K::Maxmip, "maxmip",
              "max-pyramid traversal with the exact patch test: B up to float rounding (Tevs, Ihrke & Seidel 2008)",
@@ -98,31 +100,22 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
 }  // namespace
 
 // [SECTION] settings -----------------------------------------------------------------------------
-double SettingInfo::get(const TechniqueSettings& s, int component) const {
+double SettingInfo::get(const TechniqueSettings& s) const {
     switch (type) {
         case SettingType::Float: return double(s.*floatField);
         case SettingType::Int: return double(s.*intField);
-        case SettingType::Int3: return double((s.*int3Field)[std::clamp(component, 0, 2)]);
     }
     return 0.0;
 }
 
-void SettingInfo::set(TechniqueSettings& s, double value, int component) const {
+void SettingInfo::set(TechniqueSettings& s, double value) const {
     switch (type) {
         case SettingType::Float: s.*floatField = float(value); return;
         case SettingType::Int: s.*intField = int(std::lround(value)); return;
-        case SettingType::Int3:
-            if (component < 0) s.*int3Field = glm::ivec3(int(std::lround(value)));
-            else (s.*int3Field)[std::min(component, 2)] = int(std::lround(value));
-            return;
     }
 }
 
-bool SettingInfo::isDefault(const TechniqueSettings& s) const {
-    for (int c = 0; c < components(); ++c)
-        if (get(s, c) != defaultValue(c)) return false;
-    return true;
-}
+bool SettingInfo::isDefault(const TechniqueSettings& s) const { return get(s) == defaultValue(); }
 
 std::string SettingInfo::option() const {
     std::string o = std::string("--") + key;
@@ -191,9 +184,7 @@ std::string_view techniqueNameList() {
 
 TechniqueSettings TechniqueSettings::sanitized() const {
     TechniqueSettings s = *this;
-    for (const SettingInfo& info : settingTable())
-        for (int c = 0; c < info.components(); ++c)
-            info.set(s, info.range.clamp(info.get(*this, c), info.defaultValue(c)), info.type == SettingType::Int3 ? c : -1);
+    for (const SettingInfo& info : settingTable()) info.set(s, info.range.clamp(info.get(*this), info.defaultValue()));
     return s;
 }
 

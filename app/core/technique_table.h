@@ -11,8 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include <glm/vec3.hpp>
-
 #include "core/limits.h"
 #include "core/technique.h"
 
@@ -21,7 +19,6 @@ namespace plab {
 enum class SettingType {
     Float,
     Int,
-    Int3,  // [u, v, height] integers; a preset may give one integer for all three
 };
 
 // What a setting is for, which decides who offers it.
@@ -35,7 +32,7 @@ struct SettingInfo {
     const char* key;    // JSON key; "--" + key with '-' for '_' is its command-line option
     const char* label;  // UI
     const char* doc;    // one line: help text, schema description
-    ParamRange range;   // core/limits.h (every component of an Int3)
+    ParamRange range;   // core/limits.h
     SettingType type;
     SettingRole role;
     // The preset writer writes it for every technique; otherwise only for a technique that reads
@@ -45,15 +42,12 @@ struct SettingInfo {
     const char* format;   // UI number format (Float)
     float TechniqueSettings::*floatField = nullptr;  // the member holding it, by type
     int TechniqueSettings::*intField = nullptr;
-    glm::ivec3 TechniqueSettings::*int3Field = nullptr;
 
-    int components() const { return type == SettingType::Int3 ? 3 : 1; }
     bool integer() const { return type != SettingType::Float; }
-    double get(const TechniqueSettings& s, int component = 0) const;
-    // Sets one component (Int3: component < 0 sets all three); integers are rounded.
-    void set(TechniqueSettings& s, double value, int component = -1) const;
+    double get(const TechniqueSettings& s) const;
+    void set(TechniqueSettings& s, double value) const;  // integers are rounded
     // TechniqueSettings{}'s value: the default lives in the struct, the table reads it from there.
-    double defaultValue(int component = 0) const { return get(TechniqueSettings{}, component); }
+    double defaultValue() const { return get(TechniqueSettings{}); }
     bool isDefault(const TechniqueSettings& s) const;
     std::string option() const;  // "--max-steps"
 };

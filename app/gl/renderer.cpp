@@ -228,7 +228,7 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
         checkGl("cone map upload");
     }
     if (t.kind == TechniqueKind::Distance && !mDistanceTex && t.heightScale > 0.0f) {
-        mResources.distanceVolume = cachedDistanceVolume(mHeightMap, mWrap, t.distanceVolumeSize, t.heightScale);
+        mResources.distanceVolume = cachedDistanceVolume(mHeightMap, mWrap, t.distanceLayers, t.heightScale);
         const DistanceVolume& v = *mResources.distanceVolume;
         const glm::ivec3 n = v.size();
         glCreateTextures(GL_TEXTURE_3D, 1, &mDistanceTex);

@@ -462,15 +462,6 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
         switch (s.type) {
             case SettingType::Float: s.set(t, rangedFloat(*f, vptr, s.range)); break;
             case SettingType::Int: s.set(t, integer(*f, vptr, s.range)); break;
-            case SettingType::Int3:  // [u, v, height], or one integer for all three
-                if (f->is_number()) {
-                    s.set(t, integer(*f, vptr, s.range));
-                } else {
-                    if (!f->is_array() || f->size() != 3)
-                        fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
-                    for (int a = 0; a < 3; ++a) s.set(t, integer((*f)[size_t(a)], child(vptr, size_t(a)), s.range), a);
-                }
-                break;
         }
     }
 }
@@ -708,11 +699,6 @@ Json toJsonTree(const Preset& p, const std::string& path) {
         switch (s.type) {
             case SettingType::Float: t[s.key] = num(p.technique.*s.floatField); break;
             case SettingType::Int: t[s.key] = p.technique.*s.intField; break;
-            case SettingType::Int3: {
-                const glm::ivec3 v = p.technique.*s.int3Field;
-                t[s.key] = {v.x, v.y, v.z};
-                break;
-            }
         }
     }
 

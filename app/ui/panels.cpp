@@ -76,7 +76,7 @@ bool combo(const char* label, T& value, int count, NameOf nameOf) {
 // [SECTION] controls -----------------------------------------------------------------------------
 // One widget per setting of the technique table (core/technique_table.h) that the current technique
 // reads, and the relief's (s, r) always: lighting, the exact hit and the heat maps read them
-// whatever the technique. A structure's parameter (the distance volume's size) is taken when
+// whatever the technique. A structure's parameter (the distance volume's layers) is taken when
 // typed in and entered, and rebuilds the structure (a scene change), not at every drag step.
 Changes techniqueControls(TechniqueSettings& t) {
     Changes c;
@@ -88,19 +88,21 @@ Changes techniqueControls(TechniqueSettings& t) {
             case SettingType::Float:
                 c.view |= sliderFloat(s.label, t.*s.floatField, s.range, s.logarithmic, s.format);
                 break;
-            case SettingType::Int: c.view |= sliderInt(s.label, t.*s.intField, s.range, s.logarithmic); break;
-            case SettingType::Int3: {
-                glm::ivec3& field = t.*s.int3Field;
-                int v[3] = {field.x, field.y, field.z};
-                if (ImGui::InputInt3(s.label, v, ImGuiInputTextFlags_EnterReturnsTrue)) {
-                    for (int a = 0; a < 3; ++a) v[a] = int(s.range.clamp(v[a], field[a]));
-                    if (glm::ivec3(v[0], v[1], v[2]) != field) {
-                        field = glm::ivec3(v[0], v[1], v[2]);
-                        c.scene = true;
+            case SettingType::Int:
+                if (s.role == SettingRole::Structure) {
+                    int& field = t.*s.intField;
+                    int v = field;
+                    if (ImGui::InputInt(s.label, &v, 0, 0, ImGuiInputTextFlags_EnterReturnsTrue)) {
+                        v = int(s.range.clamp(v, field));
+                        if (v != field) {
+                            field = v;
+                            c.scene = true;
+                        }
                     }
+                } else {
+                    c.view |= sliderInt(s.label, t.*s.intField, s.range, s.logarithmic);
                 }
                 break;
-            }
         }
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s: %s", s.key, s.doc);
     }

@@ -36,7 +36,7 @@ Changes RandomEditor::apply(EditorState& state) {
         const auto all = techniqueSettings();
         const SettingInfo& info = all[size_t(integer(0, int(all.size()) - 1))];
         double v;
-        if (info.type == SettingType::Int3)  // structure size: kept small, as the map sizes are
+        if (info.role == SettingRole::Structure)  // structure size: kept small, as the map sizes are
             v = integer(int(info.range.min), std::min(int(info.range.max), 64));
         else if (info.role == SettingRole::Relief && info.range.min == 0.0 && integer(0, 9) == 0)
             v = 0.0;  // the slider's left end: no relief

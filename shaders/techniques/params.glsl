@@ -11,9 +11,9 @@ struct TechniqueParams {
     float referencePlane;  // r in [0, 1]: the height that lies on the polygon
     int minSteps;          // POM: layer count seen head-on
     int maxSteps;          // steep/relief/secant: linear steps; POM: layers at grazing angles
-    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: final march
+    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: march + bisection
     int coneSteps;         // cone: relaxed cone steps
-    int distanceSteps;     // distance: sphere-tracing steps
+    int distanceSteps;     // distance: fetches of the trace
     int maxmipSteps;       // maxmip: node visits + patch tests
     // Set from the structures the includer holds (0 where the technique needs none):
     int mapWidth;          // height map texels W, H

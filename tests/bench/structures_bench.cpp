@@ -1,6 +1,7 @@
 // Build cost of the structures cone, distance and maxmip read (core/max_pyramid.h, cone_map.h,
 // distance_volume.h) on noise maps of 256^2, 512^2, 1024^2 (core/generators.h). Measures only;
-// bytes of each structure are reported as the "bytes" counter. Distance volumes are (N/4)^2 x 16.
+// bytes of each structure are reported as the "bytes" counter. Distance volumes are N^2 x layers
+// (second argument: 16 or 32), at s = 0.05 on the map and on bricks with vertical edges.
 #include <benchmark/benchmark.h>
 
 #include "core/cone_map.h"
@@ -42,12 +43,11 @@ void BM_ConeMap(benchmark::State& state) {
 }
 
 void BM_DistanceVolume(benchmark::State& state) {
-    const int n = int(state.range(0));
+    const int n = int(state.range(0)), layers = int(state.range(1));
     const plab::HeightMap map = noiseMap(n);
     size_t bytes = 0;
     for (auto _ : state) {
-        const plab::MaxPyramid p(map, plab::Wrap::Repeat);
-        const plab::DistanceVolume v(map, plab::Wrap::Repeat, {n / 4, n / 4, 16}, 0.05f, p);
+        const plab::DistanceVolume v(map, plab::Wrap::Repeat, layers, 0.05f);
         bytes = v.bytes();
         benchmark::DoNotOptimize(bytes);
     }
@@ -83,7 +83,10 @@ void generatorArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_MaxPyramid)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ConeMap)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_ConeMapByGenerator)->Apply(generatorArgs)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_DistanceVolume)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_DistanceVolume)
+    ->ArgsProduct({{256, 512, 1024}, {16, 32}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

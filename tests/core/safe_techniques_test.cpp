@@ -306,38 +306,182 @@ TEST(Cone, NeverStepsPastTheFirstSolidAndRefinesToTheExactHit) {
 }
 
 // ---- distance ------------------------------------------------------------------------------------
-TEST(DistanceVolume, MatchesBruteForceAndBoundsTheTrueDistance) {
+// A rigorous lower bound on the true distance D(p) from p = (u, v, level w) to the solid {w' <= h}
+// (z scaled by s), independent of the volume's code: the min over fine cells F (1/sub texel, their
+// edges on texel centres, so h is bilinear on each and its sup is at a corner) of the distance to
+// F's column up to sup_F h. Every solid point lies in such a column, so FineBound <= D; every
+// column's top is attained in F, so D <= FineBound + (F's diagonal). For clamp, p inside [0, 1]^2
+// (the nearest solid point then lies over the texel-centre box the cells cover).
+struct FineBound {
+    struct Cell {
+        double u0, u1, v0, v1, top;
+    };
+    std::vector<Cell> cells;
+    double s = 0;
+    bool repeat = false;
+    double diagonal = 0;  // of a cell, uv
+
+    FineBound(const HeightMap& map, Wrap wrap, double heightScale, int sub)
+        : s(heightScale), repeat(wrap == Wrap::Repeat) {
+        const int W = map.width(), H = map.height();
+        for (int y = 0; y < H * sub; ++y)
+            for (int x = 0; x < W * sub; ++x) {
+                const double t0 = -0.5 + double(x) / sub, t1 = -0.5 + double(x + 1) / sub;
+                const double r0 = -0.5 + double(y) / sub, r1 = -0.5 + double(y + 1) / sub;
+                double top = 0;
+                for (double tx : {t0, t1})
+                    for (double ty : {r0, r1})
+                        top = std::max(top, map.sample((tx + 0.5) / W, (ty + 0.5) / H, wrap));
+                cells.push_back({(t0 + 0.5) / W, (t1 + 0.5) / W, (r0 + 0.5) / H, (r1 + 0.5) / H, top});
+            }
+        diagonal = std::hypot(1.0 / (sub * W), 1.0 / (sub * H));
+    }
+    double operator()(glm::dvec3 p) const {
+        double best = s * std::max(p.z, 0.0);  // the floor w' = 0 is solid
+        const int reach = repeat ? 1 + int(std::floor(best)) : 0;
+        const double u = repeat ? p.x - std::floor(p.x) : p.x, v = repeat ? p.y - std::floor(p.y) : p.y;
+        for (int ty = -reach; ty <= reach; ++ty)
+            for (int tx = -reach; tx <= reach; ++tx)
+                for (const Cell& c : cells) {
+                    const double gu = std::max({0.0, c.u0 + tx - u, u - (c.u1 + tx)});
+                    const double gv = std::max({0.0, c.v0 + ty - v, v - (c.v1 + ty)});
+                    const double dz = s * std::max(0.0, p.z - c.top);
+                    best = std::min(best, std::sqrt(gu * gu + gv * gv + dz * dz));
+                }
+        return best;
+    }
+};
+
+struct VolumeCase {
+    const char* generator;
+    int w, h;
+};
+// Smooth, spiky (isolated full-height texels), discontinuous (terraces, pillars), anisotropic
+// (W != H) and odd sizes.
+const VolumeCase kVolumeCases[] = {
+    {"bumps", 16, 16}, {"pillars", 24, 10}, {"spikes", 12, 20}, {"steps", 16, 8}, {"noise", 9, 7}};
+
+// The voxels are the exact transform of the sampled function (brute force over every column and
+// periodic image), at the map's resolution and on a coarser grid, for height scales whose reach
+// stays in the tile and spans several tiles.
+TEST(DistanceVolume, IsTheExactTransformOfItsSamples) {
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
-        for (auto [gen, w, h] : {std::tuple{"bumps", 16, 16}, std::tuple{"pillars", 24, 10}}) {
-            const HeightMap map = makeMap(gen, w, h);
-            const glm::ivec3 size(8, 6, 4);
-            const float s = 0.1f;
-            const DistanceVolume vol(map, wrap, size, s, MaxPyramid(map, wrap));
-            const double hd = vol.halfDiagonal();
-            for (int k = 0; k < size.z; ++k)
-                for (int j = 0; j < size.y; ++j)
-                    for (int i = 0; i < size.x; ++i) {
-                        const double brute = DistanceVolume::bruteForceBound(map, wrap, size, s, i, j, k);
-                        ASSERT_NEAR(vol.at(i, j, k), std::max(0.0, brute - hd), 1e-6);
-                        // An upper bound on the true distance: the nearest of a fine grid of
-                        // surface points (and the slab floor below the voxel).
-                        const double u = (i + 0.5) / size.x, v = (j + 0.5) / size.y, wl = (k + 0.5) / size.z;
-                        double upper = s * wl;
-                        for (int y = -32; y < 96; ++y)
-                            for (int x = -32; x < 96; ++x) {
-                                const double qu = (x + 0.5) / 64.0, qv = (y + 0.5) / 64.0;
-                                const double dz = s * std::max(0.0, wl - map.sample(qu, qv, wrap));
-                                upper = std::min(upper, std::sqrt((qu - u) * (qu - u) + (qv - v) * (qv - v) + dz * dz));
+        for (const VolumeCase& vc : kVolumeCases) {
+            const HeightMap map = makeMap(vc.generator, vc.w, vc.h);
+            for (float s : {0.1f, 1.5f})
+                for (glm::ivec3 size : {DistanceVolume::sizeFor({vc.w, vc.h}, 5),
+                                        glm::ivec3((vc.w + 1) / 2, (vc.h + 2) / 3, 3)}) {
+                    const DistanceVolume vol(map, wrap, size, s);
+                    ASSERT_EQ(vol.size(), size);
+                    for (int k = 0; k < size.z; ++k)
+                        for (int j = 0; j < size.y; ++j)
+                            for (int i = 0; i < size.x; ++i) {
+                                const glm::dvec3 p((i + 0.5) / size.x, (j + 0.5) / size.y,
+                                                   (k + 0.5) / size.z);
+                                const double brute = DistanceVolume::bruteForce(map, wrap, size, s, p);
+                                ASSERT_NEAR(vol.at(i, j, k), brute, 2e-7 * s)
+                                    << vc.generator << " " << wrapName(wrap) << " s " << s << " grid "
+                                    << size.x << "x" << size.y << "x" << size.z << " voxel " << i << "," << j
+                                    << "," << k;
                             }
-                        ASSERT_LE(brute, upper + 1e-9) << gen << " voxel " << i << "," << j << "," << k;
-                    }
+                }
+        }
+}
+
+// At every voxel centre: G - offset() <= D, checked against FineBound <= D (with quarter-texel cells
+// FineBound >= D - hd, so a correct volume always passes); G >= 0; G <= D, checked against
+// FineBound + its cell diagonal >= D (sound, not sufficient); and G >= D - 2 delta, not uselessly
+// loose (D >= FineBound). Prints the mean slack of the bound trilinear(G) - offset() in texels.
+TEST(DistanceVolume, BoundsTheTrueDistanceAndIsNotLoose) {
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (const VolumeCase& vc : kVolumeCases) {
+            const HeightMap map = makeMap(vc.generator, vc.w, vc.h);
+            const float s = 0.1f;
+            const FineBound fine(map, wrap, s, 4);
+            for (glm::ivec3 size :
+                 {DistanceVolume::sizeFor({vc.w, vc.h}, 6), glm::ivec3((vc.w + 1) / 2, (vc.h + 1) / 2, 4)}) {
+                const DistanceVolume vol(map, wrap, size, s);
+                ASSERT_LE(fine.diagonal, vol.halfDiagonal());
+                const double delta = vol.sampleHalfDiagonal(), texel = 1.0 / std::max(vc.w, vc.h);
+                double slack = 0;
+                for (int k = 0; k < size.z; ++k)
+                    for (int j = 0; j < size.y; ++j)
+                        for (int i = 0; i < size.x; ++i) {
+                            const glm::dvec3 p((i + 0.5) / size.x, (j + 0.5) / size.y, (k + 0.5) / size.z);
+                            const double g = vol.at(i, j, k), lower = fine(p);
+                            ASSERT_GE(g, 0.0);
+                            ASSERT_LE(g - vol.offset(), lower + 1e-7)
+                                << vc.generator << " " << wrapName(wrap) << " voxel " << i << "," << j << ","
+                                << k;
+                            ASSERT_LE(g, lower + fine.diagonal + 1e-7)
+                                << vc.generator << " " << wrapName(wrap) << " voxel " << i << "," << j << ","
+                                << k;
+                            ASSERT_GE(g, lower - 2.0 * delta - 1e-7)
+                                << vc.generator << " " << wrapName(wrap) << " voxel " << i << "," << j << ","
+                                << k;
+                            slack += lower - (g - vol.offset());
+                        }
+                std::printf(
+                    "[distance volume] %-7s %2dx%-2d %-6s grid %2dx%-2dx%d: mean slack of the bound %.2f "
+                    "texels "
+                    "(offset %.2f)\n",
+                    vc.generator, vc.w, vc.h, wrapName(wrap), size.x, size.y, size.z,
+                    slack / (size.x * size.y * size.z) / texel, vol.offset() / texel);
+            }
+        }
+}
+
+// Trilinear filtering (the twin's sampleDistanceF, which the GPU matches) between voxel centres,
+// beyond the top and bottom layers and, for repeat, beyond the tile: trilinear(G) - offset() <=
+// dist(p, S') by brute force at p itself (the Jensen step, exact), and dist(p, S') <= D(p),
+// checked against FineBound + its cell diagonal (sound; within a quarter of a texel sufficient).
+TEST(DistanceVolume, TrilinearSamplesStayBelowTheDistance) {
+    int points = 0;
+    for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
+        for (const VolumeCase& vc : kVolumeCases) {
+            const HeightMap map = makeMap(vc.generator, vc.w, vc.h);
+            const float s = 0.1f;
+            const FineBound fine(map, wrap, s, 8);
+            const DistanceVolume vol(map, wrap, 6, s);
+            HashRng rng{uint64_t(vc.w * 31 + vc.h + (wrap == Wrap::Repeat ? 0 : 7))};
+            for (int n = 0; n < 300; ++n) {
+                const bool repeat = wrap == Wrap::Repeat;
+                const glm::dvec3 p(repeat ? -1.0 + 3.0 * rng.next() : rng.next(),
+                                   repeat ? -1.0 + 3.0 * rng.next() : rng.next(), -0.05 + 1.1 * rng.next());
+                const double sampled = double(sampleDistanceF(vol, glm::vec3(p))) - vol.offset();
+                const double lb = DistanceVolume::bruteForce(map, wrap, vol.size(), s, p);
+                ASSERT_LE(sampled, lb + 1e-6 * s) << vc.generator << " " << wrapName(wrap) << " point " << n;
+                ASSERT_LE(lb, fine(p) + fine.diagonal + 1e-9)
+                    << vc.generator << " " << wrapName(wrap) << " point " << n;
+                ++points;
+            }
+        }
+    std::printf("[distance volume] %d trilinear samples checked\n", points);
+}
+
+// W x H x layers up to the caps (GL's least 3D texture side, the byte budget), halved beyond.
+TEST(DistanceVolume, SizeIsTheMapsUpToTheCaps) {
+    EXPECT_EQ(DistanceVolume::sizeFor({256, 256}, 16), glm::ivec3(256, 256, 16));
+    EXPECT_EQ(DistanceVolume::sizeFor({640, 200}, 32), glm::ivec3(640, 200, 32));
+    EXPECT_EQ(DistanceVolume::sizeFor({1024, 1024}, 32), glm::ivec3(1024, 1024, 32));
+    EXPECT_EQ(DistanceVolume::sizeFor({1024, 1024}, 64), glm::ivec3(512, 512, 64));
+    EXPECT_EQ(DistanceVolume::sizeFor({4096, 16}, 4), glm::ivec3(2048, 8, 4));
+    EXPECT_EQ(DistanceVolume::sizeFor({4095, 4095}, 16), glm::ivec3(1024, 1024, 16));
+    for (glm::ivec2 m : {glm::ivec2(4096, 4096), glm::ivec2(3000, 1), glm::ivec2(1, 1)})
+        for (int layers : {1, 16, 256}) {
+            const glm::ivec3 n = DistanceVolume::sizeFor(m, layers);
+            EXPECT_LE(n.x, DistanceVolume::kMaxSide);
+            EXPECT_LE(n.y, DistanceVolume::kMaxSide);
+            EXPECT_LE(size_t(n.x) * size_t(n.y) * size_t(n.z) * sizeof(float), DistanceVolume::kMaxBytes);
+            EXPECT_EQ(n.z, layers);
         }
 }
 
 TEST(Distance, SphereTracingNeverPassesTheFirstHit) {
     int rays = 0;
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
-        for (auto [gen, w, h] : {std::tuple{"bumps", 32, 32}, std::tuple{"pillars", 24, 10}, std::tuple{"noise", 32, 32}}) {
+        for (auto [gen, w, h] :
+             {std::tuple{"bumps", 32, 32}, std::tuple{"pillars", 24, 10}, std::tuple{"noise", 32, 32}}) {
             const HeightMap map = makeMap(gen, w, h);
             const ExactHitSolver exact(map, wrap);
             TechniqueSettings s;
@@ -345,7 +489,7 @@ TEST(Distance, SphereTracingNeverPassesTheFirstHit) {
             s.heightScale = 0.08f;
             s.distanceSteps = 64;
             s.refineSteps = 0;  // the sphere-tracing phase only
-            s.distanceVolumeSize = {16, 16, 8};
+            s.distanceLayers = 8;
             const TechniqueResources res = techniqueResources(s, map, wrap);
             HashRng rng{uint64_t(w * 17 + h + (wrap == Wrap::Repeat ? 0 : 3))};
             for (int n = 0; n < 200; ++n) {
@@ -367,15 +511,76 @@ TEST(Distance, SphereTracingNeverPassesTheFirstHit) {
     std::printf("[distance] %d rays traced\n", rays);
 }
 
+// The acceptance of issue 13 on the CPU twin (the GPU runs the same source; tests/gl checks they
+// agree): on the bench's three maps (presets/bench: smooth fBm, bricks with vertical edges, thin
+// pillars; 256^2, s = 0.05, r = 1) at 40 and 60 degrees, random To and azimuth, the default layers
+// and refine_steps, 64 distance steps put p99 of the error against B within half a texel, and the
+// mean error at 8 steps is no smaller (measured: p99 0 / 4.3 to 12.5 texels at 8 steps, 0.000 at 64).
+TEST(Distance, ReachesHalfATexelOnTheBenchMapsAt40And60Degrees) {
+    struct BenchMap {
+        const char* name;
+        GeneratorSpec spec;
+    };
+    std::vector<BenchMap> maps(3);
+    maps[0] = {"smooth", {}};
+    maps[0].spec.name = "noise";
+    maps[0].spec.params = {{"octaves", 3}, {"frequency", 4}, {"gain", 0.5}, {"seed", 11}};
+    maps[1] = {"discontinuous", {}};
+    maps[1].spec.name = "bricks";
+    maps[1].spec.params = {{"rows", 8},  {"columns", 4},     {"mortar", 0.08},
+                           {"bevel", 0}, {"variation", 0.3}, {"seed", 0}};
+    maps[2] = {"spiky", {}};
+    maps[2].spec.name = "pillars";
+    maps[2].spec.params = {{"count", 16}, {"width", 0.2}};
+    for (BenchMap& m : maps) {
+        m.spec.width = m.spec.height = 256;
+        const HeightMap map = generateHeightMap(m.spec);
+        const ExactHitSolver exact(map, Wrap::Repeat);
+        TechniqueSettings s;
+        s.kind = TechniqueKind::Distance;
+        s.heightScale = 0.05f;
+        const TechniqueResources res = techniqueResources(s, map, Wrap::Repeat);
+        for (double elDeg : {40.0, 60.0}) {
+            std::vector<double> at8, at64;
+            HashRng rng{uint64_t(elDeg) * 7 + uint64_t(m.name[0])};
+            for (int n = 0; n < 3000; ++n) {
+                const double el = elDeg * M_PI / 180.0, az = 2.0 * M_PI * rng.next();
+                const glm::vec3 E(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)),
+                                  float(std::sin(el)));
+                const glm::vec2 To(float(rng.next()), float(rng.next()));
+                const ExactHit b = exact.intersect(To, E, s.heightScale, s.referencePlane);
+                ASSERT_TRUE(b.found());
+                for (int steps : {8, 64}) {
+                    s.distanceSteps = steps;
+                    const TechniqueResult r = runTechnique(s, map, Wrap::Repeat, To, E, res);
+                    (steps == 8 ? at8 : at64).push_back(texels(glm::dvec2(r.uv), b.uv, map));
+                }
+            }
+            std::sort(at8.begin(), at8.end());
+            std::sort(at64.begin(), at64.end());
+            const double p99at8 = at8[at8.size() * 99 / 100], p99at64 = at64[at64.size() * 99 / 100];
+            double mean8 = 0, mean64 = 0;
+            for (size_t i = 0; i < at8.size(); ++i) mean8 += at8[i], mean64 += at64[i];
+            std::printf(
+                "[distance] %-13s %2.0f deg: p99 %.3f texels at 8 steps, %.3f at 64 (mean %.3f, %.4f)\n",
+                m.name, elDeg, p99at8, p99at64, mean8 / at8.size(), mean64 / at64.size());
+            EXPECT_LE(p99at64, 0.5) << m.name << " at " << elDeg << " degrees";
+            EXPECT_LE(mean64, mean8) << m.name << " at " << elDeg << " degrees";
+        }
+    }
+}
+
 TEST(StructureCache, ReopeningReusesTheBuiltStructures) {
     const HeightMap a = makeMap("bricks", 32, 32), b = makeMap("bricks", 32, 32);
     EXPECT_EQ(cachedMaxPyramid(a, Wrap::Repeat).get(), cachedMaxPyramid(b, Wrap::Repeat).get());
     EXPECT_EQ(cachedConeMap(a, Wrap::Repeat).get(), cachedConeMap(b, Wrap::Repeat).get());
     EXPECT_NE(cachedConeMap(a, Wrap::Repeat).get(), cachedConeMap(a, Wrap::Clamp).get());
-    EXPECT_EQ(cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.05f).get(),
-              cachedDistanceVolume(b, Wrap::Repeat, {8, 8, 4}, 0.05f).get());
-    EXPECT_NE(cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.05f).get(),
-              cachedDistanceVolume(a, Wrap::Repeat, {8, 8, 4}, 0.06f).get());
+    EXPECT_EQ(cachedDistanceVolume(a, Wrap::Repeat, 4, 0.05f).get(),
+              cachedDistanceVolume(b, Wrap::Repeat, 4, 0.05f).get());
+    EXPECT_NE(cachedDistanceVolume(a, Wrap::Repeat, 4, 0.05f).get(),
+              cachedDistanceVolume(a, Wrap::Repeat, 4, 0.06f).get());
+    EXPECT_NE(cachedDistanceVolume(a, Wrap::Repeat, 4, 0.05f).get(),
+              cachedDistanceVolume(a, Wrap::Repeat, 8, 0.05f).get());
 }
 
 }  // namespace

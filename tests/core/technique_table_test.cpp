@@ -48,11 +48,10 @@ TEST(TechniqueTable, IdsNamesAndSettingsAreConsistent) {
         EXPECT_TRUE(keys.insert(s.key).second) << s.key;
         EXPECT_EQ(findSetting(s.key), &s);
         EXPECT_STREQ(s.key, s.range.key) << "the key is the range's (core/limits.h)";
-        const int fields = (s.floatField != nullptr) + (s.intField != nullptr) + (s.int3Field != nullptr);
+        const int fields = (s.floatField != nullptr) + (s.intField != nullptr);
         EXPECT_EQ(fields, 1) << s.key;
         EXPECT_EQ(s.floatField != nullptr, s.type == SettingType::Float) << s.key;
-        EXPECT_EQ(s.int3Field != nullptr, s.type == SettingType::Int3) << s.key;
-        for (int c = 0; c < s.components(); ++c) EXPECT_TRUE(s.range.contains(s.defaultValue(c))) << s.key;
+        EXPECT_TRUE(s.range.contains(s.defaultValue())) << s.key;
         EXPECT_TRUE(s.label && *s.label && s.doc && *s.doc) << s.key;
     }
     EXPECT_EQ(findSetting("bogus"), nullptr);
@@ -60,7 +59,7 @@ TEST(TechniqueTable, IdsNamesAndSettingsAreConsistent) {
     // row changes the size and fails here.
     size_t bytes = sizeof(TechniqueKind);
     for (const SettingInfo& s : techniqueSettings())
-        bytes += s.type == SettingType::Float ? sizeof(float) : s.type == SettingType::Int ? sizeof(int) : sizeof(glm::ivec3);
+        bytes += s.type == SettingType::Float ? sizeof(float) : sizeof(int);
     EXPECT_EQ(sizeof(TechniqueSettings), bytes);
 }
 
@@ -68,14 +67,13 @@ TEST(TechniqueTable, IdsNamesAndSettingsAreConsistent) {
 TEST(TechniqueTable, DefaultsAndPresetOrder) {
     const std::vector<std::pair<std::string, double>> expected = {
         {"height_scale", double(0.05f)}, {"reference_plane", 1.0}, {"min_steps", 8},        {"max_steps", 32},
-        {"refine_steps", 6},             {"cone_steps", 32},       {"distance_steps", 32}, {"distance_volume_size", 64},
+        {"refine_steps", 6},             {"cone_steps", 32},       {"distance_steps", 32}, {"distance_layers", 16},
         {"maxmip_steps", 512}};
     ASSERT_EQ(techniqueSettings().size(), expected.size());
     for (size_t i = 0; i < expected.size(); ++i) {
         EXPECT_EQ(techniqueSettings()[i].key, expected[i].first);
         EXPECT_EQ(techniqueSettings()[i].defaultValue(), expected[i].second) << expected[i].first;
     }
-    EXPECT_EQ(findSetting("distance_volume_size")->defaultValue(2), 16.0);
     EXPECT_EQ(findSetting("max_steps")->option(), "--max-steps");
 }
 
@@ -84,11 +82,10 @@ TEST(TechniqueTable, SanitizedClampsEverySetting) {
     for (const SettingInfo& s : techniqueSettings()) s.set(t, s.range.max + 1000.0);
     t.heightScale = NAN;
     const TechniqueSettings c = t.sanitized();
-    for (const SettingInfo& s : techniqueSettings())
-        for (int k = 0; k < s.components(); ++k) {
-            const bool nan = s.key == std::string("height_scale");  // non-finite: the default
-            EXPECT_EQ(s.get(c, k), nan ? s.defaultValue(k) : s.range.max) << s.key;
-        }
+    for (const SettingInfo& s : techniqueSettings()) {
+        const bool nan = s.key == std::string("height_scale");  // non-finite: the default
+        EXPECT_EQ(s.get(c), nan ? s.defaultValue() : s.range.max) << s.key;
+    }
 }
 
 TEST(TechniqueTable, StepCaps) {
@@ -162,7 +159,7 @@ TEST(TechniqueTable, EachTechniqueReadsExactlyTheSettingsItLists) {
         const std::string key = s.key;
         if (key == "height_scale") t.heightScale = 0.09f;
         else if (key == "reference_plane") t.referencePlane = 0.4f;
-        else if (key == "distance_volume_size") t.distanceVolumeSize = {16, 16, 4};
+        else if (key == "distance_layers") t.distanceLayers = 4;
         else if (key == "maxmip_steps") t.maxmipSteps = 9;
         else s.set(t, s.key == std::string("refine_steps") ? 1 : 3);
         return t;

@@ -162,7 +162,7 @@ std::vector<BadCase> badCases() {
         {"unknown_key_escaped", v1(R"("a/b~c": 1)"), "/a~1b~0c: unknown key"},
         {"unknown_technique_key", v1(R"("technique": {"heightscale": 0.1})"),
          "/technique/heightscale: unknown key (known: name, height_scale, reference_plane, min_steps, "
-         "max_steps, refine_steps, cone_steps, distance_steps, distance_volume_size, maxmip_steps); did you mean "
+         "max_steps, refine_steps, cone_steps, distance_steps, distance_layers, maxmip_steps); did you mean "
          "\"height_scale\"?"},
         {"unknown_camera_key", v1(R"("camera": {"fov": 40})"),
          "/camera/fov: unknown key (known: azimuth_deg, elevation_deg, distance, target, projection, "
@@ -219,6 +219,10 @@ std::vector<BadCase> badCases() {
          "/technique/min_steps: 0 is outside [1, 256]"},
         {"refine_steps_over_cap", v1(R"("technique": {"refine_steps": 33})"),
          "/technique/refine_steps: 33 is outside [0, 32]"},
+        {"distance_layers_zero", v1(R"("technique": {"distance_layers": 0})"),
+         "/technique/distance_layers: 0 is outside [1, 256]"},
+        {"distance_layers_fraction", v1(R"("technique": {"distance_layers": 16.5})"),
+         "/technique/distance_layers: expected an integer, got 16.5"},
         {"light_zero_direction", v1(R"("light": {"direction": [0, 0, 0]})"),
          "/light/direction: must not be zero"},
         {"light_direction_huge", v1(R"("light": {"direction": [1e300, 0, 1]})"),
