@@ -262,9 +262,12 @@ private:
         return v;
     }
     // Every key of `obj` must be in `known`.
-    void onlyKeys(const Json& obj, const std::string& ptr, const std::vector<std::string>& known) const {
+    // `alsoRead`: older spellings still read, left out of the message's list.
+    void onlyKeys(const Json& obj, const std::string& ptr, const std::vector<std::string>& known,
+                  const std::vector<std::string>& alsoRead = {}) const {
         for (const auto& item : obj.items())
-            if (std::find(known.begin(), known.end(), item.key()) == known.end())
+            if (std::find(known.begin(), known.end(), item.key()) == known.end() &&
+                std::find(alsoRead.begin(), alsoRead.end(), item.key()) == alsoRead.end())
                 fail(child(ptr, item.key()),
                      fmt::format("unknown key (known: {}){}", joined(known), suggestion(item.key(), known)));
     }
@@ -441,11 +444,16 @@ Preset Reader::read(const Json& root) {
 }
 
 // The keys and ranges are the technique table's (core/technique_table.h), in its order.
+// `distance_volume_size` ([u, v, height] voxels, or one integer for all three) is the older
+// spelling of `distance_layers`: its height is read as the layers, its u and v are checked in the
+// old range [1, 256] and not used (the volume now has the map's own u, v resolution).
+constexpr std::string_view kOldDistanceVolumeSize = "distance_volume_size";
+
 void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const {
     const Json& o = object(v, ptr);
     std::vector<std::string> known{"name"};
     for (const SettingInfo& s : techniqueSettings()) known.emplace_back(s.key);
-    onlyKeys(o, ptr, known);
+    onlyKeys(o, ptr, known, {std::string(kOldDistanceVolumeSize)});
     if (const Json* f = find(o, "name")) {
         const std::string name = string(*f, child(ptr, "name"));
         const auto kind = techniqueFromName(name);
@@ -463,6 +471,22 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
             case SettingType::Float: s.set(t, rangedFloat(*f, vptr, s.range)); break;
             case SettingType::Int: s.set(t, integer(*f, vptr, s.range)); break;
         }
+    }
+    if (const Json* f = find(o, kOldDistanceVolumeSize)) {
+        const std::string vptr = child(ptr, kOldDistanceVolumeSize);
+        if (find(o, kDistanceLayersRange.key))
+            fail(vptr, fmt::format("the older spelling of \"{}\" (its height count); give one of them",
+                                   kDistanceLayersRange.key));
+        constexpr ParamRange kOldRange{"distance_volume_size", 1, 256};
+        const Json* layers = f;
+        if (!f->is_number()) {
+            if (!f->is_array() || f->size() != 3)
+                fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
+            for (size_t a = 0; a < 2; ++a) integer((*f)[a], child(vptr, a), kOldRange);
+            layers = &(*f)[2];
+        }
+        const std::string lptr = f->is_number() ? vptr : child(vptr, size_t(2));
+        t.distanceLayers = integer(*layers, lptr, kDistanceLayersRange);
     }
 }
 

@@ -223,6 +223,18 @@ std::vector<BadCase> badCases() {
          "/technique/distance_layers: 0 is outside [1, 256]"},
         {"distance_layers_fraction", v1(R"("technique": {"distance_layers": 16.5})"),
          "/technique/distance_layers: expected an integer, got 16.5"},
+        // The older spelling of distance_layers: [u, v, height] or one integer, its u and v checked.
+        {"old_volume_size_and_layers", v1(R"("technique": {"distance_layers": 16, "distance_volume_size": [8, 8, 8]})"),
+         "/technique/distance_volume_size: the older spelling of \"distance_layers\" (its height count); give one "
+         "of them"},
+        {"old_volume_size_short", v1(R"("technique": {"distance_volume_size": [64, 64]})"),
+         "/technique/distance_volume_size: expected [u, v, height] voxels or one integer, got [64,64]"},
+        {"old_volume_size_u", v1(R"("technique": {"distance_volume_size": [0, 64, 16]})"),
+         "/technique/distance_volume_size/0: 0 is outside [1, 256]"},
+        {"old_volume_size_height", v1(R"("technique": {"distance_volume_size": [64, 64, 300]})"),
+         "/technique/distance_volume_size/2: 300 is outside [1, 256]"},
+        {"old_volume_size_scalar", v1(R"("technique": {"distance_volume_size": 0.5})"),
+         "/technique/distance_volume_size: expected an integer, got 0.5"},
         {"light_zero_direction", v1(R"("light": {"direction": [0, 0, 0]})"),
          "/light/direction: must not be zero"},
         {"light_direction_huge", v1(R"("light": {"direction": [1e300, 0, 1]})"),
@@ -441,6 +453,19 @@ TEST(PresetParse, EveryKeyIsRead) {
     EXPECT_FALSE(fs::exists(p.check->reference));
     EXPECT_EQ(p.check->renderer, "llvmpipe (LLVM 15.0.6, 256 bits)");
     EXPECT_EQ(p.check->maxFailFraction, 0.01);
+}
+
+// Presets written before the volume took the map's resolution give distance_volume_size: its height
+// count is read as distance_layers (u, v are checked, then unused), and the writer spells it anew.
+TEST(PresetParse, OlderDistanceVolumeSizeGivesTheLayers) {
+    const std::string file = (testDir() / "old.json").string();
+    const Preset a = parsePreset(R"({"plab_preset": 1, "technique": {"name": "distance", "distance_volume_size": [64, 64, 24]}})", file);
+    EXPECT_EQ(a.technique.distanceLayers, 24);
+    const Preset b = parsePreset(R"({"plab_preset": 1, "technique": {"distance_volume_size": 8}})", file);
+    EXPECT_EQ(b.technique.distanceLayers, 8);
+    const std::string text = presetToJson(a, file);
+    EXPECT_NE(text.find("\"distance_layers\": 24"), std::string::npos) << text;
+    EXPECT_EQ(text.find("distance_volume_size"), std::string::npos) << text;
 }
 
 TEST(PresetParse, NullLightAndCheckAndGeneratorForms) {
