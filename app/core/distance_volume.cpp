@@ -2,8 +2,8 @@
 // sample square, then per layer an exact 2D Euclidean distance transform to the squares of the
 // sampled function f_k, separably (x, then y) with the 1D lower envelope of parabolas of
 // Felzenszwalb & Huttenlocher, "Distance Transforms of Sampled Functions", Theory of Computing 8
-// (2012), written here from the paper's algorithm, over the squares' centres and edges. Repeat
-// wrap transforms a line padded periodically on both sides. Layers are split over hardware threads.
+// (2012), written here from the paper's algorithm, over the squares' edges. Repeat wrap transforms
+// a line padded periodically on both sides. Layers are split over hardware threads.
 #include "core/distance_volume.h"
 
 #include <algorithm>
@@ -45,35 +45,47 @@ Breaks breaksOf(int texels, int columns) {
     return b;
 }
 
-// h along texel row `row` at texel-centre coordinate x (linear between texel centres; wrap as given).
-double rowAt(const HeightMap& map, Wrap wrap, int64_t row, double x) {
-    const double f = std::floor(x);
-    const int64_t i = int64_t(f);
-    const double a = x - f;
-    const double h0 = map.texel(i, row, wrap), h1 = map.texel(i + 1, row, wrap);
-    return h0 + (h1 - h0) * a;
-}
-
 // m(c) for every column, row-major X x Y: the largest bilinear h over the product of the x and y
 // points of c's square (h is bilinear on each piece between them, so its sup is at one of them).
 std::vector<double> squareMaxima(const HeightMap& map, Wrap wrap, int X, int Y) {
     const Breaks bx = breaksOf(map.width(), X), by = breaksOf(map.height(), Y);
+    // Per x point: the two texel columns either side (wrapped or clamped) and the weight between.
+    const size_t nx = bx.t.size();
+    std::vector<int> i0(nx), i1(nx);
+    std::vector<double> ax(nx);
+    auto index = [wrap](int64_t i, int n) {
+        if (wrap == Wrap::Repeat) return int(((i % n) + n) % n);
+        return int(std::clamp<int64_t>(i, 0, n - 1));
+    };
+    for (size_t p = 0; p < nx; ++p) {
+        const double f = std::floor(bx.t[p]);
+        i0[p] = index(int64_t(f), map.width());
+        i1[p] = index(int64_t(f) + 1, map.width());
+        ax[p] = bx.t[p] - f;
+    }
     std::vector<double> m(size_t(X) * size_t(Y), -kInf);
-    std::vector<double> line(bx.t.size()), colMax(static_cast<size_t>(X));
+    std::vector<double> line(nx), colMax(static_cast<size_t>(X));
+    const float* texels = map.texels().data();
+    auto rowAt = [&](int row, size_t p) {
+        const float* r = texels + size_t(row) * size_t(map.width());
+        const double h0 = r[i0[p]], h1 = r[i1[p]];
+        return h0 + (h1 - h0) * ax[p];
+    };
+    int j = 0;  // the first column whose y span may hold point q
     for (size_t q = 0; q < by.t.size(); ++q) {
         const double y = by.t[q], fy = std::floor(y), b = y - fy;
-        const int64_t r = int64_t(fy);
-        for (size_t p = 0; p < bx.t.size(); ++p) {
-            const double h0 = rowAt(map, wrap, r, bx.t[p]);
-            line[p] = b > 0.0 ? h0 + (rowAt(map, wrap, r + 1, bx.t[p]) - h0) * b : h0;
+        const int r0 = index(int64_t(fy), map.height()), r1 = index(int64_t(fy) + 1, map.height());
+        for (size_t p = 0; p < nx; ++p) {
+            const double h0 = rowAt(r0, p);
+            line[p] = b > 0.0 ? h0 + (rowAt(r1, p) - h0) * b : h0;
         }
         for (int i = 0; i < X; ++i)
             colMax[size_t(i)] = *std::max_element(line.begin() + bx.first[size_t(i)],
                                                   line.begin() + bx.first[size_t(i) + 1] + 1);
         // Point q belongs to the columns whose y span holds it (one, or two at a shared end).
-        for (int j = 0; j < Y; ++j) {
-            if (int(q) < by.first[size_t(j)] || int(q) > by.first[size_t(j) + 1]) continue;
-            double* row = m.data() + size_t(j) * size_t(X);
+        while (int(q) > by.first[size_t(j) + 1]) ++j;
+        for (int c = j; c < Y && int(q) >= by.first[size_t(c)]; ++c) {
+            double* row = m.data() + size_t(c) * size_t(X);
             for (int i = 0; i < X; ++i) row[i] = std::max(row[i], colMax[size_t(i)]);
         }
     }
@@ -83,69 +95,95 @@ std::vector<double> squareMaxima(const HeightMap& map, Wrap wrap, int X, int Y) 
 // [SECTION] the 1D transform --------------------------------------------------------------------
 // Felzenszwalb & Huttenlocher 2012, their algorithm DT(f): d(p) = min_q a (p - q)^2 + f(q) over
 // q = 0 .. n-1, for finite f, by the lower envelope of the parabolas rooted at (q, f(q)): v holds
-// the envelope's parabolas, z the boundaries between them (n + 1 entries). `a` weighs the squared
-// index distance into uv units ((1 / columns)^2). O(n).
-void transform1d(const double* f, int n, double a, double* d, int* v, double* z) {
+// the envelope's parabolas, z the boundaries between them (n + 1 entries), then one scan reads the
+// envelope at the increasing points p_i = i + offset, i = 0 .. m-1. `a` weighs the squared index
+// distance into uv units ((1 / columns)^2). O(n + m); n >= 1.
+void transform1d(const double* f, int n, double a, double offset, int m, double* d, int* v, double* z,
+                 double* g) {
+    for (int q = 0; q < n; ++q) g[q] = f[q] + a * double(q) * double(q);
     int k = 0;
     v[0] = 0;
     z[0] = -kInf;
     z[1] = kInf;
     for (int q = 1; q < n; ++q) {
-        const double fq = f[q] + a * double(q) * double(q);
-        double s;
+        // Where q's parabola falls below the envelope's last one, r's: s = (g_q - g_r) / (2a (q - r)).
         for (;;) {
             const int r = v[k];
-            s = (fq - (f[r] + a * double(r) * double(r))) / (2.0 * a * double(q - r));
-            if (s > z[k]) break;
+            const double s = (g[q] - g[r]) / (2.0 * a * double(q - r));
+            if (s > z[k]) {
+                ++k;
+                v[k] = q;
+                z[k] = s;
+                z[k + 1] = kInf;
+                break;
+            }
             --k;  // z[0] = -inf: never below 0
         }
-        ++k;
-        v[k] = q;
-        z[k] = s;
-        z[k + 1] = kInf;
     }
     k = 0;
-    for (int p = 0; p < n; ++p) {
-        while (z[k + 1] < double(p)) ++k;
-        const double dp = double(p - v[k]);
-        d[p] = a * dp * dp + f[v[k]];
+    for (int i = 0; i < m; ++i) {
+        const double p = double(i) + offset;
+        while (z[k + 1] < p) ++k;
+        const double dp = p - double(v[k]);
+        d[i] = a * dp * dp + f[v[k]];
     }
 }
 
 // One layer's squared transform to the sample squares along lines of `n` columns, `lines` of
 // them, element (line, x) at in[line * lineStride + x * step]; writes out the same way:
 //     out(x) = min_c dist(x, square c)^2 + in(c),  dist(x, square c) = max(0, |x - c| - 1/2) / n,
-// at the columns' centres x. The nearest point of square c != x is its edge facing x, so this is
-// the parabola transform over the half-spaced points {centres, edges}, an edge holding the lower
-// value of the two squares it bounds, read back at the centres. For repeat the line is padded with
-// `pad` periodic columns on each side and only its middle is kept.
+// at the columns' centres x. The nearest point of a square c != x is its edge facing x, so
+// out(x) = min(in(x), the parabola transform over the squares' edges read at the centres), an
+// edge holding the lower value of the two squares it bounds (an edge term with the square on x's
+// side is never below that square's own term, so it changes nothing). For repeat the line is
+// padded with `pad` periodic columns on each side and only its middle is kept.
 struct LineScratch {
-    std::vector<double> f, d, z;
+    static constexpr int kBlock = 8;  // lines gathered together when they are strided (the y pass)
+    std::vector<double> f, d, z, g, in, out;
     std::vector<int> v;
-    void reserve(int n) {
-        f.resize(size_t(n));
-        d.resize(size_t(n));
-        z.resize(size_t(n) + 1);
-        v.resize(size_t(n));
+    void reserve(int len) {
+        for (std::vector<double>* b : {&f, &d, &g}) b->resize(size_t(len));
+        z.resize(size_t(len) + 1);
+        v.resize(size_t(len));
+        in.resize(size_t(len) * kBlock);
+        out.resize(size_t(len) * kBlock);
     }
 };
 
 void transformLines(const double* in, double* out, int n, int lines, size_t lineStride, size_t step, double a,
                     bool repeat, int pad, LineScratch& s) {
     if (!repeat) pad = 0;
-    const int len = n + 2 * pad, points = 2 * len - 1;  // centre t at 2t, the edge after it at 2t + 1
-    s.reserve(points);
-    const double half = a / 4.0;  // points are half a column apart
-    for (int l = 0; l < lines; ++l) {
-        const double* src = in + size_t(l) * lineStride;
-        for (int t = 0; t < len; ++t) {
-            const int x = ((t - pad) % n + n) % n;
-            s.f[size_t(2 * t)] = src[size_t(x) * step];
-            if (t > 0) s.f[size_t(2 * t - 1)] = std::min(s.f[size_t(2 * t - 2)], s.f[size_t(2 * t)]);
+    const int len = n + 2 * pad, edges = len - 1;  // edge t lies between columns t and t + 1
+    s.reserve(len);
+    constexpr int B = LineScratch::kBlock;
+    // Lines are copied in blocks of B to and from s.in / s.out (line b's column x at x * B + b), so
+    // that strided lines are read and written a cache line at a time.
+    for (int l0 = 0; l0 < lines; l0 += B) {
+        const int nb = std::min(B, lines - l0);
+        for (int x = 0; x < n; ++x)
+            for (int b = 0; b < nb; ++b)
+                s.in[size_t(x) * B + size_t(b)] = in[size_t(l0 + b) * lineStride + size_t(x) * step];
+        for (int b = 0; b < nb; ++b) {
+            auto column = [&](int t) { return s.in[size_t(((t - pad) % n + n) % n) * B + size_t(b)]; };
+            if (edges > 0) {
+                double left = column(0);
+                for (int t = 0; t < edges; ++t) {
+                    const double right = column(t + 1);
+                    s.f[size_t(t)] = std::min(left, right);
+                    left = right;
+                }
+                // Centre of column x + pad is half a column past edge x + pad - 1.
+                transform1d(s.f.data(), edges, a, double(pad) - 0.5, n, s.d.data(), s.v.data(), s.z.data(),
+                            s.g.data());
+            }
+            for (int x = 0; x < n; ++x) {
+                const double own = s.in[size_t(x) * B + size_t(b)];
+                s.out[size_t(x) * B + size_t(b)] = edges > 0 ? std::min(own, s.d[size_t(x)]) : own;
+            }
         }
-        transform1d(s.f.data(), points, half, s.d.data(), s.v.data(), s.z.data());
-        double* dst = out + size_t(l) * lineStride;
-        for (int x = 0; x < n; ++x) dst[size_t(x) * step] = s.d[size_t(2 * (x + pad))];
+        for (int x = 0; x < n; ++x)
+            for (int b = 0; b < nb; ++b)
+                out[size_t(l0 + b) * lineStride + size_t(x) * step] = s.out[size_t(x) * B + size_t(b)];
     }
 }
 
@@ -188,7 +226,8 @@ DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size,
     const double lowest = *std::min_element(m.begin(), m.end());
     const double s = double(heightScale);
     const bool repeat = wrap == Wrap::Repeat;
-    mDistance.assign(columns * size_t(L), 0.0f);
+    mCount = columns * size_t(L);
+    mDistance.reset(new float[mCount]);
 
     const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
     std::vector<std::thread> pool;
@@ -198,8 +237,11 @@ DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size,
             LineScratch scratch;
             for (int k = t; k < L; k += threads) {
                 const double w = (k + 0.5) / L;
-                float* out = mDistance.data() + size_t(k) * columns;
-                if (w <= lowest) continue;  // every column reaches this level: G = 0
+                float* out = mDistance.get() + size_t(k) * columns;
+                if (w <= lowest) {  // every column reaches this level: G = 0
+                    std::fill(out, out + columns, 0.0f);
+                    continue;
+                }
                 for (size_t c = 0; c < columns; ++c) {
                     const double dz = s * std::max(0.0, w - m[c]);
                     f[c] = dz * dz;

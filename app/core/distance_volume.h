@@ -17,8 +17,8 @@
 // Felzenszwalb & Huttenlocher's lower envelope of parabolas along x, then along y ("Distance
 // Transforms of Sampled Functions", Theory of Computing 8, 2012): dist(p_xy, Q_c) is separable,
 // and along one axis the nearest point of a square c != p is its edge facing p, so each 1D pass is
-// their transform over the squares' centres and edges (half a column apart, an edge holding the
-// lower f of its two squares) read back at the centres. G >= 0.
+// the lower of p's own value and their transform over the squares' edges (an edge holding the
+// lower f of its two squares) read at the centres. G >= 0.
 //
 // Why trilinear(G) - offset() is a lower bound on the distance D(p) from p to the solid, everywhere.
 // Write hd = 0.5 * sqrt(1/X^2 + 1/Y^2 + (s/L)^2) (a voxel's half diagonal) and delta =
@@ -58,7 +58,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <memory>
-#include <vector>
+#include <span>
 
 #include "core/heightmap.h"
 
@@ -88,8 +88,8 @@ public:
     float at(int i, int j, int k) const {
         return mDistance[(size_t(k) * size_t(mSize.y) + size_t(j)) * size_t(mSize.x) + size_t(i)];
     }
-    const std::vector<float>& distances() const { return mDistance; }  // x fastest, then y, then z
-    size_t bytes() const { return mDistance.size() * sizeof(float); }
+    std::span<const float> distances() const { return {mDistance.get(), mCount}; }  // x fastest, then y, z
+    size_t bytes() const { return mCount * sizeof(float); }
 
     // dist(p, S') by brute force at any point p = uvw (u, v, height level w), not only at voxel
     // centres (where it is G, what the voxel holds): the min over every sample square of a `size`
@@ -102,7 +102,10 @@ private:
     glm::ivec3 mSize{0};
     float mHeightScale = 0.0f;
     Wrap mWrap = Wrap::Repeat;
-    std::vector<float> mDistance;
+    // Not value-initialised: the build threads write every voxel, and first touch the pages they
+    // write (a zero-fill beforehand cost ~0.2 s of page faults at 1024^2 x 32 on the 2-core machine).
+    std::unique_ptr<float[]> mDistance;
+    size_t mCount = 0;
 };
 
 std::shared_ptr<const DistanceVolume> cachedDistanceVolume(const HeightMap& map, Wrap wrap, int layers,

@@ -86,7 +86,8 @@ BENCHMARK(BM_ConeMapByGenerator)->Apply(generatorArgs)->Unit(benchmark::kMillise
 BENCHMARK(BM_DistanceVolume)
     ->ArgsProduct({{256, 512, 1024}, {16, 32}})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 
