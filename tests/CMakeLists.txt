@@ -47,8 +47,3 @@ add_executable(plab_effects_bench bench/effects_bench.cpp)
 target_link_libraries(plab_effects_bench PRIVATE plab_gl plab_platform plab_core)
 target_compile_options(plab_effects_bench PRIVATE ${PLAB_WARNINGS})
 target_compile_definitions(plab_effects_bench PRIVATE PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Accuracy of one technique over one step setting, per bench preset and elevation (no timing).
-add_executable(plab_technique_sweep bench/technique_sweep.cpp)
-target_link_libraries(plab_technique_sweep PRIVATE plab_measure plab_gl plab_platform plab_io plab_core)
-target_compile_options(plab_technique_sweep PRIVATE ${PLAB_WARNINGS})
-target_compile_definitions(plab_technique_sweep PRIVATE PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
