@@ -3,7 +3,6 @@
 # one GoogleTest executable over the *_test.cpp files of its folder, so adding a test needs no
 # edit here.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 function(plab_test_tier tier)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*_test.cpp)
@@ -16,8 +15,13 @@ function(plab_test_tier tier)
   target_compile_definitions(plab_${tier}_tests PRIVATE
     PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
   target_include_directories(plab_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${tier})
-  gtest_discover_tests(plab_${tier}_tests TEST_PREFIX "${tier}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS ${tier})
+  # One CTest test per GoogleTest suite (tests/discover_suites.cmake says why), listed after each link.
+  set(suites ${CMAKE_CURRENT_BINARY_DIR}/plab_${tier}_suites.cmake)
+  add_custom_command(TARGET plab_${tier}_tests POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D TEST_EXE=$<TARGET_FILE:plab_${tier}_tests> -D TIER=${tier} -D OUT=${suites}
+            -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_suites.cmake
+    VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${suites})
 endfunction()
 
 plab_test_tier(core plab_core)
