@@ -3,12 +3,12 @@
 // displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
 // the answer is the exact hit B (docs/design.md) up to float rounding wherever the cap is not reached.
 // Includer supplies: float maxAt(int level, ivec2 node) (pyramid, core/max_pyramid.h layout) and
-// vec4 patchCornersAt(ivec2 cell, bool repeat) (the cell's four corner heights, GL gather order). Everything is computed in
-// texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or absolute (clamp), from the
-// ray's t (descent below the slab top) and the integer patch indices the walk keeps: positions are
-// never accumulated, and each advance moves the patch index by at least one, so the walk always
-// makes progress. One step = one loop iteration (one pyramid node, or the four corners of one
-// patch); at most min(maxmipSteps, PLAB_MAXMIP_CAP) of them.
+// vec4 patchCornersAt(ivec2 cell, bool repeat) (the cell's four corner heights, GL gather order).
+// Everything is computed in texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or
+// absolute (clamp), from the ray's t (descent below the slab top) and the integer patch indices the
+// walk keeps: positions are never accumulated, and each advance moves the patch index by at least
+// one, so the walk always makes progress. One step = one fetch (the global max, one pyramid node,
+// or the four corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP).
 
 // A cell index bound meaning "no edge on this side" (clamp's outer strips).
 #define PLAB_MAXMIP_UNBOUNDED 1073741824
