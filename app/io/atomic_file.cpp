@@ -54,9 +54,11 @@ bool processIsGone(long pid) {
 // The pid of a temporary of `target` named `name`, or 0 if `name` is no temporary of it.
 long temporaryOwner(const fs::path& target, std::string_view name) {
     const std::string file = target.filename().string();
-    const std::string current = "." + file + ".plab-tmp-";  // ".NAME.plab-tmp-PID-SERIAL"
-    const std::string legacy =                               // ".STEM.tmp-PID.EXT" (image writer, until 2026-12)
-        "." + target.stem().string() + ".tmp-";
+    // Built by appending: GCC 12's -Wrestrict misfires on "literal" + std::string here.
+    std::string current = ".";  // ".NAME.plab-tmp-PID-SERIAL"
+    current.append(file).append(".plab-tmp-");
+    std::string legacy = ".";   // ".STEM.tmp-PID.EXT" (image writer, until 2026-12)
+    legacy.append(target.stem().string()).append(".tmp-");
     long pid = 0;
     std::string_view rest;
     if (name.rfind(current, 0) == 0 && leadingNumber(name.substr(current.size()), pid, rest) && rest.size() > 1 &&
