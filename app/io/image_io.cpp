@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <mutex>
 #include <system_error>
@@ -83,9 +84,58 @@ std::string reasonOf(std::string oiio, const std::string& printed) {
 
 }  // namespace
 
+namespace {
+// OpenEXR allocates each header attribute's value at the size the header claims before it reads it
+// (a 403-byte file claiming a 1.7 GB string attribute: fuzz_image_bytes, 2026-12-15). So, before
+// OpenImageIO sees an EXR, its header is walked here (OpenEXR file layout: magic, version, then per
+// part attributes "name\0type\0" + int32 size + value, a part ended by an empty name, multi-part
+// files by an empty part): every claimed size must fit in what the file holds. Returns "" or why not.
+std::string exrHeaderProblem(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char head[8];
+    if (!in.read(reinterpret_cast<char*>(head), 8)) return "";
+    if (!(head[0] == 0x76 && head[1] == 0x2f && head[2] == 0x31 && head[3] == 0x01)) return "";  // not EXR
+    std::error_code ec;
+    const auto fileSize = static_cast<int64_t>(fs::file_size(path, ec));
+    if (ec) return "";
+    const bool multipart = (head[5] & 0x10) != 0;  // version flags, bit 12
+    auto readName = [&](std::string& out) {
+        out.clear();
+        for (char c; in.get(c);) {
+            if (c == '\0') return true;
+            if (out.size() >= 255) return false;
+            out.push_back(c);
+        }
+        return false;
+    };
+    constexpr int kMaxAttributes = 100000;
+    for (int part = 0, attributes = 0; part < kMaxAttributes; ++part) {
+        std::string name, type;
+        bool first = true;
+        for (;; first = false) {
+            if (!readName(name)) return "the header ends inside an attribute name";
+            if (name.empty()) break;  // end of this part's header
+            if (++attributes > kMaxAttributes) return "more than 100000 header attributes";
+            if (!readName(type)) return fmt::format("the header ends inside attribute \"{}\"", name);
+            unsigned char b[4];
+            if (!in.read(reinterpret_cast<char*>(b), 4)) return fmt::format("the header ends inside attribute \"{}\"", name);
+            const int64_t size = int64_t(int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24));
+            const int64_t at = static_cast<int64_t>(in.tellg());
+            if (size < 0 || at < 0 || size > fileSize - at)
+                return fmt::format("header attribute \"{}\" claims {} bytes, more than the file's {}", name, size, fileSize);
+            in.seekg(size, std::ios::cur);
+        }
+        if (!multipart || first) break;  // one part, or the empty header ending a multi-part list
+    }
+    return "";
+}
+}  // namespace
+
 Image readImage(const std::string& path, int firstChannel, int channelCount) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: cannot read image: it is a folder", path));
+    if (const std::string why = exrHeaderProblem(path); !why.empty())
+        throw ImageError(fmt::format("{}: cannot read image: corrupt EXR: {}", path, why));
     StderrCapture capture;
     auto in = ImageInput::open(path);
     if (!in) {

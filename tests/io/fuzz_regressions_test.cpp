@@ -65,6 +65,22 @@ TEST(FuzzRegressions, TruncatedPngIsAnImageError) {
     }
 }
 
+// An EXR of 403 bytes whose header claims a 1.7 GB string attribute: OpenEXR would allocate it
+// before reading; plab refuses the header first, naming the attribute.
+TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+    HeightMapSource source;
+    source.file = (regressions("fuzz_image_bytes") / "oom-openexr-string-attribute-1.7gb.exr").string();
+    try {
+        loadHeightMap(source);
+        FAIL() << "the EXR was read";
+    } catch (const ImageError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("oom-openexr-string-attribute-1.7gb.exr: cannot read image: corrupt EXR: header attribute"),
+                  std::string::npos) << what;
+        EXPECT_NE(what.find("more than the file's 403"), std::string::npos) << what;
+    }
+}
+
 TEST(FuzzRegressions, ImageInputsEndInImageErrorOrAMap) {
     [[maybe_unused]] const ThirdPartyLeaksIgnored ignored;
     for (const fs::path& input : inputsOf("fuzz_image_bytes")) {
