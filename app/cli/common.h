@@ -57,5 +57,7 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerVariants(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerTune(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerSchema(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode);
 
 }  // namespace plab::cli

@@ -79,6 +79,7 @@ struct CheckBlock {
 
 struct Preset {
     std::string path;  // the file it came from (for messages and relative paths); may be empty
+    std::string schema;  // "$schema" as written (an editor's schema URI); plab ignores it, saves keep it
     std::string description;
     TechniqueSettings technique;
     HeightMapSource heightMap;

@@ -27,6 +27,7 @@ std::string readText(const fs::path& path) {
 
 struct Expander {
     fs::path root;
+    const SourceOverrides* overrides = nullptr;
     ExpandedSource out;
     std::vector<std::string> stack;
 
@@ -41,7 +42,8 @@ struct Expander {
     void expand(const std::string& rel, const std::string& from, int fromLine) {
         const fs::path abs = root / rel;
         std::error_code ec;
-        if (!fs::is_regular_file(abs, ec)) {
+        const auto overridden = overrides->find(rel);
+        if (overridden == overrides->end() && !fs::is_regular_file(abs, ec)) {
             if (from.empty()) throw ShaderSourceError(fmt::format("{}: shader not found", abs.string()));
             throw ShaderSourceError(fmt::format("{}:{}: #include \"{}\": file not found under {}", from, fromLine,
                                                 rel, root.string()));
@@ -53,7 +55,7 @@ struct Expander {
                                                 kMaxIncludeDepth));
         const int index = indexOf(rel, fs::weakly_canonical(abs).string());
         stack.push_back(rel);
-        std::istringstream lines(readText(abs));
+        std::istringstream lines(overridden != overrides->end() ? overridden->second : readText(abs));
         std::string line;
         int number = 0;
         out.text += fmt::format("#line 1 {}\n", index);
@@ -80,9 +82,11 @@ struct Expander {
 
 }  // namespace
 
-ExpandedSource expandShader(const std::string& root, const std::string& file, const Defines& defines) {
+ExpandedSource expandShader(const std::string& root, const std::string& file, const Defines& defines,
+                            const SourceOverrides& overrides) {
     Expander e;
     e.root = fs::path(root);
+    e.overrides = &overrides;
     e.out.files.push_back("<preamble>");
     e.out.paths.push_back("");
     e.out.text = "#version 450 core\n";

@@ -4,6 +4,7 @@
 // at the author's file and line. File access only; no GL calls.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -23,11 +24,15 @@ struct ExpandedSource {
 };
 
 using Defines = std::vector<std::pair<std::string, std::string>>;
+// Text standing in for a file (path relative to the root) wherever it is included: `plab export`
+// replaces the parameter block by constants (gl/shader_export.h).
+using SourceOverrides = std::map<std::string, std::string, std::less<>>;
 
 // Expands `file` (relative to `root`) with `#version 450 core`, then `defines`, then the file.
 // Include cycles, missing files and an #include depth over 16 are ShaderSourceError naming the
 // including file and line.
-ExpandedSource expandShader(const std::string& root, const std::string& file, const Defines& defines);
+ExpandedSource expandShader(const std::string& root, const std::string& file, const Defines& defines,
+                            const SourceOverrides& overrides = {});
 
 struct CompileMessage {
     std::string file;  // as in ExpandedSource::files, or "" when the log line named none

@@ -1,6 +1,7 @@
 // Presets to and from JSON (docs/design.md "Presets", format reference in docs/presets.md): strict
 // reading with one-line errors naming the file and JSON pointer, writing every field in a stable
-// order, atomic saves. Files a preset names are only checked for readability; io/image_io decodes.
+// order, atomic saves. Keys, types and ranges come from the key table (io/preset_keys.h), which the
+// schema is generated from. Files a preset names are only checked for readability; io/image_io decodes.
 //
 // [SECTION] Messages and JSON pointers
 // [SECTION] Syntax: text to JSON, duplicate keys, line:column
@@ -30,6 +31,7 @@
 #include "core/limits.h"
 #include "core/technique_table.h"
 #include "io/atomic_file.h"
+#include "io/preset_keys.h"
 
 namespace plab {
 namespace {
@@ -37,13 +39,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-// Ranges the preset format needs that core/limits.h does not hold (nothing else reads them).
-constexpr ParamRange kChannelRange{"channel", 0, 3};
-constexpr ParamRange kDirectionRange{"direction", -1e6, 1e6};  // light direction components
-constexpr ParamRange kTargetRange{"target", -1e6, 1e6};        // camera target, world units
-
-constexpr std::array<std::string_view, 2> kAlbedoGenerators = {"derived", "constant"};
-constexpr std::array<std::string_view, 4> kChannelNames = {"r", "g", "b", "a"};
+constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 // ----------------------------------------------------------------------------------------------
 // [SECTION] Messages and JSON pointers
@@ -73,6 +69,18 @@ std::string child(const std::string& ptr, size_t index) {
 std::string shown(const Json& v) {
     std::string s = v.dump(-1, ' ', false, Json::error_handler_t::replace);
     if (s.size() > 40) s = s.substr(0, 37) + "...";
+    return s;
+}
+
+template <class Names>
+std::string quotedList(const Names& names) {
+    std::string s;
+    for (const auto& n : names) {
+        if (!s.empty()) s += ", ";
+        s += '"';
+        s += n;
+        s += '"';
+    }
     return s;
 }
 
@@ -371,6 +379,46 @@ private:
         return path;
     }
 
+    // ---- Keys through the table (io/preset_keys.h): the known keys, each key's type and range.
+
+    // Every key of `obj` must be in `block` (its older spellings are read, not listed).
+    void onlyKeys(const Json& obj, const std::string& ptr, const PresetBlock& block) const {
+        onlyKeys(obj, ptr, block.keyNames(false), block.keyNames(true));
+    }
+    // The value of `key` in `obj`, checked against its row of `block`; null when absent.
+    const Json* field(const Json& obj, const std::string& ptr, const PresetBlock& block, std::string_view key) const {
+        const PresetKey& k = block.at(key);
+        const Json* v = find(obj, k.key);
+        if (v) check(k, *v, child(ptr, k.key));
+        return v;
+    }
+    // The checks of one key's kind, with the reader's messages. Vectors and sizes are checked by
+    // vec/size when converted; blocks and effect lists by their own read functions.
+    void check(const PresetKey& k, const Json& v, const std::string& ptr) const {
+        switch (k.kind) {
+            case KeyKind::String: string(v, ptr); break;
+            case KeyKind::Boolean: boolean(v, ptr); break;
+            case KeyKind::Number: ranged(v, ptr, k.range); break;
+            case KeyKind::Integer: whole(v, ptr, k.range); break;
+            case KeyKind::Choice: choice(v, ptr, k.choices, k.what.c_str()); break;
+            case KeyKind::File: fileName(v, ptr); break;
+            case KeyKind::Vector:
+            case KeyKind::Integers:
+            case KeyKind::IndexOrName:
+            case KeyKind::EffectList:
+            case KeyKind::Block:
+            case KeyKind::Version: break;
+        }
+    }
+    float floatField(const Json& f) const { return static_cast<float>(f.get<double>()); }
+    template <int N>
+    glm::vec<N, float> vecField(const Json& v, const std::string& ptr, const PresetKey& k) const {
+        const std::string vptr = child(ptr, k.key);
+        const glm::vec<N, float> out = vec<N>(v, vptr, k.range, k.scalarAllowed);
+        if (k.nonZero && out == glm::vec<N, float>(0.0f)) fail(vptr, "must not be zero (it is normalised)");
+        return out;
+    }
+
     void readVersion(const Json& root) const;
     void readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const;
     void readHeightMap(const Json& v, const std::string& ptr, HeightMapSource& h) const;
@@ -416,19 +464,16 @@ Preset Reader::read(const Json& root) {
     if (!root.is_object())
         fail("", "expected a JSON object {\"plab_preset\": 1, ...} at the top, got " + shown(root));
     readVersion(root);
-    onlyKeys(root, "",
-             {"plab_preset", "description", "technique", "height_map", "albedo", "wrap", "effects", "light",
-              "mesh", "camera", "render", "check"});
+    const PresetBlock& top = presetKeys().top;
+    onlyKeys(root, "", top);
     Preset p;
     p.path = mFile;
-    if (const Json* v = find(root, "description")) p.description = string(*v, "/description");
+    if (const Json* v = field(root, "", top, "$schema")) p.schema = v->get<std::string>();  // for editors
+    if (const Json* v = field(root, "", top, "description")) p.description = v->get<std::string>();
     if (const Json* v = find(root, "technique")) readTechnique(*v, "/technique", p.technique);
     if (const Json* v = find(root, "height_map")) readHeightMap(*v, "/height_map", p.heightMap);
     if (const Json* v = find(root, "albedo")) readAlbedo(*v, "/albedo", p.albedo);
-    if (const Json* v = find(root, "wrap")) {
-        const std::array<std::string_view, 2> names = {wrapName(Wrap::Repeat), wrapName(Wrap::Clamp)};
-        p.wrap = *wrapFromName(choice(*v, "/wrap", names, "wrap mode"));
-    }
+    if (const Json* v = field(root, "", top, "wrap")) p.wrap = *wrapFromName(v->get<std::string>());
     if (const Json* v = find(root, "effects")) readEffects(*v, "/effects", p.effects);
     if (const Json* v = find(root, "light")) readLight(*v, "/light", p.light);
     if (const Json* v = find(root, "mesh")) readMesh(*v, "/mesh", p.mesh);
@@ -443,7 +488,7 @@ Preset Reader::read(const Json& root) {
     return p;
 }
 
-// The keys and ranges are the technique table's (core/technique_table.h), in its order.
+// The keys and ranges are the technique table's (core/technique_table.h, through the key table).
 // `distance_volume_size` ([u, v, height] voxels, or one integer for all three) is the older
 // spelling of `distance_layers`: its height is read as the layers, its u and v are checked in the
 // old range [1, 256] and not used (the volume now has the map's own u, v resolution).
@@ -451,9 +496,8 @@ constexpr std::string_view kOldDistanceVolumeSize = "distance_volume_size";
 
 void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const {
     const Json& o = object(v, ptr);
-    std::vector<std::string> known{"name"};
-    for (const SettingInfo& s : techniqueSettings()) known.emplace_back(s.key);
-    onlyKeys(o, ptr, known, {std::string(kOldDistanceVolumeSize)});
+    const PresetBlock& block = presetKeys().technique;
+    onlyKeys(o, ptr, block);
     if (const Json* f = find(o, "name")) {
         const std::string name = string(*f, child(ptr, "name"));
         const auto kind = techniqueFromName(name);
@@ -464,25 +508,20 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
     }
     // Each optional number in its documented range, named by its key.
     for (const SettingInfo& s : techniqueSettings()) {
-        const Json* f = find(o, s.key);
-        if (!f) continue;
-        const std::string vptr = child(ptr, s.key);
-        switch (s.type) {
-            case SettingType::Float: s.set(t, rangedFloat(*f, vptr, s.range)); break;
-            case SettingType::Int: s.set(t, integer(*f, vptr, s.range)); break;
-        }
+        const Json* f = field(o, ptr, block, s.key);
+        if (f) s.set(t, f->get<double>());
     }
     if (const Json* f = find(o, kOldDistanceVolumeSize)) {
         const std::string vptr = child(ptr, kOldDistanceVolumeSize);
         if (find(o, kDistanceLayersRange.key))
             fail(vptr, fmt::format("the older spelling of \"{}\" (its height count); give one of them",
                                    kDistanceLayersRange.key));
-        constexpr ParamRange kOldRange{"distance_volume_size", 1, 256};
+        const ParamRange oldRange = block.at(kOldDistanceVolumeSize).range;
         const Json* layers = f;
         if (!f->is_number()) {
             if (!f->is_array() || f->size() != 3)
                 fail(vptr, "expected [u, v, height] voxels or one integer, got " + shown(*f));
-            for (size_t a = 0; a < 2; ++a) integer((*f)[a], child(vptr, a), kOldRange);
+            for (size_t a = 0; a < 2; ++a) integer((*f)[a], child(vptr, a), oldRange);
             layers = &(*f)[2];
         }
         const std::string lptr = f->is_number() ? vptr : child(vptr, size_t(2));
@@ -497,48 +536,45 @@ void Reader::readHeightMap(const Json& v, const std::string& ptr, HeightMapSourc
     if (file && gen) fail(ptr, "give either \"file\" or \"generator\", not both");
     if (!file && !gen) fail(ptr, "needs \"file\" (an image) or \"generator\" (a procedural map)");
     if (file) {
-        onlyKeys(o, ptr, {"file", "channel", "normalize", "invert"});
+        const PresetBlock& block = presetKeys().heightMapFile;
+        onlyKeys(o, ptr, block);
         h.file = readableFile(*file, child(ptr, "file"));
         if (const Json* c = find(o, "channel")) {
+            const PresetKey& k = block.at("channel");
             const std::string cptr = child(ptr, "channel");
-            if (c->is_string())
-                h.channel = int(std::find(kChannelNames.begin(), kChannelNames.end(),
-                                          choice(*c, cptr, kChannelNames, "channel")) -
-                                kChannelNames.begin());
-            else if (c->is_number())
-                h.channel = integer(*c, cptr, kChannelRange);
-            else
-                fail(cptr,
-                     "expected a channel index 0-3 or one of \"r\", \"g\", \"b\", \"a\", got " + shown(*c));
+            if (c->is_string()) {
+                const std::string name = choice(*c, cptr, k.choices, "channel");
+                h.channel = int(std::find(k.choices.begin(), k.choices.end(), name) - k.choices.begin());
+            } else if (c->is_number()) {
+                h.channel = integer(*c, cptr, k.range);
+            } else {
+                fail(cptr, fmt::format("expected a channel index {}-{} or one of {}, got {}", k.range.min,
+                                       k.range.max, quotedList(k.choices), shown(*c)));
+            }
         }
-        if (const Json* n = find(o, "normalize")) h.normalize = boolean(*n, child(ptr, "normalize"));
-        if (const Json* n = find(o, "invert")) h.invert = boolean(*n, child(ptr, "invert"));
+        if (const Json* n = field(o, ptr, block, "normalize")) h.normalize = n->get<bool>();
+        if (const Json* n = field(o, ptr, block, "invert")) h.invert = n->get<bool>();
         return;
     }
     const std::string gptr = child(ptr, "generator");
     const std::string name = string(*gen, gptr);
     const GeneratorInfo* info = findGenerator(name);
-    if (!info) fail(gptr, fmt::format("unknown generator {} (known: {})", shown(*gen), generatorNameList()));
-    std::vector<std::string> known = {"generator", kMapSizeRange.key, "invert"};
-    for (const GeneratorParamInfo& param : info->params) known.emplace_back(param.key);
-    onlyKeys(o, ptr, known);
-    if (const Json* n = find(o, "invert")) h.invert = boolean(*n, child(ptr, "invert"));
+    const PresetBlock* block = presetKeys().heightMapGenerator(name);
+    if (!info || !block)
+        fail(gptr, fmt::format("unknown generator {} (known: {})", shown(*gen), generatorNameList()));
+    onlyKeys(o, ptr, *block);
+    if (const Json* n = field(o, ptr, *block, "invert")) h.invert = n->get<bool>();
     h.generator.name = name;
     if (const Json* s = find(o, kMapSizeRange.key)) {
-        const glm::ivec2 size = this->size(*s, child(ptr, kMapSizeRange.key), kMapSizeRange);
+        const glm::ivec2 size = this->size(*s, child(ptr, kMapSizeRange.key), block->at(kMapSizeRange.key).range);
         h.generator.width = size.x;
         h.generator.height = size.y;
     }
     // Every parameter is stored, defaults included, so the preset says what the map is made with.
     h.generator.params.clear();
     for (const GeneratorParamInfo& param : info->params) {
-        double value = param.defaultValue;
-        if (const Json* f = find(o, param.key)) {
-            const ParamRange range{param.key, param.min, param.max};
-            value = param.integer ? whole(*f, child(ptr, param.key), range)
-                                  : ranged(*f, child(ptr, param.key), range);
-        }
-        h.generator.params[param.key] = value;
+        const Json* f = field(o, ptr, *block, param.key);
+        h.generator.params[param.key] = f ? f->get<double>() : param.defaultValue;
     }
     // The generator's own check, for any rule its table cannot express.
     try {
@@ -552,19 +588,20 @@ void Reader::readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) 
     const Json& o = object(v, ptr);
     const Json* file = find(o, "file");
     const Json* gen = find(o, "generator");
+    const PresetBlock& generated = presetKeys().albedoGenerator;
     if (file && gen) fail(ptr, "give either \"file\" or \"generator\", not both");
     if (!file && !gen)
-        fail(ptr, fmt::format("needs \"file\" or \"generator\" ({})", joined(kAlbedoGenerators)));
+        fail(ptr, fmt::format("needs \"file\" or \"generator\" ({})", joined(generated.at("generator").choices)));
     if (file) {
-        onlyKeys(o, ptr, {"file"});
+        onlyKeys(o, ptr, presetKeys().albedoFile);
         a.file = readableFile(*file, child(ptr, "file"));
         return;
     }
     // "color" is accepted with "derived" too (ignored there) so that a preset saved after switching
     // generators keeps the colour and still loads.
-    onlyKeys(o, ptr, {"generator", "color"});
-    a.generator = choice(*gen, child(ptr, "generator"), kAlbedoGenerators, "albedo generator");
-    if (const Json* c = find(o, "color")) a.color = vec<3>(*c, child(ptr, "color"), kUnitRange);
+    onlyKeys(o, ptr, generated);
+    a.generator = field(o, ptr, generated, "generator")->get<std::string>();
+    if (const Json* c = find(o, "color")) a.color = vecField<3>(*c, ptr, generated.at("color"));
 }
 
 void Reader::readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const {
@@ -585,68 +622,46 @@ void Reader::readLight(const Json& v, const std::string& ptr, std::optional<Ligh
         return;
     }
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {kDirectionRange.key, "color", kIntensityRange.key, "ambient"});
+    const PresetBlock& block = presetKeys().light;
+    onlyKeys(o, ptr, block);
     Light l;
-    if (const Json* f = find(o, kDirectionRange.key)) {
-        l.direction = vec<3>(*f, child(ptr, kDirectionRange.key), kDirectionRange);
-        if (l.direction == glm::vec3(0.0f))
-            fail(child(ptr, kDirectionRange.key), "must not be zero (it is normalised)");
-    }
-    if (const Json* f = find(o, "color")) l.color = vec<3>(*f, child(ptr, "color"), kUnitRange);
-    if (const Json* f = find(o, kIntensityRange.key))
-        l.intensity = rangedFloat(*f, child(ptr, kIntensityRange.key), kIntensityRange);
-    if (const Json* f = find(o, "ambient")) l.ambient = rangedFloat(*f, child(ptr, "ambient"), kUnitRange);
+    if (const Json* f = find(o, "direction")) l.direction = vecField<3>(*f, ptr, block.at("direction"));
+    if (const Json* f = find(o, "color")) l.color = vecField<3>(*f, ptr, block.at("color"));
+    if (const Json* f = field(o, ptr, block, "intensity")) l.intensity = floatField(*f);
+    if (const Json* f = field(o, ptr, block, "ambient")) l.ambient = floatField(*f);
     light = l;
 }
 
 void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {"kind", kUvScaleRange.key, kUvOffsetRange.key, kSegmentsRange.key});
-    if (const Json* f = find(o, "kind")) {
-        const std::array<std::string_view, 2> names = {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)};
-        m.kind = *meshFromName(choice(*f, child(ptr, "kind"), names, "mesh kind"));
-    }
-    if (const Json* f = find(o, kUvScaleRange.key))
-        m.uvScale = vec<2>(*f, child(ptr, kUvScaleRange.key), kUvScaleRange, true);
-    if (const Json* f = find(o, kUvOffsetRange.key))
-        m.uvOffset = vec<2>(*f, child(ptr, kUvOffsetRange.key), kUvOffsetRange, true);
-    if (const Json* f = find(o, kSegmentsRange.key))
-        m.segments = integer(*f, child(ptr, kSegmentsRange.key), kSegmentsRange);
+    const PresetBlock& block = presetKeys().mesh;
+    onlyKeys(o, ptr, block);
+    if (const Json* f = field(o, ptr, block, "kind")) m.kind = *meshFromName(f->get<std::string>());
+    if (const Json* f = find(o, "uv_scale")) m.uvScale = vecField<2>(*f, ptr, block.at("uv_scale"));
+    if (const Json* f = find(o, "uv_offset")) m.uvOffset = vecField<2>(*f, ptr, block.at("uv_offset"));
+    if (const Json* f = field(o, ptr, block, "segments")) m.segments = int(f->get<double>());
 }
-
-constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr,
-             {kAzimuthRange.key, kElevationRange.key, kDistanceRange.key, kTargetRange.key, "projection",
-              kFovRange.key, kOrthoHeightRange.key});
-    if (const Json* f = find(o, kAzimuthRange.key))
-        c.azimuthDeg = rangedFloat(*f, child(ptr, kAzimuthRange.key), kAzimuthRange);
-    if (const Json* f = find(o, kElevationRange.key))
-        c.elevationDeg = rangedFloat(*f, child(ptr, kElevationRange.key), kElevationRange);
-    if (const Json* f = find(o, kDistanceRange.key))
-        c.distance = rangedFloat(*f, child(ptr, kDistanceRange.key), kDistanceRange);
-    if (const Json* f = find(o, kTargetRange.key))
-        c.target = vec<3>(*f, child(ptr, kTargetRange.key), kTargetRange);
-    if (const Json* f = find(o, "projection"))
-        c.projection =
-            choice(*f, child(ptr, "projection"), kProjectionNames, "projection") == kProjectionNames[0]
-                ? Projection::Perspective
-                : Projection::Orthographic;
-    if (const Json* f = find(o, kFovRange.key))
-        c.fovDeg = rangedFloat(*f, child(ptr, kFovRange.key), kFovRange);
-    if (const Json* f = find(o, kOrthoHeightRange.key))
-        c.orthoHeight = rangedFloat(*f, child(ptr, kOrthoHeightRange.key), kOrthoHeightRange);
+    const PresetBlock& block = presetKeys().camera;
+    onlyKeys(o, ptr, block);
+    if (const Json* f = field(o, ptr, block, "azimuth_deg")) c.azimuthDeg = floatField(*f);
+    if (const Json* f = field(o, ptr, block, "elevation_deg")) c.elevationDeg = floatField(*f);
+    if (const Json* f = field(o, ptr, block, "distance")) c.distance = floatField(*f);
+    if (const Json* f = find(o, "target")) c.target = vecField<3>(*f, ptr, block.at("target"));
+    if (const Json* f = field(o, ptr, block, "projection"))
+        c.projection = f->get<std::string>() == "perspective" ? Projection::Perspective : Projection::Orthographic;
+    if (const Json* f = field(o, ptr, block, "fov_deg")) c.fovDeg = floatField(*f);
+    if (const Json* f = field(o, ptr, block, "ortho_height")) c.orthoHeight = floatField(*f);
 }
 
 void Reader::readRender(const Json& v, const std::string& ptr, Preset& p) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {kRenderSizeRange.key, "background"});
-    if (const Json* f = find(o, kRenderSizeRange.key))
-        p.renderSize = size(*f, child(ptr, kRenderSizeRange.key), kRenderSizeRange);
-    if (const Json* f = find(o, "background"))
-        p.background = vec<3>(*f, child(ptr, "background"), kUnitRange);
+    const PresetBlock& block = presetKeys().render;
+    onlyKeys(o, ptr, block);
+    if (const Json* f = find(o, "size")) p.renderSize = size(*f, child(ptr, "size"), block.at("size").range);
+    if (const Json* f = find(o, "background")) p.background = vecField<3>(*f, ptr, block.at("background"));
 }
 
 void Reader::readCheck(const Json& v, const std::string& ptr, std::optional<CheckBlock>& check) const {
@@ -655,17 +670,16 @@ void Reader::readCheck(const Json& v, const std::string& ptr, std::optional<Chec
         return;
     }
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {"reference", "renderer", "fail_threshold", "max_fail_fraction", "max_error"});
+    const PresetBlock& block = presetKeys().check;
+    onlyKeys(o, ptr, block);
     CheckBlock c;
     const Json* ref = find(o, "reference");
     if (!ref) fail(ptr, "needs \"reference\" (the reference image, relative to the preset)");
     c.reference = fileName(*ref, child(ptr, "reference"));  // may not exist yet: replay --update makes it
-    if (const Json* f = find(o, "renderer")) c.renderer = string(*f, child(ptr, "renderer"));
-    if (const Json* f = find(o, "fail_threshold"))
-        c.failThreshold = ranged(*f, child(ptr, "fail_threshold"), kUnitRange);
-    if (const Json* f = find(o, "max_fail_fraction"))
-        c.maxFailFraction = ranged(*f, child(ptr, "max_fail_fraction"), kUnitRange);
-    if (const Json* f = find(o, "max_error")) c.maxError = ranged(*f, child(ptr, "max_error"), kUnitRange);
+    if (const Json* f = field(o, ptr, block, "renderer")) c.renderer = f->get<std::string>();
+    if (const Json* f = field(o, ptr, block, "fail_threshold")) c.failThreshold = f->get<double>();
+    if (const Json* f = field(o, ptr, block, "max_fail_fraction")) c.maxFailFraction = f->get<double>();
+    if (const Json* f = field(o, ptr, block, "max_error")) c.maxError = f->get<double>();
     check = c;
 }
 
@@ -712,6 +726,7 @@ std::string relativeName(const std::string& file, const std::string& presetPath)
 Json toJsonTree(const Preset& p, const std::string& path) {
     Json j;
     j["plab_preset"] = kPresetVersion;
+    if (!p.schema.empty()) j["$schema"] = p.schema;
     j["description"] = p.description;
 
     Json& t = j["technique"];
@@ -766,7 +781,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
 
     if (p.light) {
         Json& l = j["light"];
-        l[kDirectionRange.key] = vecJson(p.light->direction);
+        l["direction"] = vecJson(p.light->direction);
         l["color"] = vecJson(p.light->color);
         l[kIntensityRange.key] = num(p.light->intensity);
         l["ambient"] = num(p.light->ambient);
@@ -784,7 +799,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     c[kAzimuthRange.key] = num(p.camera.azimuthDeg);
     c[kElevationRange.key] = num(p.camera.elevationDeg);
     c[kDistanceRange.key] = num(p.camera.distance);
-    c[kTargetRange.key] = vecJson(p.camera.target);
+    c["target"] = vecJson(p.camera.target);
     c["projection"] = kProjectionNames[p.camera.projection == Projection::Perspective ? 0 : 1];
     c[kFovRange.key] = num(p.camera.fovDeg);
     c[kOrthoHeightRange.key] = num(p.camera.orthoHeight);

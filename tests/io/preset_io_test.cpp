@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bad_presets.h"
 #include "core/generators.h"
 #include "test_paths.h"
 
@@ -125,16 +126,13 @@ std::string errorOf(F&& f) {
 // Bad presets: each must be refused with one line "<file>: ..." containing `expected`.
 // ----------------------------------------------------------------------------------------------
 
-struct BadCase {
-    std::string name;
-    std::string json;
-    std::string expected;
-};
-
 std::string v1(const std::string& rest) {
     return R"({"plab_preset": 1, )" + rest + "}";
 }
 
+}  // namespace
+
+// Shared with tests/io/preset_schema_test.cpp (bad_presets.h): the schema must refuse these too.
 std::vector<BadCase> badCases() {
     std::vector<BadCase> cases = {
         // Syntax and the version.
@@ -331,6 +329,8 @@ std::vector<BadCase> badCases() {
     }
     return cases;
 }
+
+namespace {
 
 class BadPreset : public ::testing::TestWithParam<BadCase> {};
 

@@ -1,0 +1,355 @@
+// `plab export`'s shader (gl/shader_export.h): the renderer's variant of parallax.frag, expanded with
+// the parameter block replaced by a constant, then rewritten line by line into plain GLSL 4.50.
+//
+// [SECTION] Literals
+// [SECTION] Rewriting: #line markers, the variant's #if blocks, uniform defaults
+// [SECTION] Header and assembly
+#include "gl/shader_export.h"
+
+#include <charconv>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/camera.h"
+#include "core/effects.h"
+#include "core/limits.h"
+#include "core/technique.h"
+#include "core/technique_table.h"
+#include "core/variant.h"
+#include "gl/shader_source.h"
+
+namespace plab {
+namespace {
+
+// ----------------------------------------------------------------------------------------------
+// [SECTION] Literals
+// ----------------------------------------------------------------------------------------------
+
+// The shortest decimal that reads back as the same float, as a GLSL float literal ("0.08f", "1.0f",
+// "1e-05f"): the exported constants are the renderer's values bit for bit.
+std::string floatLiteral(float f) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, f);
+    std::string s(buf, r.ptr);
+    if (s.find_first_of(".e") == std::string::npos) s += ".0";
+    return s + "f";
+}
+std::string vecLiteral(const glm::vec3& v) {
+    return fmt::format("vec3({}, {}, {})", floatLiteral(v.x), floatLiteral(v.y), floatLiteral(v.z));
+}
+std::string matLiteral(const glm::mat4& m) {
+    std::string s = "mat4(";
+    const float* p = glm::value_ptr(m);  // column-major, as GLSL's constructor takes them
+    for (int i = 0; i < 16; ++i) {
+        if (i) s += ", ";
+        s += floatLiteral(p[i]);
+    }
+    return s + ")";
+}
+
+// TechniqueParams' members by name (shaders/techniques/params.glsl); the constructor's argument
+// order is read from the struct's declaration in the source, so a reordered or new member cannot
+// be filled silently wrong: one without a value here is an error.
+std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
+    return {{"heightScale", floatLiteral(p.heightScale)},
+            {"referencePlane", floatLiteral(p.referencePlane)},
+            {"minSteps", std::to_string(p.minSteps)},
+            {"maxSteps", std::to_string(p.maxSteps)},
+            {"refineSteps", std::to_string(p.refineSteps)},
+            {"coneSteps", std::to_string(p.coneSteps)},
+            {"distanceSteps", std::to_string(p.distanceSteps)},
+            {"maxmipSteps", std::to_string(p.maxmipSteps)},
+            {"mapWidth", std::to_string(p.mapWidth)},
+            {"mapHeight", std::to_string(p.mapHeight)},
+            {"wrapRepeat", std::to_string(p.wrapRepeat)},
+            {"pyramidLevels", std::to_string(p.pyramidLevels)},
+            {"distanceVoxel", vecLiteral(p.distanceVoxel)},
+            {"distanceScale", floatLiteral(p.distanceScale)}};
+}
+
+// The default of every plain uniform the fragment sources may declare: what Renderer::render sets
+// for this preset (app/gl/renderer.cpp). A uniform not listed here is an export error.
+std::map<std::string, std::string> uniformDefaults(const Preset& preset) {
+    const glm::ivec2 size = preset.renderSize;
+    const CameraFrame cam = cameraFrame(preset.camera, float(size.x) / float(size.y));
+    const Light light = preset.light.value_or(Light{});
+    const glm::vec3 lightDir =
+        glm::length(light.direction) > 0.0f ? glm::normalize(light.direction) : glm::vec3(0.0f, 0.0f, 1.0f);
+    return {{"uEyePosition", vecLiteral(cam.eye)},
+            {"uViewToEye", vecLiteral(-cam.forward)},
+            {"uOrthographic", preset.camera.projection == Projection::Orthographic ? "true" : "false"},
+            {"uViewProjection", matLiteral(cam.viewProjection)},
+            {"uLightDirection", vecLiteral(lightDir)},
+            {"uLightColor", vecLiteral(light.color * light.intensity)},
+            {"uAmbient", floatLiteral(light.ambient)},
+            {"uShadowSteps", std::to_string(kShadowSteps)},
+            {"uShadowSoftening", floatLiteral(kShadowSoftening)},
+            {"uLodFadeStart", floatLiteral(kLodFadeStartMip)}};
+}
+
+// common/params_block.glsl's stand-in: the struct, then one constant of it.
+constexpr std::string_view kParamsFile = "common/params_block.glsl";
+constexpr std::string_view kParamsStructFile = "techniques/params.glsl";
+
+// ----------------------------------------------------------------------------------------------
+// [SECTION] Rewriting: #line markers, the variant's #if blocks, uniform defaults
+// ----------------------------------------------------------------------------------------------
+
+// Evaluates `#if NAME`, `#if NAME != N` and `#if NAME == N` over the variant's integer defines, so
+// the exported text holds only the variant's branches (the renderer's compiler drops the same ones).
+// A condition of any other form, or on another name, is kept as written with its whole block.
+struct ConditionalResolver {
+    std::map<std::string, long> values;
+    struct Level {
+        bool resolved;  // false: kept verbatim
+        bool taken;     // resolved: whether the current branch is live
+        bool parentLive;
+    };
+    std::vector<Level> stack;
+
+    bool live() const { return stack.empty() || (stack.back().parentLive && (!stack.back().resolved || stack.back().taken)); }
+
+    std::optional<bool> evaluate(const std::string& cond) const {
+        static const std::regex re(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:(==|!=)\s*(-?\d+))?\s*(//.*)?$)");
+        std::smatch m;
+        if (!std::regex_match(cond, m, re)) return std::nullopt;
+        const auto it = values.find(m[1].str());
+        if (it == values.end()) return std::nullopt;
+        if (!m[2].matched) return it->second != 0;
+        const long n = std::stol(m[3].str());
+        return m[2].str() == "==" ? it->second == n : it->second != n;
+    }
+
+    // Whether `line` is a directive this resolver consumed; `emit` is set to whether to keep it.
+    bool directive(const std::string& line, bool& emit) {
+        static const std::regex ifRe(R"(^\s*#\s*if\s+(.*)$)");
+        static const std::regex otherIfRe(R"(^\s*#\s*if(n?def)\b.*$)");
+        static const std::regex elseRe(R"(^\s*#\s*else\b.*$)");
+        static const std::regex elifRe(R"(^\s*#\s*elif\b.*$)");
+        static const std::regex endifRe(R"(^\s*#\s*endif\b.*$)");
+        std::smatch m;
+        const bool parent = live();
+        if (std::regex_match(line, m, ifRe)) {
+            const std::optional<bool> v = evaluate(m[1].str());
+            stack.push_back({v.has_value(), v.value_or(true), parent});
+            emit = parent && !v;
+            return true;
+        }
+        if (std::regex_match(line, otherIfRe)) {
+            stack.push_back({false, true, parent});
+            emit = parent;
+            return true;
+        }
+        if (stack.empty()) return false;
+        Level& top = stack.back();
+        if (std::regex_match(line, elseRe)) {
+            if (top.resolved) top.taken = !top.taken;
+            emit = top.parentLive && !top.resolved;
+            return true;
+        }
+        if (std::regex_match(line, elifRe)) {
+            if (top.resolved)
+                throw ShaderSourceError("plab export: #elif after a variant condition is not supported: " + line);
+            emit = top.parentLive;
+            return true;
+        }
+        if (std::regex_match(line, endifRe)) {
+            emit = top.parentLive && !top.resolved;
+            stack.pop_back();
+            return true;
+        }
+        return false;
+    }
+};
+
+struct Rewritten {
+    std::string text;
+    std::vector<std::string> uniforms;  // "vec3 uLightDirection = ...", for the header
+};
+
+Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& defineValues,
+                  const std::map<std::string, std::string>& defaults) {
+    static const std::regex lineRe(R"(^\s*#\s*line\s+(\d+)\s+(\d+)\s*$)");
+    static const std::regex uniformRe(
+        R"(^(\s*)uniform\s+(bool|int|uint|float|vec[234]|ivec[234]|mat[234])\s+([A-Za-z_][A-Za-z0-9_]*)\s*;(.*)$)");
+    static const std::regex anyUniformRe(R"(^\s*(layout\s*\([^)]*\)\s*)?uniform\s+([A-Za-z_][A-Za-z0-9_]*)\b.*$)");
+    ConditionalResolver cond;
+    cond.values = defineValues;
+    Rewritten out;
+    std::istringstream lines(src.text);
+    std::string line;
+    std::smatch m;
+    bool blank = false;  // collapse the blank runs dropped blocks leave
+    auto put = [&](const std::string& l) {
+        const bool isBlank = l.find_first_not_of(" \t") == std::string::npos;
+        if (isBlank && blank) return;
+        blank = isBlank;
+        out.text += l;
+        out.text += '\n';
+    };
+    while (std::getline(lines, line)) {
+        if (std::regex_match(line, m, lineRe)) {
+            // plab's source-index markers: a file's first line becomes a comment naming it.
+            const size_t index = std::stoul(m[2].str());
+            if (m[1].str() == "1" && cond.live() && index < src.files.size() && index > 0)
+                put("// ---- shaders/" + src.files[index] + " ----");
+            continue;
+        }
+        bool emit = false;
+        if (cond.directive(line, emit)) {
+            if (emit) put(line);
+            continue;
+        }
+        if (!cond.live()) continue;
+        if (std::regex_match(line, m, uniformRe)) {
+            const auto it = defaults.find(m[3].str());
+            if (it == defaults.end())
+                throw ShaderSourceError(fmt::format(
+                    "plab export: uniform {} {} has no default (add it to uniformDefaults in app/gl/shader_export.cpp)",
+                    m[2].str(), m[3].str()));
+            out.uniforms.push_back(fmt::format("{} {} = {}", m[2].str(), m[3].str(), it->second));
+            put(fmt::format("{}uniform {} {} = {};{}", m[1].str(), m[2].str(), m[3].str(), it->second, m[4].str()));
+            continue;
+        }
+        if (std::regex_match(line, m, anyUniformRe)) {
+            const std::string type = m[2].str();
+            if (type.find("sampler") == std::string::npos)
+                throw ShaderSourceError("plab export: cannot give a default to: " + line);
+        }
+        put(line);
+    }
+    if (!cond.stack.empty()) throw ShaderSourceError("plab export: unterminated #if in the expanded source");
+    return out;
+}
+
+// `const TechniqueParams uParams = TechniqueParams(...)`, the arguments in the struct's member order.
+std::string paramsConstant(const std::string& structSource, const TechniqueParams& params) {
+    static const std::regex memberRe(R"(^\s*(float|int|vec3)\s+([A-Za-z_][A-Za-z0-9_]*)\s*;.*$)");
+    const std::map<std::string, std::string> values = paramValues(params);
+    std::istringstream lines(structSource);
+    std::string line, args, listing;
+    std::smatch m;
+    bool inStruct = false;
+    while (std::getline(lines, line)) {
+        if (line.find("struct TechniqueParams") != std::string::npos) inStruct = true;
+        if (!inStruct) continue;
+        if (line.find("};") != std::string::npos) break;
+        if (!std::regex_match(line, m, memberRe)) continue;
+        const auto it = values.find(m[2].str());
+        if (it == values.end())
+            throw ShaderSourceError("plab export: TechniqueParams member " + m[2].str() +
+                                    " has no value (add it to paramValues in app/gl/shader_export.cpp)");
+        if (!args.empty()) args += ",\n    ";
+        args += it->second;
+        listing += fmt::format("//   {} = {}\n", m[2].str(), it->second);
+    }
+    if (args.empty()) throw ShaderSourceError("plab export: no struct TechniqueParams in " + std::string(kParamsStructFile));
+    return "// The technique parameters, baked in (the renderer's uniform block TechniqueParamsBlock):\n" + listing +
+           "const TechniqueParams uParams = TechniqueParams(\n    " + args + ");\n";
+}
+
+std::string readStructSource(const std::string& shaderDir) {
+    const ExpandedSource s = expandShader(shaderDir, std::string(kParamsStructFile), {});
+    std::string text;
+    std::istringstream lines(s.text);
+    std::string line;
+    while (std::getline(lines, line))
+        if (line.rfind("#", 0) != 0) text += line + "\n";
+    return text;
+}
+
+// ----------------------------------------------------------------------------------------------
+// [SECTION] Header and assembly
+// ----------------------------------------------------------------------------------------------
+
+std::string header(const ExportInput& in, const ShaderVariant& variant, const EffectSelection& selection,
+                   const std::vector<std::string>& uniforms) {
+    const Preset& p = in.preset;
+    std::vector<std::string> kept;
+    for (const EffectInfo& info : kEffectTable)
+        if (selection.has(info.effect)) kept.emplace_back(info.name);
+    if (selection.debug != DebugView::None) kept.emplace_back(debugViewName(selection.debug));
+    std::string keptList;
+    for (const auto& k : kept) keptList += (keptList.empty() ? "" : ", ") + k;
+    const unsigned structures = findTechnique(variant.technique) ? findTechnique(variant.technique)->structures : 0u;
+    const char* wrap = p.wrap == Wrap::Repeat ? "GL_REPEAT" : "GL_CLAMP_TO_EDGE";
+    std::string h;
+    h += "// Parallax Lab export (plab export, GLSL 4.50 core): one fragment shader, self-contained.\n";
+    h += fmt::format("// Preset: {}\n// Technique: {}; effects kept: {} (variant key {:#07x}).\n", in.source,
+                     techniqueName(variant.technique), keptList.empty() ? "none" : keptList, variant.key());
+    h += "//\n// Conventions (Parallax Lab docs/design.md \"Units and spaces\"): texture space has u, v in texture\n"
+         "// units (1.0 = one repeat of the map) and z out of the surface in the same units; the height map\n"
+         "// h(u, v) is in [0, 1], 1 = highest, row 0 of the image is v = 0 (uploaded top row first); the\n"
+         "// relief is z = heightScale * (h - referencePlane). The eye vector is taken to texture space by\n"
+         "// M = [dP/du, dP/dv, n * sqrt(|dP/du| |dP/dv|)], so dP/du and dP/dv must be the unnormalised\n"
+         "// derivatives of the world position along u and v.\n";
+    h += "//\n// Inputs (varyings from your vertex stage, world space):\n"
+         "//   in vec3 vWorldPos;  in vec3 vNormal;  in vec2 vUv;  in vec3 vDpdu;  in vec3 vDpdv;\n";
+    h += "//\n// Outputs: location 0 vec4 oColor (sRGB-encoded: write to an RGBA8 target without GL_FRAMEBUFFER_SRGB,\n"
+         "//   or a debug view's raw value); locations 1-3 are plab's float targets (technique uv and To, E and\n"
+         "//   steps, fetches and iterations), which may be left unattached.\n";
+    if (variant.has(Effect::DepthOffset)) h += "//   gl_FragDepth: the relief's depth (depth_offset), for a depth test GL_LESS.\n";
+    h += fmt::format(
+        "//\n// Texture bindings (all {} in s and t, linear filtering):\n"
+        "//   0 uHeightMap      R32F {}x{}, no mipmaps (the technique reads LOD 0)\n"
+        "//   1 uAlbedo         RGB, linear colour, mipmapped (GL_LINEAR_MIPMAP_LINEAR; read with textureGrad)\n",
+        wrap, in.mapWidth, in.mapHeight);
+    if (variant.has(Effect::Lighting))
+        h += "//   2 uHeightGradient RG32F, the same size: (dh/du, dh/dv) per uv unit at each texel centre, central\n"
+             "//                     differences (Parallax Lab core/generators.h heightGradient), no mipmaps\n";
+    if (structures & kNeedsMaxPyramid)
+        h += "//   3 uMaxPyramid     R32F mip chain, nearest: level k holds the max pyramid's level k (core/max_pyramid.h)\n";
+    if (structures & kNeedsConeMap)
+        h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
+    if (structures & kNeedsDistanceVolume)
+        h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
+    h += "//   Samplers the variant does not read (other bindings) need nothing bound.\n";
+    h += "//\n// Uniforms: none need setting. The technique parameters are the constant uParams below (baked in);\n"
+         "// every other uniform has the preset's value as its default (camera at the preset's render size):\n";
+    for (const auto& u : uniforms) h += "//   " + u + "\n";
+    h += "// Set uEyePosition / uViewToEye (and uViewProjection with depth_offset) when the camera moves.\n";
+    return h;
+}
+
+}  // namespace
+
+ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std::string source) {
+    ExportInput in;
+    in.preset = preset;
+    const TechniqueSettings& t = preset.technique;
+    in.params = techniqueParams(t, heightMap, preset.wrap, techniqueResources(t, heightMap, preset.wrap));
+    in.mapWidth = heightMap.width();
+    in.mapHeight = heightMap.height();
+    in.source = std::move(source);
+    return in;
+}
+
+std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input) {
+    const EffectSelection selection = selectEffects(input.preset);
+    const ShaderVariant variant = variantFor(input.preset.technique.sanitized().kind, selection);
+    // The block's file becomes the struct (included as before) and one constant of it.
+    const SourceOverrides overrides{
+        {std::string(kParamsFile), "#include \"" + std::string(kParamsStructFile) + "\"\n\n" +
+                                       paramsConstant(readStructSource(shaderDir), input.params)}};
+    const ExpandedSource src = expandShader(shaderDir, "parallax.frag", variant.defines(), overrides);
+
+    std::map<std::string, long> values;
+    for (const auto& [name, value] : variant.defines()) {
+        long n = 0;
+        const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
+        if (r.ec == std::errc() && r.ptr == value.data() + value.size()) values[name] = n;
+    }
+    const Rewritten body = rewrite(src, values, uniformDefaults(input.preset));
+
+    // #version first, then the header, then the rest (the define preamble included).
+    const size_t firstLine = body.text.find('\n');
+    return body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +
+           body.text.substr(firstLine + 1);
+}
+
+}  // namespace plab

@@ -1,0 +1,34 @@
+// `plab export`: one self-contained GLSL 4.50 fragment shader for a preset's variant (technique and
+// kept effects, core/variant.h), from the same sources the renderer builds: every #include
+// resolved, the variant's #if blocks resolved and the other branches dropped, plab's
+// `#line N SOURCE_INDEX` markers removed (file boundaries become comments), the technique
+// parameters baked in as a constant and every other uniform given the preset's value as its
+// default. A header comment says what the shader expects. File access only; no GL calls.
+#pragma once
+
+#include <string>
+
+#include "core/heightmap.h"
+#include "core/preset.h"
+#include "core/technique_params.h"
+
+namespace plab {
+
+struct ExportInput {
+    Preset preset;           // technique, effects, light, camera, render size
+    TechniqueParams params;  // techniqueParams(...) for the preset's map, wrap and structures
+    int mapWidth = 0;        // the height map's size (the structures are the map's)
+    int mapHeight = 0;
+    std::string source;      // what the header names as the origin (the preset's path)
+};
+
+// The input for `preset` over its loaded height map: the parameter block as the renderer fills it
+// (core techniqueParams, with the structures the technique reads built from the in-memory caches).
+ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std::string source);
+
+// The exported shader's text. Throws ShaderSourceError (gl/shader_source.h) when the sources cannot
+// be expanded, or when they hold something the exporter cannot bake (a uniform without a known
+// default, a parameter member without a value): exporting never leaves a uniform silently unset.
+std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input);
+
+}  // namespace plab

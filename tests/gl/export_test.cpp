@@ -1,0 +1,344 @@
+// `plab export` (gl/shader_export.h): every shipped preset's exported shader is plain GLSL 4.50
+// (no #include, no #line, no unset uniform) that glslangValidator accepts on its own (one batch
+// run), and a minimal harness that knows nothing but the exported file and what its header lists
+// (its own vertex shader, the varyings, the texture bindings, plain GL uploads of the core's maps
+// and structures) draws the picture Renderer draws for the same preset, within replay's
+// same-renderer tolerance (one 8-bit step, 1.5/255, app/cli/cmd_replay.cpp). Failing pictures are
+// left under PLAB_TEST_OUTPUT_DIR/export/.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/camera.h"
+#include "core/cone_map.h"
+#include "core/distance_volume.h"
+#include "core/generators.h"
+#include "core/max_pyramid.h"
+#include "core/mesh.h"
+#include "core/technique.h"
+#include "gl/shader_export.h"
+#include "gl_fixture.h"
+#include "io/image_io.h"
+#include "io/scene_io.h"
+#include "test_paths.h"
+
+namespace plab::test {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr double kSameRendererMaxError = 1.5 / 255.0;  // replay on the recording renderer
+constexpr glm::ivec2 kHarnessSize{128, 128};           // smaller than the presets': the same pixels agree
+
+std::string shaderRoot() { return std::string(PLAB_SOURCE_DIR) + "/shaders"; }
+
+std::vector<fs::path> shippedPresets() {
+    std::vector<fs::path> out;
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(PLAB_SOURCE_DIR) / "presets"))
+        if (e.path().extension() == ".json") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::string exportOf(const LoadedScene& scene, const std::string& source) {
+    return exportFragmentShader(shaderRoot(), exportInputFor(scene.preset, scene.heightMap, source));
+}
+
+// ------------------------------------------------------------------------------------------------
+// Text and glslang
+// ------------------------------------------------------------------------------------------------
+
+TEST(Export, EveryShippedPresetIsPlainGlslThatGlslangAccepts) {
+    const fs::path dir = scratchDir("export", "glslang");
+    std::vector<fs::path> files;
+    static const std::regex unsetUniform(R"(^\s*uniform\s+(bool|int|float|vec\d|mat\d)\s+\w+\s*;)");
+    for (const fs::path& preset : shippedPresets()) {
+        SCOPED_TRACE(preset.string());
+        const LoadedScene scene = loadScene(preset.string());
+        const std::string text = exportOf(scene, preset.string());
+        EXPECT_EQ(text.rfind("#version 450 core\n", 0), 0u);
+        std::istringstream lines(text);
+        std::string line;
+        while (std::getline(lines, line)) {
+            EXPECT_EQ(line.find("#include"), std::string::npos) << line;
+            EXPECT_EQ(line.find("#line"), std::string::npos) << line;
+            EXPECT_FALSE(std::regex_search(line, unsetUniform)) << "uniform without a default: " << line;
+            EXPECT_EQ(line.find("TechniqueParamsBlock {"), std::string::npos) << line;
+        }
+        EXPECT_NE(text.find("const TechniqueParams uParams = TechniqueParams("), std::string::npos);
+        EXPECT_NE(text.find("// Texture bindings"), std::string::npos);
+        EXPECT_NE(text.find(std::string("// Technique: ") + techniqueName(scene.preset.technique.kind)), std::string::npos);
+        const fs::path file = dir / (preset.stem().string() + ".frag");
+        std::ofstream(file) << text;
+        files.push_back(file);
+    }
+    ASSERT_GE(files.size(), 20u);
+    std::string cmd = "glslangValidator";
+    for (const auto& f : files) cmd += " " + f.string();
+    const fs::path log = dir / "glslang.log";
+    cmd += " > " + log.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << readFile(log);
+    EXPECT_EQ(readFile(log).find("ERROR"), std::string::npos) << readFile(log);
+}
+
+TEST(Export, ParametersAreTheRenderersAndUnkeptEffectsAreGone) {
+    const LoadedScene scene = loadScene(presetPath("effect_self_shadow.json"));
+    const std::string text = exportOf(scene, "p");
+    const TechniqueParams p = exportInputFor(scene.preset, scene.heightMap, "p").params;
+    // The listing names each member with the renderer's value (shortest round-trip decimal).
+    EXPECT_NE(text.find("//   maxSteps = " + std::to_string(p.maxSteps) + "\n"), std::string::npos);
+    EXPECT_NE(text.find("//   mapWidth = " + std::to_string(scene.heightMap.width()) + "\n"), std::string::npos);
+    EXPECT_NE(text.find("plabSelfShadow"), std::string::npos);
+    EXPECT_NE(text.find("uniform int uShadowSteps = 16;"), std::string::npos);
+    // Not kept in this preset: no code left for them, not merely #if'd out.
+    EXPECT_EQ(text.find("plabDepthOffset"), std::string::npos);
+    EXPECT_EQ(text.find("plabDebugColor"), std::string::npos);
+    EXPECT_EQ(text.find("#if PLAB_EFFECT"), std::string::npos);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The harness: the exported file, its own vertex stage, the bindings the header lists
+// ------------------------------------------------------------------------------------------------
+
+constexpr const char* kHarnessVertex = R"(#version 450 core
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec2 aUv;
+layout(location = 3) in vec3 aDpdu;
+layout(location = 4) in vec3 aDpdv;
+uniform mat4 uHarnessViewProjection;
+out vec3 vWorldPos;
+out vec3 vNormal;
+out vec2 vUv;
+out vec3 vDpdu;
+out vec3 vDpdv;
+void main() {
+    vWorldPos = aPosition;
+    vNormal = aNormal;
+    vUv = aUv;
+    vDpdu = aDpdu;
+    vDpdv = aDpdv;
+    gl_Position = uHarnessViewProjection * vec4(aPosition, 1.0);
+}
+)";
+
+GLuint compile(GLenum stage, const std::string& text) {
+    const GLuint s = glCreateShader(stage);
+    const char* src = text.c_str();
+    glShaderSource(s, 1, &src, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[4096];
+        glGetShaderInfoLog(s, sizeof log, nullptr, log);
+        ADD_FAILURE() << "compile: " << log;
+    }
+    return s;
+}
+
+GLuint texture2D(int w, int h, GLenum format, GLenum layout, const float* data, Wrap wrap, bool mipmaps) {
+    GLuint tex = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+    const GLsizei levels = mipmaps ? GLsizei(std::floor(std::log2(std::max(w, h)))) + 1 : 1;
+    glTextureStorage2D(tex, levels, format, w, h);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(tex, 0, 0, 0, w, h, layout, GL_FLOAT, data);
+    const GLint mode = wrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_S, mode);
+    glTextureParameteri(tex, GL_TEXTURE_WRAP_T, mode);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    if (mipmaps) glGenerateTextureMipmap(tex);
+    return tex;
+}
+
+// Draws `scene` with the exported fragment shader; the RGB picture, row 0 at the top.
+Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
+    const Preset& p = scene.preset;
+    const GLuint vs = compile(GL_VERTEX_SHADER, kHarnessVertex);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment);
+    const GLuint prog = glCreateProgram();
+    glAttachShader(prog, vs);
+    glAttachShader(prog, fs);
+    glLinkProgram(prog);
+    GLint linked = 0;
+    glGetProgramiv(prog, GL_LINK_STATUS, &linked);
+    EXPECT_TRUE(linked);
+
+    // Bindings 0-2 and the technique's structure, as the header lists them.
+    const HeightMap& map = scene.heightMap;
+    std::vector<GLuint> textures;
+    textures.push_back(texture2D(map.width(), map.height(), GL_R32F, GL_RED, map.texels().data(), p.wrap, false));
+    textures.push_back(texture2D(scene.albedo.width, scene.albedo.height, GL_RGB32F, GL_RGB,
+                                 scene.albedo.pixels.data(), p.wrap, true));
+    const Image gradient = heightGradient(map, p.wrap);
+    textures.push_back(texture2D(gradient.width, gradient.height, GL_RG32F, GL_RG, gradient.pixels.data(), p.wrap, false));
+    for (GLuint unit = 0; unit < 3; ++unit) glBindTextureUnit(unit, textures[unit]);
+    const TechniqueResources r = techniqueResources(p.technique, map, p.wrap);
+    if (r.pyramid) {
+        GLuint tex = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+        glTextureStorage2D(tex, r.pyramid->levelCount(), GL_R32F, r.pyramid->paddedWidth(), r.pyramid->paddedHeight());
+        for (int k = 0; k < r.pyramid->levelCount(); ++k) {
+            const MaxPyramid::Level& l = r.pyramid->level(k);
+            glTextureSubImage2D(tex, k, 0, 0, l.width, l.height, GL_RED, GL_FLOAT, l.maxHeight.data());
+        }
+        glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+        glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glTextureParameteri(tex, GL_TEXTURE_MAX_LEVEL, r.pyramid->levelCount() - 1);
+        glBindTextureUnit(3, tex);
+        textures.push_back(tex);
+    }
+    if (r.coneMap) {
+        GLuint tex = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+        glTextureStorage2D(tex, 1, GL_R32F, r.coneMap->width(), r.coneMap->height());
+        glTextureSubImage2D(tex, 0, 0, 0, r.coneMap->width(), r.coneMap->height(), GL_RED, GL_FLOAT,
+                            r.coneMap->ratios().data());
+        glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glBindTextureUnit(4, tex);
+        textures.push_back(tex);
+    }
+    if (r.distanceVolume) {
+        const glm::ivec3 n = r.distanceVolume->size();
+        GLuint tex = 0;
+        glCreateTextures(GL_TEXTURE_3D, 1, &tex);
+        glTextureStorage3D(tex, 1, GL_R32F, n.x, n.y, n.z);
+        glTextureSubImage3D(tex, 0, 0, 0, 0, n.x, n.y, n.z, GL_RED, GL_FLOAT, r.distanceVolume->distances().data());
+        const GLint mode = p.wrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+        glTextureParameteri(tex, GL_TEXTURE_WRAP_S, mode);
+        glTextureParameteri(tex, GL_TEXTURE_WRAP_T, mode);
+        glTextureParameteri(tex, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+        glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glBindTextureUnit(5, tex);
+        textures.push_back(tex);
+    }
+
+    // The mesh: position, normal, uv, dP/du, dP/dv per vertex.
+    const Mesh mesh = makeMesh(p.mesh);
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    glCreateVertexArrays(1, &vao);
+    glCreateBuffers(1, &vbo);
+    glCreateBuffers(1, &ibo);
+    glNamedBufferStorage(vbo, GLsizeiptr(mesh.vertices.size() * sizeof(Vertex)), mesh.vertices.data(), 0);
+    glNamedBufferStorage(ibo, GLsizeiptr(mesh.indices.size() * sizeof(uint32_t)), mesh.indices.data(), 0);
+    glVertexArrayVertexBuffer(vao, 0, vbo, 0, sizeof(Vertex));
+    glVertexArrayElementBuffer(vao, ibo);
+    const std::pair<GLint, size_t> attrs[] = {{3, offsetof(Vertex, position)}, {3, offsetof(Vertex, normal)},
+                                              {2, offsetof(Vertex, uv)},       {3, offsetof(Vertex, tangent)},
+                                              {3, offsetof(Vertex, bitangent)}};
+    for (GLuint loc = 0; loc < 5; ++loc) {
+        glEnableVertexArrayAttrib(vao, loc);
+        glVertexArrayAttribFormat(vao, loc, attrs[loc].first, GL_FLOAT, GL_FALSE, GLuint(attrs[loc].second));
+        glVertexArrayAttribBinding(vao, loc, 0);
+    }
+
+    // An RGBA8 colour target and a depth buffer; the fragment's other outputs go nowhere.
+    const glm::ivec2 size = p.renderSize;
+    GLuint color = 0, depth = 0, fbo = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &color);
+    glTextureStorage2D(color, 1, GL_RGBA8, size.x, size.y);
+    glCreateTextures(GL_TEXTURE_2D, 1, &depth);
+    glTextureStorage2D(depth, 1, GL_DEPTH_COMPONENT32F, size.x, size.y);
+    glCreateFramebuffers(1, &fbo);
+    glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, color, 0);
+    glNamedFramebufferTexture(fbo, GL_DEPTH_ATTACHMENT, depth, 0);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
+    glNamedFramebufferDrawBuffers(fbo, 1, buffers);
+    EXPECT_EQ(glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, size.x, size.y);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    const glm::vec4 bg(p.background, 1.0f);
+    glClearNamedFramebufferfv(fbo, GL_COLOR, 0, glm::value_ptr(bg));
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
+    glUseProgram(prog);
+    // The vertex stage is the harness's own; every fragment uniform keeps its exported default.
+    const CameraFrame cam = cameraFrame(p.camera, float(size.x) / float(size.y));
+    glUniformMatrix4fv(glGetUniformLocation(prog, "uHarnessViewProjection"), 1, GL_FALSE,
+                       glm::value_ptr(cam.viewProjection));
+    glBindVertexArray(vao);
+    glDrawElements(GL_TRIANGLES, GLsizei(mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+
+    Image rgb(size.x, size.y, 3);
+    std::vector<float> rows(size_t(size.x) * size_t(size.y) * 3);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, size.x, size.y, GL_RGB, GL_FLOAT, rows.data());
+    const size_t stride = size_t(size.x) * 3;
+    for (int y = 0; y < size.y; ++y)
+        std::copy_n(rows.begin() + ptrdiff_t(size_t(size.y - 1 - y) * stride), stride,
+                    rgb.pixels.begin() + ptrdiff_t(size_t(y) * stride));
+    EXPECT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fbo);
+    glDeleteTextures(1, &color);
+    glDeleteTextures(1, &depth);
+    glDeleteTextures(GLsizei(textures.size()), textures.data());
+    glDeleteBuffers(1, &vbo);
+    glDeleteBuffers(1, &ibo);
+    glDeleteVertexArrays(1, &vao);
+    glDeleteProgram(prog);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    return rgb;
+}
+
+Image rgbOf(const Image& rgba) {
+    Image rgb(rgba.width, rgba.height, 3);
+    for (size_t i = 0; i < size_t(rgba.width) * size_t(rgba.height); ++i)
+        for (int c = 0; c < 3; ++c) rgb.pixels[i * 3 + size_t(c)] = rgba.pixels[i * 4 + size_t(c)];
+    return rgb;
+}
+
+class ExportHarness : public ::testing::TestWithParam<fs::path> {};
+
+TEST_P(ExportHarness, DrawsRendersPicture) {
+    LoadedScene scene = loadScene(GetParam().string());
+    scene.preset.renderSize = kHarnessSize;  // before export: the camera defaults use its aspect
+    const std::string fragment = exportOf(scene, GetParam().string());
+
+    Renderer& renderer = glRenderer();
+    renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+    renderer.render();
+    const Image expected = rgbOf(renderer.readback(false).color);
+    const Image actual = harnessRender(scene, fragment);
+
+    const ImageComparison c = compareImages(actual, expected, kSameRendererMaxError);
+    EXPECT_FALSE(c.sizeMismatch);
+    EXPECT_LE(c.maxError, kSameRendererMaxError) << "mean " << c.meanError << ", " << c.failCount << " pixels off";
+    if (HasFailure()) {
+        const fs::path dir = scratchDir("export", GetParam().stem().string());
+        writePng8(actual, (dir / "harness.png").string());
+        writePng8(expected, (dir / "render.png").string());
+        writePng8(diffImage(actual, expected), (dir / "diff.png").string());
+        std::ofstream(dir / "exported.frag") << fragment;
+        ADD_FAILURE() << "pictures under " << dir;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ExportHarness, ::testing::ValuesIn(shippedPresets()),
+                         [](const ::testing::TestParamInfo<fs::path>& info) {
+                             std::string name = info.param.stem().string();
+                             for (char& ch : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                             return name;
+                         });
+
+}  // namespace
+}  // namespace plab::test
