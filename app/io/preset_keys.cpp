@@ -232,7 +232,6 @@ struct Table {
         {
             PresetBlock t = named("preset", "a Parallax Lab preset (docs/presets.md)");
             t.keys.push_back(plain("plab_preset", KeyKind::Version, "format version"));
-            t.keys.push_back(plain("$schema", KeyKind::String, "the schema's URI, for editors; ignored by plab"));
             t.keys.push_back(plain("description", KeyKind::String, "free text"));
             t.keys.push_back(block("technique", {technique}, "technique and its parameters"));
             std::vector<const PresetBlock*> heightForms{heightMapFile};
@@ -246,6 +245,8 @@ struct Table {
             t.keys.push_back(block("camera", {camera}, "orbit camera"));
             t.keys.push_back(block("render", {render}, "frame size and background"));
             t.keys.push_back(block("check", {check}, "replay's reference and tolerances; null: none", true));
+            // Last, so that messages list plab's own keys first.
+            t.keys.push_back(plain("$schema", KeyKind::String, "the schema's URI, for editors; ignored by plab"));
             t.required = {"plab_preset"};
             top = add(std::move(t));
         }
@@ -373,7 +374,8 @@ std::string presetSchemaText() {
     std::string comment = schema["$comment"].get<std::string>();
     for (size_t i = 0; i < readerOnlyChecks().size(); ++i) comment += (i ? "; " : "") + readerOnlyChecks()[i];
     schema["$comment"] = comment + ".";
-    for (auto& [key, value] : blockSchema(presetKeys().top, &defaults).items()) schema[key] = value;
+    const Json top = blockSchema(presetKeys().top, &defaults);  // named: items() does not keep it alive
+    for (const auto& [key, value] : top.items()) schema[key] = value;
     return schema.dump(2) + "\n";
 }
 

@@ -26,7 +26,7 @@ TEST(CliExport, WritesTheShaderAndNeverThePreset) {
     const fs::path dir = plab::test::scratchDir("cli-export", "writes");
     const fs::path out = dir / "maxmip.frag";
     const auto r = runPlab("export " + preset("maxmip_pillars.json") + " -o " + out.string());
-    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(r.status, 0) << r.out;
     const std::string text = readFile(out);
     EXPECT_EQ(text.rfind("#version 450 core\n", 0), 0u);
     EXPECT_NE(text.find("// Technique: maxmip"), std::string::npos);
@@ -37,31 +37,31 @@ TEST(CliExport, WritesTheShaderAndNeverThePreset) {
     const std::string before = readFile(copy);
     for (const std::string& target : {copy.string(), (dir / "." / "p.json").string()}) {
         const auto same = runPlab("export " + copy.string() + " -o " + target);
-        EXPECT_EQ(same.status, 2) << same.output;
-        EXPECT_NE(same.output.find("is the preset itself"), std::string::npos) << same.output;
-        EXPECT_EQ(lineCount(same.output), 1u) << same.output;
+        EXPECT_EQ(same.status, 2) << same.out;
+        EXPECT_NE(same.out.find("is the preset itself"), std::string::npos) << same.out;
+        EXPECT_EQ(lineCount(same.out), 1u) << same.out;
     }
     EXPECT_EQ(readFile(copy), before);
 
     const auto format = runPlab("export " + copy.string() + " -o " + (dir / "x.spv").string() + " --format spirv");
-    EXPECT_EQ(format.status, 2) << format.output;
-    EXPECT_NE(format.output.find("--format spirv: unknown format"), std::string::npos) << format.output;
+    EXPECT_EQ(format.status, 2) << format.out;
+    EXPECT_NE(format.out.find("--format spirv: unknown format"), std::string::npos) << format.out;
     EXPECT_FALSE(fs::exists(dir / "x.spv"));
 
     const auto missing = runPlab("export " + (dir / "none.json").string() + " -o " + (dir / "y.frag").string());
-    EXPECT_EQ(missing.status, 2) << missing.output;
-    EXPECT_EQ(lineCount(missing.output), 1u) << missing.output;
+    EXPECT_EQ(missing.status, 2) << missing.out;
+    EXPECT_EQ(lineCount(missing.out), 1u) << missing.out;
     EXPECT_FALSE(fs::exists(dir / "y.frag"));
 }
 
 TEST(CliSchema, WritesTheCommittedSchema) {
     const fs::path dir = plab::test::scratchDir("cli-export", "schema");
     const auto r = runPlab("schema -o " + (dir / "s.json").string());
-    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(readFile(dir / "s.json"), readFile(fs::path(PLAB_SOURCE_DIR) / "docs" / "preset.schema.json"));
     const auto printed = runPlab("schema");
     EXPECT_EQ(printed.status, 0);
-    EXPECT_EQ(printed.output, readFile(dir / "s.json"));
+    EXPECT_EQ(printed.out, readFile(dir / "s.json"));
 }
 
 }  // namespace

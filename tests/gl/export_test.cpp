@@ -79,9 +79,14 @@ TEST(Export, EveryShippedPresetIsPlainGlslThatGlslangAccepts) {
     }
     ASSERT_GE(files.size(), 20u);
     std::string cmd = "glslangValidator";
-    for (const auto& f : files) cmd += " " + f.string();
+    for (const auto& f : files) {
+        cmd += ' ';  // appended, not "literal" + string (GCC 12's -Wrestrict false positive)
+        cmd += f.string();
+    }
     const fs::path log = dir / "glslang.log";
-    cmd += " > " + log.string() + " 2>&1";
+    cmd += " > ";
+    cmd += log.string();
+    cmd += " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << readFile(log);
     EXPECT_EQ(readFile(log).find("ERROR"), std::string::npos) << readFile(log);
 }
@@ -333,8 +338,8 @@ TEST_P(ExportHarness, DrawsRendersPicture) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ExportHarness, ::testing::ValuesIn(shippedPresets()),
-                         [](const ::testing::TestParamInfo<fs::path>& info) {
-                             std::string name = info.param.stem().string();
+                         [](const ::testing::TestParamInfo<fs::path>& param) {
+                             std::string name = param.param.stem().string();
                              for (char& ch : name)
                                  if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                              return name;

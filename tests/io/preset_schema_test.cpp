@@ -37,6 +37,7 @@ const std::map<std::string, std::string> kReaderOnly = {
     {"duplicate_key", "repeated keys (JSON parsers keep one of them)"},
     {"duplicate_top_key", "repeated keys"},
     {"nested_too_deep", "nesting depth (Python's parser gives up too, but no schema says so)"},
+    {"nested_objects_too_deep", "nesting depth"},
     {"missing_height_file", "the file must exist"},
     {"missing_albedo_file", "the file must exist"},
     {"height_file_is_directory", "the file must be readable"},
@@ -77,7 +78,8 @@ struct Verdict {
     std::string message;
 };
 
-// Validates every file in one python3 process (each start costs ~0.1 s); path -> verdict.
+// Validates every file in one process of Debian's python3 (/usr/bin/python3, which python3-jsonschema
+// installs for; each start costs ~0.1 s); path -> verdict.
 std::map<std::string, Verdict> validate(const std::vector<fs::path>& files, const fs::path& dir) {
     const fs::path manifest = dir / "manifest.txt";
     {
@@ -85,7 +87,7 @@ std::map<std::string, Verdict> validate(const std::vector<fs::path>& files, cons
         for (const auto& f : files) m << f.string() << "\n";
     }
     const fs::path out = dir / "verdicts.txt";
-    const std::string cmd = "python3 -s " + std::string(PLAB_SOURCE_DIR) + "/tests/io/validate_schema.py " +
+    const std::string cmd = "/usr/bin/python3 -s " + std::string(PLAB_SOURCE_DIR) + "/tests/io/validate_schema.py " +
                             kSchemaFile.string() + " " + manifest.string() + " > " + out.string() + " 2>&1";
     const int status = std::system(cmd.c_str());
     EXPECT_EQ(status, 0) << cmd << "\n" << test::readFile(out);
