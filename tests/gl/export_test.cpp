@@ -57,6 +57,7 @@ TEST(Export, EveryShippedPresetIsPlainGlslThatGlslangAccepts) {
     const fs::path dir = scratchDir("export", "glslang");
     std::vector<fs::path> files;
     static const std::regex unsetUniform(R"(^\s*uniform\s+(bool|int|float|vec\d|mat\d)\s+\w+\s*;)");
+    static const std::regex plabDirective(R"(^\s*#\s*(include|line)\b)");  // comments may name them
     for (const fs::path& preset : shippedPresets()) {
         SCOPED_TRACE(preset.string());
         const LoadedScene scene = loadScene(preset.string());
@@ -65,8 +66,7 @@ TEST(Export, EveryShippedPresetIsPlainGlslThatGlslangAccepts) {
         std::istringstream lines(text);
         std::string line;
         while (std::getline(lines, line)) {
-            EXPECT_EQ(line.find("#include"), std::string::npos) << line;
-            EXPECT_EQ(line.find("#line"), std::string::npos) << line;
+            EXPECT_FALSE(std::regex_search(line, plabDirective)) << line;
             EXPECT_FALSE(std::regex_search(line, unsetUniform)) << "uniform without a default: " << line;
             EXPECT_EQ(line.find("TechniqueParamsBlock {"), std::string::npos) << line;
         }
@@ -103,7 +103,7 @@ TEST(Export, ParametersAreTheRenderersAndUnkeptEffectsAreGone) {
     // Not kept in this preset: no code left for them, not merely #if'd out.
     EXPECT_EQ(text.find("plabDepthOffset"), std::string::npos);
     EXPECT_EQ(text.find("plabDebugColor"), std::string::npos);
-    EXPECT_EQ(text.find("#if PLAB_EFFECT"), std::string::npos);
+    EXPECT_FALSE(std::regex_search(text, std::regex(R"((^|\n)\s*#\s*if\s+PLAB_EFFECT)"))) << "an unresolved variant #if";
 }
 
 // ------------------------------------------------------------------------------------------------
