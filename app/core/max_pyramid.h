@@ -34,8 +34,9 @@ public:
     Wrap wrap() const { return mWrap; }
     size_t bytes() const;  // texel storage of every level
 
-    // The GPU texture has power-of-two base dimensions so that GL's mip chain (floor halving) holds
-    // every level's ceil-halved cell grid in its top-left corner; its level count is levelCount().
+    // Level 0's cell grid rounded up to powers of two: level k is at most max(1, padded >> k) cells
+    // a side, and levelCount() - 1 is the log2 of the larger (the GPU reads the levels from one
+    // buffer, app/gl/renderer.cpp, so nothing is padded in memory).
     int paddedWidth() const;
     int paddedHeight() const;
 

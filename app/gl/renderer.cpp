@@ -3,6 +3,7 @@
 #include "gl/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -80,6 +81,7 @@ Renderer::~Renderer() {
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     if (mParamsUbo) glDeleteBuffers(1, &mParamsUbo);
+    if (mPyramidLayoutUbo) glDeleteBuffers(1, &mPyramidLayoutUbo);
 }
 
 std::string Renderer::rendererName() const {
@@ -147,6 +149,8 @@ const Program& Renderer::programFor(const ShaderVariant& variant) {
 // [SECTION] scene upload -------------------------------------------------------------------------
 void Renderer::releaseScene() {
     deleteTexture(mPyramidTex);
+    if (mPyramidBuf) glDeleteBuffers(1, &mPyramidBuf);
+    mPyramidBuf = 0;
     deleteTexture(mConeTex);
     deleteTexture(mDistanceTex);
     mResources = {};
@@ -171,6 +175,10 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     if (!mParamsUbo) {
         glCreateBuffers(1, &mParamsUbo);
         glNamedBufferStorage(mParamsUbo, sizeof(TechniqueParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        // Zeros until a pyramid is uploaded: the block stays bound for every program.
+        const std::array<glm::ivec4, kMaxPyramidLevelSlots> none{};
+        glCreateBuffers(1, &mPyramidLayoutUbo);
+        glNamedBufferStorage(mPyramidLayoutUbo, sizeof none, none.data(), GL_DYNAMIC_STORAGE_BIT);
     }
 
     const Mesh mesh = makeMesh(preset.mesh);
@@ -195,8 +203,10 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     setView(preset);
 }
 
-// Uploads what `technique` reads and is not up yet: the max pyramid as an R32F mip chain whose
-// power-of-two base holds level k's cells in the top-left of mip k (texelFetch'd), the cone map as
+// Uploads what `technique` reads and is not up yet: the max pyramid as one R32F buffer texture,
+// every level row-major one after another, with a uniform block of each level's first texel and
+// width (common/structures.glsl: a fetch at a fixed level 0 costs llvmpipe about half of a 2D
+// texelFetch whose mip level varies lane by lane, measured side by side), the cone map as
 // an R32F texture (texelFetch'd), the distance volume as an R32F 3D texture (trilinear, u and v
 // wrapped like the map, w clamped). Structures come from the core's caches (built once per map).
 void Renderer::uploadResources(const TechniqueSettings& technique) {
@@ -206,15 +216,26 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        glCreateTextures(GL_TEXTURE_2D, 1, &mPyramidTex);
-        glTextureStorage2D(mPyramidTex, p.levelCount(), GL_R32F, p.paddedWidth(), p.paddedHeight());
+        if (p.levelCount() > kMaxPyramidLevelSlots)
+            throw std::runtime_error(fmt::format("max pyramid of {} levels: the shader's table holds {}",
+                                                 p.levelCount(), kMaxPyramidLevelSlots));
+        std::vector<float> texels;
+        std::array<glm::ivec4, kMaxPyramidLevelSlots> layout{};
         for (int k = 0; k < p.levelCount(); ++k) {
             const MaxPyramid::Level& l = p.level(k);
-            glTextureSubImage2D(mPyramidTex, k, 0, 0, l.width, l.height, GL_RED, GL_FLOAT, l.maxHeight.data());
+            layout[size_t(k)] = glm::ivec4(int(texels.size()), l.width, l.height, 0);
+            texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
         }
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAX_LEVEL, p.levelCount() - 1);
+        GLint maxTexels = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+        if (texels.size() > size_t(maxTexels))
+            throw std::runtime_error(fmt::format("max pyramid of {} cells: the GL's texture buffers hold {}",
+                                                 texels.size(), maxTexels));
+        glCreateBuffers(1, &mPyramidBuf);
+        glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
+        glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
+        glTextureBuffer(mPyramidTex, GL_R32F, mPyramidBuf);
+        glNamedBufferSubData(mPyramidLayoutUbo, 0, sizeof layout, layout.data());
         checkGl("max pyramid upload");
     }
     if (t.kind == TechniqueKind::Cone && !mConeTex) {
@@ -296,6 +317,7 @@ void Renderer::applyTechnique() const {
     const TechniqueParams params = techniqueParams(mPreset.technique, mHeightMap, mWrap, uploaded);
     glNamedBufferSubData(mParamsUbo, 0, sizeof params, &params);
     glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kTechniqueParamsBinding), mParamsUbo);
+    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), mPyramidLayoutUbo);
     glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(3, mPyramidTex);
     glBindTextureUnit(4, mConeTex);

@@ -10,8 +10,6 @@
 // one, so the walk always makes progress. One step = one fetch (the global max, one pyramid node,
 // or the four corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP).
 
-// A cell index bound meaning "no edge on this side" (clamp's outer strips).
-#define PLAB_MAXMIP_UNBOUNDED 1073741824
 // Rays that cross more patches than this along an axis (or start that far out under clamp) are
 // beyond float's exact patch indices: they report the cap as reached.
 #define PLAB_MAXMIP_MAX_PATCHES 4194304.0f
@@ -26,26 +24,27 @@ int plabMaxmipCell(int pIdx, int n, bool repeat) {
     return clamp(pIdx, -1, n - 1) + 1;
 }
 
-// Relative patch range [lo, hi] of the level-`level` node holding patch pIdx (cell c).
-void plabMaxmipBox(int pIdx, int c, int level, int n, bool repeat, PLAB_OUT(int) lo, PLAB_OUT(int) hi) {
-    int cells = repeat ? n : n + 1;
-    int loC = (c >> level) << level;
-    int hiC = min(loC + (1 << level), cells) - 1;
-    if (repeat) {
-        lo = pIdx - c + loC;
-        hi = pIdx - c + hiC;
-    } else {
-        lo = loC == 0 ? -PLAB_MAXMIP_UNBOUNDED : loC - 1;
-        hi = hiC == n ? PLAB_MAXMIP_UNBOUNDED : hiC - 1;
-    }
+// The cell after a move of d patches to relative index pIdx, from the cell c before it; |d| <= 2n.
+int plabMaxmipCellStep(int c, int pIdx, int d, int n, bool repeat) {
+    if (!repeat) return clamp(pIdx, -1, n - 1) + 1;
+    int k = c + d;
+    k += k < 0 ? n : 0;
+    k += k < 0 ? n : 0;
+    k -= k >= n ? n : 0;
+    k -= k >= n ? n : 0;
+    return k;
 }
 
-// t at which the ray x(t) = x0 + g*t leaves the patch range [lo, hi]; 3e38 for never. invG = 1/g
-// (a per-ray constant: no division in the walk).
-float plabMaxmipExit(float x0, float g, float invG, int lo, int hi) {
-    if (g > 0.0f && hi != PLAB_MAXMIP_UNBOUNDED) return (float(hi + 1) - x0) * invG;
-    if (g < 0.0f && lo != -PLAB_MAXMIP_UNBOUNDED) return (float(lo) - x0) * invG;
-    return 3.0e38f;
+// The boundary the ray crosses when it leaves, along one axis, the level-`level` node holding
+// relative patch pIdx (cell c), moving with sign(g): the relative index of the first patch past the
+// node (g > 0) or of the node's first patch (g < 0). `open`: no boundary on that side (g == 0, or
+// clamp's outer strip).
+int plabMaxmipEdge(int pIdx, int c, int level, int n, bool repeat, float g, PLAB_OUT(bool) open) {
+    int cells = repeat ? n : n + 1;
+    int loC = (c >> level) << level;
+    int hiC = min(loC + (1 << level), cells);
+    open = g == 0.0f || (!repeat && (g > 0.0f ? hiC == cells : loC == 0));
+    return (repeat ? pIdx - c : -1) + (g > 0.0f ? hiC : loC);
 }
 
 // First sigma in [0, 1] with q(sigma) = C + B*sigma + A*sigma^2 <= 0, or -1 (the patch quadratic
@@ -81,27 +80,28 @@ float plabPatchFirstRoot(float A, float B, float C) {
     return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
 }
 
-// After the node [xLo, xHi] x [yLo, yHi] of level L (cell cx, cy) was left at tExit: step into the
+// After the node of level L holding cell (cx, cy) was left at tExit through edges (ex, ey) (plabMaxmipEdge): step into the
 // next node along the ray (the exiting axis moves past the box edge, the other follows the ray but
 // never backwards) and choose the level to test it at.
-void plabMaxmipAdvance(float x0, float y0, float gx, float gy, float tx, float ty, float tExit, int xLo, int xHi,
-                       int yLo, int yHi, int L, int cx, int cy, int top, int W, int H, bool repeat,
+void plabMaxmipAdvance(float x0, float y0, float gx, float gy, float tx, float ty, float tExit, int ex, int ey,
+                       int L, PLAB_INOUT(int) cx, PLAB_INOUT(int) cy, int top, int W, int H, bool repeat,
                        PLAB_INOUT(float) t, PLAB_INOUT(int) px, PLAB_INOUT(int) py, PLAB_OUT(int) level) {
     t = tExit;
     int nx = plabDirFloor(x0 + gx * t, gx);
     int ny = plabDirFloor(y0 + gy * t, gy);
-    if (tx <= ty) nx = gx > 0.0f ? xHi + 1 : xLo - 1;
-    if (ty <= tx) ny = gy > 0.0f ? yHi + 1 : yLo - 1;
+    if (tx <= ty) nx = gx > 0.0f ? ex : ex - 1;
+    if (ty <= tx) ny = gy > 0.0f ? ey : ey - 1;
     nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
     ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
     // Ascend only when the ray leaves the parent node (Tevs et al. 2008 go up one level after every
     // advance): inside the same parent, that parent's exit is still below its max, so testing it
     // again would only send the walk back down.
     int up = min(L + 1, top);
-    int pxLo, pxHi, pyLo, pyHi;
-    plabMaxmipBox(px, cx, up, W, repeat, pxLo, pxHi);
-    plabMaxmipBox(py, cy, up, H, repeat, pyLo, pyHi);
-    bool sameParent = nx >= pxLo && nx <= pxHi && ny >= pyLo && ny <= pyHi;
+    int ncx = plabMaxmipCellStep(cx, nx, nx - px, W, repeat);
+    int ncy = plabMaxmipCellStep(cy, ny, ny - py, H, repeat);
+    bool sameParent = (ncx >> up) == (cx >> up) && (ncy >> up) == (cy >> up);
+    cx = ncx;
+    cy = ncy;
     px = nx;
     py = ny;
     level = sameParent ? L : up;
@@ -152,6 +152,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     // from the root 16.7, from the footprint's level 12.9, from half of it 11.1, from level 0 11.4.
     // Any start level gives the same answer.
     float footprint = max(abs(gx), abs(gy)) * (s - t);
+    int cx = plabMaxmipCell(px, W, repeat);
+    int cy = plabMaxmipCell(py, H, repeat);
     int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))) / 2);
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
     // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
@@ -161,17 +163,16 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
         if (steps >= cap) break;
         bool candidate = false;
-        int cx = 0, cy = 0, xLo = 0, xHi = 0, yLo = 0, yHi = 0;
+        int ex = 0, ey = 0;
         float tx = 0.0f, ty = 0.0f, tExit = 0.0f;
         for (int k = 0; k < PLAB_MAXMIP_CAP; ++k) {
             if (steps >= cap) break;
             plabIterationCount += 1;
-            cx = plabMaxmipCell(px, W, repeat);
-            cy = plabMaxmipCell(py, H, repeat);
-            plabMaxmipBox(px, cx, level, W, repeat, xLo, xHi);
-            plabMaxmipBox(py, cy, level, H, repeat, yLo, yHi);
-            tx = plabMaxmipExit(x0, gx, invGx, xLo, xHi);
-            ty = plabMaxmipExit(y0, gy, invGy, yLo, yHi);
+            bool openX, openY;
+            ex = plabMaxmipEdge(px, cx, level, W, repeat, gx, openX);
+            ey = plabMaxmipEdge(py, cy, level, H, repeat, gy, openY);
+            tx = openX ? 3.0e38f : (float(ex) - x0) * invGx;
+            ty = openY ? 3.0e38f : (float(ey) - y0) * invGy;
             tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
@@ -179,7 +180,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             // tExit >= s: the node holds the slab bottom, never above the relief.
             if (tExit < s && z0 - tExit > s * (maxH - r)) {
                 int L = level;
-                plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, xLo, xHi, yLo, yHi, L, cx, cy, top, W, H, repeat, t,
+                plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, L, cx, cy, top, W, H, repeat, t,
                                   px, py, level);
             } else if (level == 0) {
                 candidate = true;
@@ -220,7 +221,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             float tHit = min(t + sigma * dt, s);
             return To + dir * (z0 - tHit);
         }
-        plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, xLo, xHi, yLo, yHi, 0, cx, cy, top, W, H, repeat, t, px, py,
+        plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, 0, cx, cy, top, W, H, repeat, t, px, py,
                           level);
     }
     capReached = true;

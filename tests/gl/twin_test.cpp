@@ -32,6 +32,10 @@ struct TwinCase {
     MeshKind mesh;
     float elevationDeg;
     float referencePlane;
+    // The map (0: the generator's 64 x 64) and its wrap: maxmip's pyramid layout differs per level
+    // in width and height only on a map that is not square, and its clamp cells only under clamp.
+    glm::ivec2 mapSize{0, 0};
+    Wrap wrap = Wrap::Repeat;
 };
 
 std::string caseName(const testing::TestParamInfo<TwinCase>& info) { return info.param.name; }
@@ -41,6 +45,11 @@ class TwinAgreement : public testing::TestWithParam<TwinCase> {};
 TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     const TwinCase& c = GetParam();
     Preset preset = makePreset(c.technique, c.generator, c.mesh, c.elevationDeg, 0.06f, c.referencePlane);
+    if (c.mapSize.x > 0) {
+        preset.heightMap.generator.width = c.mapSize.x;
+        preset.heightMap.generator.height = c.mapSize.y;
+    }
+    preset.wrap = c.wrap;
     const HeightMap map = generateHeightMap(preset.heightMap.generator);
     Renderer& r = glRenderer();
     r.setScene(preset, map, deriveAlbedo(map));
@@ -108,6 +117,9 @@ const TwinCase kCases[] = {
     {"distance_pillars_sphere", TechniqueKind::Distance, "pillars", MeshKind::Sphere, 30, 0},
     {"maxmip_pillars_plane", TechniqueKind::Maxmip, "pillars", MeshKind::Plane, 20, 1},
     {"maxmip_noise_sphere", TechniqueKind::Maxmip, "noise", MeshKind::Sphere, 30, 0.5f},
+    {"maxmip_noise_plane_wide_repeat", TechniqueKind::Maxmip, "noise", MeshKind::Plane, 25, 1, {72, 20}},
+    {"maxmip_bricks_plane_tall_clamp", TechniqueKind::Maxmip, "bricks", MeshKind::Plane, 25, 0.5f, {20, 72},
+     Wrap::Clamp},
 };
 INSTANTIATE_TEST_SUITE_P(Techniques, TwinAgreement, testing::ValuesIn(kCases), caseName);
 
