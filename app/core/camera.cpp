@@ -26,16 +26,32 @@ CameraFrame cameraFrame(const Camera& camera, float aspect) {
     f.forward = -toEye;
     f.up = up;
     f.view = glm::lookAt(f.eye, camera.target, up);
+    // distance + 4 for every shipped preset (distance <= 4); farther for framed mesh files.
+    const float farPlane = distance + std::max(4.0f, distance);
     const float safeAspect = std::isfinite(aspect) && aspect > 0.0f ? aspect : 1.0f;
     if (camera.projection == Projection::Orthographic) {
         const float h = float(kOrthoHeightRange.clamp(camera.orthoHeight, d.orthoHeight)) * 0.5f;
-        f.projection = glm::ortho(-h * safeAspect, h * safeAspect, -h, h, 0.01f * distance, distance + 4.0f);
+        f.projection = glm::ortho(-h * safeAspect, h * safeAspect, -h, h, 0.01f * distance, farPlane);
     } else {
         const float fov = glm::radians(float(kFovRange.clamp(camera.fovDeg, d.fovDeg)));
-        f.projection = glm::perspective(fov, safeAspect, std::max(0.02f * distance, 1e-3f), distance + 4.0f);
+        f.projection = glm::perspective(fov, safeAspect, std::max(0.02f * distance, 1e-3f), farPlane);
     }
     f.viewProjection = f.projection * f.view;
     return f;
+}
+
+void frameBounds(Camera& camera, glm::vec3 lo, glm::vec3 hi) {
+    const Camera d;
+    const double radius = std::max(0.5 * glm::length(glm::dvec3(hi) - glm::dvec3(lo)), 1e-3);
+    const double fov = glm::radians(kFovRange.clamp(camera.fovDeg, d.fovDeg));
+    const double distance = radius / (0.9 * std::sin(0.5 * fov));
+    camera.target = glm::vec3(kTargetRange.clamp(0.5 * (double(lo.x) + double(hi.x)), 0.0),
+                              kTargetRange.clamp(0.5 * (double(lo.y) + double(hi.y)), 0.0),
+                              kTargetRange.clamp(0.5 * (double(lo.z) + double(hi.z)), 0.0));
+    camera.distance = float(kDistanceRange.clamp(distance, d.distance));
+    if (camera.projection == Projection::Orthographic)
+        camera.orthoHeight = float(kOrthoHeightRange.clamp(2.0 * radius / 0.9, d.orthoHeight));
+    camera.frameMesh = false;
 }
 
 WorldRay pixelRay(const CameraFrame& frame, glm::ivec2 size, glm::dvec2 pixel) {

@@ -19,7 +19,14 @@ struct CameraFrame {
     glm::mat4 viewProjection{1.0f};
 };
 
+// The far plane lies max(4, distance) beyond the target (a scene up to that radius is not clipped).
 CameraFrame cameraFrame(const Camera& camera, float aspect);
+
+// Points the camera at the box's centre from a distance at which its bounding sphere (radius r)
+// fills 90% of the vertical field of view: r / (0.9 sin(fov / 2)); orthographic: ortho_height
+// 2r / 0.9, the same distance. Azimuth, elevation and projection are kept; values are clamped to
+// core/limits.h. Clears `frameMesh`.
+void frameBounds(Camera& camera, glm::vec3 lo, glm::vec3 hi);
 
 struct WorldRay {
     glm::dvec3 origin{0.0};

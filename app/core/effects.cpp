@@ -8,6 +8,7 @@
 #include <glm/common.hpp>
 
 #include "core/limits.h"
+#include "core/mesh.h"
 #include "core/variant.h"
 
 namespace plab {
@@ -122,9 +123,22 @@ SceneFacts sceneFacts(const Preset& preset) {
     f.wrap = preset.wrap;
     f.heightScale = t.heightScale;
     f.referencePlane = t.referencePlane;
-    // The mesh's uv = base * uvScale + uvOffset with base in [0, 1]^2 (core/mesh.cpp).
-    const glm::vec2 lo = glm::min(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
-    const glm::vec2 hi = glm::max(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
+    // The mesh's uv = base * uvScale + uvOffset with base in [0, 1]^2 (core/mesh.cpp); a file's
+    // base is the range of its own uv (a file named but not loaded counts as outside).
+    glm::vec2 baseLo(0.0f), baseHi(1.0f);
+    if (preset.mesh.file) {
+        baseLo = glm::vec2(-1.0f);
+        if (preset.mesh.fileMesh && !preset.mesh.fileMesh->vertices.empty()) {
+            baseLo = baseHi = preset.mesh.fileMesh->vertices[0].uv;
+            for (const Vertex& v : preset.mesh.fileMesh->vertices) {
+                baseLo = glm::min(baseLo, v.uv);
+                baseHi = glm::max(baseHi, v.uv);
+            }
+        }
+    }
+    const glm::vec2 a = baseLo * preset.mesh.uvScale + preset.mesh.uvOffset;
+    const glm::vec2 b = baseHi * preset.mesh.uvScale + preset.mesh.uvOffset;
+    const glm::vec2 lo = glm::min(a, b), hi = glm::max(a, b);
     f.meshUvInsideUnitSquare = lo.x >= 0.0f && lo.y >= 0.0f && hi.x <= 1.0f && hi.y <= 1.0f;
     return f;
 }

@@ -44,6 +44,7 @@ inline constexpr ParamRange kRenderSizeRange{"size", 1, 8192};  // pixels per si
 inline constexpr ParamRange kElevationRange{"elevation_deg", -90.0, 90.0};
 inline constexpr ParamRange kAzimuthRange{"azimuth_deg", -360.0, 360.0};
 inline constexpr ParamRange kDistanceRange{"distance", 0.05, 1000.0};
+inline constexpr ParamRange kTargetRange{"target", -1e6, 1e6};  // camera target, world units
 inline constexpr ParamRange kFovRange{"fov_deg", 1.0, 170.0};
 inline constexpr ParamRange kOrthoHeightRange{"ortho_height", 1e-3, 1000.0};
 inline constexpr ParamRange kUvScaleRange{"uv_scale", 1e-3, 65536.0};

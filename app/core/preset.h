@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,8 +47,15 @@ enum class MeshKind { Plane, Sphere };
 const char* meshName(MeshKind kind);
 std::optional<MeshKind> meshFromName(std::string_view name);
 
+struct Mesh;  // core/mesh.h
+
 struct MeshSettings {
-    MeshKind kind = MeshKind::Plane;
+    MeshKind kind = MeshKind::Plane;  // ignored when `file` is set
+    // A mesh file (glTF 2.0, OBJ, FBX): its resolved path, and its triangles as io read them
+    // (io/mesh_io.h, loadScene), in world space with tangent frames, before uvScale and uvOffset.
+    // Core reads no files: makeMesh uses `fileMesh`, which the preset's reader leaves empty.
+    std::optional<std::string> file;
+    std::shared_ptr<const Mesh> fileMesh;
     glm::vec2 uvScale{1.0f, 1.0f};   // repeats of the map across the mesh
     glm::vec2 uvOffset{0.0f, 0.0f};  // added to every uv (huge-uv tests)
     int segments = 64;               // sphere: longitude segments (latitude = half)
@@ -65,6 +73,10 @@ struct Camera {
     Projection projection = Projection::Perspective;
     float fovDeg = 45.0f;       // vertical, perspective
     float orthoHeight = 1.2f;   // world units visible vertically, orthographic
+    // Set by the preset reader when the mesh is a file and the camera block gives none of
+    // distance, target, ortho_height: loadScene then frames the mesh's bounds (frameBounds in
+    // core/camera.h) and clears it. Never written: a saved preset holds the framed values.
+    bool frameMesh = false;
 };
 
 struct CheckBlock {
