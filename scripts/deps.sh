@@ -6,6 +6,7 @@ PLAB_PACKAGES=(
   cmake ninja-build g++ pkg-config git
   libglm-dev libosmesa6-dev libglfw3-dev libimgui-dev libstb-dev python3-glad
   libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools
   xvfb xauth fonts-dejavu-core
   clang libclang-rt-14-dev

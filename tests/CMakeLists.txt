@@ -25,7 +25,7 @@ function(plab_test_tier tier)
 endfunction()
 
 plab_test_tier(core plab_core)
-plab_test_tier(io plab_io plab_core plab::oiio)
+plab_test_tier(io plab_io plab_core plab::oiio nlohmann_json::nlohmann_json)
 plab_test_tier(gl plab_measure plab_gl plab_platform plab_io plab_core)
 plab_test_tier(cli plab_measure plab_platform plab_io plab_core)  # platform: frame trials run the binary; measure: the sweep
 if(TARGET plab_cli_tests)

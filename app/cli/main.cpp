@@ -12,6 +12,7 @@
 #include "gl/shader_source.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "io/mesh_io.h"
 #include "io/preset_io.h"
 
 int main(int argc, char** argv) {
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "{}\n", e.what());
         return kExitFailure;
     } catch (const plab::ImageError& e) {
+        fmt::print(stderr, "{}\n", e.what());
+        return kExitBadInput;
+    } catch (const plab::MeshFileError& e) {
         fmt::print(stderr, "{}\n", e.what());
         return kExitBadInput;
     } catch (const UsageError& e) {

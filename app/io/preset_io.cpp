@@ -40,7 +40,6 @@ using Json = nlohmann::ordered_json;
 // Ranges the preset format needs that core/limits.h does not hold (nothing else reads them).
 constexpr ParamRange kChannelRange{"channel", 0, 3};
 constexpr ParamRange kDirectionRange{"direction", -1e6, 1e6};  // light direction components
-constexpr ParamRange kTargetRange{"target", -1e6, 1e6};        // camera target, world units
 
 constexpr std::array<std::string_view, 2> kAlbedoGenerators = {"derived", "constant"};
 constexpr std::array<std::string_view, 4> kChannelNames = {"r", "g", "b", "a"};
@@ -433,6 +432,13 @@ Preset Reader::read(const Json& root) {
     if (const Json* v = find(root, "light")) readLight(*v, "/light", p.light);
     if (const Json* v = find(root, "mesh")) readMesh(*v, "/mesh", p.mesh);
     if (const Json* v = find(root, "camera")) readCamera(*v, "/camera", p.camera);
+    // A mesh file is framed by its bounds unless the camera block places the camera itself.
+    if (p.mesh.file) {
+        const Json* c = find(root, "camera");
+        p.camera.frameMesh = !c || !c->is_object() ||
+                             !(c->contains(kDistanceRange.key) || c->contains(kTargetRange.key) ||
+                               c->contains(kOrthoHeightRange.key));
+    }
     if (const Json* v = find(root, "render")) readRender(*v, "/render", p);
     if (const Json* v = find(root, "check")) readCheck(*v, "/check", p.check);
     // With no "height_map" the default generator is used: its parameters are stored too.
@@ -599,9 +605,16 @@ void Reader::readLight(const Json& v, const std::string& ptr, std::optional<Ligh
     light = l;
 }
 
+// `kind` (a built-in mesh) or `file` (a mesh file, loaded by loadScene: io/mesh_io.h), not both.
 void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, {"kind", kUvScaleRange.key, kUvOffsetRange.key, kSegmentsRange.key});
+    onlyKeys(o, ptr, {"kind", "file", kUvScaleRange.key, kUvOffsetRange.key, kSegmentsRange.key});
+    if (const Json* f = find(o, "file")) {
+        if (find(o, "kind")) fail(child(ptr, "kind"), "give either \"kind\" (plane, sphere) or \"file\", not both");
+        if (find(o, kSegmentsRange.key))
+            fail(child(ptr, kSegmentsRange.key), "applies to the sphere, not to a mesh file");
+        m.file = readableFile(*f, child(ptr, "file"));
+    }
     if (const Json* f = find(o, "kind")) {
         const std::array<std::string_view, 2> names = {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)};
         m.kind = *meshFromName(choice(*f, child(ptr, "kind"), names, "mesh kind"));
@@ -775,10 +788,13 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     }
 
     Json& m = j["mesh"];
-    m["kind"] = meshName(p.mesh.kind);
+    if (p.mesh.file)
+        m["file"] = relativeName(*p.mesh.file, path);
+    else
+        m["kind"] = meshName(p.mesh.kind);
     m[kUvScaleRange.key] = vecJson(p.mesh.uvScale);
     m[kUvOffsetRange.key] = vecJson(p.mesh.uvOffset);
-    m[kSegmentsRange.key] = p.mesh.segments;
+    if (!p.mesh.file) m[kSegmentsRange.key] = p.mesh.segments;
 
     Json& c = j["camera"];
     c[kAzimuthRange.key] = num(p.camera.azimuthDeg);

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "core/camera.h"
 #include "io/image_io.h"
+#include "io/mesh_io.h"
 #include "io/preset_io.h"
 
 namespace plab {
@@ -23,6 +25,17 @@ LoadedScene loadScene(const std::string& presetPath) {
                             [&] { return loadHeightMap(scene.preset.heightMap); });
     scene.albedo = named(scene.preset.albedo.file ? "/albedo/file" : "/albedo",
                          [&] { return loadAlbedo(scene.preset.albedo, scene.heightMap); });
+    if (scene.preset.mesh.file) {
+        try {
+            scene.preset.mesh.fileMesh = std::make_shared<const Mesh>(loadMeshFile(*scene.preset.mesh.file));
+        } catch (const MeshFileError& e) {
+            throw MeshFileError(fmt::format("{}: /mesh/file: {}", presetPath, e.what()));
+        }
+        if (scene.preset.camera.frameMesh) {
+            const MeshBounds b = meshBounds(*scene.preset.mesh.fileMesh);
+            frameBounds(scene.preset.camera, b.lo, b.hi);
+        }
+    }
     return scene;
 }
 

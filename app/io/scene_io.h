@@ -15,8 +15,9 @@ struct LoadedScene {
     Image albedo;
 };
 
-// loadPreset + its height map and albedo. PresetError / ImageError propagate; an unreadable image
-// is named with the preset and the key that points at it ("p.json: /height_map/file: ...").
+// loadPreset + its height map, albedo and mesh file (preset.mesh.fileMesh; the camera framed on its
+// bounds when preset.camera.frameMesh). PresetError / ImageError / MeshFileError propagate; an
+// unreadable file is named with the preset and the key that points at it ("p.json: /height_map/file: ...").
 LoadedScene loadScene(const std::string& presetPath);
 
 }  // namespace plab
