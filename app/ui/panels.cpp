@@ -16,10 +16,12 @@
 #include <glm/common.hpp>
 #include <imgui.h>
 
+#include "core/camera.h"
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
 #include "core/technique_table.h"
+#include "io/mesh_io.h"
 #include "ui/variants_panel.h"
 
 namespace plab::ui {
@@ -191,13 +193,46 @@ bool albedoControls(AlbedoSource& a) {
     return changed;
 }
 
+// A mesh file typed (or pasted) and loaded here, through io (the same reader as presets: errors
+// are its one line); the camera frames it as a preset without a camera position would.
+bool meshFileControls(Preset& p) {
+    static char path[1024] = "";    // ImGui text buffer: one mesh panel per process
+    static std::string lastError;
+    bool changed = false;
+    if (p.mesh.file) {
+        ImGui::TextWrapped("Mesh file: %s", p.mesh.file->c_str());
+        if (ImGui::Button("Use a built-in mesh")) {
+            p.mesh.file.reset();
+            p.mesh.fileMesh.reset();
+            changed = true;
+        }
+    }
+    ImGui::InputText("Mesh file (.gltf .glb .obj .fbx)", path, sizeof(path));
+    if (ImGui::Button("Open mesh file") && path[0]) {
+        try {
+            auto mesh = std::make_shared<const Mesh>(loadMeshFile(path));
+            p.mesh.file = std::string(path);
+            p.mesh.fileMesh = mesh;
+            const MeshBounds b = meshBounds(*mesh);
+            frameBounds(p.camera, b.lo, b.hi);
+            lastError.clear();
+            changed = true;
+        } catch (const MeshFileError& e) {
+            lastError = e.what();
+        }
+    }
+    if (!lastError.empty()) ImGui::TextWrapped("%s", lastError.c_str());
+    return changed;
+}
+
 Changes meshControls(Preset& p) {
     Changes c;
     c.scene |= combo("Wrap", p.wrap, 2, wrapName);
-    c.scene |= combo("Mesh", p.mesh.kind, 2, meshName);
+    c.scene |= meshFileControls(p);
+    if (!p.mesh.file) c.scene |= combo("Mesh", p.mesh.kind, 2, meshName);
     c.scene |= dragFloats("UV scale", &p.mesh.uvScale.x, 2, 0.01f, kUvScaleRange);
     c.scene |= dragFloats("UV offset", &p.mesh.uvOffset.x, 2, 0.01f, kUvOffsetRange);
-    if (p.mesh.kind == MeshKind::Sphere) c.scene |= sliderInt("Segments", p.mesh.segments, kSegmentsRange, true);
+    if (!p.mesh.file && p.mesh.kind == MeshKind::Sphere) c.scene |= sliderInt("Segments", p.mesh.segments, kSegmentsRange, true);
     return c;
 }
 
