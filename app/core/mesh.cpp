@@ -282,6 +282,9 @@ Mesh generateTangentFrames(const Mesh& in, bool keepDirections) {
     }
     for (Gathered& g : slots) g.used = false;
     for (size_t slot : cornerSlot) slots[slot].used = true;
+    // A vertex no triangle uses is kept (with a fallback frame), so vertex indices keep their order.
+    for (size_t v = 0; v < n; ++v)
+        if (!slots[2 * v].used && !slots[2 * v + 1].used) slots[2 * v].used = true;
 
     Mesh out;
     out.vertices.reserve(n);
