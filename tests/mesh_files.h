@@ -37,7 +37,7 @@ inline TestMesh torusMesh(int ring = 32, int tube = 16, float R = 1.0f, float r 
             const double a = 2 * pi * i / ring, b = 2 * pi * j / tube;
             const glm::dvec3 radial(std::cos(a), std::sin(a), 0.0);
             const glm::dvec3 n = std::cos(b) * radial + std::sin(b) * glm::dvec3(0, 0, 1);
-            m.positions.push_back(glm::vec3(R * radial + r * n));
+            m.positions.push_back(glm::vec3(double(R) * radial + double(r) * n));
             m.normals.push_back(glm::vec3(n));
             m.uvs.push_back(glm::vec2(2.0 * i / ring, double(j) / tube));
             const glm::dvec3 t(-std::sin(a), std::cos(a), 0.0);  // d/da, along +u
