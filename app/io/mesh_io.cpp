@@ -121,8 +121,11 @@ struct Walk {
             out.normal = a.HasNormals() ? glm::vec3(normalMatrix * d3(a.mNormals[v])) : glm::vec3(0.0f);
             out.uv = glm::vec2(a.mTextureCoords[0][v].x, a.mTextureCoords[0][v].y);
             if (fileTangents) {
+                // Assimp's bitangent points along its v, which grows up the image (glTF's
+                // cross(n, t) * w, FBX's binormal); aiProcess_FlipUVs flips v but not the bitangent
+                // (Assimp 5.2), so plab's dP/dv, toward v growing down, is its opposite.
                 out.tangent = glm::vec4(glm::vec3(linear * d3(a.mTangents[v])), 0.0f);
-                out.bitangent = glm::vec3(linear * d3(a.mBitangents[v]));
+                out.bitangent = glm::vec3(-(linear * d3(a.mBitangents[v])));
             }
         }
         part.indices.reserve(3 * triangles);
