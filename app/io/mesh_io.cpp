@@ -90,19 +90,20 @@ struct Walk {
         for (unsigned f = 0; f < a.mNumFaces; ++f) triangles += a.mFaces[f].mNumIndices == 3;
         if (triangles == 0) return;
         const std::string name = meshName(m);
-        if (!a.HasTextureCoords(0) || a.mNumUVComponents[0] < 2)
-            fail(name + ": no uv set 0 (texture coordinates), which parallax mapping needs");
+        // What the file holds is checked before what plab needs of it: a broken file is named as broken.
         for (unsigned v = 0; v < a.mNumVertices; ++v) {
             if (!finite(a.mVertices[v]))
                 fail(fmt::format("{}: vertex {} has a non-finite position {}", name, v, shown(a.mVertices[v])));
             if (a.HasNormals() && !finite(a.mNormals[v]))
                 fail(fmt::format("{}: vertex {} has a non-finite normal {}", name, v, shown(a.mNormals[v])));
-            if (!finite(a.mTextureCoords[0][v]))
+            if (a.HasTextureCoords(0) && !finite(a.mTextureCoords[0][v]))
                 fail(fmt::format("{}: vertex {} has a non-finite uv {}", name, v, shown(a.mTextureCoords[0][v])));
             if (a.HasTangentsAndBitangents() && !(finite(a.mTangents[v]) && finite(a.mBitangents[v])))
                 fail(fmt::format("{}: vertex {} has a non-finite tangent {} or bitangent {}", name, v,
                                  shown(a.mTangents[v]), shown(a.mBitangents[v])));
         }
+        if (!a.HasTextureCoords(0) || a.mNumUVComponents[0] < 2)
+            fail(name + ": no uv set 0 (texture coordinates), which parallax mapping needs");
         const glm::dmat3 linear(world);
         const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
         const bool mirrored = glm::determinant(linear) < 0.0;
@@ -164,9 +165,10 @@ Mesh loadMeshFile(const std::string& path, MeshFileInfo* info) {
     const aiScene* scene = importer.ReadFile(path, flags);
     const std::vector<std::string> dropped = collector->dropped;
     Assimp::DefaultLogger::kill();  // deletes the collector
-    if (!scene) throw MeshFileError(path + ": " + importer.GetErrorString());
+    // Dropped data first: when Assimp then refuses the scene ("has no faces"), the drop is the cause.
     if (!dropped.empty())
         throw MeshFileError(fmt::format("{}: part of the file cannot be used (Assimp: \"{}\")", path, messageText(dropped[0])));
+    if (!scene) throw MeshFileError(path + ": " + importer.GetErrorString());
     if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !scene->mRootNode)
         throw MeshFileError(path + ": no triangle mesh in the default scene (the scene is incomplete or empty)");
     Walk walk{path, *scene, {}, {}, {}};
