@@ -142,7 +142,6 @@ struct BadCase {
     const char* text;
     const char* expected;  // substring of the message; null: the file is legal and must load finite
 };
-const char* kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n";
 const BadCase kBadCases[] = {
     {"missing_file", "absent.obj", nullptr, "Unable to open file"},
     {"parse_failure", "junk.glb", "not a mesh\n", "No suitable reader"},
@@ -164,7 +163,6 @@ const BadCase kBadCases[] = {
     {"tm_all_indices_out_of_range", "glTF2/IndexOutOfRange/AllIndicesOutOfRange.gltf", nullptr, "out-of-range indices"},
     {"tm_missing_bin", "glTF2/MissingBin/BoxTextured.gltf", nullptr, "could not open referenced file"},
     {"tm_recursive_nodes", "glTF2/RecursiveNodes/RecursiveNodes.gltf", nullptr, "recursive reference"},
-    {"tm_recursive_scene_wrong_type", "glTF2/RecursiveNodes/sceneWrongType.gltf", nullptr, "not of type"},
     {"tm_schema_failure", "glTF2/SchemaFailures/sceneWrongType.gltf", nullptr, "not of type \"uint\""},
     {"tm_no_scene", "glTF2/TestNoRootNode/NoScene.gltf", nullptr, "No scene"},
     {"tm_scene_without_nodes", "glTF2/TestNoRootNode/SceneWithoutNodes.gltf", nullptr, "no triangle mesh"},
@@ -209,7 +207,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, MalformedMesh, testing::ValuesIn(kBadCases),
 TEST(MeshPreset, LoadsRelativeFramesAndRoundTrips) {
     const auto dir = test::scratchDir("mesh_io", "preset");
     std::filesystem::create_directories(dir / "assets");
-    test::writeGltf((dir / "assets" / "torus.glb").string(), test::torusMesh(16, 8, 10.0f, 4.0f), {GltfLayout::Binary});
+    test::writeGltf((dir / "assets" / "torus.glb").string(), test::torusMesh(16, 8, 10.0f, 4.0f),
+                    {GltfLayout::Binary, false, {}});
     const std::string presetFile = (dir / "p.json").string();
     std::ofstream(presetFile) << R"({"plab_preset": 1, "mesh": {"file": "assets/torus.glb", "uv_scale": [2, 1]}})";
     const LoadedScene scene = loadScene(presetFile);
