@@ -4,7 +4,9 @@
 // bounds, camera framing and a file mesh's uv transform.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <stdexcept>
 
@@ -46,22 +48,59 @@ MeshSettings shape(MeshKind kind, glm::vec2 uvScale, int segments) {
     return s;
 }
 
-// Generated against analytic. The plane's uv map is affine, so every triangle's derivative is
-// the analytic one (float rounding). The sphere's differs from the analytic derivative at a vertex
-// by the chord-versus-arc error of the triangles around it, ~(pi / rings)^2 / 6 relative: 0.4% at
-// 16 rings; the tolerance is 1%, which a missing uvScale divide, a swapped axis or a wrong sign
-// exceeds by far. Pole vertices are left out (analytically dP/du = 0 there: mesh.h).
+// Generated against analytic. A generated dP/du (dP/dv) is the angle-weighted mean of the affine
+// dP/du of the triangles around the vertex, with the part along the normal removed; the analytic
+// one lies in the tangent plane, so the two differ by at most the largest difference between a
+// triangle's affine derivative and the analytic one at that vertex (a convex combination, then an
+// orthogonal projection). That bound is computed here from the triangles, independently of the
+// generator, and asserted per vertex with `rounding` (relative) for float storage. The plane's uv
+// map is affine, so the bound is 0 there. The sphere's is not small, and is not the chord-versus-arc
+// error alone: |dP/du| = 2 pi sin(theta) changes across a band of triangles (first order in the
+// ring spacing, large next to the poles), and the seam's vertices (u = 0 and u = 1 are separate
+// vertices) see the triangles of one side only; at 32 segments the generated frames are up to 15%
+// off the analytic ones at the seam and near the poles, 1.1% at the equator, and that halves with
+// each doubling of the segments (SphereFramesConvergeToTheAnalyticOnes below). A missing uvScale
+// divide, a swapped axis, a wrong sign or a wrong weight leaves the bound. Pole vertices are left
+// out (analytically dP/du = 0 there: mesh.h).
 struct AnalyticCase {
     const char* name;
     MeshSettings settings;
-    double relativeTolerance;
+    double rounding;
 };
 const AnalyticCase kAnalyticCases[] = {
     {"plane", shape(MeshKind::Plane, {1, 1}, 8), 1e-5},
     {"plane_stretched", shape(MeshKind::Plane, {3, 0.5f}, 5), 1e-5},
-    {"sphere", shape(MeshKind::Sphere, {1, 1}, 32), 1e-2},
-    {"sphere_stretched", shape(MeshKind::Sphere, {2, 3}, 32), 1e-2},
+    {"sphere", shape(MeshKind::Sphere, {1, 1}, 32), 1e-5},
+    {"sphere_stretched", shape(MeshKind::Sphere, {2, 3}, 32), 1e-5},
 };
+
+// Per vertex: the largest |affine dP/du - analytic dP/du| (and dP/dv) over the triangles around it.
+struct TriangleBound {
+    std::vector<double> u, v;
+};
+TriangleBound triangleBound(const Mesh& analytic) {
+    TriangleBound b{std::vector<double>(analytic.vertices.size(), 0.0), std::vector<double>(analytic.vertices.size(), 0.0)};
+    for (size_t i = 0; i + 2 < analytic.indices.size(); i += 3) {
+        const Vertex* c[3] = {&analytic.vertices[analytic.indices[i]], &analytic.vertices[analytic.indices[i + 1]],
+                              &analytic.vertices[analytic.indices[i + 2]]};
+        const glm::dvec3 e1 = glm::dvec3(c[1]->position) - glm::dvec3(c[0]->position);
+        const glm::dvec3 e2 = glm::dvec3(c[2]->position) - glm::dvec3(c[0]->position);
+        const glm::dvec2 t1 = glm::dvec2(c[1]->uv) - glm::dvec2(c[0]->uv), t2 = glm::dvec2(c[2]->uv) - glm::dvec2(c[0]->uv);
+        // e1 = dPdu t1.x + dPdv t1.y, e2 = dPdu t2.x + dPdv t2.y.
+        const double det = t1.x * t2.y - t2.x * t1.y;
+        const glm::dvec3 dPdu = (e1 * t2.y - e2 * t1.y) / det, dPdv = (e2 * t1.x - e1 * t2.x) / det;
+        for (size_t k = 0; k < 3; ++k) {
+            const size_t vertex = analytic.indices[i + k];
+            b.u[vertex] = std::max(b.u[vertex], glm::length(dPdu - glm::dvec3(glm::vec3(c[k]->tangent))));
+            b.v[vertex] = std::max(b.v[vertex], glm::length(dPdv - glm::dvec3(c[k]->bitangent)));
+        }
+    }
+    return b;
+}
+
+bool pole(const MeshSettings& settings, const Vertex& v) {
+    return settings.kind == MeshKind::Sphere && std::abs(v.normal.z) > 0.999f;
+}
 
 class GeneratedFrames : public testing::TestWithParam<AnalyticCase> {};
 
@@ -73,19 +112,48 @@ TEST_P(GeneratedFrames, MatchTheAnalyticFrames) {
     ASSERT_EQ(generated.vertices.size(), analytic.vertices.size());
     ASSERT_EQ(generated.indices, analytic.indices);
     expectUsableFrames(generated);
+    const TriangleBound bound = triangleBound(analytic);
     int compared = 0;
     for (size_t k = 0; k < analytic.vertices.size(); ++k) {
         const Vertex& a = analytic.vertices[k];
-        if (c.settings.kind == MeshKind::Sphere && std::abs(a.normal.z) > 0.999f) continue;  // poles
+        if (pole(c.settings, a)) continue;
         SCOPED_TRACE(k);
-        const glm::vec3 ta(a.tangent), tg(generated.vertices[k].tangent);
-        EXPECT_LE(glm::length(tg - ta), c.relativeTolerance * glm::length(ta));
-        EXPECT_LE(glm::length(generated.vertices[k].bitangent - a.bitangent),
-                  c.relativeTolerance * glm::length(a.bitangent));
+        const glm::dvec3 ta(glm::vec3(a.tangent)), tg(glm::vec3(generated.vertices[k].tangent));
+        const glm::dvec3 ba(a.bitangent), bg(generated.vertices[k].bitangent);
+        EXPECT_LE(glm::length(tg - ta), bound.u[k] + c.rounding * glm::length(ta));
+        EXPECT_LE(glm::length(bg - ba), bound.v[k] + c.rounding * glm::length(ba));
         EXPECT_EQ(generated.vertices[k].tangent.w, a.tangent.w);
         ++compared;
     }
     EXPECT_GT(compared, 20);
+}
+
+// The sphere's generated frames converge to the analytic ones: the worst relative difference
+// (dP/du or dP/dv, every vertex but the poles, seam included) at least nearly halves with each
+// doubling of the segments, as a first-order discretisation error does (measured: 15.2%, 7.9%,
+// 4.0% at 32, 64, 128 segments; ratio 0.52, 0.50). Stretched uv, so the uvScale divides count.
+TEST(GeneratedFrames, SphereFramesConvergeToTheAnalyticOnes) {
+    double previous = 0.0;
+    for (int segments : {32, 64, 128}) {
+        const MeshSettings settings = shape(MeshKind::Sphere, {2, 3}, segments);
+        const Mesh analytic = makeMesh(settings);
+        const Mesh generated = generateTangentFrames(withoutFrames(analytic));
+        ASSERT_EQ(generated.vertices.size(), analytic.vertices.size());
+        double worst = 0.0;
+        for (size_t k = 0; k < analytic.vertices.size(); ++k) {
+            const Vertex& a = analytic.vertices[k];
+            if (pole(settings, a)) continue;
+            const glm::vec3 ta(a.tangent), tg(generated.vertices[k].tangent);
+            worst = std::max({worst, double(glm::length(tg - ta) / glm::length(ta)),
+                              double(glm::length(generated.vertices[k].bitangent - a.bitangent) / glm::length(a.bitangent))});
+        }
+        std::printf("[frames] sphere %3d segments: worst relative difference to the analytic frame %.4f\n", segments,
+                    worst);
+        if (previous > 0.0) {
+            EXPECT_LE(worst, 0.6 * previous) << segments << " segments";
+        }
+        previous = worst;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, GeneratedFrames, testing::ValuesIn(kAnalyticCases),
