@@ -2,8 +2,9 @@
 // source the CPU twin runs), applies the kept effects, and writes the targets the tests and probe read:
 //   0: colour, sRGB-encoded RGBA8    1: (uv.x, uv.y, To.x, To.y) RGBA32F    2: (E, steps) RGBA32F
 // Variant defines (app/core/variant.h variantDefines): PLAB_TECHNIQUE, PLAB_EFFECT_* (0/1),
-// PLAB_DEBUG_VIEW (0-3), PLAB_DEPTH_LAYOUT. Only kept effects' code survives the preprocessor.
-// Texture units: 0 height, 1 albedo, 2 height gradient, 3 max pyramid, 4 cone map, 5 distance volume.
+// PLAB_DEBUG_VIEW (0-3), PLAB_NORMAL_MAP (0/1), PLAB_DEPTH_LAYOUT. Only kept effects' code survives the preprocessor.
+// Texture units: 0 height, 1 albedo, 2 height gradient, 3 max pyramid, 4 cone map, 5 distance volume,
+// 6 normal map.
 // Uniform block binding 0: the technique parameters (common/params_block.glsl); the rest are plain uniforms.
 #include "common/glsl_prelude.glsl"
 #include "common/heightfield.glsl"

@@ -422,7 +422,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
             for (const Setting& s : settings) {
                 Preset view = benchView(scene.preset, el, size);
                 view.technique = s.apply(base);
-                if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo);
+                if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo, scene.normalMap);
                 else gl.renderer.setView(view);
                 first = false;
                 Run run{name, s, el, {}, 0, 0, 0, {}, {}, {}, Json::array()};

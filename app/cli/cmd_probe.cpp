@@ -79,7 +79,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
             p[1] >= size.y)
             throw UsageError(fmt::format("--pixel {}: must be integers inside the {}x{} image", o.pixel, size.x, size.y));
         Headless gl(global);
-        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
         gl.renderer.render();
         const RenderTargets t = gl.renderer.readback(true);
         const int x = int(p[0]), y = int(p[1]);

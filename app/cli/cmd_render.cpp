@@ -20,7 +20,7 @@ int runRender(const RenderOptions& o, const GlobalOptions& global) {
     LoadedScene scene = loadScene(o.preset);
     if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
     Headless gl(global);
-    gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+    gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
     Image color;
     {
         const FrameDeadline deadline(o.timeLimit, o.preset);

@@ -63,7 +63,7 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
             name = fs::relative(fs::path(presets[k]).replace_extension(), defaultPresetDir()).string();
             std::replace(name.begin(), name.end(), '/', '-');
         }
-        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+        gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
         Image color;
         {
             const FrameDeadline deadline(o.timeLimit, presets[k]);

@@ -1,5 +1,6 @@
 // `plab variants PRESET [--source]`: which effects the preset's scene keeps and which it drops (with
-// the rule's reason), the variant's define preamble and packed key; `--source` prints the expanded
+// the rule's reason), the normal map lighting reads (if any), the variant's define preamble and
+// packed key; `--source` prints the expanded
 // fragment shader instead of the defines. Needs no GL context.
 #include <fmt/format.h>
 
@@ -40,6 +41,11 @@ int runVariants(const VariantsOptions& o, const GlobalOptions& global) {
     fmt::print("kept: {}\n", joinedOrNone(kept));
     if (selection.dropped.empty()) fmt::print("dropped: (none)\n");
     for (const DroppedEffect& d : selection.dropped) fmt::print("dropped: {}: {}\n", d.name, d.reason);
+    if (!preset.normalMap)
+        fmt::print("normal_map: (none): lighting uses the height gradient\n");
+    else if (variant.normalMap)
+        fmt::print("normal_map: {} ({}): read by lighting\n", preset.normalMap->file,
+                   normalConventionName(preset.normalMap->convention));
     fmt::print("defines:\n");
     for (const auto& [name, value] : variant.defines()) fmt::print("  #define {} {}\n", name, value);
     fmt::print("key: {:#07x}\n", variant.key());

@@ -13,7 +13,7 @@
 namespace plab {
 
 const std::array<EffectInfo, kEffectCount> kEffectTable = {{
-    {Effect::Lighting, "lighting", "PLAB_EFFECT_LIGHTING", "1 gradient fetch + Blinn-Phong",
+    {Effect::Lighting, "lighting", "PLAB_EFFECT_LIGHTING", "1 gradient (or normal-map) fetch + Blinn-Phong",
      "a light exists and no debug view replaces the colour"},
     {Effect::SelfShadow, "self_shadow", "PLAB_EFFECT_SELF_SHADOW", "up to 64 height fetches (16 by default)",
      "lighting kept, s > 0, a technique that offsets (not flat)"},
@@ -126,6 +126,7 @@ SceneFacts sceneFacts(const Preset& preset) {
     const glm::vec2 lo = glm::min(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
     const glm::vec2 hi = glm::max(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
     f.meshUvInsideUnitSquare = lo.x >= 0.0f && lo.y >= 0.0f && hi.x <= 1.0f && hi.y <= 1.0f;
+    f.hasNormalMap = preset.normalMap.has_value();
     return f;
 }
 
@@ -189,6 +190,11 @@ EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& sc
     if ((flat || noRelief) && scene.meshUvInsideUnitSquare)
         drop(Effect::SilhouetteClip, "uv = To (flat or height_scale 0) and the mesh's uv lie in [0,1]^2");
     if (s.has(Effect::DepthOffset)) s.depthLayout = depthLayoutFor(scene.referencePlane);
+    if (scene.hasNormalMap) {
+        s.normalMap = s.has(Effect::Lighting);
+        if (!s.normalMap)
+            s.dropped.push_back({"normal_map", "lighting is not kept (only lighting reads the normal map)"});
+    }
     return s;
 }
 
@@ -200,6 +206,7 @@ bool isProducible(const ShaderVariant& v) {
     if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
     if ((v.effects & ~kAllEffects) != 0) return false;
     if (!v.has(Effect::DepthOffset) && v.depthLayout != DepthLayout::Any) return false;
+    if (v.normalMap && !v.has(Effect::Lighting)) return false;
     bool breaksARule = false;
     EffectMask kept = v.effects;
     applyVariantRules(v.technique, v.debug, kept, [&](Effect, const std::string&) { breaksARule = true; });
@@ -210,14 +217,16 @@ std::vector<ShaderVariant> allVariants(TechniqueKind technique) {
     std::vector<ShaderVariant> out;
     for (EffectMask m = 0; m <= kAllEffects; ++m)
         for (int d = 0; d < kDebugViewCount; ++d)
-            for (int layout = 0; layout < 3; ++layout) {
-                ShaderVariant v;
-                v.technique = technique;
-                v.effects = m;
-                v.debug = DebugView(d);
-                v.depthLayout = DepthLayout(layout);
-                if (isProducible(v)) out.push_back(v);
-            }
+            for (int layout = 0; layout < 3; ++layout)
+                for (bool normalMap : {false, true}) {
+                    ShaderVariant v;
+                    v.technique = technique;
+                    v.effects = m;
+                    v.debug = DebugView(d);
+                    v.depthLayout = DepthLayout(layout);
+                    v.normalMap = normalMap;
+                    if (isProducible(v)) out.push_back(v);
+                }
     return out;
 }
 

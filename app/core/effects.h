@@ -22,14 +22,15 @@ namespace plab {
 //
 // | bit | name            | define                       | cost (per covered fragment)            |
 // |-----|-----------------|------------------------------|----------------------------------------|
-// |  0  | lighting        | PLAB_EFFECT_LIGHTING         | 1 gradient fetch + Blinn-Phong ALU     |
+// |  0  | lighting        | PLAB_EFFECT_LIGHTING         | 1 gradient (or normal-map) fetch + Blinn-Phong ALU |
 // |  1  | self_shadow     | PLAB_EFFECT_SELF_SHADOW      | up to kShadowStepsCap height fetches   |
 // |  2  | silhouette_clip | PLAB_EFFECT_SILHOUETTE_CLIP  | a compare and discard                  |
 // |  3  | depth_offset    | PLAB_EFFECT_DEPTH_OFFSET     | 1 height fetch, a matrix product; gl_FragDepth written (no early-z but the conservative layout) |
 // |  4  | lod_fade        | PLAB_EFFECT_LOD_FADE         | derivatives + a mix; saves the march where faded out |
 enum class Effect : uint8_t {
     // Blinn-Phong with the normal from the height map's gradient (what parallax.frag did before
-    // effects: n = normalize(-s dh/du, -s dh/dv, 1) in texture space, at the technique's uv).
+    // effects: n = normalize(-s dh/du, -s dh/dv, 1) in texture space, at the technique's uv), or
+    // with the scene's normal map there instead (EffectSelection::normalMap, core/normal_map.h).
     // Shows when the scene has a light and no debug view replaces the colour.
     Lighting = 0,
     // Soft self-shadowing (Tatarchuk 2006, "Dynamic parallax occlusion mapping with approximate soft
@@ -128,6 +129,7 @@ struct SceneFacts {
     float heightScale = 0.0f;
     float referencePlane = 1.0f;
     bool meshUvInsideUnitSquare = true;  // every mesh uv in [0, 1]^2 (uv_scale <= 1, no offset)
+    bool hasNormalMap = false;           // the preset names a "normal_map"
 };
 SceneFacts sceneFacts(const Preset& preset);
 
@@ -140,6 +142,10 @@ struct EffectSelection {
     DebugView debug = DebugView::None;
     DepthLayout depthLayout = DepthLayout::Any;  // meaningful when depth_offset is kept
     std::vector<DroppedEffect> dropped;          // in the order of the rules below
+    // The lighting effect reads the scene's normal map instead of the height gradient. Only with
+    // lighting kept: without it the map has no reader, and the variant holds no code for it (a
+    // scene with a normal map whose lighting is dropped lists "normal_map" in `dropped`).
+    bool normalMap = false;
     bool has(Effect e) const { return (kept & effectBit(e)) != 0; }
 };
 // Drops what cannot show in `scene` (filterVariant-like); each rule, in order:
@@ -150,6 +156,7 @@ struct EffectSelection {
 //  5. lighting not kept            -> self_shadow (it scales the lit term only)
 //  6. wrap `repeat`                -> silhouette_clip (no edge to clip at)
 //  7. uv = To (flat or s = 0) and the mesh uv inside [0, 1]^2 -> silhouette_clip (nothing leaves)
+//  8. lighting not kept            -> normal_map (reported as dropped; only lighting reads it)
 // The projection needs no rule: depth_offset moves along the eye ray and lod_fade reads uv
 // derivatives, both right for perspective and orthographic cameras.
 EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& scene);

@@ -11,4 +11,14 @@ std::optional<MeshKind> meshFromName(std::string_view name) {
     return std::nullopt;
 }
 
+const char* normalConventionName(NormalConvention convention) {
+    return convention == NormalConvention::OpenGl ? "opengl" : "directx";
+}
+
+std::optional<NormalConvention> normalConventionFromName(std::string_view name) {
+    if (name == "opengl") return NormalConvention::OpenGl;
+    if (name == "directx") return NormalConvention::DirectX;
+    return std::nullopt;
+}
+
 }  // namespace plab

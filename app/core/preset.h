@@ -3,9 +3,11 @@
 // core stays GLM + std. Paths here are already resolved (absolute or relative to the cwd).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -33,6 +35,19 @@ struct AlbedoSource {
     std::string generator = "derived";
     std::optional<std::string> file;
     glm::vec3 color{0.8f, 0.8f, 0.8f};
+};
+
+// A tangent-space normal map (docs/presets.md "normal_map"). The file stores n as 0.5 n + 0.5 per
+// channel in the image's own frame: red to the right (+u), green toward the top of the image
+// (`opengl`, "Y+") or toward its bottom (`directx`, "Y-"), blue out of the surface. plab's v grows
+// down the image, so `opengl` green is -v and `directx` green is +v (core/normal_map.h).
+enum class NormalConvention : uint8_t { OpenGl, DirectX };
+const char* normalConventionName(NormalConvention convention);  // "opengl", "directx"
+std::optional<NormalConvention> normalConventionFromName(std::string_view name);
+
+struct NormalMapSource {
+    std::string file;  // resolved path
+    NormalConvention convention = NormalConvention::OpenGl;
 };
 
 struct Light {
@@ -83,6 +98,7 @@ struct Preset {
     TechniqueSettings technique;
     HeightMapSource heightMap;
     AlbedoSource albedo;
+    std::optional<NormalMapSource> normalMap;  // absent: lighting uses the height gradient
     Wrap wrap = Wrap::Repeat;
     std::vector<std::string> effects{"lighting"};
     std::optional<Light> light = Light{};

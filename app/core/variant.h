@@ -21,18 +21,20 @@ namespace plab {
 // | 8-12  | effects      | bit 8 + Effect: lighting, self_shadow, silhouette_clip, depth_offset, lod_fade |
 // | 13-14 | debug view   | DebugView: 0 none, 1 steps, 2 uv, 3 eye                     |
 // | 15-16 | depth layout | DepthLayout: 0 any, 1 greater, 2 less (0 without depth_offset) |
+// | 17    | normal map   | 1: lighting reads the scene's normal map (only with lighting) |
 // Everything else in a scene (parameters, light, camera) is a uniform and shares the program.
 struct ShaderVariant {
     TechniqueKind technique = TechniqueKind::Flat;
     EffectMask effects = 0;  // kept effects only
     DebugView debug = DebugView::None;
     DepthLayout depthLayout = DepthLayout::Any;
+    bool normalMap = false;  // PLAB_NORMAL_MAP: lighting's normal from the normal map
 
     bool has(Effect e) const { return (effects & effectBit(e)) != 0; }
     uint32_t key() const {
         const uint32_t layout = has(Effect::DepthOffset) ? uint32_t(depthLayout) : 0u;
         return (uint32_t(technique) & 0xffu) | ((effects & kAllEffects) << 8) | (uint32_t(debug) << 13) |
-               (layout << 15);
+               (layout << 15) | (uint32_t(normalMap) << 17);
     }
     static ShaderVariant fromKey(uint32_t key) {
         ShaderVariant v;
@@ -40,13 +42,14 @@ struct ShaderVariant {
         v.effects = (key >> 8) & kAllEffects;
         v.debug = DebugView((key >> 13) & 3u);
         v.depthLayout = DepthLayout((key >> 15) & 3u);
+        v.normalMap = ((key >> 17) & 1u) != 0;
         return v;
     }
     std::vector<std::pair<std::string, std::string>> defines() const;
 };
 
-// THE preamble: PLAB_TECHNIQUE, every PLAB_EFFECT_* as 0 or 1, PLAB_DEBUG_VIEW (0-3) and
-// PLAB_DEPTH_LAYOUT (the qualifier parallax.frag's `layout(PLAB_DEPTH_LAYOUT) out float
+// THE preamble: PLAB_TECHNIQUE, every PLAB_EFFECT_* as 0 or 1, PLAB_DEBUG_VIEW (0-3),
+// PLAB_NORMAL_MAP (0 or 1: shaders/effects/lighting.glsl) and PLAB_DEPTH_LAYOUT (the qualifier parallax.frag's `layout(PLAB_DEPTH_LAYOUT) out float
 // gl_FragDepth;` line declares, depth_any when depth_offset is not kept). expandShader puts these
 // after #version and before `#line 1 1`, so messages keep the author's lines.
 inline std::vector<std::pair<std::string, std::string>> variantDefines(const ShaderVariant& v) {
@@ -54,6 +57,7 @@ inline std::vector<std::pair<std::string, std::string>> variantDefines(const Sha
     d.emplace_back("PLAB_TECHNIQUE", std::to_string(int(v.technique)));
     for (const EffectInfo& info : kEffectTable) d.emplace_back(info.define, v.has(info.effect) ? "1" : "0");
     d.emplace_back("PLAB_DEBUG_VIEW", std::to_string(kDebugViewTable[size_t(v.debug)].value));
+    d.emplace_back("PLAB_NORMAL_MAP", v.normalMap ? "1" : "0");
     d.emplace_back("PLAB_DEPTH_LAYOUT",
                    depthLayoutQualifier(v.has(Effect::DepthOffset) ? v.depthLayout : DepthLayout::Any));
     return d;
@@ -66,6 +70,7 @@ inline ShaderVariant variantFor(TechniqueKind technique, const EffectSelection& 
     v.effects = selection.kept;
     v.debug = selection.debug;
     v.depthLayout = selection.has(Effect::DepthOffset) ? selection.depthLayout : DepthLayout::Any;
+    v.normalMap = selection.normalMap && selection.has(Effect::Lighting);
     return v;
 }
 
@@ -76,7 +81,8 @@ inline ShaderVariant variantForPreset(const Preset& preset) {
 
 // Every variant the filter can produce, for one technique or all (the glslang test compiles each):
 // self_shadow only with lighting; a debug view without lighting/self_shadow; flat without
-// self_shadow, depth_offset, lod_fade; each depth layout with depth_offset.
+// self_shadow, depth_offset, lod_fade; each depth layout with depth_offset; the normal map with
+// lighting, and each lit variant both with and without it.
 std::vector<ShaderVariant> allVariants(TechniqueKind technique);
 std::vector<ShaderVariant> allVariants();
 bool isProducible(const ShaderVariant& v);  // the constraints above

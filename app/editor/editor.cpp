@@ -4,6 +4,7 @@
 // [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
 // [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -42,6 +43,7 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
+#include "io/texture_set.h"
 #include "platform/file_watcher.h"
 #include "platform/frame_trial.h"
 #include "platform/glfw_window.h"
@@ -102,6 +104,8 @@ public:
 private:
     void adoptScene(LoadedScene scene);
     bool tryOpen(const std::string& path);
+    void openTextureSet(const std::string& where);
+    void openDropped(const std::vector<std::string>& paths);
     bool save(const std::string& path);
     void updateDirty();
     void applyChanges(const ui::Changes& changes);
@@ -142,6 +146,7 @@ private:
     ui::ShortcutKeys mKeys;
     HeightMap mHeightMap;
     Image mAlbedo;
+    Image mNormalMap;  // decoded; empty when the preset names none
     Preset mUploaded;  // the preset whose maps are on the GPU: restored when new maps fail to load
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
 
@@ -265,11 +270,12 @@ void Editor::adoptScene(LoadedScene scene) {
     mState.dirty = false;
     mHeightMap = std::move(scene.heightMap);
     mAlbedo = std::move(scene.albedo);
+    mNormalMap = std::move(scene.normalMap);
     mUploaded = mState.preset;
     sceneChanged();
     if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
     try {
-        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo, mNormalMap);
     } catch (const std::runtime_error& e) {
         noteBuildFailure(e);
     }
@@ -288,6 +294,38 @@ bool Editor::tryOpen(const std::string& path) {
         mState.statusLine = fmt::format("cannot open: {}", e.what());
         return false;
     }
+}
+
+// A folder or an image of a texture set (or a base name picked in the controls): its maps replace
+// the document's (io/texture_set.h applyTextureSet), and the status line says what was found.
+void Editor::openTextureSet(const std::string& where) {
+    try {
+        const TextureSet set = findTextureSet(where);
+        applyTextureSet(set, mState.preset);
+        mState.statusLine = "texture set " + set.summary();
+        log(mState.statusLine);
+        ui::Changes maps;
+        maps.maps = true;
+        applyChanges(maps);  // a map that does not load: "maps: ..." and the previous maps kept
+    } catch (const TextureSetError& e) {
+        mState.statusLine = e.what();
+        log(mState.statusLine);
+    }
+}
+
+// Whatever was dropped on the window, by what it is: a folder or an image opens a texture set,
+// anything else (a preset) is opened as a document. The last path dropped wins.
+void Editor::openDropped(const std::vector<std::string>& paths) {
+    const std::string& path = paths.back();
+    std::error_code ec;
+    std::string ext = std::filesystem::path(path).extension().string();
+    if (!ext.empty()) ext.erase(0, 1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const bool image = std::find(kTextureExtensions.begin(), kTextureExtensions.end(), ext) != kTextureExtensions.end();
+    if (std::filesystem::is_directory(path, ec) || image)
+        openTextureSet(path);
+    else
+        tryOpen(path);
 }
 
 bool Editor::save(const std::string& path) {
@@ -316,17 +354,22 @@ void Editor::applyChanges(const ui::Changes& changes) {
     try {
         if (changes.maps) {
             try {
-                mHeightMap = loadHeightMap(mState.preset.heightMap);
-                mAlbedo = loadAlbedo(mState.preset.albedo, mHeightMap);
+                HeightMap heightMap = loadHeightMap(mState.preset.heightMap);
+                Image albedo = loadAlbedo(mState.preset.albedo, heightMap);
+                Image normalMap = mState.preset.normalMap ? loadNormalMap(*mState.preset.normalMap) : Image();
+                mHeightMap = std::move(heightMap);
+                mAlbedo = std::move(albedo);
+                mNormalMap = std::move(normalMap);
             } catch (const std::exception& e) {
-                mState.statusLine = fmt::format("height map: {}", e.what());
+                mState.statusLine = fmt::format("maps: {}", e.what());
                 mState.preset.heightMap = mUploaded.heightMap;
                 mState.preset.albedo = mUploaded.albedo;
+                mState.preset.normalMap = mUploaded.normalMap;
                 return;
             }
         }
         if (changes.maps || changes.scene) {
-            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo, mNormalMap);
             sceneChanged();
         }
         else
@@ -633,6 +676,7 @@ void Editor::runAccuracy() {
     Preset p = ui::viewPreset(mState);
     p.renderSize = glm::clamp(p.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
     p.effects = {};
+    p.normalMap.reset();  // unlit: nothing reads it
     ui::AccuracyReport report;
     report.size = p.renderSize;
     report.frames = kFrames;
@@ -778,6 +822,7 @@ void Editor::handleRequests(bool& quit) {
     const bool scripted = mOptions.frames > 0 || mOptions.idleTestSeconds > 0.0;
     if (r.reload) reloadShaders({});
     if (r.open) tryOpen(*r.open);
+    if (r.textureSet) openTextureSet(*r.textureSet);
     if (r.saveAs) save(*r.saveAs);
     if (r.save) {
         if (mState.presetPath.empty()) {
@@ -890,7 +935,7 @@ int Editor::run() {
         }
         if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
-            tryOpen(dropped.back());
+            openDropped(dropped);
             framesToDraw = kFramesAfterEvent;
         }
         if (mWindow.closeRequested()) {

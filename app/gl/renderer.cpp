@@ -153,19 +153,25 @@ void Renderer::releaseScene() {
     deleteTexture(mHeightTex);
     deleteTexture(mAlbedoTex);
     deleteTexture(mGradientTex);
+    deleteTexture(mNormalTex);
     if (mVao) glDeleteVertexArrays(1, &mVao);
     if (mVbo) glDeleteBuffers(1, &mVbo);
     if (mIbo) glDeleteBuffers(1, &mIbo);
     mVao = mVbo = mIbo = 0;
 }
 
-void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo) {
+void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo,
+                        const Image& normalMap) {
+    if (preset.normalMap && (normalMap.pixels.empty() || normalMap.channels != 3))
+        throw std::invalid_argument("Renderer::setScene: the preset names a normal map but no decoded one was given");
     releaseScene();
     Image height(heightMap.width(), heightMap.height(), 1);
     height.pixels = heightMap.texels();
     mHeightTex = makeTexture(height, GL_R32F, preset.wrap, false);
     mAlbedoTex = makeTexture(albedo, GL_RGB32F, preset.wrap, true);
     mGradientTex = makeTexture(heightGradient(heightMap, preset.wrap), GL_RG32F, preset.wrap, false);
+    // Level 0 only, like the height map: lighting reads it at the technique's uv with textureLod 0.
+    if (preset.normalMap) mNormalTex = makeTexture(normalMap, GL_RGB32F, preset.wrap, false);
     mHeightMap = heightMap;
     mWrap = preset.wrap;
     if (!mParamsUbo) {
@@ -245,6 +251,8 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
 }
 
 void Renderer::setView(const Preset& preset) {
+    if (preset.normalMap.has_value() != (mNormalTex != 0))
+        throw std::invalid_argument("Renderer::setView: a normal map added or removed needs setScene");
     uploadResources(preset.technique);
     mPreset = preset;
     mEffects = selectEffects(preset);
@@ -345,6 +353,7 @@ void Renderer::render(bool finish) {
     glUniform1f(mProgram->uniform("uAmbient"), light.ambient);
     glBindTextureUnit(1, mAlbedoTex);
     glBindTextureUnit(2, mGradientTex);
+    glBindTextureUnit(6, mNormalTex);  // 0 when the scene has none (the variant then has no sampler)
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

@@ -52,8 +52,11 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     // Uploads the maps and mesh and selects the program variant. Throws std::runtime_error with
-    // the compiler messages (file:line) when the variant does not build.
-    void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo);
+    // the compiler messages (file:line) when the variant does not build. `normalMap` is the
+    // preset's normal map decoded (core/normal_map.h: 3 channels of unit texture-space normals);
+    // it must be given when the preset names one (std::invalid_argument otherwise), else empty.
+    void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo,
+                  const Image& normalMap = Image());
     // Changes only what needs no upload (technique parameters, camera, light, render size); the
     // one exception is a switch to cone, distance or maxmip, whose structure is then uploaded
     // (from the in-memory cache). A new height scale for `distance` keeps the uploaded volume and
@@ -122,7 +125,7 @@ private:
     const Program* mProgram = nullptr;
     std::vector<std::string> mShaderFiles;
 
-    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0;
+    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0, mNormalTex = 0;
     // Structures for cone / distance / maxmip, uploaded only when the technique needs them.
     HeightMap mHeightMap;
     Wrap mWrap = Wrap::Repeat;

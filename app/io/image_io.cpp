@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "core/generators.h"
+#include "core/normal_map.h"
 #include "io/atomic_file.h"
 
 namespace plab {
@@ -169,6 +170,23 @@ Image readImage(const std::string& path, int firstChannel, int channelCount) {
     return image;
 }
 
+int imageChannelCount(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: cannot read image: it is a folder", path));
+    if (const std::string why = exrHeaderProblem(path); !why.empty())
+        throw ImageError(fmt::format("{}: cannot read image: corrupt EXR: {}", path, why));
+    StderrCapture capture;
+    auto in = ImageInput::open(path);
+    if (!in) {
+        const std::string why = OIIO::geterror();
+        throw ImageError(fmt::format("{}: cannot read image: {}", path, reasonOf(why, capture.release())));
+    }
+    const int channels = in->spec().nchannels;
+    in.reset();
+    (void)OIIO::geterror();
+    return channels;
+}
+
 namespace {
 
 // Encodes `image` into memory in the format `path`'s extension names; the bytes then go to disk
@@ -284,6 +302,16 @@ Image loadAlbedo(const AlbedoSource& source, const HeightMap& heightMap) {
         return rgb;
     }
     return deriveAlbedo(heightMap);
+}
+
+Image loadNormalMap(const NormalMapSource& source) {
+    // Linear: a normal map's values are vector components, not colours, whatever the file's bit
+    // depth or colour-space tag (readImage converts to float without any colour transform).
+    const Image image = readImage(source.file, 0, 3);
+    if (image.channels < 3)
+        throw ImageError(fmt::format("{}: a normal map needs 3 channels (RGB); the image has {}", source.file,
+                                     image.channels));
+    return decodeNormalMap(image, source.convention);
 }
 
 static ImageBuf wrap(const Image& image) {

@@ -26,6 +26,8 @@ inline constexpr int64_t kImageMaxPixels = int64_t(4096) * 4096;
 // 8/16-bit normalised to [0, 1] by OpenImageIO. Errors (ImageError) name the file and say why in
 // one line; nothing is printed (the codecs' own stderr output is folded into the message).
 Image readImage(const std::string& path, int firstChannel = 0, int channelCount = -1);
+// The channel count from the file's header (no pixels read); ImageError when it cannot be opened.
+int imageChannelCount(const std::string& path);
 // Writes 8-bit RGB(A) PNG (values clamped to [0, 1], taken as already encoded): encoded in memory,
 // then written by writeFileAtomically (io/atomic_file.h; WriteError on failure, old file kept).
 void writePng8(const Image& image, const std::string& path);
@@ -37,6 +39,10 @@ void writeImage(const Image& image, const std::string& path);
 HeightMap loadHeightMap(const HeightMapSource& source);
 // The albedo (RGB): derived from the height map, constant, or read from file.
 Image loadAlbedo(const AlbedoSource& source, const HeightMap& heightMap);
+// A normal map: the file's first three channels read as stored (linear, never sRGB-decoded),
+// 8/16-bit normalised by OpenImageIO, float as is, then decoded into unit texture-space normals
+// (core/normal_map.h decodeNormalMap). A file with fewer than 3 channels is refused, naming it.
+Image loadNormalMap(const NormalMapSource& source);
 
 struct ImageComparison {
     double meanError = 0.0;  // mean over pixels and channels of |a - b|

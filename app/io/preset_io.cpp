@@ -375,6 +375,7 @@ private:
     void readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const;
     void readHeightMap(const Json& v, const std::string& ptr, HeightMapSource& h) const;
     void readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) const;
+    void readNormalMap(const Json& v, const std::string& ptr, std::optional<NormalMapSource>& n) const;
     void readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const;
     void readLight(const Json& v, const std::string& ptr, std::optional<Light>& light) const;
     void readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const;
@@ -417,14 +418,15 @@ Preset Reader::read(const Json& root) {
         fail("", "expected a JSON object {\"plab_preset\": 1, ...} at the top, got " + shown(root));
     readVersion(root);
     onlyKeys(root, "",
-             {"plab_preset", "description", "technique", "height_map", "albedo", "wrap", "effects", "light",
-              "mesh", "camera", "render", "check"});
+             {"plab_preset", "description", "technique", "height_map", "albedo", "normal_map", "wrap", "effects",
+              "light", "mesh", "camera", "render", "check"});
     Preset p;
     p.path = mFile;
     if (const Json* v = find(root, "description")) p.description = string(*v, "/description");
     if (const Json* v = find(root, "technique")) readTechnique(*v, "/technique", p.technique);
     if (const Json* v = find(root, "height_map")) readHeightMap(*v, "/height_map", p.heightMap);
     if (const Json* v = find(root, "albedo")) readAlbedo(*v, "/albedo", p.albedo);
+    if (const Json* v = find(root, "normal_map")) readNormalMap(*v, "/normal_map", p.normalMap);
     if (const Json* v = find(root, "wrap")) {
         const std::array<std::string_view, 2> names = {wrapName(Wrap::Repeat), wrapName(Wrap::Clamp)};
         p.wrap = *wrapFromName(choice(*v, "/wrap", names, "wrap mode"));
@@ -565,6 +567,26 @@ void Reader::readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) 
     onlyKeys(o, ptr, {"generator", "color"});
     a.generator = choice(*gen, child(ptr, "generator"), kAlbedoGenerators, "albedo generator");
     if (const Json* c = find(o, "color")) a.color = vec<3>(*c, child(ptr, "color"), kUnitRange);
+}
+
+// {"file": ..., "convention": "opengl" | "directx"}, or null (none, as when absent).
+void Reader::readNormalMap(const Json& v, const std::string& ptr, std::optional<NormalMapSource>& n) const {
+    if (v.is_null()) {
+        n.reset();
+        return;
+    }
+    const Json& o = object(v, ptr);
+    onlyKeys(o, ptr, {"file", "convention"});
+    const Json* file = find(o, "file");
+    if (!file) fail(ptr, "needs \"file\" (the normal map image, relative to the preset)");
+    NormalMapSource source;
+    source.file = readableFile(*file, child(ptr, "file"));
+    if (const Json* c = find(o, "convention")) {
+        const std::array<std::string_view, 2> names = {normalConventionName(NormalConvention::OpenGl),
+                                                       normalConventionName(NormalConvention::DirectX)};
+        source.convention = *normalConventionFromName(choice(*c, child(ptr, "convention"), names, "normal map convention"));
+    }
+    n = source;
 }
 
 void Reader::readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const {
@@ -759,6 +781,13 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     } else {
         a["generator"] = p.albedo.generator;
         a["color"] = vecJson(p.albedo.color);
+    }
+    if (p.normalMap) {
+        Json& n = j["normal_map"];
+        n["file"] = relativeName(p.normalMap->file, path);
+        n["convention"] = normalConventionName(p.normalMap->convention);
+    } else {
+        j["normal_map"] = nullptr;
     }
 
     j["wrap"] = wrapName(p.wrap);

@@ -23,6 +23,8 @@ LoadedScene loadScene(const std::string& presetPath) {
                             [&] { return loadHeightMap(scene.preset.heightMap); });
     scene.albedo = named(scene.preset.albedo.file ? "/albedo/file" : "/albedo",
                          [&] { return loadAlbedo(scene.preset.albedo, scene.heightMap); });
+    if (scene.preset.normalMap)
+        scene.normalMap = named("/normal_map/file", [&] { return loadNormalMap(*scene.preset.normalMap); });
     return scene;
 }
 

@@ -38,6 +38,7 @@ TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap&
         view.camera.elevationDeg = elevation;
         view.renderSize = size;
         view.effects = {};
+        view.normalMap.reset();  // unlit: nothing reads it
         ExactHits exact(solver, base.heightScale, base.referencePlane);  // the same To per pixel for every setting
         bool first = true;
         for (TuneCandidate& c : result.candidates) {

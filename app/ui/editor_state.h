@@ -56,6 +56,7 @@ struct Requests {
     bool quitNow = false;  // confirmed: leave after any save requested with it
     std::optional<std::string> open;
     std::optional<std::string> saveAs;
+    std::optional<std::string> textureSet;  // a folder, an image of the set or a base name to find
 };
 
 struct EditorState {

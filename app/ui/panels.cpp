@@ -191,6 +191,39 @@ bool albedoControls(AlbedoSource& a) {
     return changed;
 }
 
+// The normal map lighting reads (decoded at load, so a convention change reloads the maps).
+bool normalMapControls(std::optional<NormalMapSource>& n) {
+    if (!n) {
+        std::optional<std::string> file;
+        if (!fileChooser("normal map file (tangent space)", "normal", file)) return false;
+        n = NormalMapSource{*file, NormalConvention::OpenGl};
+        return true;
+    }
+    ImGui::TextWrapped("Normal map: %s", std::filesystem::path(n->file).filename().string().c_str());
+    bool changed = combo("Green", n->convention, 2, [](NormalConvention c) {
+        return c == NormalConvention::OpenGl ? "up (opengl)" : "down (directx)";
+    });
+    if (ImGui::Button("Remove normal map")) {
+        n.reset();
+        changed = true;
+    }
+    return changed;
+}
+
+// A folder, an image of a set or a base name ("maps/rock"): the editor finds the set
+// (io/texture_set.h) and says what it found in the status line.
+void textureSetChooser(EditorState& state) {
+    static std::array<char, 1024> buf{};
+    ImGui::PushID("texture_set");
+    ImGui::InputTextWithHint("##set", "texture set: folder or base name", buf.data(), buf.size());
+    ImGui::SameLine();
+    if (ImGui::Button("Find set") && buf[0] != '\0') state.requests.textureSet = std::string(buf.data());
+    ImGui::PopID();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("height _height/_disp/_depth, normal _normal/_norm/_nrm, albedo _albedo/_basecolor/_diffuse "
+                          "or the plain name; drop a folder or an image on the window too");
+}
+
 Changes meshControls(Preset& p) {
     Changes c;
     c.scene |= combo("Wrap", p.wrap, 2, wrapName);
@@ -262,6 +295,8 @@ Changes drawControls(EditorState& state) {
     if (ImGui::CollapsingHeader("Height map", ImGuiTreeNodeFlags_DefaultOpen)) {
         c.maps |= heightMapControls(p.heightMap);
         c.maps |= albedoControls(p.albedo);
+        c.maps |= normalMapControls(p.normalMap);
+        textureSetChooser(state);
     }
     if (ImGui::CollapsingHeader("Mesh and wrap")) c |= meshControls(p);
     if (ImGui::CollapsingHeader("Light")) c.view |= lightControls(p);

@@ -92,6 +92,10 @@ TEST(Effects, FilterRules) {
     repeat.wrap = Wrap::Repeat;
     flatOut.technique = TechniqueKind::Flat;
     flatOut.meshUvInsideUnitSquare = false;
+    SceneFacts normal = pomScene(), normalNoLight = pomScene();
+    normal.hasNormalMap = true;
+    normalNoLight.hasNormalMap = true;
+    normalNoLight.hasLight = false;
     const Case cases[] = {
         {"everything_shows", pomScene(), all, all, {}},
         {"no_light", noLight, all, {"silhouette_clip", "depth_offset", "lod_fade"},
@@ -109,6 +113,11 @@ TEST(Effects, FilterRules) {
          {{"self_shadow", "lighting is not kept"}}},
         {"repeat", repeat, {"silhouette_clip", "lighting"}, {"lighting"},
          {{"silhouette_clip", "wrap is repeat"}}},
+        {"normal_map_read_by_lighting", normal, {"lighting"}, {"lighting"}, {}},
+        {"normal_map_without_lighting", normal, {"depth_offset"}, {"depth_offset"},
+         {{"normal_map", "lighting is not kept"}}},
+        {"normal_map_without_light", normalNoLight, {"lighting"}, {},
+         {{"lighting", "no light"}, {"normal_map", "lighting is not kept"}}},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
@@ -126,6 +135,9 @@ TEST(Effects, FilterRules) {
             EXPECT_EQ(s.dropped[i].name, c.dropped[i].first);
             EXPECT_NE(s.dropped[i].reason.find(c.dropped[i].second), std::string::npos) << s.dropped[i].reason;
         }
+        // The normal map is in the variant exactly when the scene has one and lighting is kept.
+        EXPECT_EQ(s.normalMap, c.scene.hasNormalMap && s.has(Effect::Lighting));
+        EXPECT_EQ(variantFor(c.scene.technique, s).normalMap, s.normalMap);
         // What the filter keeps is always a producible variant.
         EXPECT_TRUE(isProducible(variantFor(c.scene.technique, s)));
     }
@@ -172,13 +184,18 @@ TEST(Variant, KeyIsInjectiveAndRoundTrips) {
         EXPECT_EQ(back.effects, v.effects);
         EXPECT_EQ(back.debug, v.debug);
     }
-    // 9 relief techniques x 96 + flat x 10 (core/variant.h's constraints).
-    EXPECT_EQ(all.size(), 9u * 96u + 10u);
+    // 9 relief techniques x (96 + 32 lit variants with a normal map) + flat x (10 + 2)
+    // (core/variant.h's constraints).
+    EXPECT_EQ(all.size(), 9u * 128u + 12u);
+    for (const ShaderVariant& v : all) EXPECT_FALSE(v.normalMap && !v.has(Effect::Lighting)) << v.key();
     ShaderVariant v;
     v.technique = TechniqueKind::Pom;
     v.effects = effectBit(Effect::Lighting) | effectBit(Effect::DepthOffset);
     v.depthLayout = DepthLayout::Less;
     EXPECT_EQ(v.key(), 4u | (0x9u << 8) | (2u << 15));
+    v.normalMap = true;
+    EXPECT_EQ(v.key(), 4u | (0x9u << 8) | (2u << 15) | (1u << 17));
+    EXPECT_TRUE(ShaderVariant::fromKey(v.key()).normalMap);
 }
 
 TEST(Variant, DefinesNameEveryEffectOnceAndTheDepthLayout) {
@@ -203,6 +220,12 @@ TEST(Variant, DefinesNameEveryEffectOnceAndTheDepthLayout) {
     EXPECT_EQ(value("PLAB_EFFECT_LOD_FADE"), "0");
     EXPECT_EQ(value("PLAB_DEBUG_VIEW"), "0");
     EXPECT_EQ(value("PLAB_DEPTH_LAYOUT"), "depth_greater");
+    EXPECT_EQ(value("PLAB_NORMAL_MAP"), "0");
+    v.normalMap = true;
+    int normalMapDefines = 0;
+    for (const auto& [name, val] : v.defines())
+        if (name == "PLAB_NORMAL_MAP") EXPECT_EQ(val, "1"), ++normalMapDefines;
+    EXPECT_EQ(normalMapDefines, 1);
     v.effects = 0;  // the layout stays depth_any without depth_offset, whatever depthLayout says
     EXPECT_EQ(v.defines().back().second, "depth_any");
 }
@@ -214,16 +237,18 @@ TEST(Variant, ProducibleMatchesTheFilter) {
     for (int t = 0; t < kTechniqueCount; ++t)
         for (EffectMask m = 0; m <= kAllEffects; ++m)
             for (int d = 0; d < kDebugViewCount; ++d)
-                for (float r : {0.0f, 0.5f, 1.0f, 2.0f}) {
-                    SceneFacts f = pomScene();
-                    f.meshUvInsideUnitSquare = r > 1.0f;  // 2: uv inside, r = 1
-                    f.technique = TechniqueKind(t);
-                    f.referencePlane = std::min(r, 1.0f);
-                    EffectRequest req{m, DebugView(d)};
-                    const ShaderVariant v = variantFor(f.technique, filterEffects(req, f));
-                    EXPECT_TRUE(isProducible(v));
-                    reached.insert(v.key());
-                }
+                for (float r : {0.0f, 0.5f, 1.0f, 2.0f})
+                    for (bool normalMap : {false, true}) {
+                        SceneFacts f = pomScene();
+                        f.hasNormalMap = normalMap;
+                        f.meshUvInsideUnitSquare = r > 1.0f;  // 2: uv inside, r = 1
+                        f.technique = TechniqueKind(t);
+                        f.referencePlane = std::min(r, 1.0f);
+                        EffectRequest req{m, DebugView(d)};
+                        const ShaderVariant v = variantFor(f.technique, filterEffects(req, f));
+                        EXPECT_TRUE(isProducible(v));
+                        reached.insert(v.key());
+                    }
     EXPECT_EQ(reached.size(), allVariants().size());
 }
 

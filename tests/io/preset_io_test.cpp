@@ -75,6 +75,11 @@ void expectSamePreset(const Preset& a, const Preset& b) {
     EXPECT_EQ(a.albedo.generator, b.albedo.generator);
     EXPECT_EQ(a.albedo.file, b.albedo.file);
     EXPECT_EQ(a.albedo.color, b.albedo.color);
+    ASSERT_EQ(a.normalMap.has_value(), b.normalMap.has_value());
+    if (a.normalMap) {
+        EXPECT_EQ(a.normalMap->file, b.normalMap->file);
+        EXPECT_EQ(a.normalMap->convention, b.normalMap->convention);
+    }
     EXPECT_EQ(a.wrap, b.wrap);
     EXPECT_EQ(a.effects, b.effects);
     ASSERT_EQ(a.light.has_value(), b.light.has_value());
@@ -303,6 +308,20 @@ std::vector<BadCase> badCases() {
          "/albedo/file: cannot read \"@DIR@/maps/nowhere.png\": No such file or directory"},
         {"height_file_is_directory", v1(R"("height_map": {"file": "."})"),
          "/height_map/file: cannot read \"@DIR@/\": Is a directory"},
+        // normal_map: {"file": ..., "convention": "opengl" | "directx"} or null.
+        {"missing_normal_file", v1(R"("normal_map": {"file": "maps/nowhere_normal.png"})"),
+         "/normal_map/file: cannot read \"@DIR@/maps/nowhere_normal.png\": No such file or directory"},
+        {"normal_file_not_a_string", v1(R"("normal_map": {"file": 3})"), "/normal_map/file: expected a string, got 3"},
+        {"normal_file_empty", v1(R"("normal_map": {"file": ""})"), "/normal_map/file: expected a file name"},
+        {"normal_map_without_file", v1(R"("normal_map": {"convention": "opengl"})"),
+         "/normal_map: needs \"file\""},
+        {"normal_map_not_an_object", v1(R"("normal_map": "albedo.png")"), "/normal_map: expected an object"},
+        {"normal_convention_unknown", v1(R"("normal_map": {"file": "albedo.png", "convention": "vulkan"})"),
+         "/normal_map/convention: unknown normal map convention \"vulkan\" (known: opengl, directx)"},
+        {"normal_convention_not_a_string", v1(R"("normal_map": {"file": "albedo.png", "convention": true})"),
+         "/normal_map/convention: expected a string, got true"},
+        {"normal_map_unknown_key", v1(R"("normal_map": {"file": "albedo.png", "green": "up"})"),
+         "/normal_map/green: unknown key (known: file, convention)"},
         // Nesting is refused before the tree is built (100000 levels overflowed the stack).
         {"nested_too_deep", v1(R"("description": )" + std::string(100000, '[') + std::string(100000, ']')),
          "/description/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0: nested more than 32 levels deep"},
@@ -409,6 +428,7 @@ const char* kEveryKey = R"json({
                 "max_steps": 64.0, "refine_steps": 9},
   "height_map": {"file": "maps/relief.png", "channel": "a", "normalize": true},
   "albedo": {"file": "maps/albedo.png"},
+  "normal_map": {"file": "maps/albedo.png", "convention": "directx"},
   "wrap": "clamp",
   "effects": ["self_shadow", "lighting", "debug_uv", "silhouette_clip", "depth_offset", "lod_fade"],
   "light": {"direction": [-0.3, 0.1, 2], "color": [1, 0.9, 0.7], "intensity": 2.5, "ambient": 0.05},
@@ -436,6 +456,9 @@ TEST(PresetParse, EveryKeyIsRead) {
     EXPECT_EQ(p.heightMap.channel, 3);
     EXPECT_TRUE(p.heightMap.normalize);
     EXPECT_EQ(p.albedo.file, (dir / "maps/albedo.png").string());
+    ASSERT_TRUE(p.normalMap);
+    EXPECT_EQ(p.normalMap->file, (dir / "maps/albedo.png").string());
+    EXPECT_EQ(p.normalMap->convention, NormalConvention::DirectX);
     EXPECT_EQ(p.wrap, Wrap::Clamp);
     EXPECT_EQ(p.effects.size(), 6u);
     EXPECT_EQ(p.effects.front(), "self_shadow");
@@ -549,7 +572,7 @@ TEST(PresetToJson, WritesEveryKeyInAStableOrder) {
     for (const auto& item : j.items()) keys.push_back(item.key());
     EXPECT_EQ(keys,
               (std::vector<std::string>{"plab_preset", "description", "technique", "height_map", "albedo",
-                                        "wrap", "effects", "light", "mesh", "camera", "render", "check"}));
+                                        "normal_map", "wrap", "effects", "light", "mesh", "camera", "render", "check"}));
     EXPECT_EQ(j["plab_preset"], 1);
     EXPECT_EQ(j["technique"].size(), 6u);
     EXPECT_EQ(j["light"].size(), 4u);
@@ -558,6 +581,7 @@ TEST(PresetToJson, WritesEveryKeyInAStableOrder) {
     EXPECT_EQ(j["render"].size(), 2u);
     EXPECT_EQ(j["check"].size(), 5u);
     EXPECT_EQ(j["check"]["reference"], "ref.png");
+    EXPECT_TRUE(j["normal_map"].is_null());
     // Every generator parameter, defaults included, and invert.
     EXPECT_EQ(j["height_map"].size(), 3u + findGenerator(p.heightMap.generator.name)->params.size());  // + generator, size, invert
     // Arrays of numbers stay on one line.
