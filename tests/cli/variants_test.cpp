@@ -59,6 +59,19 @@ TEST(CliVariants, DroppedEffectsSayWhy) {
     EXPECT_NE(r.out.find("#define PLAB_EFFECT_LIGHTING 0"), std::string::npos) << r.out;
 }
 
+// The shipped normal-map preset: lighting reads the normal map (key bit 17, PLAB_NORMAL_MAP 1).
+TEST(CliVariants, ANormalMapIsPartOfTheVariant) {
+    const Result r = plab("variants " + preset("normal_map_tiles.json"));
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("kept: lighting, self_shadow\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("textures/tiles_normal.png (opengl): read by lighting\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("#define PLAB_NORMAL_MAP 1\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("key: 0x20304\n"), std::string::npos) << r.out;
+    const Result plain = plab("variants " + preset("effect_self_shadow.json"));
+    EXPECT_NE(plain.out.find("normal_map: (none)"), std::string::npos) << plain.out;
+    EXPECT_NE(plain.out.find("#define PLAB_NORMAL_MAP 0\n"), std::string::npos) << plain.out;
+}
+
 TEST(CliVariants, SourceIsTheExpandedFragmentShader) {
     const Result r = plab("variants " + preset("effect_depth_offset.json") + " --source");
     EXPECT_EQ(r.status, 0) << r.out;

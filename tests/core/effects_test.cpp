@@ -224,7 +224,10 @@ TEST(Variant, DefinesNameEveryEffectOnceAndTheDepthLayout) {
     v.normalMap = true;
     int normalMapDefines = 0;
     for (const auto& [name, val] : v.defines())
-        if (name == "PLAB_NORMAL_MAP") EXPECT_EQ(val, "1"), ++normalMapDefines;
+        if (name == "PLAB_NORMAL_MAP") {
+            EXPECT_EQ(val, "1");
+            ++normalMapDefines;
+        }
     EXPECT_EQ(normalMapDefines, 1);
     v.effects = 0;  // the layout stays depth_any without depth_offset, whatever depthLayout says
     EXPECT_EQ(v.defines().back().second, "depth_any");

@@ -3,7 +3,9 @@
 // header is read), folders with several sets, case and separators, refusals; and the preset a set
 // gives. Also normal maps read through OpenImageIO (io/image_io.h loadNormalMap): linear whatever
 // the bit depth or colour tag, 8- and 16-bit files decoding alike within quantisation.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
