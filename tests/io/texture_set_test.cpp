@@ -88,7 +88,8 @@ const SetCase kSetCases[] = {
     {"non_images_are_not_looked_at", {{"rock_height.txt", Content::Empty}, {"rock_albedo.png", Content::Empty}},
      "rock", "", 0, false, "", "rock_albedo.png", "height none", ""},
     {"nothing_by_that_name", {{"rock_albedo.png", Content::Empty}}, "lava", "", 0, false, "", "", "",
-     "lava: no texture set: no image named lava, lava_height, lava_disp, lava_depth"},
+     "lava: no texture set: no image named lava_height, lava_disp, lava_depth, lava_normal, lava_norm, lava_nrm, "
+     "lava_albedo, lava_basecolor, lava_diffuse, lava (png"},
     {"missing_folder", {{"rock_albedo.png", Content::Empty}}, "nowhere/rock", "", 0, false, "", "", "",
      "nowhere/rock: no texture set: the folder"},
     {"empty_folder", {{"empty/readme.txt", Content::Empty}}, "empty", "", 0, false, "", "", "",
