@@ -180,7 +180,13 @@ Image decodedFile(const std::string& name, OIIO::TypeDesc type, NormalConvention
     return loadNormalMap({(dir / name).string(), c});
 }
 
-double angle(glm::vec3 a, glm::vec3 b) { return std::acos(std::clamp(double(glm::dot(a, b)), -1.0, 1.0)); }
+// The angle between two directions, in double and by atan2: acos of a float dot product cannot
+// resolve angles below about 3e-4 rad (the float next to 1 is 1 - 6e-8, acos of it 3.5e-4), and
+// unit vectors normalised in float already have lengths off by ~1e-7, more than a 16-bit file's bound.
+double angle(glm::vec3 a, glm::vec3 b) {
+    const glm::dvec3 da(a), db(b);
+    return std::atan2(glm::length(glm::cross(da, db)), glm::dot(da, db));
+}
 
 TEST(NormalMapFile, EightAndSixteenBitDecodeAlikeWithinQuantisationAndLinear) {
     // Rounding to N bits moves each channel by <= 0.5 / (2^N - 1), each decoded component by twice
