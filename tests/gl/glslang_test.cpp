@@ -66,10 +66,10 @@ std::string variantTag(const ShaderVariant& v) {
     return std::string(techniqueName(v.technique)) + "_" + key;
 }
 
-// Every variant the effect filter can produce (core/variant.h allVariants: 9 x 96 + 10 = 874
-// fragment sources) and each technique's vertex stage, expanded and checked by glslang. Budget:
-// about a minute on 2 cores (one glslang process per technique); the count and time are printed,
-// never asserted.
+// Every variant the effect filter can produce (core/variant.h allVariants: 9 x (96 + 32 lit with a
+// normal map) + (10 + 2) = 1164 fragment sources) and each technique's vertex stage, expanded and
+// checked by glslang. Budget: about a minute on 2 cores (one glslang process per technique); the
+// count and time are printed, never asserted.
 TEST(Glslang, EveryVariantCompiles) {
     ASSERT_EQ(std::system("glslangValidator --version > /dev/null 2>&1"), 0) << "glslangValidator not installed";
     const auto start = std::chrono::steady_clock::now();
