@@ -4,6 +4,7 @@
 // [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
 // [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -41,7 +42,9 @@
 #include "gl/shader_source.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
+#include "io/mesh_io.h"
 #include "io/preset_io.h"
+#include "io/texture_set.h"
 #include "platform/file_watcher.h"
 #include "platform/frame_trial.h"
 #include "platform/glfw_window.h"
@@ -102,6 +105,9 @@ public:
 private:
     void adoptScene(LoadedScene scene);
     bool tryOpen(const std::string& path);
+    void openTextureSet(const std::string& where);
+    void openDropped(const std::vector<std::string>& paths);
+    void openMeshFile(const std::string& path);
     bool save(const std::string& path);
     void updateDirty();
     void applyChanges(const ui::Changes& changes);
@@ -142,6 +148,7 @@ private:
     ui::ShortcutKeys mKeys;
     HeightMap mHeightMap;
     Image mAlbedo;
+    Image mNormalMap;  // decoded; empty when the preset names none
     Preset mUploaded;  // the preset whose maps are on the GPU: restored when new maps fail to load
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
 
@@ -265,11 +272,12 @@ void Editor::adoptScene(LoadedScene scene) {
     mState.dirty = false;
     mHeightMap = std::move(scene.heightMap);
     mAlbedo = std::move(scene.albedo);
+    mNormalMap = std::move(scene.normalMap);
     mUploaded = mState.preset;
     sceneChanged();
     if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
     try {
-        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo, mNormalMap);
     } catch (const std::runtime_error& e) {
         noteBuildFailure(e);
     }
@@ -288,6 +296,62 @@ bool Editor::tryOpen(const std::string& path) {
         mState.statusLine = fmt::format("cannot open: {}", e.what());
         return false;
     }
+}
+
+// A folder or an image of a texture set (or a base name picked in the controls): its maps replace
+// the document's (io/texture_set.h applyTextureSet), and the status line says what was found.
+void Editor::openTextureSet(const std::string& where) {
+    try {
+        const TextureSet set = findTextureSet(where);
+        applyTextureSet(set, mState.preset);
+        mState.statusLine = "texture set " + set.summary();
+        log(mState.statusLine);
+        ui::Changes maps;
+        maps.maps = true;
+        applyChanges(maps);  // a map that does not load: "maps: ..." and the previous maps kept
+    } catch (const TextureSetError& e) {
+        mState.statusLine = e.what();
+        log(mState.statusLine);
+    }
+}
+
+// A mesh file dropped on the window replaces the mesh (framed like a preset without a camera
+// position, as the mesh panel's Open does); one that does not load leaves the scene as it was.
+void Editor::openMeshFile(const std::string& path) {
+    try {
+        auto mesh = std::make_shared<const Mesh>(loadMeshFile(path));
+        mState.preset.mesh.file = path;
+        mState.preset.mesh.fileMesh = mesh;
+        const MeshBounds b = meshBounds(*mesh);
+        frameBounds(mState.preset.camera, b.lo, b.hi);
+        mState.statusLine = "mesh file " + path;
+        log(mState.statusLine);
+        ui::Changes scene;
+        scene.scene = true;
+        applyChanges(scene);
+    } catch (const MeshFileError& e) {
+        mState.statusLine = e.what();
+        log(mState.statusLine);
+    }
+}
+
+// Whatever was dropped on the window, by what it is: a folder or an image opens a texture set, a
+// mesh file (.gltf .glb .obj .fbx) replaces the mesh, anything else (a preset) is opened as a
+// document. The last path dropped wins.
+void Editor::openDropped(const std::vector<std::string>& paths) {
+    const std::string& path = paths.back();
+    std::error_code ec;
+    std::string ext = std::filesystem::path(path).extension().string();
+    if (!ext.empty()) ext.erase(0, 1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const bool image = std::find(kTextureExtensions.begin(), kTextureExtensions.end(), ext) != kTextureExtensions.end();
+    const bool mesh = ext == "gltf" || ext == "glb" || ext == "obj" || ext == "fbx";
+    if (std::filesystem::is_directory(path, ec) || image)
+        openTextureSet(path);
+    else if (mesh)
+        openMeshFile(path);
+    else
+        tryOpen(path);
 }
 
 bool Editor::save(const std::string& path) {
@@ -316,17 +380,22 @@ void Editor::applyChanges(const ui::Changes& changes) {
     try {
         if (changes.maps) {
             try {
-                mHeightMap = loadHeightMap(mState.preset.heightMap);
-                mAlbedo = loadAlbedo(mState.preset.albedo, mHeightMap);
+                HeightMap heightMap = loadHeightMap(mState.preset.heightMap);
+                Image albedo = loadAlbedo(mState.preset.albedo, heightMap);
+                Image normalMap = mState.preset.normalMap ? loadNormalMap(*mState.preset.normalMap) : Image();
+                mHeightMap = std::move(heightMap);
+                mAlbedo = std::move(albedo);
+                mNormalMap = std::move(normalMap);
             } catch (const std::exception& e) {
-                mState.statusLine = fmt::format("height map: {}", e.what());
+                mState.statusLine = fmt::format("maps: {}", e.what());
                 mState.preset.heightMap = mUploaded.heightMap;
                 mState.preset.albedo = mUploaded.albedo;
+                mState.preset.normalMap = mUploaded.normalMap;
                 return;
             }
         }
         if (changes.maps || changes.scene) {
-            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo, mNormalMap);
             sceneChanged();
         }
         else
@@ -633,6 +702,7 @@ void Editor::runAccuracy() {
     Preset p = ui::viewPreset(mState);
     p.renderSize = glm::clamp(p.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
     p.effects = {};
+    p.normalMap.reset();  // unlit: nothing reads it
     ui::AccuracyReport report;
     report.size = p.renderSize;
     report.frames = kFrames;
@@ -778,6 +848,7 @@ void Editor::handleRequests(bool& quit) {
     const bool scripted = mOptions.frames > 0 || mOptions.idleTestSeconds > 0.0;
     if (r.reload) reloadShaders({});
     if (r.open) tryOpen(*r.open);
+    if (r.textureSet) openTextureSet(*r.textureSet);
     if (r.saveAs) save(*r.saveAs);
     if (r.save) {
         if (mState.presetPath.empty()) {
@@ -890,7 +961,7 @@ int Editor::run() {
         }
         if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
-            tryOpen(dropped.back());
+            openDropped(dropped);
             framesToDraw = kFramesAfterEvent;
         }
         if (mWindow.closeRequested()) {

@@ -36,6 +36,8 @@ LoadedScene loadScene(const std::string& presetPath) {
             frameBounds(scene.preset.camera, b.lo, b.hi);
         }
     }
+    if (scene.preset.normalMap)
+        scene.normalMap = named("/normal_map/file", [&] { return loadNormalMap(*scene.preset.normalMap); });
     return scene;
 }
 

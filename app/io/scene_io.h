@@ -13,11 +13,13 @@ struct LoadedScene {
     Preset preset;
     HeightMap heightMap;
     Image albedo;
+    Image normalMap;  // decoded (core/normal_map.h); empty when the preset names none
 };
 
-// loadPreset + its height map, albedo and mesh file (preset.mesh.fileMesh; the camera framed on its
-// bounds when preset.camera.frameMesh). PresetError / ImageError / MeshFileError propagate; an
-// unreadable file is named with the preset and the key that points at it ("p.json: /height_map/file: ...").
+// loadPreset + its height map, albedo, normal map and mesh file (preset.mesh.fileMesh; the camera
+// framed on its bounds when preset.camera.frameMesh). PresetError / ImageError / MeshFileError
+// propagate; an unreadable file is named with the preset and the key that points at it
+// ("p.json: /height_map/file: ...").
 LoadedScene loadScene(const std::string& presetPath);
 
 }  // namespace plab
