@@ -51,5 +51,7 @@ inline constexpr ParamRange kUvOffsetRange{"uv_offset", -1e6, 1e6};
 inline constexpr ParamRange kSegmentsRange{"segments", 3, 1024};
 inline constexpr ParamRange kUnitRange{"", 0.0, 1.0};
 inline constexpr ParamRange kIntensityRange{"intensity", 0.0, 100.0};
+// The editor's frame budget while interacting, milliseconds (`plab edit --frame-budget`, core/frame_budget.h).
+inline constexpr ParamRange kFrameBudgetRange{"frame_budget", 5.0, 1000.0};
 
 }  // namespace plab
