@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/common.h"
+#include "core/limits.h"
 #include "editor/editor.h"
 #include "ui/math_view.h"
 
@@ -70,6 +71,11 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--log-probe", opts->editor.logProbe, "Print the probed pixel's GPU and CPU answers, heat-map and accuracy "
                                                  "numbers to stdout when computed");
     sub->add_flag("--run-accuracy", opts->editor.runAccuracy, "Run the accuracy check once at start-up");
+    sub->add_flag("--run-cheapest", opts->editor.runCheapest,
+                  "Press the accuracy panel's \"cheapest that meets\" button once at start-up (applies the setting)");
+    sub->add_option("--error-budget", opts->editor.errorBudgetTexels,
+                    "TEXELS: that button's p99 budget (default 0.5)")
+        ->check(CLI::Range(0.001, 1000.0));
     sub->add_option("--edit-shader", opts->editor.editShader,
                     "Open the shader editor on FILE (one of the variant's shaders; relative to the shader directory)");
     sub->add_option("--append-shader-line", opts->editor.appendShaderLine,
@@ -82,6 +88,10 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "A rebuilt shader program must draw a frame at the viewport's size within SECONDS in a trial "
                     "process before it replaces the last good one (default 2; 0 = no trial)")
         ->check(CLI::Range(0.0, 600.0));
+    sub->add_option("--frame-budget", opts->editor.frameBudgetMs,
+                    "While the view changes, render the viewport at the resolution that keeps a frame within MS "
+                    "milliseconds (default 33); full resolution once it settles")
+        ->check(CLI::Range(kFrameBudgetRange.min, kFrameBudgetRange.max));
     sub->add_option("--random-edits", opts->editor.randomEdits,
                     "Load test: once ready, make N random edits as the controls do (a frame every 100), check "
                     "every target for non-finite values, print memory, exit (3 on a non-finite value)")

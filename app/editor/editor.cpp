@@ -31,9 +31,11 @@
 #include "gl/renderer.h"
 #include "io/scene_io.h"
 #include "measure/measure.h"
+#include "measure/tune.h"
 #include "platform/osmesa_context.h"
 #include "core/bench_stats.h"
 #include "core/camera.h"
+#include "core/frame_budget.h"
 #include "core/cross_section.h"
 #include "core/heat_map.h"
 #include "core/probe.h"
@@ -48,6 +50,7 @@
 #include "ui/editor_state.h"
 #include "ui/panels.h"
 #include "ui/random_edits.h"
+#include "ui/structure_job.h"
 #include "ui/variants_panel.h"
 
 namespace plab::editor {
@@ -114,11 +117,17 @@ private:
     void rebuildProgram(PendingReloadLog pending);
     void noteBuildFailure(const std::exception& e);
     void handleRequests(bool& quit);
-    void drawFrame(const std::string& capturePath);
+    void drawFrame(const std::string& capturePath, bool fullResolution = false);
+    void renderScene(bool fullResolution);
+    bool settled(Clock::time_point now) const { return msBetween(mLastChange, now) >= kDefaultSettleMs; }
+    bool reducedOnScreen() const { return mDrawnScale < 1.0f; }
     void writeScreenshot(const std::string& path);
     void updatePixelProbe();
     void updateHeatMap();
     void runAccuracy();
+    void runCheapest();
+    Preset drawableView(bool exactScale);
+    void pollStructures(int& framesToDraw);
     void sceneChanged();
     void log(const std::string& line) const;
     void logShaderEditorEvents();
@@ -154,7 +163,27 @@ private:
     GLuint mHeatTexture = 0;
     std::unique_ptr<Renderer> mBench;  // the accuracy check's own low-resolution renderer
     TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
+
+    // Reduced-resolution frames while interacting (core/frame_budget.h): a frame that changes the
+    // view, scene or program renders at the governor's scale, upscaled into the viewport; once
+    // nothing changed for kDefaultSettleMs the full-resolution frame (plab render's picture) follows.
+    ResolutionGovernor mGovernor;
+    float mDrawnScale = 1.0f;           // the scene frame on screen
+    Clock::time_point mLastChange;      // the last scene frame drawn for a change
+    bool mSceneRendered = false;        // this frame rendered the scene (mSceneMs is its time)
+    double mSceneMs = 0.0;
+    bool mSpinning = false;             // --spin: this frame turns the camera
+    int mReducedFrames = 0;             // scene frames drawn below full resolution
+    float mMinScale = 1.0f;             // the lowest scale drawn
     std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
+
+    // Structures (cone map, distance volume, pyramid) are built by a worker (ui/structure_job.h);
+    // meanwhile the renderer draws a fallback technique (drawableView) and the status line says so.
+    uint64_t mMapHash = 0;  // mHeightMap.contentHash(), once per map
+    ui::StructureJob mStructures{[] { GlfwWindow::postEmptyEvent(); }};
+    std::optional<TechniqueSettings> mLastDrawable;  // the last technique drawn with its structures (this map)
+    int mFramesWhileBuilding = 0;
+    std::optional<TechniqueKind> mLoggedFallback;  // the technique whose fallback was last logged
 
     struct PendingReloadLog {
         bool ok = false;
@@ -183,7 +212,7 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
       mWindow("plab", options.windowSize.x, options.windowSize.y),
       mImGui(mWindow.handle()),
       mRenderer(findShaderDir(options.shaders)) {
-    mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q};
+    mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q, GLFW_KEY_Z};
     mState.presetPath = scene.preset.path;
     adoptScene(std::move(scene));
     FileWatcherOptions watch;
@@ -195,6 +224,9 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
     if (!unknown.empty())
         throw OptionError(fmt::format("--show {}: unknown panel (known: {})", unknown.front(), ui::panelNameList()));
     mPanels.math.accuracyRequested = options.runAccuracy;
+    mPanels.math.cheapestRequested = options.runCheapest;
+    mPanels.math.errorBudgetTexels = float(options.errorBudgetTexels);
+    mPanels.math.frameBudgetMs = float(kFrameBudgetRange.clamp(options.frameBudgetMs, kDefaultFrameBudgetMs));
 
     ui::ShaderEditor& shader = mPanels.shaderEditor;
     shader.files = mWatchedFiles;
@@ -264,12 +296,14 @@ void Editor::adoptScene(LoadedScene scene) {
     mState.savedJson = presetToJson(scene.preset, mState.presetPath);
     mState.dirty = false;
     mHeightMap = std::move(scene.heightMap);
+    mMapHash = mHeightMap.contentHash();
+    mLastDrawable.reset();
     mAlbedo = std::move(scene.albedo);
     mUploaded = mState.preset;
     sceneChanged();
     if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
     try {
-        mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+        mRenderer.setScene(drawableView(true), mHeightMap, mAlbedo);
     } catch (const std::runtime_error& e) {
         noteBuildFailure(e);
     }
@@ -317,6 +351,8 @@ void Editor::applyChanges(const ui::Changes& changes) {
         if (changes.maps) {
             try {
                 mHeightMap = loadHeightMap(mState.preset.heightMap);
+                mMapHash = mHeightMap.contentHash();
+                mLastDrawable.reset();
                 mAlbedo = loadAlbedo(mState.preset.albedo, mHeightMap);
             } catch (const std::exception& e) {
                 mState.statusLine = fmt::format("height map: {}", e.what());
@@ -326,17 +362,76 @@ void Editor::applyChanges(const ui::Changes& changes) {
             }
         }
         if (changes.maps || changes.scene) {
-            mRenderer.setScene(ui::viewPreset(mState), mHeightMap, mAlbedo);
+            mRenderer.setScene(drawableView(true), mHeightMap, mAlbedo);
             sceneChanged();
         }
         else
-            mRenderer.setView(ui::viewPreset(mState));
+            mRenderer.setView(drawableView(false));
         mUploaded = mState.preset;
     } catch (const std::runtime_error& e) {
         noteBuildFailure(e);
     }
     mSceneStale = true;
     updateDirty();
+}
+
+// The view the renderer may draw now: the document's when its technique's structures are built;
+// else (the worker starts or goes on building them) the last technique drawn with its structures
+// on this map, or pom, with the document's relief and camera. `exactScale`: a new scene uploads the
+// distance volume for the current height scale (a view change keeps and rescales the uploaded one).
+Preset Editor::drawableView(bool exactScale) {
+    Preset v = ui::viewPreset(mState);
+    const ui::StructureKey key = ui::structureKey(v.technique, mHeightMap, mMapHash, v.wrap, exactScale);
+    if (mStructures.ready(key, v.technique, mHeightMap, v.wrap)) {
+        mLastDrawable = v.technique;
+        return v;
+    }
+    TechniqueSettings fallback;
+    fallback.kind = TechniqueKind::Pom;
+    if (mLastDrawable &&
+        mStructures.built(ui::structureKey(*mLastDrawable, mHeightMap, mMapHash, v.wrap, exactScale)))
+        fallback = *mLastDrawable;
+    fallback.heightScale = v.technique.heightScale;
+    fallback.referencePlane = v.technique.referencePlane;
+    if (mLoggedFallback != v.technique.kind) {
+        log(fmt::format("structure building: {} for {}; drawing {} meanwhile", mStructures.buildingName(),
+                        techniqueName(v.technique.kind), techniqueName(fallback.kind)));
+        mLoggedFallback = v.technique.kind;
+    }
+    v.technique = fallback;
+    return v;
+}
+
+// Once a loop: a finished structure is uploaded (Renderer::setView finds it in the core's cache) and
+// the document's technique drawn; the status line says what is on its way meanwhile.
+void Editor::pollStructures(int& framesToDraw) {
+    switch (mStructures.poll()) {
+        case ui::StructureJob::Poll::Finished:
+            log(fmt::format("structure ready: {} frames drawn meanwhile", mFramesWhileBuilding));
+            mFramesWhileBuilding = 0;
+            mLoggedFallback.reset();
+            try {
+                mRenderer.setView(drawableView(false));
+            } catch (const std::runtime_error& e) {
+                noteBuildFailure(e);
+            }
+            mSceneStale = true;
+            mState.statusLine = "structures ready";
+            framesToDraw = std::max(framesToDraw, 1);
+            break;
+        case ui::StructureJob::Poll::Failed:
+            mState.statusLine = "cannot build: " + mStructures.error();
+            log(mState.statusLine);
+            framesToDraw = std::max(framesToDraw, 1);
+            break;
+        case ui::StructureJob::Poll::Running:
+            mState.statusLine = fmt::format("{} for {} on its way ({:.1f} s): drawing {} meanwhile",
+                                            mStructures.buildingName(), techniqueName(mState.preset.technique.kind),
+                                            mStructures.elapsedSeconds(),
+                                            techniqueName(mRenderer.variant().technique));
+            break;
+        default: break;
+    }
 }
 
 // [SECTION] editor: hot reload -------------------------------------------------------------------
@@ -501,12 +596,16 @@ void Editor::sceneChanged() {
     mProbedAt.reset();
     mPanels.math.heatDirty = true;
     mPanels.math.frames.reset();
+    mGovernor.reset();  // a new scene's cost is learnt from its own frames
 }
 
 // To, E, uv and steps at the probed pixel from the renderer's float targets (attachments 1 and 2,
 // one texel each), then the CPU probe of every technique and the cross-section built from it.
 void Editor::updatePixelProbe() {
     ui::MathView& math = mPanels.math;
+    // The last full-resolution answer stays until the view settles; while a structure is built the
+    // CPU twins (every technique, structures included) would build it again here, on the UI thread.
+    if (reducedOnScreen() || mStructures.running()) return;
     const std::optional<glm::ivec2> pixel = ui::probedPixel(math);
     const glm::ivec2 size = mRenderer.framebufferSize();
     if (!pixel || pixel->x >= size.x || pixel->y >= size.y) {
@@ -577,7 +676,7 @@ void Editor::updatePixelProbe() {
 // only when the frame or the heat map's settings changed; uploaded as an RGBA float texture.
 void Editor::updateHeatMap() {
     ui::MathView& math = mPanels.math;
-    if (math.heatMap == ui::HeatMapView::Off) return;
+    if (math.heatMap == ui::HeatMapView::Off || reducedOnScreen()) return;  // full-resolution frames only
     if (!math.heatDirty && mHeatGeneration == mRenderGeneration) return;
     const RenderTargets t = mRenderer.readback(true);
     HeatMapOptions options;
@@ -676,9 +775,83 @@ void Editor::runAccuracy() {
     math.accuracy = std::move(report);
 }
 
+// The accuracy panel's "cheapest that meets N texels": plab tune's sweep (measure/tune.h) over this
+// view alone (its camera elevation, no band), unlit, long side at most 320 pixels; the setting with
+// the fewest fetches per pixel whose p99 meets the budget replaces the document's technique
+// undoably (ui::applyTechniqueUndoably; Ctrl+Z). Fetches, not time: the same on every machine.
+void Editor::runCheapest() {
+    ui::MathView& math = mPanels.math;
+    math.cheapestRequested = false;
+    const Preset view = ui::viewPreset(mState);
+    const glm::ivec2 full = view.renderSize;
+    const float shrink = std::min(1.0f, 320.0f / float(std::max(full.x, full.y)));
+    const glm::ivec2 size = glm::max(glm::ivec2(glm::round(glm::vec2(full) * shrink)), glm::ivec2(8));
+    const double budget = math.errorBudgetTexels;
+    try {
+        if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
+        const TuneResult r = tunePreset(*mBench, view, mHeightMap, mAlbedo, budget,
+                                        tuneElevations(view.camera.elevationDeg, 0.0f), size);
+        if (r.chosen < 0) {
+            const TuneCandidate& best = r.candidates[size_t(r.mostAccurate)];
+            math.cheapestNote = fmt::format("No setting meets p99 <= {:g} texels in this view ({}x{}); the most "
+                                            "accurate is {} (p99 {:.3g}). Nothing changed.",
+                                            budget, size.x, size.y, best.setting.label(), best.worstP99);
+        } else {
+            const TuneCandidate& c = r.candidates[size_t(r.chosen)];
+            const std::string what = fmt::format("cheapest meeting {:g} texels: {}", budget, c.setting.label());
+            ui::applyTechniqueUndoably(mState, c.setting.apply(mState.preset.technique), what);
+            math.cheapestNote = fmt::format("Applied {} (p99 {:.3g} texels, {:.1f} fetches/px over this view at "
+                                            "{}x{}, of {} settings). Ctrl+Z undoes.",
+                                            c.setting.label(), c.worstP99, c.fetches, size.x, size.y,
+                                            r.candidates.size());
+            ui::Changes changes;
+            changes.view = true;
+            applyChanges(changes);
+        }
+    } catch (const std::exception& e) {
+        math.cheapestNote = fmt::format("cheapest setting failed: {}", e.what());
+    }
+    mState.statusLine = math.cheapestNote;
+    log("cheapest: " + math.cheapestNote);
+}
+
 // [SECTION] editor: frame ------------------------------------------------------------------------
-void Editor::drawFrame(const std::string& capturePath) {
+// The scene: at the governor's scale when this frame changed it, at full resolution when asked (a
+// screenshot) or once nothing changed for the settle time after a reduced frame; else the frame on
+// screen stays. Timed with glFinish and a steady clock (llvmpipe has no meaningful timer queries).
+void Editor::renderScene(bool fullResolution) {
+    mSceneRendered = false;
+    const Clock::time_point now = Clock::now();
+    float scale = 1.0f;
+    if (mSceneStale) {
+        mLastChange = now;
+        if (!fullResolution) scale = mGovernor.interactiveScale();
+    } else if (!(reducedOnScreen() && (fullResolution || settled(now)))) {
+        return;
+    }
+    const glm::ivec2 full = ui::viewPreset(mState).renderSize;
+    mRenderer.setRenderSize(scaledSize(full, scale));
+    const Clock::time_point start = Clock::now();
+    mRenderer.render(true);
+    mSceneMs = msBetween(start, Clock::now());
+    mSceneRendered = true;
+    if (scale < 1.0f) {
+        ++mReducedFrames;
+        mMinScale = std::min(mMinScale, scale);
+    } else if (reducedOnScreen()) {
+        log(fmt::format("settled: full resolution {}x{} after {} reduced frames (lowest scale {:.2f})", full.x,
+                        full.y, mReducedFrames, mMinScale));
+    }
+    mDrawnScale = scale;
+    mSceneStale = false;
+    ++mRenderGeneration;
+}
+
+void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     const Clock::time_point frameStart = Clock::now();
+    if (mStructures.running()) ++mFramesWhileBuilding;
+    const bool reloadShot = mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty();
+    fullResolution = fullResolution || !capturePath.empty() || reloadShot;  // screenshots are settled frames
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -687,7 +860,8 @@ void Editor::drawFrame(const std::string& capturePath) {
     ui::Changes changes = ui::drawEditor(mState, mPanels);
     changes |= ui::applyShortcuts(mState, mPanels, mKeys);
     if (mState.viewportSize != oldViewport) changes.view = true;
-    if (mOptions.spin) {
+    mGovernor.setBudgetMs(mPanels.math.frameBudgetMs);
+    if (mSpinning) {
         ui::orbitCamera(mState.preset.camera, {-float(mState.viewportSize.x) / 360.0f, 0.0f}, mState.viewportSize);
         changes.view = true;
     }
@@ -699,14 +873,21 @@ void Editor::drawFrame(const std::string& capturePath) {
     }
 
     // The scene is drawn before the math panels, which read its targets at the probed pixel.
-    if (mSceneStale) {
-        mRenderer.render();
-        mSceneStale = false;
-        ++mRenderGeneration;
-    }
+    renderScene(fullResolution);
+    mPanels.math.resolutionScale = mDrawnScale;
+    mPanels.math.renderSize = mRenderer.framebufferSize();
     updatePixelProbe();
     updateHeatMap();
+    // A sweep's frame says nothing about the scene's cost: the governor does not learn from it.
+    const bool sweep = mPanels.math.accuracyRequested || mPanels.math.cheapestRequested;
     if (mPanels.math.accuracyRequested) runAccuracy();
+    if (mPanels.math.cheapestRequested) runCheapest();
+    if (std::exchange(mPanels.math.undoRequested, false) && ui::undoLast(mState)) {
+        mState.statusLine = "undone";
+        ui::Changes undone;
+        undone.view = true;
+        applyChanges(undone);
+    }
     ui::drawMathPanels(mState, mPanels);
     logShaderEditorEvents();
     noteVariant();
@@ -718,21 +899,24 @@ void Editor::drawFrame(const std::string& capturePath) {
     glClearColor(0.06f, 0.06f, 0.07f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     const glm::ivec2 src = mRenderer.framebufferSize();
+    // A reduced frame is stretched over the viewport (bilinear); a full one is copied pixel for pixel.
+    const glm::ivec2 dst = reducedOnScreen() ? ui::viewPreset(mState).renderSize : src;
     const glm::ivec2 pos = mState.viewportPos;
     glNamedFramebufferReadBuffer(mRenderer.framebuffer(), GL_COLOR_ATTACHMENT0);
     // Window rows count from the bottom; the viewport's position from the top.
-    glBlitNamedFramebuffer(mRenderer.framebuffer(), 0, 0, 0, src.x, src.y, pos.x, fb.y - pos.y - src.y,
-                           pos.x + src.x, fb.y - pos.y, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitNamedFramebuffer(mRenderer.framebuffer(), 0, 0, 0, src.x, src.y, pos.x, fb.y - pos.y - dst.y,
+                           pos.x + dst.x, fb.y - pos.y, GL_COLOR_BUFFER_BIT,
+                           reducedOnScreen() ? GL_LINEAR : GL_NEAREST);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     if (!capturePath.empty())
         writeScreenshot(capturePath);
-    else if (mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty())
+    else if (reloadShot)
         writeScreenshot(mOptions.screenshot);  // live runs: the first frame after each reload
     mWindow.swapBuffers();
-    if (mPanels.math.showStats) {
-        glFinish();  // the frame's GPU work counts (llvmpipe: no meaningful timer queries)
-        mPanels.math.frames.add(msBetween(frameStart, Clock::now()));
-    }
+    glFinish();  // the frame's GPU work counts (llvmpipe: no meaningful timer queries)
+    const double frameMs = msBetween(frameStart, Clock::now());
+    if (mSceneRendered && !sweep) mGovernor.noteFrame(mDrawnScale, mSceneMs, frameMs);
+    if (mPanels.math.showStats) mPanels.math.frames.add(frameMs);
 
     if (mPendingLog) {
         glFinish();  // "drawn" = the frame with the new program has been executed
@@ -798,7 +982,7 @@ void Editor::handleRequests(bool& quit) {
         const std::time_t now = std::time(nullptr);
         char stamp[32];
         std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-        drawFrame(fmt::format("plab-{}.png", stamp));
+        drawFrame(fmt::format("plab-{}.png", stamp), true);
     }
 }
 
@@ -874,8 +1058,23 @@ int Editor::run() {
     Clock::time_point frameStart = Clock::now();
     while (!quit) {
         const bool scripted = mOptions.frames > 0;
+        // --frames N --spin: the camera turns in the first N frames; then the view settles.
+        mSpinning = mOptions.spin && (!scripted || framesDrawn < mOptions.frames);
+        // A reduced frame on screen: wake when the view has settled, for the full-resolution one.
+        double settleWait = 1e9;
+        if (reducedOnScreen()) {
+            settleWait = std::max(0.0, kDefaultSettleMs - msBetween(mLastChange, Clock::now())) / 1000.0;
+            if (settleWait == 0.0) framesToDraw = std::max(framesToDraw, 1);
+        }
         // A trial in flight is polled often; the last good program keeps drawing meanwhile.
-        GlfwWindow::waitEvents(scripted || framesToDraw > 0 ? 0.0 : mPendingTrial ? 0.02 : 0.25);
+        // Scripted runs past their N frames wait for the settled view and for the structures (the
+        // worker's end posts an event; a frame every 50 ms meanwhile).
+        const bool settling =
+            scripted && framesDrawn >= mOptions.frames && (reducedOnScreen() || mStructures.running());
+        if (mStructures.running()) settleWait = std::min(settleWait, 0.05);
+        GlfwWindow::waitEvents(settling                          ? settleWait
+                               : scripted || framesToDraw > 0    ? 0.0
+                                                                 : std::min(settleWait, mPendingTrial ? 0.02 : 0.25));
         if (gSignalled) break;
         if (mWindow.eventCount() != seenEvents) {
             seenEvents = mWindow.eventCount();
@@ -889,6 +1088,7 @@ int Editor::run() {
             framesToDraw = std::max(framesToDraw, 1);
         }
         if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
+        pollStructures(framesToDraw);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
             tryOpen(dropped.back());
             framesToDraw = kFramesAfterEvent;
@@ -899,8 +1099,13 @@ int Editor::run() {
             framesToDraw = kFramesAfterEvent;
         }
         if (scripted || framesToDraw > 0) {
-            const bool last = scripted && framesDrawn + 1 >= mOptions.frames;
+            // The last scripted frame shows the settled view: after the spin frames, at full resolution
+            // (frames go on while a reduced one is on screen; a screenshot frame is never reduced).
+            // Likewise after the structures the document's technique reads are built.
+            bool last = scripted && framesDrawn + 1 >= mOptions.frames && !mSpinning && !reducedOnScreen() &&
+                        !mStructures.running();
             drawFrame(last ? mOptions.screenshot : std::string());
+            last = last && !reducedOnScreen();
             ++framesDrawn;
             if (idleStart) ++idleFrames;
             framesToDraw = std::max(framesToDraw - 1, 0);
@@ -912,7 +1117,7 @@ int Editor::run() {
                     return kEditorFailure;
                 }
             }
-            if (scripted) frameMs.push_back(msBetween(frameStart, Clock::now()));
+            if (scripted && framesDrawn <= mOptions.frames) frameMs.push_back(msBetween(frameStart, Clock::now()));
             frameStart = Clock::now();
             if (!ready) {
                 ready = true;
@@ -934,9 +1139,11 @@ int Editor::run() {
     if (frameMs.size() > 2) {
         frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
         std::sort(frameMs.begin(), frameMs.end());
-        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{}", frameMs.size(),
-                        frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
-                        mState.viewportSize.x, mState.viewportSize.y));
+        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{} budget_ms={:g} "
+                        "reduced_frames={} min_scale={:.2f} drawn={}",
+                        frameMs.size(), frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
+                        mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(), mReducedFrames, mMinScale,
+                        framesDrawn));
     }
     return 0;
 }

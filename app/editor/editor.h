@@ -35,6 +35,8 @@ struct EditorOptions {
     std::string show;                    // math panels open from the start (ui::applyShowList)
     bool logProbe = false;               // print the probed pixel's GPU and CPU answers when computed
     bool runAccuracy = false;            // run the accuracy check once at start-up
+    bool runCheapest = false;            // press the accuracy panel's "cheapest that meets" once at start-up
+    double errorBudgetTexels = 0.5;      // that button's p99 budget, texels (the panel's starting value)
     std::string editShader;              // open the shader editor on this file (one of the variant's)
     std::string appendShaderLine;        // scripted: append this line to the shader editor's buffer
     bool saveShader = false;             // scripted: then save it through the panel's save path
@@ -46,6 +48,9 @@ struct EditorOptions {
     // many seconds, or the last good program is kept and the failure is listed at the changed
     // files. 0: no trial, the rebuilt program replaces the last good one at once.
     double frameLimitSeconds = 2.0;
+    // While the camera, a control or the shaders change, the viewport renders at a reduced
+    // resolution chosen to keep a frame within this many milliseconds (core/frame_budget.h).
+    double frameBudgetMs = 33.0;
 };
 
 // Opens the preset and runs the editor until its window closes (or `frames` are drawn). Returns

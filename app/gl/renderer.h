@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -59,6 +60,10 @@ public:
     // (from the in-memory cache). A new height scale for `distance` keeps the uploaded volume and
     // rescales it conservatively (core/distance_volume.h); setScene builds for the new scale.
     void setView(const Preset& preset);
+    // Only the size of the next frames (the editor's reduced-resolution frames while interacting);
+    // the camera's aspect follows it.
+    void setRenderSize(glm::ivec2 size) { mPreset.renderSize = {std::max(size.x, 1), std::max(size.y, 1)}; }
+    glm::ivec2 renderSize() const { return mPreset.renderSize; }
 
     // Draws one frame into the offscreen framebuffer (preset.renderSize). Returns after glFinish
     // when `finish`, for timing.

@@ -63,6 +63,19 @@ void zoomCamera(Camera& camera, float wheelNotches) {
         camera.orthoHeight = float(kOrthoHeightRange.clamp(camera.orthoHeight * factor, 1.2));
 }
 
+void applyTechniqueUndoably(EditorState& state, const TechniqueSettings& technique, std::string what) {
+    state.undo.push_back({std::move(what), state.preset.technique});
+    if (state.undo.size() > kUndoEntries) state.undo.erase(state.undo.begin());
+    state.preset.technique = technique;
+}
+
+bool undoLast(EditorState& state) {
+    if (state.undo.empty()) return false;
+    state.preset.technique = state.undo.back().before;
+    state.undo.pop_back();
+    return true;
+}
+
 Preset viewPreset(const EditorState& state) {
     Preset p = state.preset;
     p.renderSize = glm::max(state.viewportSize, glm::ivec2(1));

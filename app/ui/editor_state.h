@@ -58,6 +58,14 @@ struct Requests {
     std::optional<std::string> saveAs;
 };
 
+// One undoable action on the document's technique block (the accuracy panel's "cheapest" button):
+// what it did, and the technique as it was before.
+struct UndoEntry {
+    std::string what;  // "cheapest meeting 0.5 texels: pom max_steps=8,min_steps=4"
+    TechniqueSettings before;
+};
+inline constexpr size_t kUndoEntries = 32;
+
 struct EditorState {
     Preset preset;           // the document
     std::string presetPath;  // where it is saved; "" = untitled
@@ -75,6 +83,7 @@ struct EditorState {
     glm::ivec2 viewportSize{1, 1};
     bool showQuitDialog = false;
     uint32_t rendererVariantKey = 0;  // ShaderVariant::key() of the program the renderer draws (host)
+    std::vector<UndoEntry> undo;      // oldest first, kUndoEntries at most
 };
 
 std::string windowTitle(const EditorState& state);  // "plab - name.json*"
@@ -89,6 +98,11 @@ void orbitCamera(Camera& camera, glm::vec2 deltaPx, glm::ivec2 viewport);
 void panCamera(Camera& camera, glm::vec2 deltaPx, glm::ivec2 viewport);
 // One wheel notch scales the distance (perspective) or visible height (orthographic) by 1.1.
 void zoomCamera(Camera& camera, float wheelNotches);
+
+// Replaces the document's technique, remembering the old one under `what` for undoLast.
+void applyTechniqueUndoably(EditorState& state, const TechniqueSettings& technique, std::string what);
+// Restores the technique before the last undoable action; false (and nothing changes) when none.
+bool undoLast(EditorState& state);
 
 // The preset the renderer draws: the document at the viewport's size.
 Preset viewPreset(const EditorState& state);

@@ -303,6 +303,12 @@ void sectionPanel(MathView& view, const PixelProbe& p) {
 void statsPanel(MathView& view, const std::optional<PixelProbe>& p, const EditorState& state) {
     ImGui::Text("Frame ms: min %.2f  avg %.2f  max %.2f  (%zu frames)", view.frames.minMs(), view.frames.avgMs(),
                 view.frames.maxMs(), view.frames.count());
+    ImGui::Text("Resolution scale: %.2f (%dx%d)%s", view.resolutionScale, view.renderSize.x, view.renderSize.y,
+                view.resolutionScale < 1.0f ? ", full once the view settles" : "");
+    ImGui::SliderFloat("Frame budget (ms)", &view.frameBudgetMs, float(kFrameBudgetRange.min),
+                       float(kFrameBudgetRange.max), "%.0f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("While the view changes, the scene renders at the resolution that keeps a frame within this");
     if (p && p->surface)
         ImGui::Text("Steps at %d,%d: %d (%s, cap %d)", p->pixel.x, p->pixel.y, p->gpuSteps, techniqueName(p->current),
                     stepCap(state.preset.technique));
@@ -353,6 +359,20 @@ void accuracyPanel(MathView& view, const EditorState& state) {
         ImGui::SameLine();
         ImGui::TextDisabled("running...");
     }
+    ImGui::SetNextItemWidth(120.0f);
+    ImGui::InputFloat("Error budget (texels)", &view.errorBudgetTexels, 0.1f, 1.0f, "%.2f");
+    view.errorBudgetTexels = std::clamp(view.errorBudgetTexels, 0.001f, 1000.0f);
+    ImGui::SameLine();
+    if (ImGui::Button("Cheapest that meets it")) view.cheapestRequested = true;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Every setting of the bench's sweep over this view, unlit: the fewest texture fetches per "
+                          "pixel whose p99 error is within the budget, applied (Ctrl+Z undoes)");
+    if (!state.undo.empty()) {
+        ImGui::SameLine();
+        if (ImGui::Button("Undo")) view.undoRequested = true;
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Undo %s", state.undo.back().what.c_str());
+    }
+    if (!view.cheapestNote.empty()) ImGui::TextWrapped("%s", view.cheapestNote.c_str());
     if (!view.accuracy) {
         ImGui::TextDisabled("Renders this view at low resolution with every technique (the bench's machinery).");
         return;

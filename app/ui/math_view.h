@@ -82,10 +82,17 @@ struct MathView {
     // Filled by the host.
     std::optional<PixelProbe> pixel;
     FrameStats frames;
+    float resolutionScale = 1.0f;     // of the scene frame on screen (below 1 while interacting)
+    glm::ivec2 renderSize{0, 0};      // its render size
+    float frameBudgetMs = 33.0f;      // a setting: the frame time reduced frames aim for (core/frame_budget.h)
     uint64_t heatTexture = 0;  // ImTextureID (GL texture name) of the heat map, 0 = none
     HeatMapImage heatLegend;   // legend range and counts (its rgba is not kept)
     std::optional<AccuracyReport> accuracy;
     bool accuracyRequested = false;  // the host runs it on the next frame
+    float errorBudgetTexels = 0.5f;  // "cheapest that meets": p99 at most this, over the current view
+    bool cheapestRequested = false;  // the host runs the sweep (measure/tune.h) and applies the choice
+    bool undoRequested = false;      // the host undoes the last applied choice (ui::undoLast)
+    std::string cheapestNote;        // what the last "cheapest" run chose, or why nothing
     bool heatDirty = true;           // the host rebuilds the heat map
 };
 

@@ -517,6 +517,10 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
     if (pressed(keys.screenshot)) state.requests.screenshot = true;
     if (ctrl(keys.save) && !panels.shaderEditor.focused) state.requests.save = true;  // else the shader's
     if (ctrl(keys.quit)) state.requests.quit = true;
+    if (ctrl(keys.undo) && !panels.shaderEditor.focused && undoLast(state)) {
+        state.statusLine = "undone";
+        c.view = true;
+    }
     if (ctrl(keys.open)) {
         panels.browser.open = true;
         copyPath(panels.browser.path, state.presetPath);

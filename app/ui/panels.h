@@ -42,6 +42,7 @@ struct ShortcutKeys {
     int save = -1;        // Ctrl + S
     int open = -1;        // Ctrl + O
     int quit = -1;        // Ctrl + Q
+    int undo = -1;        // Ctrl + Z: undoLast (the accuracy panel's "cheapest" button)
 };
 // Turns this frame's key presses into requests (call between NewFrame and Render). Letter
 // shortcuts need Ctrl and are ignored while a text field has the keyboard.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <atomic>
+#include <stdexcept>
 #include <thread>
 
 #include <glm/geometric.hpp>
@@ -13,6 +15,7 @@
 #include "core/limits.h"
 #include "platform/file_watcher.h"
 #include "ui/editor_state.h"
+#include "ui/structure_job.h"
 #include "test_paths.h"
 
 namespace {
@@ -182,3 +185,148 @@ TEST(EditorState, ViewPresetRendersAtTheViewportSize) {
 }
 
 }  // namespace
+
+// The accuracy panel's "cheapest" button changes the technique undoably: undo restores exactly the
+// technique before each action, newest first, leaves the rest of the document alone, and is
+// bounded (kUndoEntries).
+TEST(EditorState, UndoRestoresTheTechniqueBeforeEachAction) {
+    plab::ui::EditorState s;
+    s.preset.technique.kind = plab::TechniqueKind::Pom;
+    s.preset.technique.maxSteps = 32;
+    const plab::TechniqueSettings original = s.preset.technique;
+    EXPECT_FALSE(plab::ui::undoLast(s));  // nothing to undo: nothing changes
+    EXPECT_EQ(s.preset.technique, original);
+
+    plab::TechniqueSettings maxmip = original;
+    maxmip.kind = plab::TechniqueKind::Maxmip;
+    maxmip.maxmipSteps = 64;
+    plab::ui::applyTechniqueUndoably(s, maxmip, "cheapest: maxmip");
+    plab::TechniqueSettings secant = original;
+    secant.kind = plab::TechniqueKind::Secant;
+    secant.refineSteps = 2;
+    plab::ui::applyTechniqueUndoably(s, secant, "cheapest: secant");
+    s.preset.camera.azimuthDeg = 77.0f;  // not part of the action
+    ASSERT_EQ(s.undo.size(), 2u);
+    EXPECT_EQ(s.undo.back().what, "cheapest: secant");
+    EXPECT_EQ(s.preset.technique, secant);
+
+    EXPECT_TRUE(plab::ui::undoLast(s));
+    EXPECT_EQ(s.preset.technique, maxmip);
+    EXPECT_TRUE(plab::ui::undoLast(s));
+    EXPECT_EQ(s.preset.technique, original);
+    EXPECT_FALSE(plab::ui::undoLast(s));
+    EXPECT_EQ(s.preset.camera.azimuthDeg, 77.0f);
+
+    for (size_t k = 0; k < plab::ui::kUndoEntries + 5; ++k) plab::ui::applyTechniqueUndoably(s, maxmip, "again");
+    EXPECT_EQ(s.undo.size(), plab::ui::kUndoEntries);
+}
+
+// The editor's structure worker (ui/structure_job.h): it completes and then reports the key built,
+// a new request drops the old result (the dropped worker still ends and is joined), a failure is
+// reported once and not retried. Work functions here wait on flags the test sets, so no outcome
+// depends on timing; waits are bounded only so a broken job fails instead of hanging.
+namespace job {
+using plab::ui::StructureJob;
+using plab::ui::StructureKey;
+
+StructureKey key(uint64_t hash) {
+    StructureKey k;
+    k.mapHash = hash;
+    k.width = k.height = 4;
+    k.needs = 2;  // any non-zero structure bit
+    return k;
+}
+
+StructureJob::Poll pollUntilDone(StructureJob& j) {
+    for (int k = 0; k < 20000; ++k) {
+        const StructureJob::Poll p = j.poll();
+        if (p != StructureJob::Poll::Running) return p;
+        std::this_thread::sleep_for(1ms);
+    }
+    return StructureJob::Poll::Running;
+}
+}  // namespace job
+
+TEST(StructureJob, CompletesThenReportsTheKeyBuilt) {
+    std::atomic<int> builds{0}, wakeups{0};
+    std::atomic<bool> release{false};
+    job::StructureJob j([&] { ++wakeups; }, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+        while (!release) std::this_thread::yield();
+        ++builds;
+    });
+    const plab::HeightMap map(4, 4, std::vector<float>(16, 0.5f));
+    const plab::TechniqueSettings settings{};
+    EXPECT_FALSE(j.ready(job::key(1), settings, map, plab::Wrap::Repeat));  // started
+    EXPECT_TRUE(j.running());
+    EXPECT_FALSE(j.ready(job::key(1), settings, map, plab::Wrap::Repeat));  // on its way: no second worker
+    EXPECT_EQ(j.poll(), job::StructureJob::Poll::Running);
+    release = true;
+    EXPECT_EQ(job::pollUntilDone(j), job::StructureJob::Poll::Finished);
+    EXPECT_EQ(j.poll(), job::StructureJob::Poll::Idle);  // Finished is reported once
+    EXPECT_TRUE(j.ready(job::key(1), settings, map, plab::Wrap::Repeat));
+    EXPECT_FALSE(j.running());
+    EXPECT_EQ(builds, 1);
+    EXPECT_EQ(wakeups, 1);
+    plab::ui::StructureKey none;  // a technique without structures is always ready
+    EXPECT_TRUE(j.ready(none, settings, map, plab::Wrap::Repeat));
+}
+
+TEST(StructureJob, ANewRequestDropsTheOldResult) {
+    std::atomic<bool> release{false};
+    std::atomic<int> builds{0};
+    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+        while (!release) std::this_thread::yield();
+        ++builds;
+    });
+    const plab::HeightMap map(4, 4, std::vector<float>(16, 0.5f));
+    EXPECT_FALSE(j.ready(job::key(1), {}, map, plab::Wrap::Repeat));
+    EXPECT_FALSE(j.ready(job::key(2), {}, map, plab::Wrap::Repeat));  // the scene changed again
+    EXPECT_EQ(j.droppedWorkers(), 1u);
+    ASSERT_TRUE(j.building());
+    EXPECT_EQ(j.building()->mapHash, 2u);
+    release = true;
+    EXPECT_EQ(job::pollUntilDone(j), job::StructureJob::Poll::Finished);
+    for (int k = 0; k < 20000 && j.droppedWorkers() > 0; ++k) {  // the dropped one ends and is joined
+        j.poll();
+        std::this_thread::sleep_for(1ms);
+    }
+    EXPECT_EQ(j.droppedWorkers(), 0u);
+    EXPECT_EQ(builds, 2);
+    EXPECT_TRUE(j.ready(job::key(2), {}, map, plab::Wrap::Repeat));
+    EXPECT_FALSE(j.ready(job::key(1), {}, map, plab::Wrap::Repeat));  // its result was dropped: built again
+    EXPECT_TRUE(j.running());
+}
+
+TEST(StructureJob, AFailureIsReportedOnceAndNotRetried) {
+    std::atomic<int> builds{0};
+    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+        ++builds;
+        throw std::runtime_error("too large");
+    });
+    const plab::HeightMap map(4, 4, std::vector<float>(16, 0.5f));
+    const plab::TechniqueSettings settings{};
+    EXPECT_FALSE(j.ready(job::key(7), settings, map, plab::Wrap::Repeat));
+    EXPECT_EQ(job::pollUntilDone(j), job::StructureJob::Poll::Failed);
+    EXPECT_NE(j.error().find("too large"), std::string::npos);
+    EXPECT_FALSE(j.ready(job::key(7), settings, map, plab::Wrap::Repeat));
+    EXPECT_FALSE(j.running());
+    EXPECT_EQ(builds, 1);
+}
+
+TEST(StructureJob, TheDefaultWorkBuildsWhatTheTechniqueReads) {
+    plab::TechniqueSettings maxmip;
+    maxmip.kind = plab::TechniqueKind::Maxmip;
+    std::vector<float> texels(64 * 64);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i % 7) / 7.0f;
+    const plab::HeightMap map(64, 64, texels);
+    const plab::ui::StructureKey k = plab::ui::structureKey(maxmip, map, map.contentHash(), plab::Wrap::Repeat, true);
+    EXPECT_NE(k.needs, 0);
+    EXPECT_EQ(plab::ui::structureName(maxmip), "max pyramid");
+    job::StructureJob j;
+    EXPECT_FALSE(j.ready(k, maxmip, map, plab::Wrap::Repeat));
+    EXPECT_EQ(job::pollUntilDone(j), job::StructureJob::Poll::Finished);
+    EXPECT_TRUE(j.ready(k, maxmip, map, plab::Wrap::Repeat));
+    plab::TechniqueSettings pom;
+    pom.kind = plab::TechniqueKind::Pom;
+    EXPECT_EQ(plab::ui::structureKey(pom, map, map.contentHash(), plab::Wrap::Repeat, true).needs, 0);
+}

@@ -110,32 +110,61 @@ TEST(Editor, ScreenshotHoldsTheRenderedSceneAndThePanels) {
     EXPECT_GT(channelSpread(panels), 0.3);  // text and widgets
 }
 
+// Orbiting (--spin) and then letting go: the saved preset renders headlessly as the editor's last,
+// settled frame showed it. With a frame budget no heavy frame can meet (5 ms: maxmip on pillars at
+// this size takes tens of ms on any machine), the spin frames are rendered at a reduced resolution
+// (the log's reduced_frames and min_scale), and once the view settles the full-resolution frame is
+// still plab render's picture. Behaviour only: no frame time is asserted.
+struct SpinCase {
+    const char* name;
+    const char* preset;
+    const char* budget;  // --frame-budget, "" = the default
+    bool mustReduce;
+};
+const SpinCase kSpinCases[] = {
+    {"steep_default_budget", "steep_pillars.json", "", false},
+    {"maxmip_reduced", "maxmip_pillars.json", "5", true},
+};
+
 TEST(Editor, ASavedPresetRendersHeadlesslyAsTheEditorShowedIt) {
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
-    const fs::path dir = scratch("save");
-    const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
-    // --spin turns the camera every frame, so the saved camera is not the opened one.
-    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset("steep_pillars.json") +
-                                     " --window 900x600 --frames 5 --spin --log-reloads --screenshot " + shot +
-                                     " --save-as " + saved);
-    ASSERT_EQ(r.status, 0) << r.out;
-    ASSERT_NE(r.out.find("saved " + saved), std::string::npos) << r.out;
-    const auto vp = viewportOf(r.out);
-    ASSERT_TRUE(vp) << r.out;
-    const std::string ref = (dir / "render.png").string();
-    const CommandResult render = runShell(std::string(PLAB_EXE) + " render " + saved + " -o " + ref + " --size " +
-                                          std::to_string(vp->w) + "x" + std::to_string(vp->h));
-    ASSERT_EQ(render.status, 0) << render.out;
-    const plab::ImageComparison cmp = plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
-    EXPECT_FALSE(cmp.sizeMismatch);
-    EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;
-    // And the camera did move: the opened preset draws a different picture.
-    const std::string opened = (dir / "opened.png").string();
-    ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + preset("steep_pillars.json") + " -o " + opened +
-                       " --size " + std::to_string(vp->w) + "x" + std::to_string(vp->h))
-                  .status,
-              0);
-    EXPECT_GT(plab::compareImages(plab::readImage(opened), plab::readImage(ref), 0.02).failFraction, 0.01);
+    for (const SpinCase& c : kSpinCases) {
+        SCOPED_TRACE(c.name);
+        const fs::path dir = scratch(std::string("save-") + c.name);
+        const std::string shot = (dir / "editor.png").string(), saved = (dir / "saved.json").string();
+        // --spin turns the camera every frame, so the saved camera is not the opened one.
+        std::string cmd = std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + preset(c.preset) +
+                          " --window 900x600 --frames 6 --spin --log-reloads --screenshot " + shot + " --save-as " + saved;
+        if (*c.budget) cmd.append(" --frame-budget ").append(c.budget);
+        const CommandResult r = runShell(cmd);
+        ASSERT_EQ(r.status, 0) << r.out;
+        ASSERT_NE(r.out.find("saved " + saved), std::string::npos) << r.out;
+        if (c.mustReduce) {
+            static const std::regex re(R"(reduced_frames=(\d+) min_scale=([0-9.]+))");
+            std::smatch m;
+            ASSERT_TRUE(std::regex_search(r.out, m, re)) << r.out;
+            EXPECT_GT(std::stoi(m[1]), 0) << r.out;
+            EXPECT_LT(std::stod(m[2]), 1.0) << r.out;
+            EXPECT_NE(r.out.find("settled: full resolution"), std::string::npos) << r.out;
+        }
+        const auto vp = viewportOf(r.out);
+        ASSERT_TRUE(vp) << r.out;
+        const std::string ref = (dir / "render.png").string();
+        const CommandResult render = runShell(std::string(PLAB_EXE) + " render " + saved + " -o " + ref + " --size " +
+                                              std::to_string(vp->w) + "x" + std::to_string(vp->h));
+        ASSERT_EQ(render.status, 0) << render.out;
+        const plab::ImageComparison cmp =
+            plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
+        EXPECT_FALSE(cmp.sizeMismatch);
+        EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;
+        // And the camera did move: the opened preset draws a different picture.
+        const std::string opened = (dir / "opened.png").string();
+        ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + preset(c.preset) + " -o " + opened + " --size " +
+                           std::to_string(vp->w) + "x" + std::to_string(vp->h))
+                      .status,
+                  0);
+        EXPECT_GT(plab::compareImages(plab::readImage(opened), plab::readImage(ref), 0.02).failFraction, 0.01);
+    }
 }
 
 TEST(Editor, DrawsNothingWhileIdle) {
@@ -457,6 +486,38 @@ TEST(VariantsPanel, TogglingEffectsSwitchesTheVariantLiveAsPlabVariantsSaysForTh
     const std::string ref = (dir / "render.png").string();
     ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + saved + " -o " + ref + " --size " + std::to_string(vp->w) +
                        "x" + std::to_string(vp->h)).status, 0);
+    const plab::ImageComparison cmp = plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
+    EXPECT_FALSE(cmp.sizeMismatch);
+    EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;
+}
+
+// Opening a scene whose cone map takes a while to build (fBm noise at 768x768): the worker builds it
+// while the window keeps drawing frames (the log counts them; no time is asserted), and the last
+// frame shows the cone technique itself, as plab render draws it.
+TEST(Editor, AStructureBuildsOffTheUiThreadWhileFramesAreDrawn) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("structure");
+    const std::string scene = (dir / "cone_noise.json").string(), shot = (dir / "editor.png").string();
+    {
+        std::ofstream out(scene);
+        out << R"({"plab_preset": 1, "technique": {"name": "cone", "height_scale": 0.08},
+                  "height_map": {"generator": "noise", "size": [768, 768]}, "effects": []})";
+    }
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + scene +
+                                     " --window 700x500 --frames 2 --log-reloads --screenshot " + shot);
+    ASSERT_EQ(r.status, 0) << r.out;
+    static const std::regex ready(R"(structure ready: (\d+) frames drawn meanwhile)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.out, m, ready)) << r.out;
+    EXPECT_GE(std::stoi(m[1]), 2) << r.out;
+    EXPECT_NE(r.out.find("structure building: cone map for cone; drawing pom meanwhile"), std::string::npos) << r.out;
+    const auto vp = viewportOf(r.out);
+    ASSERT_TRUE(vp) << r.out;
+    const std::string ref = (dir / "render.png").string();
+    ASSERT_EQ(runShell(std::string(PLAB_EXE) + " render " + scene + " -o " + ref + " --size " + std::to_string(vp->w) +
+                       "x" + std::to_string(vp->h))
+                  .status,
+              0);
     const plab::ImageComparison cmp = plab::compareImages(crop(plab::readImage(shot), *vp), plab::readImage(ref), 0.02);
     EXPECT_FALSE(cmp.sizeMismatch);
     EXPECT_LE(cmp.failFraction, 0.001) << "mean " << cmp.meanError;

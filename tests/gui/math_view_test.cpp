@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 
@@ -121,6 +123,31 @@ TEST(MathView, ScreenshotsShowTheGizmoTheSectionThePinAndTheHeatMap) {
     const Rect legend{vp.x, vp.y + vp.h - 60, 240, 60};
     EXPECT_GT(countColour(c, legend, {217, 26, 13}, 0.1f), 20) << "legend's hot end";
     EXPECT_NE(h.out.find("heatmap error"), std::string::npos) << h.out;
+}
+
+// The accuracy panel's "cheapest that meets N texels" (--run-cheapest presses it): the setting it
+// applies is the one `plab tune` chooses over the same view (band 0, the size the editor measured
+// at), and the saved document carries it.
+TEST(MathView, CheapestThatMeetsTheBudgetIsWhatPlabTuneChoosesForTheView) {
+    const fs::path dir = scratch("cheapest");
+    const std::string saved = (dir / "saved.json").string();
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " +
+                                     preset("bench/smooth.json") + " --window 640x420 --frames 3 --log-reloads" +
+                                     " --run-cheapest --error-budget 0.5 --save-as " + saved);
+    ASSERT_EQ(r.status, 0) << r.out;
+    static const std::regex applied(R"(cheapest: Applied (\S+ \S+) \(p99 [^ ]+ texels, [^ ]+ fetches/px over this view at (\d+)x(\d+))");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.out, m, applied)) << r.out;
+    const std::string label = m[1], size = std::string(m[2]) + "x" + std::string(m[3]);
+    const CommandResult tune = runShell(std::string(PLAB_EXE) + " tune " + preset("bench/smooth.json") +
+                                        " --band 0 --max-error 0.5 --size " + size);
+    ASSERT_EQ(tune.status, 0) << tune.out;
+    EXPECT_NE(tune.out.find("chose " + label + " :"), std::string::npos) << "editor applied " << label << "\n" << tune.out;
+    // The document now holds it: the saved preset's technique is the chosen one.
+    std::ifstream in(saved);
+    const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string technique = label.substr(0, label.find(' '));
+    EXPECT_NE(json.find("\"name\": \"" + technique + "\""), std::string::npos) << json;
 }
 
 }  // namespace
