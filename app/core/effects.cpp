@@ -8,12 +8,13 @@
 #include <glm/common.hpp>
 
 #include "core/limits.h"
+#include "core/mesh.h"
 #include "core/variant.h"
 
 namespace plab {
 
 const std::array<EffectInfo, kEffectCount> kEffectTable = {{
-    {Effect::Lighting, "lighting", "PLAB_EFFECT_LIGHTING", "1 gradient fetch + Blinn-Phong",
+    {Effect::Lighting, "lighting", "PLAB_EFFECT_LIGHTING", "1 gradient (or normal-map) fetch + Blinn-Phong",
      "a light exists and no debug view replaces the colour"},
     {Effect::SelfShadow, "self_shadow", "PLAB_EFFECT_SELF_SHADOW", "up to 64 height fetches (16 by default)",
      "lighting kept, s > 0, a technique that offsets (not flat)"},
@@ -122,10 +123,24 @@ SceneFacts sceneFacts(const Preset& preset) {
     f.wrap = preset.wrap;
     f.heightScale = t.heightScale;
     f.referencePlane = t.referencePlane;
-    // The mesh's uv = base * uvScale + uvOffset with base in [0, 1]^2 (core/mesh.cpp).
-    const glm::vec2 lo = glm::min(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
-    const glm::vec2 hi = glm::max(preset.mesh.uvOffset, preset.mesh.uvOffset + preset.mesh.uvScale);
+    // The mesh's uv = base * uvScale + uvOffset with base in [0, 1]^2 (core/mesh.cpp); a file's
+    // base is the range of its own uv (a file named but not loaded counts as outside).
+    glm::vec2 baseLo(0.0f), baseHi(1.0f);
+    if (preset.mesh.file) {
+        baseLo = glm::vec2(-1.0f);
+        if (preset.mesh.fileMesh && !preset.mesh.fileMesh->vertices.empty()) {
+            baseLo = baseHi = preset.mesh.fileMesh->vertices[0].uv;
+            for (const Vertex& v : preset.mesh.fileMesh->vertices) {
+                baseLo = glm::min(baseLo, v.uv);
+                baseHi = glm::max(baseHi, v.uv);
+            }
+        }
+    }
+    const glm::vec2 a = baseLo * preset.mesh.uvScale + preset.mesh.uvOffset;
+    const glm::vec2 b = baseHi * preset.mesh.uvScale + preset.mesh.uvOffset;
+    const glm::vec2 lo = glm::min(a, b), hi = glm::max(a, b);
     f.meshUvInsideUnitSquare = lo.x >= 0.0f && lo.y >= 0.0f && hi.x <= 1.0f && hi.y <= 1.0f;
+    f.hasNormalMap = preset.normalMap.has_value();
     return f;
 }
 
@@ -189,6 +204,11 @@ EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& sc
     if ((flat || noRelief) && scene.meshUvInsideUnitSquare)
         drop(Effect::SilhouetteClip, "uv = To (flat or height_scale 0) and the mesh's uv lie in [0,1]^2");
     if (s.has(Effect::DepthOffset)) s.depthLayout = depthLayoutFor(scene.referencePlane);
+    if (scene.hasNormalMap) {
+        s.normalMap = s.has(Effect::Lighting);
+        if (!s.normalMap)
+            s.dropped.push_back({"normal_map", "lighting is not kept (only lighting reads the normal map)"});
+    }
     return s;
 }
 
@@ -200,6 +220,7 @@ bool isProducible(const ShaderVariant& v) {
     if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
     if ((v.effects & ~kAllEffects) != 0) return false;
     if (!v.has(Effect::DepthOffset) && v.depthLayout != DepthLayout::Any) return false;
+    if (v.normalMap && !v.has(Effect::Lighting)) return false;
     bool breaksARule = false;
     EffectMask kept = v.effects;
     applyVariantRules(v.technique, v.debug, kept, [&](Effect, const std::string&) { breaksARule = true; });
@@ -210,14 +231,16 @@ std::vector<ShaderVariant> allVariants(TechniqueKind technique) {
     std::vector<ShaderVariant> out;
     for (EffectMask m = 0; m <= kAllEffects; ++m)
         for (int d = 0; d < kDebugViewCount; ++d)
-            for (int layout = 0; layout < 3; ++layout) {
-                ShaderVariant v;
-                v.technique = technique;
-                v.effects = m;
-                v.debug = DebugView(d);
-                v.depthLayout = DepthLayout(layout);
-                if (isProducible(v)) out.push_back(v);
-            }
+            for (int layout = 0; layout < 3; ++layout)
+                for (bool normalMap : {false, true}) {
+                    ShaderVariant v;
+                    v.technique = technique;
+                    v.effects = m;
+                    v.debug = DebugView(d);
+                    v.depthLayout = DepthLayout(layout);
+                    v.normalMap = normalMap;
+                    if (isProducible(v)) out.push_back(v);
+                }
     return out;
 }
 

@@ -44,6 +44,7 @@ inline constexpr ParamRange kRenderSizeRange{"size", 1, 8192};  // pixels per si
 inline constexpr ParamRange kElevationRange{"elevation_deg", -90.0, 90.0};
 inline constexpr ParamRange kAzimuthRange{"azimuth_deg", -360.0, 360.0};
 inline constexpr ParamRange kDistanceRange{"distance", 0.05, 1000.0};
+inline constexpr ParamRange kTargetRange{"target", -1e6, 1e6};  // camera target, world units
 inline constexpr ParamRange kFovRange{"fov_deg", 1.0, 170.0};
 inline constexpr ParamRange kOrthoHeightRange{"ortho_height", 1e-3, 1000.0};
 inline constexpr ParamRange kUvScaleRange{"uv_scale", 1e-3, 65536.0};
@@ -51,5 +52,7 @@ inline constexpr ParamRange kUvOffsetRange{"uv_offset", -1e6, 1e6};
 inline constexpr ParamRange kSegmentsRange{"segments", 3, 1024};
 inline constexpr ParamRange kUnitRange{"", 0.0, 1.0};
 inline constexpr ParamRange kIntensityRange{"intensity", 0.0, 100.0};
+// The editor's frame budget while interacting, milliseconds (`plab edit --frame-budget`, core/frame_budget.h).
+inline constexpr ParamRange kFrameBudgetRange{"frame_budget", 5.0, 1000.0};
 
 }  // namespace plab

@@ -3,9 +3,12 @@
 // core stays GLM + std. Paths here are already resolved (absolute or relative to the cwd).
 #pragma once
 
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -35,6 +38,19 @@ struct AlbedoSource {
     glm::vec3 color{0.8f, 0.8f, 0.8f};
 };
 
+// A tangent-space normal map (docs/presets.md "normal_map"). The file stores n as 0.5 n + 0.5 per
+// channel in the image's own frame: red to the right (+u), green toward the top of the image
+// (`opengl`, "Y+") or toward its bottom (`directx`, "Y-"), blue out of the surface. plab's v grows
+// down the image, so `opengl` green is -v and `directx` green is +v (core/normal_map.h).
+enum class NormalConvention : uint8_t { OpenGl, DirectX };
+const char* normalConventionName(NormalConvention convention);  // "opengl", "directx"
+std::optional<NormalConvention> normalConventionFromName(std::string_view name);
+
+struct NormalMapSource {
+    std::string file;  // resolved path
+    NormalConvention convention = NormalConvention::OpenGl;
+};
+
 struct Light {
     glm::vec3 direction{0.4f, 0.5f, 0.75f};  // world space, from the surface toward the light
     glm::vec3 color{1.0f, 1.0f, 1.0f};
@@ -46,8 +62,15 @@ enum class MeshKind { Plane, Sphere };
 const char* meshName(MeshKind kind);
 std::optional<MeshKind> meshFromName(std::string_view name);
 
+struct Mesh;  // core/mesh.h
+
 struct MeshSettings {
-    MeshKind kind = MeshKind::Plane;
+    MeshKind kind = MeshKind::Plane;  // ignored when `file` is set
+    // A mesh file (glTF 2.0, OBJ, FBX): its resolved path, and its triangles as io read them
+    // (io/mesh_io.h, loadScene), in world space with tangent frames, before uvScale and uvOffset.
+    // Core reads no files: makeMesh uses `fileMesh`, which the preset's reader leaves empty.
+    std::optional<std::string> file;
+    std::shared_ptr<const Mesh> fileMesh;
     glm::vec2 uvScale{1.0f, 1.0f};   // repeats of the map across the mesh
     glm::vec2 uvOffset{0.0f, 0.0f};  // added to every uv (huge-uv tests)
     int segments = 64;               // sphere: longitude segments (latitude = half)
@@ -65,6 +88,10 @@ struct Camera {
     Projection projection = Projection::Perspective;
     float fovDeg = 45.0f;       // vertical, perspective
     float orthoHeight = 1.2f;   // world units visible vertically, orthographic
+    // Set by the preset reader when the mesh is a file and the camera block gives none of
+    // distance, target, ortho_height: loadScene then frames the mesh's bounds (frameBounds in
+    // core/camera.h) and clears it. Never written: a saved preset holds the framed values.
+    bool frameMesh = false;
 };
 
 struct CheckBlock {
@@ -84,6 +111,7 @@ struct Preset {
     TechniqueSettings technique;
     HeightMapSource heightMap;
     AlbedoSource albedo;
+    std::optional<NormalMapSource> normalMap;  // absent: lighting uses the height gradient
     Wrap wrap = Wrap::Repeat;
     std::vector<std::string> effects{"lighting"};
     std::optional<Light> light = Light{};

@@ -3,6 +3,7 @@
 #include "gl/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -80,6 +81,7 @@ Renderer::~Renderer() {
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     if (mParamsUbo) glDeleteBuffers(1, &mParamsUbo);
+    if (mPyramidLayoutUbo) glDeleteBuffers(1, &mPyramidLayoutUbo);
 }
 
 std::string Renderer::rendererName() const {
@@ -147,30 +149,42 @@ const Program& Renderer::programFor(const ShaderVariant& variant) {
 // [SECTION] scene upload -------------------------------------------------------------------------
 void Renderer::releaseScene() {
     deleteTexture(mPyramidTex);
+    if (mPyramidBuf) glDeleteBuffers(1, &mPyramidBuf);
+    mPyramidBuf = 0;
     deleteTexture(mConeTex);
     deleteTexture(mDistanceTex);
     mResources = {};
     deleteTexture(mHeightTex);
     deleteTexture(mAlbedoTex);
     deleteTexture(mGradientTex);
+    deleteTexture(mNormalTex);
     if (mVao) glDeleteVertexArrays(1, &mVao);
     if (mVbo) glDeleteBuffers(1, &mVbo);
     if (mIbo) glDeleteBuffers(1, &mIbo);
     mVao = mVbo = mIbo = 0;
 }
 
-void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo) {
+void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo,
+                        const Image& normalMap) {
+    if (preset.normalMap && (normalMap.pixels.empty() || normalMap.channels != 3))
+        throw std::invalid_argument("Renderer::setScene: the preset names a normal map but no decoded one was given");
     releaseScene();
     Image height(heightMap.width(), heightMap.height(), 1);
     height.pixels = heightMap.texels();
     mHeightTex = makeTexture(height, GL_R32F, preset.wrap, false);
     mAlbedoTex = makeTexture(albedo, GL_RGB32F, preset.wrap, true);
     mGradientTex = makeTexture(heightGradient(heightMap, preset.wrap), GL_RG32F, preset.wrap, false);
+    // Level 0 only, like the height map: lighting reads it at the technique's uv with textureLod 0.
+    if (preset.normalMap) mNormalTex = makeTexture(normalMap, GL_RGB32F, preset.wrap, false);
     mHeightMap = heightMap;
     mWrap = preset.wrap;
     if (!mParamsUbo) {
         glCreateBuffers(1, &mParamsUbo);
         glNamedBufferStorage(mParamsUbo, sizeof(TechniqueParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        // Zeros until a pyramid is uploaded: the block stays bound for every program.
+        const std::array<glm::ivec4, kMaxPyramidLevelSlots> none{};
+        glCreateBuffers(1, &mPyramidLayoutUbo);
+        glNamedBufferStorage(mPyramidLayoutUbo, sizeof none, none.data(), GL_DYNAMIC_STORAGE_BIT);
     }
 
     const Mesh mesh = makeMesh(preset.mesh);
@@ -195,8 +209,10 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     setView(preset);
 }
 
-// Uploads what `technique` reads and is not up yet: the max pyramid as an R32F mip chain whose
-// power-of-two base holds level k's cells in the top-left of mip k (texelFetch'd), the cone map as
+// Uploads what `technique` reads and is not up yet: the max pyramid as one R32F buffer texture,
+// every level row-major one after another, with a uniform block of each level's first texel and
+// width (common/structures.glsl: a fetch at a fixed level 0 costs llvmpipe about half of a 2D
+// texelFetch whose mip level varies lane by lane, measured side by side), the cone map as
 // an R32F texture (texelFetch'd), the distance volume as an R32F 3D texture (trilinear, u and v
 // wrapped like the map, w clamped). Structures come from the core's caches (built once per map).
 void Renderer::uploadResources(const TechniqueSettings& technique) {
@@ -206,15 +222,26 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        glCreateTextures(GL_TEXTURE_2D, 1, &mPyramidTex);
-        glTextureStorage2D(mPyramidTex, p.levelCount(), GL_R32F, p.paddedWidth(), p.paddedHeight());
+        if (p.levelCount() > kMaxPyramidLevelSlots)
+            throw std::runtime_error(fmt::format("max pyramid of {} levels: the shader's table holds {}",
+                                                 p.levelCount(), kMaxPyramidLevelSlots));
+        std::vector<float> texels;
+        std::array<glm::ivec4, kMaxPyramidLevelSlots> layout{};
         for (int k = 0; k < p.levelCount(); ++k) {
             const MaxPyramid::Level& l = p.level(k);
-            glTextureSubImage2D(mPyramidTex, k, 0, 0, l.width, l.height, GL_RED, GL_FLOAT, l.maxHeight.data());
+            layout[size_t(k)] = glm::ivec4(int(texels.size()), l.width, l.height, 0);
+            texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
         }
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTextureParameteri(mPyramidTex, GL_TEXTURE_MAX_LEVEL, p.levelCount() - 1);
+        GLint maxTexels = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+        if (texels.size() > size_t(maxTexels))
+            throw std::runtime_error(fmt::format("max pyramid of {} cells: the GL's texture buffers hold {}",
+                                                 texels.size(), maxTexels));
+        glCreateBuffers(1, &mPyramidBuf);
+        glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
+        glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
+        glTextureBuffer(mPyramidTex, GL_R32F, mPyramidBuf);
+        glNamedBufferSubData(mPyramidLayoutUbo, 0, sizeof layout, layout.data());
         checkGl("max pyramid upload");
     }
     if (t.kind == TechniqueKind::Cone && !mConeTex) {
@@ -245,6 +272,8 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
 }
 
 void Renderer::setView(const Preset& preset) {
+    if (preset.normalMap.has_value() != (mNormalTex != 0))
+        throw std::invalid_argument("Renderer::setView: a normal map added or removed needs setScene");
     uploadResources(preset.technique);
     mPreset = preset;
     mEffects = selectEffects(preset);
@@ -296,6 +325,7 @@ void Renderer::applyTechnique() const {
     const TechniqueParams params = techniqueParams(mPreset.technique, mHeightMap, mWrap, uploaded);
     glNamedBufferSubData(mParamsUbo, 0, sizeof params, &params);
     glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kTechniqueParamsBinding), mParamsUbo);
+    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), mPyramidLayoutUbo);
     glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(3, mPyramidTex);
     glBindTextureUnit(4, mConeTex);
@@ -345,6 +375,7 @@ void Renderer::render(bool finish) {
     glUniform1f(mProgram->uniform("uAmbient"), light.ambient);
     glBindTextureUnit(1, mAlbedoTex);
     glBindTextureUnit(2, mGradientTex);
+    glBindTextureUnit(6, mNormalTex);  // 0 when the scene has none (the variant then has no sampler)
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -21,6 +22,11 @@
 #include "gl/program.h"
 
 namespace plab {
+
+// The max pyramid's layout table (common/structures.glsl, MaxPyramidLayoutBlock): its uniform
+// buffer binding and its slot count, the most pyramid levels a shader can read (2^15 cells a side).
+inline constexpr int kMaxPyramidLayoutBinding = 1;
+inline constexpr int kMaxPyramidLevelSlots = 16;
 
 struct RenderTargets {
     Image color;      // RGBA in [0, 1], sRGB-encoded (what the PNG holds); row 0 = top
@@ -52,13 +58,20 @@ public:
     Renderer& operator=(const Renderer&) = delete;
 
     // Uploads the maps and mesh and selects the program variant. Throws std::runtime_error with
-    // the compiler messages (file:line) when the variant does not build.
-    void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo);
+    // the compiler messages (file:line) when the variant does not build. `normalMap` is the
+    // preset's normal map decoded (core/normal_map.h: 3 channels of unit texture-space normals);
+    // it must be given when the preset names one (std::invalid_argument otherwise), else empty.
+    void setScene(const Preset& preset, const HeightMap& heightMap, const Image& albedo,
+                  const Image& normalMap = Image());
     // Changes only what needs no upload (technique parameters, camera, light, render size); the
     // one exception is a switch to cone, distance or maxmip, whose structure is then uploaded
     // (from the in-memory cache). A new height scale for `distance` keeps the uploaded volume and
     // rescales it conservatively (core/distance_volume.h); setScene builds for the new scale.
     void setView(const Preset& preset);
+    // Only the size of the next frames (the editor's reduced-resolution frames while interacting);
+    // the camera's aspect follows it.
+    void setRenderSize(glm::ivec2 size) { mPreset.renderSize = {std::max(size.x, 1), std::max(size.y, 1)}; }
+    glm::ivec2 renderSize() const { return mPreset.renderSize; }
 
     // Draws one frame into the offscreen framebuffer (preset.renderSize). Returns after glFinish
     // when `finish`, for timing.
@@ -122,12 +135,14 @@ private:
     const Program* mProgram = nullptr;
     std::vector<std::string> mShaderFiles;
 
-    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0;
+    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0, mNormalTex = 0;
     // Structures for cone / distance / maxmip, uploaded only when the technique needs them.
     HeightMap mHeightMap;
     Wrap mWrap = Wrap::Repeat;
     TechniqueResources mResources;
     GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
+    GLuint mPyramidBuf = 0;         // the pyramid's texels, viewed by mPyramidTex (a buffer texture)
+    GLuint mPyramidLayoutUbo = 0;   // MaxPyramidLayoutBlock: each level's first texel and width
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;

@@ -39,7 +39,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 // ----------------------------------------------------------------------------------------------
 // [SECTION] Messages and JSON pointers
@@ -423,6 +422,7 @@ private:
     void readTechnique(const Json& v, const std::string& ptr, TechniqueSettings& t) const;
     void readHeightMap(const Json& v, const std::string& ptr, HeightMapSource& h) const;
     void readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) const;
+    void readNormalMap(const Json& v, const std::string& ptr, std::optional<NormalMapSource>& n) const;
     void readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const;
     void readLight(const Json& v, const std::string& ptr, std::optional<Light>& light) const;
     void readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const;
@@ -473,11 +473,19 @@ Preset Reader::read(const Json& root) {
     if (const Json* v = find(root, "technique")) readTechnique(*v, "/technique", p.technique);
     if (const Json* v = find(root, "height_map")) readHeightMap(*v, "/height_map", p.heightMap);
     if (const Json* v = find(root, "albedo")) readAlbedo(*v, "/albedo", p.albedo);
+    if (const Json* v = find(root, "normal_map")) readNormalMap(*v, "/normal_map", p.normalMap);
     if (const Json* v = field(root, "", top, "wrap")) p.wrap = *wrapFromName(v->get<std::string>());
     if (const Json* v = find(root, "effects")) readEffects(*v, "/effects", p.effects);
     if (const Json* v = find(root, "light")) readLight(*v, "/light", p.light);
     if (const Json* v = find(root, "mesh")) readMesh(*v, "/mesh", p.mesh);
     if (const Json* v = find(root, "camera")) readCamera(*v, "/camera", p.camera);
+    // A mesh file is framed by its bounds unless the camera block places the camera itself.
+    if (p.mesh.file) {
+        const Json* c = find(root, "camera");
+        p.camera.frameMesh = !c || !c->is_object() ||
+                             !(c->contains(kDistanceRange.key) || c->contains(kTargetRange.key) ||
+                               c->contains(kOrthoHeightRange.key));
+    }
     if (const Json* v = find(root, "render")) readRender(*v, "/render", p);
     if (const Json* v = find(root, "check")) readCheck(*v, "/check", p.check);
     // With no "height_map" the default generator is used: its parameters are stored too.
@@ -604,6 +612,26 @@ void Reader::readAlbedo(const Json& v, const std::string& ptr, AlbedoSource& a) 
     if (const Json* c = find(o, "color")) a.color = vecField<3>(*c, ptr, generated.at("color"));
 }
 
+// {"file": ..., "convention": "opengl" | "directx"}, or null (none, as when absent).
+void Reader::readNormalMap(const Json& v, const std::string& ptr, std::optional<NormalMapSource>& n) const {
+    if (v.is_null()) {
+        n.reset();
+        return;
+    }
+    const Json& o = object(v, ptr);
+    onlyKeys(o, ptr, std::vector<std::string>{"file", "convention"});
+    const Json* file = find(o, "file");
+    if (!file) fail(ptr, "needs \"file\" (the normal map image, relative to the preset)");
+    NormalMapSource source;
+    source.file = readableFile(*file, child(ptr, "file"));
+    if (const Json* c = find(o, "convention")) {
+        const std::array<std::string_view, 2> names = {normalConventionName(NormalConvention::OpenGl),
+                                                       normalConventionName(NormalConvention::DirectX)};
+        source.convention = *normalConventionFromName(choice(*c, child(ptr, "convention"), names, "normal map convention"));
+    }
+    n = source;
+}
+
 void Reader::readEffects(const Json& v, const std::string& ptr, std::vector<std::string>& effects) const {
     if (!v.is_array()) fail(ptr, "expected an array of effect names, got " + shown(v));
     effects.clear();
@@ -632,15 +660,29 @@ void Reader::readLight(const Json& v, const std::string& ptr, std::optional<Ligh
     light = l;
 }
 
+// `kind` (a built-in mesh) or `file` (a mesh file, loaded by loadScene: io/mesh_io.h), not both.
 void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const {
     const Json& o = object(v, ptr);
-    const PresetBlock& block = presetKeys().mesh;
-    onlyKeys(o, ptr, block);
-    if (const Json* f = field(o, ptr, block, "kind")) m.kind = *meshFromName(f->get<std::string>());
-    if (const Json* f = find(o, "uv_scale")) m.uvScale = vecField<2>(*f, ptr, block.at("uv_scale"));
-    if (const Json* f = find(o, "uv_offset")) m.uvOffset = vecField<2>(*f, ptr, block.at("uv_offset"));
-    if (const Json* f = field(o, ptr, block, "segments")) m.segments = int(f->get<double>());
+    onlyKeys(o, ptr, std::vector<std::string>{"kind", "file", kUvScaleRange.key, kUvOffsetRange.key, kSegmentsRange.key});
+    if (const Json* f = find(o, "file")) {
+        if (find(o, "kind")) fail(child(ptr, "kind"), "give either \"kind\" (plane, sphere) or \"file\", not both");
+        if (find(o, kSegmentsRange.key))
+            fail(child(ptr, kSegmentsRange.key), "applies to the sphere, not to a mesh file");
+        m.file = readableFile(*f, child(ptr, "file"));
+    }
+    if (const Json* f = find(o, "kind")) {
+        const std::array<std::string_view, 2> names = {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)};
+        m.kind = *meshFromName(choice(*f, child(ptr, "kind"), names, "mesh kind"));
+    }
+    if (const Json* f = find(o, kUvScaleRange.key))
+        m.uvScale = vec<2>(*f, child(ptr, kUvScaleRange.key), kUvScaleRange, true);
+    if (const Json* f = find(o, kUvOffsetRange.key))
+        m.uvOffset = vec<2>(*f, child(ptr, kUvOffsetRange.key), kUvOffsetRange, true);
+    if (const Json* f = find(o, kSegmentsRange.key))
+        m.segments = integer(*f, child(ptr, kSegmentsRange.key), kSegmentsRange);
 }
+
+constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const {
     const Json& o = object(v, ptr);
@@ -775,6 +817,13 @@ Json toJsonTree(const Preset& p, const std::string& path) {
         a["generator"] = p.albedo.generator;
         a["color"] = vecJson(p.albedo.color);
     }
+    if (p.normalMap) {
+        Json& n = j["normal_map"];
+        n["file"] = relativeName(p.normalMap->file, path);
+        n["convention"] = normalConventionName(p.normalMap->convention);
+    } else {
+        j["normal_map"] = nullptr;
+    }
 
     j["wrap"] = wrapName(p.wrap);
     j["effects"] = p.effects;
@@ -790,10 +839,13 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     }
 
     Json& m = j["mesh"];
-    m["kind"] = meshName(p.mesh.kind);
+    if (p.mesh.file)
+        m["file"] = relativeName(*p.mesh.file, path);
+    else
+        m["kind"] = meshName(p.mesh.kind);
     m[kUvScaleRange.key] = vecJson(p.mesh.uvScale);
     m[kUvOffsetRange.key] = vecJson(p.mesh.uvOffset);
-    m[kSegmentsRange.key] = p.mesh.segments;
+    if (!p.mesh.file) m[kSegmentsRange.key] = p.mesh.segments;
 
     Json& c = j["camera"];
     c[kAzimuthRange.key] = num(p.camera.azimuthDeg);

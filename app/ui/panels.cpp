@@ -16,10 +16,12 @@
 #include <glm/common.hpp>
 #include <imgui.h>
 
+#include "core/camera.h"
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
 #include "core/technique_table.h"
+#include "io/mesh_io.h"
 #include "ui/variants_panel.h"
 
 namespace plab::ui {
@@ -191,13 +193,79 @@ bool albedoControls(AlbedoSource& a) {
     return changed;
 }
 
+// A mesh file typed (or pasted) and loaded here, through io (the same reader as presets: errors
+// are its one line); the camera frames it as a preset without a camera position would.
+bool meshFileControls(Preset& p) {
+    static char path[1024] = "";    // ImGui text buffer: one mesh panel per process
+    static std::string lastError;
+    bool changed = false;
+    if (p.mesh.file) {
+        ImGui::TextWrapped("Mesh file: %s", p.mesh.file->c_str());
+        if (ImGui::Button("Use a built-in mesh")) {
+            p.mesh.file.reset();
+            p.mesh.fileMesh.reset();
+            changed = true;
+        }
+    }
+    ImGui::InputText("Mesh file (.gltf .glb .obj .fbx)", path, sizeof(path));
+    if (ImGui::Button("Open mesh file") && path[0]) {
+        try {
+            auto mesh = std::make_shared<const Mesh>(loadMeshFile(path));
+            p.mesh.file = std::string(path);
+            p.mesh.fileMesh = mesh;
+            const MeshBounds b = meshBounds(*mesh);
+            frameBounds(p.camera, b.lo, b.hi);
+            lastError.clear();
+            changed = true;
+        } catch (const MeshFileError& e) {
+            lastError = e.what();
+        }
+    }
+    if (!lastError.empty()) ImGui::TextWrapped("%s", lastError.c_str());
+    return changed;
+}
+
+// The normal map lighting reads (decoded at load, so a convention change reloads the maps).
+bool normalMapControls(std::optional<NormalMapSource>& n) {
+    if (!n) {
+        std::optional<std::string> file;
+        if (!fileChooser("normal map file (tangent space)", "normal", file)) return false;
+        n = NormalMapSource{*file, NormalConvention::OpenGl};
+        return true;
+    }
+    ImGui::TextWrapped("Normal map: %s", std::filesystem::path(n->file).filename().string().c_str());
+    bool changed = combo("Green", n->convention, 2, [](NormalConvention c) {
+        return c == NormalConvention::OpenGl ? "up (opengl)" : "down (directx)";
+    });
+    if (ImGui::Button("Remove normal map")) {
+        n.reset();
+        changed = true;
+    }
+    return changed;
+}
+
+// A folder, an image of a set or a base name ("maps/rock"): the editor finds the set
+// (io/texture_set.h) and says what it found in the status line.
+void textureSetChooser(EditorState& state) {
+    static std::array<char, 1024> buf{};
+    ImGui::PushID("texture_set");
+    ImGui::InputTextWithHint("##set", "texture set: folder or base name", buf.data(), buf.size());
+    ImGui::SameLine();
+    if (ImGui::Button("Find set") && buf[0] != '\0') state.requests.textureSet = std::string(buf.data());
+    ImGui::PopID();
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("height _height/_disp/_depth, normal _normal/_norm/_nrm, albedo _albedo/_basecolor/_diffuse "
+                          "or the plain name; drop a folder or an image on the window too");
+}
+
 Changes meshControls(Preset& p) {
     Changes c;
     c.scene |= combo("Wrap", p.wrap, 2, wrapName);
-    c.scene |= combo("Mesh", p.mesh.kind, 2, meshName);
+    c.scene |= meshFileControls(p);
+    if (!p.mesh.file) c.scene |= combo("Mesh", p.mesh.kind, 2, meshName);
     c.scene |= dragFloats("UV scale", &p.mesh.uvScale.x, 2, 0.01f, kUvScaleRange);
     c.scene |= dragFloats("UV offset", &p.mesh.uvOffset.x, 2, 0.01f, kUvOffsetRange);
-    if (p.mesh.kind == MeshKind::Sphere) c.scene |= sliderInt("Segments", p.mesh.segments, kSegmentsRange, true);
+    if (!p.mesh.file && p.mesh.kind == MeshKind::Sphere) c.scene |= sliderInt("Segments", p.mesh.segments, kSegmentsRange, true);
     return c;
 }
 
@@ -262,6 +330,8 @@ Changes drawControls(EditorState& state) {
     if (ImGui::CollapsingHeader("Height map", ImGuiTreeNodeFlags_DefaultOpen)) {
         c.maps |= heightMapControls(p.heightMap);
         c.maps |= albedoControls(p.albedo);
+        c.maps |= normalMapControls(p.normalMap);
+        textureSetChooser(state);
     }
     if (ImGui::CollapsingHeader("Mesh and wrap")) c |= meshControls(p);
     if (ImGui::CollapsingHeader("Light")) c.view |= lightControls(p);
@@ -517,6 +587,10 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
     if (pressed(keys.screenshot)) state.requests.screenshot = true;
     if (ctrl(keys.save) && !panels.shaderEditor.focused) state.requests.save = true;  // else the shader's
     if (ctrl(keys.quit)) state.requests.quit = true;
+    if (ctrl(keys.undo) && !panels.shaderEditor.focused && undoLast(state)) {
+        state.statusLine = "undone";
+        c.view = true;
+    }
     if (ctrl(keys.open)) {
         panels.browser.open = true;
         copyPath(panels.browser.path, state.presetPath);
