@@ -21,6 +21,7 @@
 #include "core/technique.h"
 #include "core/technique_table.h"
 #include "core/variant.h"
+#include "gl/renderer.h"  // kMaxPyramidLayoutBinding, kMaxPyramidLevelSlots
 #include "gl/shader_source.h"
 
 namespace plab {
@@ -178,6 +179,7 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
     static const std::regex uniformRe(
         R"(^(\s*)uniform\s+(bool|int|uint|float|vec[234]|ivec[234]|mat[234])\s+([A-Za-z_][A-Za-z0-9_]*)\s*;(.*)$)");
     static const std::regex anyUniformRe(R"(^\s*(layout\s*\([^)]*\)\s*)?uniform\s+([A-Za-z_][A-Za-z0-9_]*)\b.*$)");
+    static const std::regex uniformBlockRe(R"(^\s*(layout\s*\([^)]*\)\s*)?uniform\s+[A-Za-z_][A-Za-z0-9_]*\s*\{.*$)");
     ConditionalResolver cond;
     cond.values = defineValues;
     Rewritten out;
@@ -217,8 +219,10 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
             continue;
         }
         if (std::regex_match(line, m, anyUniformRe)) {
+            // Samplers and uniform blocks (MaxPyramidLayoutBlock) stay: the header lists their
+            // bindings, the host binds them. Any other uniform needs a default.
             const std::string type = m[2].str();
-            if (type.find("sampler") == std::string::npos)
+            if (type.find("sampler") == std::string::npos && !std::regex_match(line, uniformBlockRe))
                 throw ShaderSourceError("plab export: cannot give a default to: " + line);
         }
         put(line);
@@ -295,20 +299,36 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
          "//   steps, fetches and iterations), which may be left unattached.\n";
     if (variant.has(Effect::DepthOffset)) h += "//   gl_FragDepth: the relief's depth (depth_offset), for a depth test GL_LESS.\n";
     h += fmt::format(
-        "//\n// Texture bindings (all {} in s and t, linear filtering):\n"
+        "//\n// Texture bindings (2D and 3D textures {} in s and t, linear filtering unless noted):\n"
         "//   0 uHeightMap      R32F {}x{}, no mipmaps (the technique reads LOD 0)\n"
         "//   1 uAlbedo         RGB, linear colour, mipmapped (GL_LINEAR_MIPMAP_LINEAR; read with textureGrad)\n",
         wrap, in.mapWidth, in.mapHeight);
-    if (variant.has(Effect::Lighting))
+    if (variant.has(Effect::Lighting) && variant.normalMap)
+        h += fmt::format(
+            "//   6 uNormalMap      RGB32F, the normal map decoded to unit texture-space normals (u, v, z) by its\n"
+            "//                     convention (Parallax Lab core/normal_map.h decodeNormalMap; this preset's: {}),\n"
+            "//                     no mipmaps (lighting reads LOD 0 at the technique's uv)\n",
+            in.preset.normalMap ? normalConventionName(in.preset.normalMap->convention) : "opengl");
+    else if (variant.has(Effect::Lighting))
         h += "//   2 uHeightGradient RG32F, the same size: (dh/du, dh/dv) per uv unit at each texel centre, central\n"
              "//                     differences (Parallax Lab core/generators.h heightGradient), no mipmaps\n";
     if (structures & kNeedsMaxPyramid)
-        h += "//   3 uMaxPyramid     R32F mip chain, nearest: level k holds the max pyramid's level k (core/max_pyramid.h)\n";
+        h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of R32F holding every level of the max pyramid\n"
+             "//                     (core/max_pyramid.h) row-major, level 0 first, one level after another\n";
     if (structures & kNeedsConeMap)
         h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
     if (structures & kNeedsDistanceVolume)
         h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
     h += "//   Samplers the variant does not read (other bindings) need nothing bound.\n";
+    if (structures & kNeedsMaxPyramid)
+        h += fmt::format(
+            "//\n// Uniform block binding {0}: MaxPyramidLayoutBlock (std140), ivec4 uMaxPyramidLevel[{1}]: for pyramid\n"
+            "//   level k, (index of its first texel in uMaxPyramid, width, height, 0); slots past the last level 0.\n"
+            "//   Bind a {2}-byte uniform buffer holding it with glBindBufferBase(GL_UNIFORM_BUFFER, {0}, buffer).\n",
+            kMaxPyramidLayoutBinding, kMaxPyramidLevelSlots, kMaxPyramidLevelSlots * 16);
+    else
+        h += fmt::format("//\n// Uniform block MaxPyramidLayoutBlock (binding {}) is declared but not read by this variant: bind nothing.\n",
+                         kMaxPyramidLayoutBinding);
     h += "//\n// Uniforms: none need setting. The technique parameters are the constant uParams below (baked in);\n"
          "// every other uniform has the preset's value as its default (camera at the preset's render size):\n";
     for (const auto& u : uniforms) h += "//   " + u + "\n";

@@ -39,6 +39,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
+constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 // ----------------------------------------------------------------------------------------------
 // [SECTION] Messages and JSON pointers
@@ -619,16 +620,14 @@ void Reader::readNormalMap(const Json& v, const std::string& ptr, std::optional<
         return;
     }
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, std::vector<std::string>{"file", "convention"});
+    const PresetBlock& block = presetKeys().normalMap;
+    onlyKeys(o, ptr, block);
     const Json* file = find(o, "file");
     if (!file) fail(ptr, "needs \"file\" (the normal map image, relative to the preset)");
     NormalMapSource source;
     source.file = readableFile(*file, child(ptr, "file"));
-    if (const Json* c = find(o, "convention")) {
-        const std::array<std::string_view, 2> names = {normalConventionName(NormalConvention::OpenGl),
-                                                       normalConventionName(NormalConvention::DirectX)};
-        source.convention = *normalConventionFromName(choice(*c, child(ptr, "convention"), names, "normal map convention"));
-    }
+    if (const Json* c = field(o, ptr, block, "convention"))
+        source.convention = *normalConventionFromName(c->get<std::string>());
     n = source;
 }
 
@@ -663,26 +662,20 @@ void Reader::readLight(const Json& v, const std::string& ptr, std::optional<Ligh
 // `kind` (a built-in mesh) or `file` (a mesh file, loaded by loadScene: io/mesh_io.h), not both.
 void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) const {
     const Json& o = object(v, ptr);
-    onlyKeys(o, ptr, std::vector<std::string>{"kind", "file", kUvScaleRange.key, kUvOffsetRange.key, kSegmentsRange.key});
+    const PresetBlock& block = presetKeys().mesh;
+    onlyKeys(o, ptr, block);
+    // The reader's own messages for the two pairs the block's `exclusive` lists.
     if (const Json* f = find(o, "file")) {
         if (find(o, "kind")) fail(child(ptr, "kind"), "give either \"kind\" (plane, sphere) or \"file\", not both");
         if (find(o, kSegmentsRange.key))
             fail(child(ptr, kSegmentsRange.key), "applies to the sphere, not to a mesh file");
         m.file = readableFile(*f, child(ptr, "file"));
     }
-    if (const Json* f = find(o, "kind")) {
-        const std::array<std::string_view, 2> names = {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)};
-        m.kind = *meshFromName(choice(*f, child(ptr, "kind"), names, "mesh kind"));
-    }
-    if (const Json* f = find(o, kUvScaleRange.key))
-        m.uvScale = vec<2>(*f, child(ptr, kUvScaleRange.key), kUvScaleRange, true);
-    if (const Json* f = find(o, kUvOffsetRange.key))
-        m.uvOffset = vec<2>(*f, child(ptr, kUvOffsetRange.key), kUvOffsetRange, true);
-    if (const Json* f = find(o, kSegmentsRange.key))
-        m.segments = integer(*f, child(ptr, kSegmentsRange.key), kSegmentsRange);
+    if (const Json* f = field(o, ptr, block, "kind")) m.kind = *meshFromName(f->get<std::string>());
+    if (const Json* f = find(o, "uv_scale")) m.uvScale = vecField<2>(*f, ptr, block.at("uv_scale"));
+    if (const Json* f = find(o, "uv_offset")) m.uvOffset = vecField<2>(*f, ptr, block.at("uv_offset"));
+    if (const Json* f = field(o, ptr, block, "segments")) m.segments = int(f->get<double>());
 }
-
-constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const {
     const Json& o = object(v, ptr);

@@ -51,7 +51,6 @@ using Json = nlohmann::ordered_json;
 
 constexpr ParamRange kChannelRange{"channel", 0, 3};
 constexpr ParamRange kDirectionRange{"direction", -1e6, 1e6};  // light direction components
-constexpr ParamRange kTargetRange{"target", -1e6, 1e6};        // camera target, world units
 constexpr ParamRange kOldVolumeRange{"distance_volume_size", 1, 256};
 
 // Small builders, so each row below reads as one line of the format's reference.
@@ -119,6 +118,7 @@ struct Table {
     const PresetBlock* heightMapFile;
     const PresetBlock* albedoFile;
     const PresetBlock* albedoGenerator;
+    const PresetBlock* normalMap;
     const PresetBlock* light;
     const PresetBlock* mesh;
     const PresetBlock* camera;
@@ -182,6 +182,16 @@ struct Table {
             albedoGenerator = add(std::move(b));
         }
         {
+            PresetBlock n = named("normal_map", "a tangent-space normal map for lighting (core/normal_map.h)");
+            n.keys.push_back(plain("file", KeyKind::File, "image path, relative to the preset's folder"));
+            n.keys.push_back(choice("convention",
+                                    {normalConventionName(NormalConvention::OpenGl),
+                                     normalConventionName(NormalConvention::DirectX)},
+                                    "green up the image (opengl) or down it (directx)", "normal map convention"));
+            n.required = {"file"};
+            normalMap = add(std::move(n));
+        }
+        {
             PresetBlock l = named("light", "the light, world space");
             PresetKey dir = vector(kDirectionRange.key, 3, kDirectionRange,
                                    "from the surface toward the light; normalised by the renderer");
@@ -196,9 +206,13 @@ struct Table {
             PresetBlock m = named("mesh", "the surface");
             m.keys.push_back(choice("kind", {meshName(MeshKind::Plane), meshName(MeshKind::Sphere)},
                                     "plane: in XY, normal +Z; sphere", "mesh kind"));
+            m.keys.push_back(plain("file", KeyKind::File,
+                                   "a mesh file (glTF 2.0, OBJ, FBX), relative to the preset's folder; instead of kind"));
             m.keys.push_back(vector(kUvScaleRange.key, 2, kUvScaleRange, "repeats of the map across the mesh", true));
             m.keys.push_back(vector(kUvOffsetRange.key, 2, kUvOffsetRange, "added to every uv", true));
             m.keys.push_back(integer(kSegmentsRange.key, kSegmentsRange, "sphere: longitude segments"));
+            m.exclusive.emplace_back("kind", "file");
+            m.exclusive.emplace_back("file", kSegmentsRange.key);
             mesh = add(std::move(m));
         }
         {
@@ -238,6 +252,7 @@ struct Table {
             for (const GeneratorInfo& g : plab::generators()) heightForms.push_back(generators.at(g.name));
             t.keys.push_back(block("height_map", heightForms, "the height field: a file or a generator"));
             t.keys.push_back(block("albedo", {albedoFile, albedoGenerator}, "surface colour: a file or a generator"));
+            t.keys.push_back(block("normal_map", {normalMap}, "tangent-space normal map; null: none", true));
             t.keys.push_back(choice("wrap", {wrapName(Wrap::Repeat), wrapName(Wrap::Clamp)}, "texture wrap of every map", "wrap mode"));
             t.keys.push_back(plain("effects", KeyKind::EffectList, "effects the scene calls for"));
             t.keys.push_back(block("light", {light}, "the light; null: none", true));
@@ -281,7 +296,16 @@ Json blockSchema(const PresetBlock& b, const Json* defaults) {
     if (!b.required.empty()) s["required"] = b.required;
     if (!b.exclusive.empty()) {
         Json dep = Json::object();
-        for (const auto& [a, other] : b.exclusive) dep[a] = Json{{"not", {{"required", {other}}}}};
+        // A key excluding several others: "not" any of them.
+        for (const auto& [a, other] : b.exclusive) {
+            const Json req{{"required", {other}}};
+            if (!dep.contains(a))
+                dep[a] = Json{{"not", req}};
+            else if (dep[a]["not"].contains("anyOf"))
+                dep[a]["not"]["anyOf"].push_back(req);
+            else
+                dep[a]["not"] = Json{{"anyOf", {dep[a]["not"], req}}};
+        }
         s["dependentSchemas"] = dep;
     }
     return s;
@@ -360,7 +384,7 @@ const PresetBlock* PresetKeyTable::heightMapGenerator(std::string_view generator
 const PresetKeyTable& presetKeys() {
     const Table& t = table();
     static const PresetKeyTable keys{*t.top,   *t.technique, *t.heightMapFile, *t.albedoFile, *t.albedoGenerator,
-                                     *t.light, *t.mesh,      *t.camera,        *t.render,     *t.check};
+                                     *t.normalMap, *t.light, *t.mesh, *t.camera, *t.render, *t.check};
     return keys;
 }
 
@@ -383,7 +407,8 @@ const std::vector<std::string>& readerOnlyChecks() {
     static const std::vector<std::string> checks = {
         "JSON syntax, repeated keys, nesting depth and file size (a schema sees parsed JSON)",
         "the version's own messages (newer, older)",
-        "files named by height_map.file and albedo.file exist and are readable",
+        "files named by height_map.file, albedo.file, normal_map.file and mesh.file exist and are readable "
+        "(and a mesh file loads)",
         "debug_error is refused with its own reason (the schema's effect enum simply lacks it)",
         "a generator's rules beyond its parameter ranges (validateGeneratorSpec)",
     };

@@ -51,7 +51,8 @@ struct PresetBlock {
     std::string doc;
     std::vector<PresetKey> keys;
     std::vector<std::string> required;
-    // Pairs of keys that may not both be given (an older spelling and the key it became).
+    // Pairs of keys that may not both be given (an older spelling and the key it became; mesh kind
+    // and file). The reader gives its own message for each; the schema a dependentSchemas entry.
     std::vector<std::pair<std::string, std::string>> exclusive;
 
     const PresetKey* find(std::string_view key) const;
@@ -69,6 +70,7 @@ struct PresetKeyTable {
     const PresetBlock* heightMapGenerator(std::string_view generator) const;
     const PresetBlock& albedoFile;
     const PresetBlock& albedoGenerator;
+    const PresetBlock& normalMap;
     const PresetBlock& light;
     const PresetBlock& mesh;
     const PresetBlock& camera;

@@ -22,6 +22,8 @@
 #include "core/max_pyramid.h"
 #include "core/mesh.h"
 #include "core/technique.h"
+#include "core/variant.h"
+#include "gl/renderer.h"
 #include "gl/shader_export.h"
 #include "gl_fixture.h"
 #include "io/image_io.h"
@@ -106,6 +108,24 @@ TEST(Export, ParametersAreTheRenderersAndUnkeptEffectsAreGone) {
     EXPECT_FALSE(std::regex_search(text, std::regex(R"((^|\n)\s*#\s*if\s+PLAB_EFFECT)"))) << "an unresolved variant #if";
 }
 
+// The header lists what main's variants read beyond units 0-2: the normal map at unit 6 (and then
+// no height gradient), and maxmip's buffer texture with its layout block at binding 1.
+TEST(Export, HeaderListsNormalMapAndPyramidBindings) {
+    const LoadedScene tiles = loadScene(presetPath("normal_map_tiles.json"));
+    ASSERT_TRUE(variantForPreset(tiles.preset).normalMap);
+    const std::string lit = exportOf(tiles, "p");
+    EXPECT_NE(lit.find("//   6 uNormalMap "), std::string::npos);
+    EXPECT_EQ(lit.find("//   2 uHeightGradient "), std::string::npos);
+    EXPECT_NE(lit.find("uniform sampler2D uNormalMap"), std::string::npos);
+
+    LoadedScene maxmip = loadScene(presetPath("default.json"));
+    maxmip.preset.technique.kind = TechniqueKind::Maxmip;
+    const std::string text = exportOf(maxmip, "p");
+    EXPECT_NE(text.find("//   3 uMaxPyramid     samplerBuffer"), std::string::npos);
+    EXPECT_NE(text.find("// Uniform block binding 1: MaxPyramidLayoutBlock"), std::string::npos);
+    EXPECT_NE(text.find("uniform MaxPyramidLayoutBlock {"), std::string::npos);
+}
+
 // ------------------------------------------------------------------------------------------------
 // The harness: the exported file, its own vertex stage, the bindings the header lists
 // ------------------------------------------------------------------------------------------------
@@ -185,20 +205,38 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     const Image gradient = heightGradient(map, p.wrap);
     textures.push_back(texture2D(gradient.width, gradient.height, GL_RG32F, GL_RG, gradient.pixels.data(), p.wrap, false));
     for (GLuint unit = 0; unit < 3; ++unit) glBindTextureUnit(unit, textures[unit]);
+    // The decoded normal map at unit 6 (loadScene decodes it: core/normal_map.h), level 0 only.
+    if (p.normalMap) {
+        const Image& n = scene.normalMap;
+        EXPECT_EQ(n.channels, 3);
+        textures.push_back(texture2D(n.width, n.height, GL_RGB32F, GL_RGB, n.pixels.data(), p.wrap, false));
+        glBindTextureUnit(6, textures.back());
+    }
     const TechniqueResources r = techniqueResources(p.technique, map, p.wrap);
+    // The max pyramid as the header lists it: one R32F buffer texture, every level row-major one
+    // after another (unit 3), and the layout block of each level's first texel and size (binding 1).
+    std::vector<GLuint> pyramidBuffers;
     if (r.pyramid) {
-        GLuint tex = 0;
-        glCreateTextures(GL_TEXTURE_2D, 1, &tex);
-        glTextureStorage2D(tex, r.pyramid->levelCount(), GL_R32F, r.pyramid->paddedWidth(), r.pyramid->paddedHeight());
-        for (int k = 0; k < r.pyramid->levelCount(); ++k) {
+        std::vector<float> texels;
+        std::vector<glm::ivec4> layout(size_t(kMaxPyramidLevelSlots), glm::ivec4(0));
+        EXPECT_LE(r.pyramid->levelCount(), kMaxPyramidLevelSlots);
+        for (int k = 0; k < r.pyramid->levelCount() && k < kMaxPyramidLevelSlots; ++k) {
             const MaxPyramid::Level& l = r.pyramid->level(k);
-            glTextureSubImage2D(tex, k, 0, 0, l.width, l.height, GL_RED, GL_FLOAT, l.maxHeight.data());
+            layout[size_t(k)] = glm::ivec4(int(texels.size()), l.width, l.height, 0);
+            texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
         }
-        glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
-        glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glTextureParameteri(tex, GL_TEXTURE_MAX_LEVEL, r.pyramid->levelCount() - 1);
+        GLuint buf = 0, ubo = 0, tex = 0;
+        glCreateBuffers(1, &buf);
+        glNamedBufferStorage(buf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
+        glCreateTextures(GL_TEXTURE_BUFFER, 1, &tex);
+        glTextureBuffer(tex, GL_R32F, buf);
         glBindTextureUnit(3, tex);
+        glCreateBuffers(1, &ubo);
+        glNamedBufferStorage(ubo, GLsizeiptr(layout.size() * sizeof(glm::ivec4)), layout.data(), 0);
+        glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), ubo);
         textures.push_back(tex);
+        pyramidBuffers.push_back(buf);
+        pyramidBuffers.push_back(ubo);
     }
     if (r.coneMap) {
         GLuint tex = 0;
@@ -227,7 +265,8 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
         textures.push_back(tex);
     }
 
-    // The mesh: position, normal, uv, dP/du, dP/dv per vertex.
+    // The mesh: position, normal, uv, dP/du, dP/dv per vertex; a mesh file's too (loadScene put it
+    // in p.mesh.fileMesh, which makeMesh draws from, as the renderer does).
     const Mesh mesh = makeMesh(p.mesh);
     GLuint vao = 0, vbo = 0, ibo = 0;
     glCreateVertexArrays(1, &vao);
@@ -297,6 +336,9 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     glDeleteTextures(GLsizei(textures.size()), textures.data());
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &ibo);
+    if (!pyramidBuffers.empty()) glDeleteBuffers(GLsizei(pyramidBuffers.size()), pyramidBuffers.data());
+    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), 0);
+    for (GLuint unit : {3u, 6u}) glBindTextureUnit(unit, 0);
     glDeleteVertexArrays(1, &vao);
     glDeleteProgram(prog);
     glDeleteShader(vs);
@@ -319,7 +361,7 @@ TEST_P(ExportHarness, DrawsRendersPicture) {
     const std::string fragment = exportOf(scene, GetParam().string());
 
     Renderer& renderer = glRenderer();
-    renderer.setScene(scene.preset, scene.heightMap, scene.albedo);
+    renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
     renderer.render();
     const Image expected = rgbOf(renderer.readback(false).color);
     const Image actual = harnessRender(scene, fragment);

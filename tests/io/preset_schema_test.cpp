@@ -40,6 +40,7 @@ const std::map<std::string, std::string> kReaderOnly = {
     {"nested_objects_too_deep", "nesting depth"},
     {"missing_height_file", "the file must exist"},
     {"missing_albedo_file", "the file must exist"},
+    {"missing_normal_file", "the file must exist"},
     {"height_file_is_directory", "the file must be readable"},
 };
 
@@ -70,6 +71,10 @@ std::vector<GoodCase> goodCases() {
         {"check_minimal", v1(R"("check": {"reference": "r.png"})")},
         {"light_partial", v1(R"("light": {"direction": [0, 0, 1], "intensity": 2})")},
         {"camera_ortho", v1(R"("camera": {"projection": "orthographic", "ortho_height": 2})")},
+        {"normal_map_file", v1(R"("normal_map": {"file": "n.png", "convention": "directx"})")},
+        {"normal_map_minimal", v1(R"("normal_map": {"file": "n.png"})")},
+        {"no_normal_map", v1(R"("normal_map": null)")},
+        {"mesh_file", v1(R"("mesh": {"file": "m.glb", "uv_scale": 2, "uv_offset": [0, 0.5]})")},
     };
 }
 
