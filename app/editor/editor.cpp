@@ -140,6 +140,12 @@ private:
     void runShaderScript();
     int runRandomEdits();
     void noteVariant();
+    float medianScale() const {
+        if (mInteractiveScales.empty()) return 1.0f;
+        std::vector<float> s = mInteractiveScales;
+        std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(s.size() / 2), s.end());
+        return s[s.size() / 2];
+    }
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
         return {s.width, s.height};
@@ -182,6 +188,7 @@ private:
     bool mSpinning = false;             // --spin: this frame turns the camera
     int mReducedFrames = 0;             // scene frames drawn below full resolution
     float mMinScale = 1.0f;             // the lowest scale drawn
+    std::vector<float> mInteractiveScales;  // the scale of every frame drawn because something changed
     std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
 
     // Structures (cone map, distance volume, pyramid) are built by a worker (ui/structure_job.h);
@@ -905,6 +912,7 @@ void Editor::renderScene(bool fullResolution) {
     mRenderer.render(true);
     mSceneMs = msBetween(start, Clock::now());
     mSceneRendered = true;
+    if (mSceneStale && !fullResolution) mInteractiveScales.push_back(scale);
     if (scale < 1.0f) {
         ++mReducedFrames;
         mMinScale = std::min(mMinScale, scale);
@@ -1211,10 +1219,10 @@ int Editor::run() {
         frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
         std::sort(frameMs.begin(), frameMs.end());
         log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{} budget_ms={:g} "
-                        "reduced_frames={} min_scale={:.2f} drawn={}",
+                        "reduced_frames={} min_scale={:.2f} drawn={} median_scale={:.2f}",
                         frameMs.size(), frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
                         mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(), mReducedFrames, mMinScale,
-                        framesDrawn));
+                        framesDrawn, medianScale()));
     }
     return 0;
 }
