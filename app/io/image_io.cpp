@@ -130,19 +130,25 @@ std::string exrHeaderProblem(const std::string& path) {
     }
     return "";
 }
-}  // namespace
-
-Image readImage(const std::string& path, int firstChannel, int channelCount) {
+// Opens `path` for reading, or throws the one-line ImageError (a folder, a corrupt EXR header, what
+// OpenImageIO says) with whatever it printed captured.
+ImageInput::unique_ptr openImage(const std::string& path, StderrCapture& capture) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: cannot read image: it is a folder", path));
     if (const std::string why = exrHeaderProblem(path); !why.empty())
         throw ImageError(fmt::format("{}: cannot read image: corrupt EXR: {}", path, why));
-    StderrCapture capture;
     auto in = ImageInput::open(path);
     if (!in) {
         const std::string why = OIIO::geterror();
         throw ImageError(fmt::format("{}: cannot read image: {}", path, reasonOf(why, capture.release())));
     }
+    return in;
+}
+}  // namespace
+
+Image readImage(const std::string& path, int firstChannel, int channelCount) {
+    StderrCapture capture;
+    auto in = openImage(path, capture);
     // The header's claims are checked before a single pixel is allocated (an image bomb's header
     // says 100000 x 100000; its file is a few hundred bytes).
     const ImageSpec& spec = in->spec();
@@ -171,16 +177,8 @@ Image readImage(const std::string& path, int firstChannel, int channelCount) {
 }
 
 int imageChannelCount(const std::string& path) {
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: cannot read image: it is a folder", path));
-    if (const std::string why = exrHeaderProblem(path); !why.empty())
-        throw ImageError(fmt::format("{}: cannot read image: corrupt EXR: {}", path, why));
     StderrCapture capture;
-    auto in = ImageInput::open(path);
-    if (!in) {
-        const std::string why = OIIO::geterror();
-        throw ImageError(fmt::format("{}: cannot read image: {}", path, reasonOf(why, capture.release())));
-    }
+    auto in = openImage(path, capture);
     const int channels = in->spec().nchannels;
     in.reset();
     (void)OIIO::geterror();
