@@ -43,6 +43,7 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
         Level coarse;
         coarse.width = (fine.width + 1) / 2;
         coarse.height = (fine.height + 1) / 2;
+        coarse.first = fine.first + int64_t(fine.maxHeight.size());
         coarse.maxHeight.assign(size_t(coarse.width) * size_t(coarse.height), 0.0f);
         for (int y = 0; y < fine.height; ++y)
             for (int x = 0; x < fine.width; ++x) {
@@ -51,6 +52,11 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
             }
         mLevels.push_back(std::move(coarse));
     }
+}
+
+int64_t MaxPyramid::texelCount() const {
+    const Level& root = mLevels.back();
+    return root.first + int64_t(root.maxHeight.size());
 }
 
 size_t MaxPyramid::bytes() const {

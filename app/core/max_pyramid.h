@@ -17,6 +17,10 @@ class MaxPyramid {
 public:
     struct Level {
         int width = 0, height = 0;
+        // This level's first texel when the levels are laid out one after another, finest first
+        // (the GPU's one buffer, app/gl/renderer.cpp; shaders/techniques/maxmip.glsl derives it
+        // from the level sizes, which are ceil(cells / 2^k) a side).
+        int64_t first = 0;
         std::vector<float> maxHeight;  // row-major
         float at(int x, int y) const { return maxHeight[size_t(y) * size_t(width) + size_t(x)]; }
     };
@@ -33,6 +37,7 @@ public:
     const Level& level(int k) const { return mLevels[size_t(k)]; }
     Wrap wrap() const { return mWrap; }
     size_t bytes() const;  // texel storage of every level
+    int64_t texelCount() const;  // texels of every level, the flat layout's length
 
     // Level 0's cell grid rounded up to powers of two: level k is at most max(1, padded >> k) cells
     // a side, and levelCount() - 1 is the log2 of the larger (the GPU reads the levels from one

@@ -51,12 +51,19 @@ struct Twin {
         return vec4(map->texel(i0, j1, Wrap::Clamp), map->texel(i1, j1, Wrap::Clamp), map->texel(i1, j0, Wrap::Clamp),
                     map->texel(i0, j0, Wrap::Clamp));
     }
-    float maxAt(int level, ivec2 node) const {
+    // GLSL: texelFetch of the flat buffer at `index`; the level is the one the shader means to
+    // read, so an index outside that level's texels (a layout slip) reads its nearest texel and
+    // shows as a disagreement with the GPU rather than as another level's value.
+    float maxAt(int level, int index) const {
         ++plabFetchCount;
         if (!resources || !resources->pyramid) return 1.0f;
         const MaxPyramid& p = *resources->pyramid;
         const MaxPyramid::Level& l = p.level(std::clamp(level, 0, p.levelCount() - 1));
-        return l.at(std::clamp(node.x, 0, l.width - 1), std::clamp(node.y, 0, l.height - 1));
+        const int64_t local = std::clamp<int64_t>(int64_t(index) - l.first, 0, int64_t(l.maxHeight.size()) - 1);
+        return l.maxHeight[size_t(local)];
+    }
+    int maxPyramidTexels() const {
+        return resources && resources->pyramid ? int(resources->pyramid->texelCount()) : 1;
     }
     float coneAt(ivec2 cell) const {
         ++plabFetchCount;

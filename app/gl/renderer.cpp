@@ -3,7 +3,6 @@
 #include "gl/renderer.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -81,7 +80,6 @@ Renderer::~Renderer() {
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     if (mParamsUbo) glDeleteBuffers(1, &mParamsUbo);
-    if (mPyramidLayoutUbo) glDeleteBuffers(1, &mPyramidLayoutUbo);
 }
 
 std::string Renderer::rendererName() const {
@@ -181,10 +179,6 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     if (!mParamsUbo) {
         glCreateBuffers(1, &mParamsUbo);
         glNamedBufferStorage(mParamsUbo, sizeof(TechniqueParams), nullptr, GL_DYNAMIC_STORAGE_BIT);
-        // Zeros until a pyramid is uploaded: the block stays bound for every program.
-        const std::array<glm::ivec4, kMaxPyramidLevelSlots> none{};
-        glCreateBuffers(1, &mPyramidLayoutUbo);
-        glNamedBufferStorage(mPyramidLayoutUbo, sizeof none, none.data(), GL_DYNAMIC_STORAGE_BIT);
     }
 
     const Mesh mesh = makeMesh(preset.mesh);
@@ -222,14 +216,12 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        if (p.levelCount() > kMaxPyramidLevelSlots)
-            throw std::runtime_error(fmt::format("max pyramid of {} levels: the shader's table holds {}",
-                                                 p.levelCount(), kMaxPyramidLevelSlots));
+        if (p.levelCount() > kMaxPyramidLevels)
+            throw std::runtime_error(fmt::format("max pyramid of {} levels: the shader walks at most {}",
+                                                 p.levelCount(), kMaxPyramidLevels));
         std::vector<float> texels;
-        std::array<glm::ivec4, kMaxPyramidLevelSlots> layout{};
         for (int k = 0; k < p.levelCount(); ++k) {
             const MaxPyramid::Level& l = p.level(k);
-            layout[size_t(k)] = glm::ivec4(int(texels.size()), l.width, l.height, 0);
             texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
         }
         GLint maxTexels = 0;
@@ -241,7 +233,6 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
         glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
         glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
         glTextureBuffer(mPyramidTex, GL_R32F, mPyramidBuf);
-        glNamedBufferSubData(mPyramidLayoutUbo, 0, sizeof layout, layout.data());
         checkGl("max pyramid upload");
     }
     if (t.kind == TechniqueKind::Cone && !mConeTex) {
@@ -325,7 +316,6 @@ void Renderer::applyTechnique() const {
     const TechniqueParams params = techniqueParams(mPreset.technique, mHeightMap, mWrap, uploaded);
     glNamedBufferSubData(mParamsUbo, 0, sizeof params, &params);
     glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kTechniqueParamsBinding), mParamsUbo);
-    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), mPyramidLayoutUbo);
     glBindTextureUnit(0, mHeightTex);
     glBindTextureUnit(3, mPyramidTex);
     glBindTextureUnit(4, mConeTex);

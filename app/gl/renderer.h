@@ -23,10 +23,9 @@
 
 namespace plab {
 
-// The max pyramid's layout table (common/structures.glsl, MaxPyramidLayoutBlock): its uniform
-// buffer binding and its slot count, the most pyramid levels a shader can read (2^15 cells a side).
-inline constexpr int kMaxPyramidLayoutBinding = 1;
-inline constexpr int kMaxPyramidLevelSlots = 16;
+// The most max-pyramid levels the shader walks (shaders/techniques/maxmip.glsl
+// PLAB_MAXMIP_MAX_LEVELS: 2^15 cells a side).
+inline constexpr int kMaxPyramidLevels = 16;
 
 struct RenderTargets {
     Image color;      // RGBA in [0, 1], sRGB-encoded (what the PNG holds); row 0 = top
@@ -142,7 +141,6 @@ private:
     TechniqueResources mResources;
     GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
     GLuint mPyramidBuf = 0;         // the pyramid's texels, viewed by mPyramidTex (a buffer texture)
-    GLuint mPyramidLayoutUbo = 0;   // MaxPyramidLayoutBlock: each level's first texel and width
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;

@@ -21,7 +21,7 @@
 #include "core/technique.h"
 #include "core/technique_table.h"
 #include "core/variant.h"
-#include "gl/renderer.h"  // kMaxPyramidLayoutBinding, kMaxPyramidLevelSlots
+#include "gl/renderer.h"  // kMaxPyramidLevels
 #include "gl/shader_source.h"
 
 namespace plab {
@@ -219,7 +219,7 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
             continue;
         }
         if (std::regex_match(line, m, anyUniformRe)) {
-            // Samplers and uniform blocks (MaxPyramidLayoutBlock) stay: the header lists their
+            // Samplers and uniform blocks stay: the header lists their
             // bindings, the host binds them. Any other uniform needs a default.
             const std::string type = m[2].str();
             if (type.find("sampler") == std::string::npos && !std::regex_match(line, uniformBlockRe))
@@ -314,21 +314,13 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
              "//                     differences (Parallax Lab core/generators.h heightGradient), no mipmaps\n";
     if (structures & kNeedsMaxPyramid)
         h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of R32F holding every level of the max pyramid\n"
-             "//                     (core/max_pyramid.h) row-major, level 0 first, one level after another\n";
+             "//                     (core/max_pyramid.h) row-major, level 0 first, one level after another (level k\n"
+             "//                     is ceil(cells / 2^k) a side, at most " + std::to_string(kMaxPyramidLevels) + " levels; the shader derives the layout)\n";
     if (structures & kNeedsConeMap)
         h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
     if (structures & kNeedsDistanceVolume)
         h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
     h += "//   Samplers the variant does not read (other bindings) need nothing bound.\n";
-    if (structures & kNeedsMaxPyramid)
-        h += fmt::format(
-            "//\n// Uniform block binding {0}: MaxPyramidLayoutBlock (std140), ivec4 uMaxPyramidLevel[{1}]: for pyramid\n"
-            "//   level k, (index of its first texel in uMaxPyramid, width, height, 0); slots past the last level 0.\n"
-            "//   Bind a {2}-byte uniform buffer holding it with glBindBufferBase(GL_UNIFORM_BUFFER, {0}, buffer).\n",
-            kMaxPyramidLayoutBinding, kMaxPyramidLevelSlots, kMaxPyramidLevelSlots * 16);
-    else
-        h += fmt::format("//\n// Uniform block MaxPyramidLayoutBlock (binding {}) is declared but not read by this variant: bind nothing.\n",
-                         kMaxPyramidLayoutBinding);
     h += "//\n// Uniforms: none need setting. The technique parameters are the constant uParams below (baked in);\n"
          "// every other uniform has the preset's value as its default (camera at the preset's render size):\n";
     for (const auto& u : uniforms) h += "//   " + u + "\n";

@@ -1,13 +1,10 @@
 // The structures of cone, distance and maxmip (app/gl/renderer.cpp binds them only for those
 // techniques; an unused sampler reads nothing). All fetched with an explicit LOD.
 // The max pyramid (core/max_pyramid.h): one R32F buffer texture holding every level row-major, one
-// after another; uMaxPyramidLevel[k] = (first texel, width, height, 0) of level k, 16 slots
-// (app/gl/renderer.h kMaxPyramidLayoutBinding, kMaxPyramidLevelSlots). A buffer fetch does not
-// pick a mip level lane by lane, which costs llvmpipe about twice as much.
+// after another, finest first; techniques/maxmip.glsl computes each level's first texel from the
+// level sizes (no table to gather lane by lane). A buffer fetch does not pick a mip level lane by
+// lane, which costs llvmpipe about twice as much as a fixed-level one.
 layout(binding = 3) uniform samplerBuffer uMaxPyramid;
-layout(std140, binding = 1) uniform MaxPyramidLayoutBlock {
-    ivec4 uMaxPyramidLevel[16];
-};
 layout(binding = 4) uniform sampler2D uConeMap;      // R32F, one ratio per patch cell, texelFetch
 layout(binding = 5) uniform sampler3D uDistanceMap;  // R32F, trilinear, wrap u,v as the map, clamp w
 // The four corner texels of level-0 patch cell (core/max_pyramid.h layout) in one textureGather,
@@ -21,11 +18,11 @@ vec4 patchCornersAt(ivec2 cell, bool repeat) {
     vec2 at = (vec2(cell) + (repeat ? 1.0f : 0.0f)) / size;
     return textureGather(uHeightMap, at, 0);
 }
-float maxAt(int level, ivec2 node) {
+float maxAt(int level, int index) {
     plabFetchCount += 1;
-    ivec4 l = uMaxPyramidLevel[level];
-    return texelFetch(uMaxPyramid, l.x + node.y * l.y + node.x).r;
+    return texelFetch(uMaxPyramid, index).r;
 }
+int maxPyramidTexels() { return textureSize(uMaxPyramid); }
 float coneAt(ivec2 cell) {
     plabFetchCount += 1;
     return texelFetch(uConeMap, cell, 0).r;

@@ -13,6 +13,8 @@
 // Rays that cross more patches than this along an axis (or start that far out under clamp) are
 // beyond float's exact patch indices: they report the cap as reached.
 #define PLAB_MAXMIP_MAX_PATCHES 4194304.0f
+// Levels a pyramid can have (a side of at most 2^15 cells; core/limits.h bounds maps well below).
+#define PLAB_MAXMIP_MAX_LEVELS 16
 
 // The patch index holding x for a ray moving with sign(g): at a boundary the ray is in the patch it
 // moves into.
@@ -107,6 +109,14 @@ void plabMaxmipAdvance(float x0, float y0, float gx, float gy, float tx, float t
     level = sameParent ? L : up;
 }
 
+// Level k of the pyramid is ceil(cells / 2^k) = ((cells - 1) >> k) + 1 nodes a side
+// (core/max_pyramid.h), so the levels' first texels in the flat buffer follow from one another
+// without a table: the walk keeps the current level's first texel `base` as it moves.
+int plabMaxmipSide(int cells, int level) { return ((cells - 1) >> level) + 1; }
+int plabMaxmipLevelTexels(int cellsX, int cellsY, int level) {
+    return plabMaxmipSide(cellsX, level) * plabMaxmipSide(cellsY, level);
+}
+
 // The traversal. capReached is true when the loop ran out (or the ray is too long for float patch
 // indices); the uv is then the ray's deepest point known to lie above the relief.
 vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PLAB_OUT(bool) capReached) {
@@ -138,7 +148,9 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
 
     // No relief above the map's max: start where the ray comes down to it.
-    float globalMax = maxAt(top, ivec2(0, 0));
+    int cellsX = repeat ? W : W + 1;
+    int cellsY = repeat ? H : H + 1;
+    float globalMax = maxAt(top, maxPyramidTexels() - 1);  // the root is the last texel
     steps += 1;
     PLAB_RECORD(To + dir * z0, z0);
     float t = max(0.0f, s * (1.0f - globalMax));
@@ -155,6 +167,11 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     int cx = plabMaxmipCell(px, W, repeat);
     int cy = plabMaxmipCell(py, H, repeat);
     int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))) / 2);
+    int base = 0;
+    for (int k = 0; k < PLAB_MAXMIP_MAX_LEVELS; ++k) {
+        if (k >= level) break;
+        base += plabMaxmipLevelTexels(cellsX, cellsY, k);
+    }
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
     // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
     // enters): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
@@ -176,17 +193,19 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
-            float maxH = maxAt(level, ivec2(cx >> level, cy >> level));
+            float maxH = maxAt(level, base + (cy >> level) * plabMaxmipSide(cellsX, level) + (cx >> level));
             // tExit >= s: the node holds the slab bottom, never above the relief.
             if (tExit < s && z0 - tExit > s * (maxH - r)) {
                 int L = level;
                 plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, L, cx, cy, top, W, H, repeat, t,
                                   px, py, level);
+                base += level > L ? plabMaxmipLevelTexels(cellsX, cellsY, L) : 0;
             } else if (level == 0) {
                 candidate = true;
                 break;
             } else {
                 level -= 1;
+                base -= plabMaxmipLevelTexels(cellsX, cellsY, level);
             }
         }
         if (!candidate || steps >= cap) break;
@@ -223,6 +242,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
         }
         plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, 0, cx, cy, top, W, H, repeat, t, px, py,
                           level);
+        base += level > 0 ? plabMaxmipLevelTexels(cellsX, cellsY, 0) : 0;
     }
     capReached = true;
     return To + dir * (z0 - t);

@@ -61,7 +61,7 @@ double descent(glm::vec3 sample, double s, double r) { return s * (1.0 - r) - do
 // ---- max pyramid -------------------------------------------------------------------------------
 TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatch) {
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
-        for (auto [w, h] : {std::pair{24, 10}, std::pair{1, 1}, std::pair{16, 16}, std::pair{7, 3}}) {
+        for (auto [w, h] : {std::pair{24, 10}, std::pair{1, 1}, std::pair{16, 16}, std::pair{7, 3}, std::pair{257, 5}, std::pair{1, 40}}) {
             const HeightMap map = makeMap("noise", w, h);
             const MaxPyramid p(map, wrap);
             const int cw = wrap == Wrap::Repeat ? w : w + 1, ch = wrap == Wrap::Repeat ? h : h + 1;
@@ -73,6 +73,16 @@ TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatch) {
             }
             EXPECT_EQ(p.level(p.levelCount() - 1).width, 1);
             EXPECT_EQ(p.level(p.levelCount() - 1).height, 1);
+            // The flat layout maxmip.glsl derives without a table: level k is ((cells - 1) >> k) + 1
+            // a side and starts where the level before it ends.
+            int64_t first = 0;
+            for (int k = 0; k < p.levelCount(); ++k) {
+                EXPECT_EQ(p.level(k).width, ((cw - 1) >> k) + 1);
+                EXPECT_EQ(p.level(k).height, ((ch - 1) >> k) + 1);
+                EXPECT_EQ(p.level(k).first, first);
+                first += int64_t(p.level(k).width) * p.level(k).height;
+            }
+            EXPECT_EQ(p.texelCount(), first);
             // GL's floor-halving mip chain of the padded base holds every level.
             for (int k = 0; k < p.levelCount(); ++k) {
                 EXPECT_LE(p.level(k).width, std::max(1, p.paddedWidth() >> k));

@@ -122,8 +122,7 @@ TEST(Export, HeaderListsNormalMapAndPyramidBindings) {
     maxmip.preset.technique.kind = TechniqueKind::Maxmip;
     const std::string text = exportOf(maxmip, "p");
     EXPECT_NE(text.find("//   3 uMaxPyramid     samplerBuffer"), std::string::npos);
-    EXPECT_NE(text.find("// Uniform block binding 1: MaxPyramidLayoutBlock"), std::string::npos);
-    EXPECT_NE(text.find("uniform MaxPyramidLayoutBlock {"), std::string::npos);
+    EXPECT_EQ(text.find("MaxPyramidLayoutBlock"), std::string::npos);  // the layout follows from the sizes
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -214,29 +213,23 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     }
     const TechniqueResources r = techniqueResources(p.technique, map, p.wrap);
     // The max pyramid as the header lists it: one R32F buffer texture, every level row-major one
-    // after another (unit 3), and the layout block of each level's first texel and size (binding 1).
+    // after another (unit 3); the shader derives where each level starts.
     std::vector<GLuint> pyramidBuffers;
     if (r.pyramid) {
         std::vector<float> texels;
-        std::vector<glm::ivec4> layout(size_t(kMaxPyramidLevelSlots), glm::ivec4(0));
-        EXPECT_LE(r.pyramid->levelCount(), kMaxPyramidLevelSlots);
-        for (int k = 0; k < r.pyramid->levelCount() && k < kMaxPyramidLevelSlots; ++k) {
+        EXPECT_LE(r.pyramid->levelCount(), kMaxPyramidLevels);
+        for (int k = 0; k < r.pyramid->levelCount(); ++k) {
             const MaxPyramid::Level& l = r.pyramid->level(k);
-            layout[size_t(k)] = glm::ivec4(int(texels.size()), l.width, l.height, 0);
             texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
         }
-        GLuint buf = 0, ubo = 0, tex = 0;
+        GLuint buf = 0, tex = 0;
         glCreateBuffers(1, &buf);
         glNamedBufferStorage(buf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
         glCreateTextures(GL_TEXTURE_BUFFER, 1, &tex);
         glTextureBuffer(tex, GL_R32F, buf);
         glBindTextureUnit(3, tex);
-        glCreateBuffers(1, &ubo);
-        glNamedBufferStorage(ubo, GLsizeiptr(layout.size() * sizeof(glm::ivec4)), layout.data(), 0);
-        glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), ubo);
         textures.push_back(tex);
         pyramidBuffers.push_back(buf);
-        pyramidBuffers.push_back(ubo);
     }
     if (r.coneMap) {
         GLuint tex = 0;
@@ -337,7 +330,6 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &ibo);
     if (!pyramidBuffers.empty()) glDeleteBuffers(GLsizei(pyramidBuffers.size()), pyramidBuffers.data());
-    glBindBufferBase(GL_UNIFORM_BUFFER, GLuint(kMaxPyramidLayoutBinding), 0);
     for (GLuint unit : {3u, 6u}) glBindTextureUnit(unit, 0);
     glDeleteVertexArrays(1, &vao);
     glDeleteProgram(prog);
