@@ -62,9 +62,6 @@ struct Twin {
         const int64_t local = std::clamp<int64_t>(int64_t(index) - l.first, 0, int64_t(l.maxHeight.size()) - 1);
         return l.maxHeight[size_t(local)];
     }
-    int maxPyramidTexels() const {
-        return resources && resources->pyramid ? int(resources->pyramid->texelCount()) : 1;
-    }
     float coneAt(ivec2 cell) const {
         ++plabFetchCount;
         if (!resources || !resources->coneMap) return 0.0f;
@@ -151,6 +148,12 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     p.pyramidLevels = resources.pyramid ? resources.pyramid->levelCount() : 0;
     p.distanceVoxel = volume ? volume->voxel() : glm::vec3(0.0f);
     p.distanceScale = volume ? volume->heightScale() : 0.0f;
+    if (resources.pyramid) {
+        const MaxPyramid::Level& root = resources.pyramid->level(resources.pyramid->levelCount() - 1);
+        p.pyramidMax = root.at(0, 0);
+    } else {
+        p.pyramidMax = 1.0f;
+    }
     return p;
 }
 

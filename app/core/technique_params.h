@@ -29,8 +29,9 @@ static_assert(offsetof(TechniqueParams, heightScale) == 0 && offsetof(TechniqueP
               offsetof(TechniqueParams, distanceSteps) == 24 && offsetof(TechniqueParams, maxmipSteps) == 28 &&
               offsetof(TechniqueParams, mapWidth) == 32 && offsetof(TechniqueParams, mapHeight) == 36 &&
               offsetof(TechniqueParams, wrapRepeat) == 40 && offsetof(TechniqueParams, pyramidLevels) == 44 &&
-              offsetof(TechniqueParams, distanceVoxel) == 48 && offsetof(TechniqueParams, distanceScale) == 60,
+              offsetof(TechniqueParams, distanceVoxel) == 48 && offsetof(TechniqueParams, distanceScale) == 60 &&
+              offsetof(TechniqueParams, pyramidMax) == 64 && offsetof(TechniqueParams, reserved2) == 76,
               "TechniqueParams is not laid out as std140");
-static_assert(sizeof(TechniqueParams) == 64, "TechniqueParams is not the size of its std140 block");
+static_assert(sizeof(TechniqueParams) == 80, "TechniqueParams is not the size of its std140 block");
 
 }  // namespace plab

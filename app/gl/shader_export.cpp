@@ -70,7 +70,11 @@ std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
             {"wrapRepeat", std::to_string(p.wrapRepeat)},
             {"pyramidLevels", std::to_string(p.pyramidLevels)},
             {"distanceVoxel", vecLiteral(p.distanceVoxel)},
-            {"distanceScale", floatLiteral(p.distanceScale)}};
+            {"distanceScale", floatLiteral(p.distanceScale)},
+            {"pyramidMax", floatLiteral(p.pyramidMax)},
+            {"reserved0", floatLiteral(p.reserved0)},
+            {"reserved1", floatLiteral(p.reserved1)},
+            {"reserved2", floatLiteral(p.reserved2)}};
 }
 
 // The default of every plain uniform the fragment sources may declare: what Renderer::render sets

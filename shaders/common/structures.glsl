@@ -22,7 +22,6 @@ float maxAt(int level, int index) {
     plabFetchCount += 1;
     return texelFetch(uMaxPyramid, index).r;
 }
-int maxPyramidTexels() { return textureSize(uMaxPyramid); }
 float coneAt(ivec2 cell) {
     plabFetchCount += 1;
     return texelFetch(uConeMap, cell, 0).r;

@@ -7,7 +7,7 @@
 // common/params_block.glsl, its std140 uniform block; C++ through app/core/technique_params.h).
 // The structure-based techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
 // structures in technique.cpp's Twin): `vec4 patchCornersAt(ivec2 cell, bool repeat)` (the four
-// corner heights of a level-0 patch cell, one textureGather), `float maxAt(int level, int index)` and `int maxPyramidTexels()` (max pyramid, core/max_pyramid.h, levels one after another in one flat array),
+// corner heights of a level-0 patch cell, one textureGather), `float maxAt(int level, int index)` (max pyramid, core/max_pyramid.h, levels one after another in one flat array; its root is TechniqueParams::pyramidMax),
 // `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
 // `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
 // Conventions: docs/design.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).

@@ -2,13 +2,15 @@
 // mipmaps for fast, accurate, and scalable dynamic height field rendering", I3D 2008; quadtree
 // displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
 // the answer is the exact hit B (docs/design.md) up to float rounding wherever the cap is not reached.
-// Includer supplies: float maxAt(int level, ivec2 node) (pyramid, core/max_pyramid.h layout) and
+// Includer supplies: float maxAt(int level, int index) (pyramid, core/max_pyramid.h, every level in
+// one flat array; the walk computes the index) and
 // vec4 patchCornersAt(ivec2 cell, bool repeat) (the cell's four corner heights, GL gather order).
 // Everything is computed in texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or
 // absolute (clamp), from the ray's t (descent below the slab top) and the integer patch indices the
 // walk keeps: positions are never accumulated, and each advance moves the patch index by at least
-// one, so the walk always makes progress. One step = one fetch (the global max, one pyramid node,
-// or the four corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP).
+// one, so the walk always makes progress. One step = one fetch (one pyramid node, or the four
+// corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP). The root (the
+// map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch.
 
 // Rays that cross more patches than this along an axis (or start that far out under clamp) are
 // beyond float's exact patch indices: they report the cap as reached.
@@ -150,9 +152,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     // No relief above the map's max: start where the ray comes down to it.
     int cellsX = repeat ? W : W + 1;
     int cellsY = repeat ? H : H + 1;
-    float globalMax = maxAt(top, maxPyramidTexels() - 1);  // the root is the last texel
-    steps += 1;
-    PLAB_RECORD(To + dir * z0, z0);
+    float globalMax = p.pyramidMax;  // the pyramid's root, a parameter: no fetch
     float t = max(0.0f, s * (1.0f - globalMax));
     int px = plabDirFloor(x0 + gx * t, gx);
     int py = plabDirFloor(y0 + gy * t, gy);

@@ -3,7 +3,8 @@
 // (app/core/technique_params.h), fills it with plab::techniqueParams and uploads it as it is.
 // Member order makes the std140 layout and the C++ layout the same without padding: twelve 4-byte
 // scalars (offsets 0..44), the vec3 at 48 (std140 aligns a vec3 to 16 bytes), the float after it
-// in the vec3's fourth slot (60); 64 bytes. technique_params.h static_asserts the C++ offsets and
+// in the vec3's fourth slot (60), four more scalars (64..76; three reserved, because std140 rounds
+// the block up to 16 bytes and the C++ struct must be as long); 80 bytes. technique_params.h static_asserts the C++ offsets and
 // tests/gl/params_block_test.cpp compares them with the driver's. Common subset of GLSL and C++:
 // no #define here, so none reaches the C++ header.
 struct TechniqueParams {
@@ -22,4 +23,8 @@ struct TechniqueParams {
     int pyramidLevels;     // max pyramid level count (maxmip)
     vec3 distanceVoxel;    // voxel size (u, v, height level) of the distance volume (distance)
     float distanceScale;   // the height scale the distance volume was built for (distance)
+    float pyramidMax;      // the max pyramid's root, the map's highest patch corner (maxmip; else 1)
+    float reserved0;       // 0: pads the block to a multiple of 16 bytes
+    float reserved1;
+    float reserved2;
 };

@@ -154,11 +154,11 @@ TEST(Techniques, FetchesAndIterationsCountEveryReadAndLoopPass) {
     const TechniqueResult cone = run(TechniqueKind::Cone, rough, 16);
     EXPECT_GT(cone.fetches, cone.steps);  // a cone cell and a height per cone step
     const TechniqueResult maxmip = run(TechniqueKind::Maxmip, rough, 16);
-    // One read per step (the global max, a node max, or a patch's four corners in one gather), and
-    // every step but the global max's is a loop pass.
+    // One read per step (a node max, or a patch's four corners in one gather; the global max is a
+    // parameter), and every step is a loop pass.
     EXPECT_EQ(maxmip.fetches, maxmip.steps);
-    EXPECT_EQ(maxmip.iterations, maxmip.steps - 1);
-    EXPECT_GE(maxmip.steps, 3);  // the global max, at least one node, the patch test that hits
+    EXPECT_EQ(maxmip.iterations, maxmip.steps);
+    EXPECT_GE(maxmip.steps, 2);  // at least one node, the patch test that hits
 }
 
 // On a constant map parallax and every technique that interpolates lands on B exactly (the plane z = s (c - r)).

@@ -24,7 +24,8 @@ const Member kMembers[] = {
     PLAB_MEMBER(heightScale), PLAB_MEMBER(referencePlane), PLAB_MEMBER(minSteps),      PLAB_MEMBER(maxSteps),
     PLAB_MEMBER(refineSteps), PLAB_MEMBER(coneSteps),      PLAB_MEMBER(distanceSteps), PLAB_MEMBER(maxmipSteps),
     PLAB_MEMBER(mapWidth),    PLAB_MEMBER(mapHeight),      PLAB_MEMBER(wrapRepeat),    PLAB_MEMBER(pyramidLevels),
-    PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale)};
+    PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale), PLAB_MEMBER(pyramidMax),  PLAB_MEMBER(reserved0),
+    PLAB_MEMBER(reserved1),   PLAB_MEMBER(reserved2)};
 #undef PLAB_MEMBER
 
 TEST(ParamsBlock, DriverOffsetsAreTheCppStructs) {
@@ -91,6 +92,8 @@ TEST(ParamsBlock, UploadedBlockIsTheTwinsParameters) {
         EXPECT_EQ(gpu.pyramidLevels, cpu.pyramidLevels);
         EXPECT_EQ(gpu.distanceVoxel, cpu.distanceVoxel);
         EXPECT_EQ(gpu.distanceScale, cpu.distanceScale);
+        EXPECT_EQ(gpu.pyramidMax, cpu.pyramidMax);
+        EXPECT_EQ(gpu.reserved0, 0.0f);
         EXPECT_EQ(kind == TechniqueKind::Maxmip, gpu.pyramidLevels > 0);
         EXPECT_EQ(kind == TechniqueKind::Distance, gpu.distanceScale > 0.0f);
     }
