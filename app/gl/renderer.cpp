@@ -272,8 +272,17 @@ void Renderer::setView(const Preset& preset) {
     mProgram = &programFor(mVariant);
 }
 
+// The targets are allocated at the largest size drawn so far and a smaller frame uses their
+// lower-left corner (viewport, scissored clears, readback of that corner): the editor's governor
+// changes the size from frame to frame, and reallocating five targets each time (about 60 MB at
+// 1280x720) showed as frame-time spikes.
 void Renderer::ensureFramebuffer(glm::ivec2 size) {
-    if (mFbo && size == mFbSize) return;
+    if (mFbo && size.x <= mFbCapacity.x && size.y <= mFbCapacity.y) {
+        mFbSize = size;
+        return;
+    }
+    const glm::ivec2 frame = size;
+    size = glm::max(size, mFbCapacity);
     deleteTexture(mColorTex);
     deleteTexture(mUvToTex);
     deleteTexture(mEyeStepsTex);
@@ -300,7 +309,8 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
     applyDrawBuffers();
     if (glCheckNamedFramebufferStatus(mFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("offscreen framebuffer incomplete");
-    mFbSize = size;
+    mFbCapacity = size;
+    mFbSize = frame;
     checkGl("framebuffer");
 }
 
@@ -328,6 +338,8 @@ void Renderer::render(bool finish) {
     ensureFramebuffer(size);
     glBindFramebuffer(GL_FRAMEBUFFER, mFbo);
     glViewport(0, 0, size.x, size.y);
+    glEnable(GL_SCISSOR_TEST);  // clears touch only the frame's corner of the targets
+    glScissor(0, 0, size.x, size.y);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glEnable(GL_CULL_FACE);
@@ -341,6 +353,7 @@ void Renderer::render(bool finish) {
     if (mCountCost) glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
     const float one = 1.0f;
     glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
+    glDisable(GL_SCISSOR_TEST);
 
     const GLuint p = mProgram->id();
     glUseProgram(p);

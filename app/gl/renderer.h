@@ -93,6 +93,8 @@ public:
     const std::vector<std::string>& shaderFiles() const { return mShaderFiles; }
 
     GLuint framebuffer() const { return mFbo; }  // colour attachment 0 is the picture
+    // The last frame's size. The targets may be larger (allocated for the largest frame so far):
+    // the frame is their lower-left corner, which is what readback returns.
     glm::ivec2 framebufferSize() const { return mFbSize; }
 
     // Runs the current scene's technique (preset.technique, its map, wrap and structures) on
@@ -147,7 +149,8 @@ private:
     GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mCostTex = 0, mDepthTex = 0;
     bool mCountCost = false;
     void applyDrawBuffers() const;
-    glm::ivec2 mFbSize{0, 0};
+    glm::ivec2 mFbSize{0, 0};      // the last frame's size: the lower-left corner of the targets
+    glm::ivec2 mFbCapacity{0, 0};  // the targets' allocated size (the largest frame so far)
 };
 
 }  // namespace plab
