@@ -84,31 +84,33 @@ float plabPatchFirstRoot(float A, float B, float C) {
     return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
 }
 
-// After the node of level L holding cell (cx, cy) was left at tExit through edges (ex, ey) (plabMaxmipEdge): step into the
-// next node along the ray (the exiting axis moves past the box edge, the other follows the ray but
-// never backwards) and choose the level to test it at.
-void plabMaxmipAdvance(float x0, float y0, float gx, float gy, float tx, float ty, float tExit, int ex, int ey,
-                       int L, PLAB_INOUT(int) cx, PLAB_INOUT(int) cy, int top, int W, int H, bool repeat,
-                       PLAB_INOUT(float) t, PLAB_INOUT(int) px, PLAB_INOUT(int) py, PLAB_OUT(int) level) {
-    t = tExit;
-    int nx = plabDirFloor(x0 + gx * t, gx);
-    int ny = plabDirFloor(y0 + gy * t, gy);
-    if (tx <= ty) nx = gx > 0.0f ? ex : ex - 1;
-    if (ty <= tx) ny = gy > 0.0f ? ey : ey - 1;
+// The walk's one move from the level-`level` node holding cell (cx, cy), whose exit is at tx, ty
+// through edges ex, ey (plabMaxmipEdge), to the ray's point at tNew; returns the level to test
+// next. `above`: the ray left the node above its max and tNew is that exit: step into the next
+// node along the ray (the exiting axis moves past the node's edge, the other follows the ray but
+// never backwards) and ascend only when that leaves the parent (Tevs et al. 2008 go up one level
+// after every advance: inside the same parent, that parent's exit is still below its max, so
+// testing it again would only send the walk back down). Else tNew is where the ray comes down to
+// the node's max, inside the node: descend into the child holding that point. Indices never move
+// backwards, so rounding cannot undo progress.
+int plabMaxmipMove(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
+                   bool above, int level, int top, int W, int H, bool repeat, PLAB_INOUT(int) cx,
+                   PLAB_INOUT(int) cy, PLAB_INOUT(int) px, PLAB_INOUT(int) py) {
+    int nx = plabDirFloor(x0 + gx * tNew, gx);
+    int ny = plabDirFloor(y0 + gy * tNew, gy);
+    if (above && tx <= ty) nx = gx > 0.0f ? ex : ex - 1;
+    if (above && ty <= tx) ny = gy > 0.0f ? ey : ey - 1;
     nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
     ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
-    // Ascend only when the ray leaves the parent node (Tevs et al. 2008 go up one level after every
-    // advance): inside the same parent, that parent's exit is still below its max, so testing it
-    // again would only send the walk back down.
-    int up = min(L + 1, top);
     int ncx = plabMaxmipCellStep(cx, nx, nx - px, W, repeat);
     int ncy = plabMaxmipCellStep(cy, ny, ny - py, H, repeat);
+    int up = min(level + 1, top);
     bool sameParent = (ncx >> up) == (cx >> up) && (ncy >> up) == (cy >> up);
     cx = ncx;
     cy = ncy;
     px = nx;
     py = ny;
-    level = sameParent ? L : up;
+    return above ? (sameParent ? level : up) : level - 1;
 }
 
 // Level k of the pyramid is ceil(cells / 2^k) = ((cells - 1) >> k) + 1 nodes a side
@@ -195,18 +197,22 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
             float maxH = maxAt(level, base + (cy >> level) * plabMaxmipSide(cellsX, level) + (cx >> level));
             // tExit >= s: the node holds the slab bottom, never above the relief.
-            if (tExit < s && z0 - tExit > s * (maxH - r)) {
-                int L = level;
-                plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, L, cx, cy, top, W, H, repeat, t,
-                                  px, py, level);
-                base += level > L ? plabMaxmipLevelTexels(cellsX, cellsY, L) : 0;
-            } else if (level == 0) {
+            bool above = tExit < s && z0 - tExit > s * (maxH - r);
+            if (!above && level == 0) {
                 candidate = true;
                 break;
-            } else {
-                level -= 1;
-                base -= plabMaxmipLevelTexels(cellsX, cellsY, level);
             }
+            // One move for both outcomes (plabMaxmipMove), so that a SIMD machine runs one path
+            // whichever way its lanes go. Leaving below the max, nothing in the node reaches above
+            // it, so the ray meets nothing here before it comes down to that height: t moves there
+            // before the descent (Tevs et al. intersect the node's top plane likewise).
+            float tNew = above ? tExit : max(t, s * (1.0f - maxH));
+            int next = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, repeat, cx,
+                                      cy, px, py);
+            base += next > level ? plabMaxmipLevelTexels(cellsX, cellsY, level)
+                                 : (next < level ? -plabMaxmipLevelTexels(cellsX, cellsY, next) : 0);
+            level = next;
+            t = tNew;
         }
         if (!candidate || steps >= cap) break;
         // The exact test of this patch over the t-interval the ray spends in it.
@@ -240,9 +246,9 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             float tHit = min(t + sigma * dt, s);
             return To + dir * (z0 - tHit);
         }
-        plabMaxmipAdvance(x0, y0, gx, gy, tx, ty, tExit, ex, ey, 0, cx, cy, top, W, H, repeat, t, px, py,
-                          level);
+        level = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, repeat, cx, cy, px, py);
         base += level > 0 ? plabMaxmipLevelTexels(cellsX, cellsY, 0) : 0;
+        t = tExit;
     }
     capReached = true;
     return To + dir * (z0 - t);
