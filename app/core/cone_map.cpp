@@ -3,6 +3,7 @@
 #include "core/cone_map.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -349,30 +350,39 @@ std::vector<float> ConeMap::bruteForce(const HeightMap& map, Wrap wrap) {
     return out;
 }
 
-ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid) {
+ConeMap::ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid, const WorkControl& control) {
     const Builder b(map, wrap, pyramid);
     mWidth = b.cellsX;
     mHeight = b.cellsY;
     mRatio.assign(size_t(mWidth) * size_t(mHeight), 0.0f);
     const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
     std::vector<std::thread> pool;
+    std::atomic<int> rowsDone{0};
     for (int k = 0; k < threads; ++k)
         pool.emplace_back([&, k] {
             std::vector<Builder::Node> stack;
             for (int y = k; y < mHeight; y += threads) {
+                if (control.cancelled()) return;  // thrown below, on the calling thread
+                control.report(double(rowsDone.fetch_add(1, std::memory_order_relaxed)) / double(mHeight));
                 Builder::Leaf hint;  // carried along the row
                 for (int x = 0; x < mWidth; ++x)
                     mRatio[size_t(y) * size_t(mWidth) + size_t(x)] = b.ratio(x, y, hint, stack);
             }
         });
     for (std::thread& t : pool) t.join();
+    control.throwIfCancelled();
+    control.report(1.0);
 }
 
-std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap) {
+std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap, const WorkControl& control) {
     using Key = std::tuple<uint64_t, int, int, int>;
     static RecentCache<Key, ConeMap> cache;
     return cache.get({map.contentHash(), map.width(), map.height(), int(wrap)},
-                     [&] { return std::make_shared<const ConeMap>(map, wrap, *cachedMaxPyramid(map, wrap)); });
+                     [&] {
+        // The pyramid is ms where the cone map is seconds: its fraction would only flicker.
+        const std::shared_ptr<const MaxPyramid> pyramid = cachedMaxPyramid(map, wrap, control.cancelOnly());
+        return std::make_shared<const ConeMap>(map, wrap, *pyramid, control);
+    });
 }
 
 }  // namespace plab

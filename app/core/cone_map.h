@@ -43,6 +43,7 @@
 
 #include "core/heightmap.h"
 #include "core/max_pyramid.h"
+#include "core/work_control.h"
 
 namespace plab {
 
@@ -55,7 +56,9 @@ inline constexpr double kConeSearchSlack = 0.02;
 
 class ConeMap {
 public:
-    ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid);
+    // Throws WorkCancelled once `control`'s flag is set (every build thread checks it before each
+    // row of cells, so a cancelled build ends within one row); reports the fraction of rows done.
+    ConeMap(const HeightMap& map, Wrap wrap, const MaxPyramid& pyramid, const WorkControl& control = {});
     int width() const { return mWidth; }   // cells, as MaxPyramid level 0
     int height() const { return mHeight; }
     float at(int cx, int cy) const { return mRatio[size_t(cy) * size_t(mWidth) + size_t(cx)]; }
@@ -72,6 +75,8 @@ private:
     std::vector<float> mRatio;
 };
 
-std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap);
+// Cached by (map content, wrap); a cancelled build (pyramid or cone map) throws WorkCancelled and
+// caches nothing.
+std::shared_ptr<const ConeMap> cachedConeMap(const HeightMap& map, Wrap wrap, const WorkControl& control = {});
 
 }  // namespace plab

@@ -7,6 +7,7 @@
 #include "core/distance_volume.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -213,10 +214,12 @@ glm::ivec3 DistanceVolume::sizeFor(glm::ivec2 map, int layers) {
     return n;
 }
 
-DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, int layers, float heightScale)
-    : DistanceVolume(map, wrap, sizeFor({map.width(), map.height()}, layers), heightScale) {}
+DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, int layers, float heightScale,
+                               const WorkControl& control)
+    : DistanceVolume(map, wrap, sizeFor({map.width(), map.height()}, layers), heightScale, control) {}
 
-DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size, float heightScale)
+DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size, float heightScale,
+                               const WorkControl& control)
     : mSize(size), mHeightScale(heightScale), mWrap(wrap) {
     if (map.empty() || size.x < 1 || size.y < 1 || size.z < 1 || !(heightScale > 0.0f))
         throw std::invalid_argument("DistanceVolume: empty map, empty volume or height scale <= 0");
@@ -231,11 +234,15 @@ DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size,
 
     const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 16u));
     std::vector<std::thread> pool;
+    std::atomic<int> layersDone{0};
+    control.throwIfCancelled();  // the square maxima above cost less than one layer
     for (int t = 0; t < std::min(threads, L); ++t)
         pool.emplace_back([&, t] {
             std::vector<double> f(columns), g(columns);
             LineScratch scratch;
             for (int k = t; k < L; k += threads) {
+                if (control.cancelled()) return;  // thrown below, on the calling thread
+                control.report(double(layersDone.fetch_add(1, std::memory_order_relaxed)) / double(L));
                 const double w = (k + 0.5) / L;
                 float* out = mDistance.get() + size_t(k) * columns;
                 if (w <= lowest) {  // every column reaches this level: G = 0
@@ -255,6 +262,8 @@ DistanceVolume::DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size,
             }
         });
     for (std::thread& th : pool) th.join();
+    control.throwIfCancelled();
+    control.report(1.0);
 }
 
 glm::vec3 DistanceVolume::voxel() const {
@@ -309,11 +318,11 @@ double DistanceVolume::bruteForce(const HeightMap& map, Wrap wrap, glm::ivec3 si
 }
 
 std::shared_ptr<const DistanceVolume> cachedDistanceVolume(const HeightMap& map, Wrap wrap, int layers,
-                                                           float heightScale) {
+                                                           float heightScale, const WorkControl& control) {
     using Key = std::tuple<uint64_t, int, int, int, int, float>;
     static RecentCache<Key, DistanceVolume> cache;
     return cache.get({map.contentHash(), map.width(), map.height(), int(wrap), layers, heightScale},
-                     [&] { return std::make_shared<const DistanceVolume>(map, wrap, layers, heightScale); });
+                     [&] { return std::make_shared<const DistanceVolume>(map, wrap, layers, heightScale, control); });
 }
 
 }  // namespace plab

@@ -61,6 +61,7 @@
 #include <span>
 
 #include "core/heightmap.h"
+#include "core/work_control.h"
 
 namespace plab {
 
@@ -72,10 +73,13 @@ public:
     // The voxels for a map of `map` texels and `layers` height layers (see "Size" above).
     static glm::ivec3 sizeFor(glm::ivec2 map, int layers);
 
-    // layers >= 1, heightScale s > 0 (uv units); the size is sizeFor(map size, layers).
-    DistanceVolume(const HeightMap& map, Wrap wrap, int layers, float heightScale);
+    // layers >= 1, heightScale s > 0 (uv units); the size is sizeFor(map size, layers). Throws
+    // WorkCancelled once `control`'s flag is set (every build thread checks it before each layer);
+    // reports the fraction of layers done.
+    DistanceVolume(const HeightMap& map, Wrap wrap, int layers, float heightScale, const WorkControl& control = {});
     // Any voxel grid (each axis >= 1): tests, and maps beyond the caps.
-    DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size, float heightScale);
+    DistanceVolume(const HeightMap& map, Wrap wrap, glm::ivec3 size, float heightScale,
+                   const WorkControl& control = {});
 
     glm::ivec3 size() const { return mSize; }
     int layers() const { return mSize.z; }
@@ -108,7 +112,8 @@ private:
     size_t mCount = 0;
 };
 
+// A cancelled build throws WorkCancelled and caches nothing.
 std::shared_ptr<const DistanceVolume> cachedDistanceVolume(const HeightMap& map, Wrap wrap, int layers,
-                                                           float heightScale);
+                                                           float heightScale, const WorkControl& control = {});
 
 }  // namespace plab

@@ -11,7 +11,7 @@
 
 namespace plab {
 
-MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
+MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control) : mWrap(wrap) {
     if (map.empty()) throw std::invalid_argument("MaxPyramid: empty height map");
     const int W = map.width(), H = map.height();
     const bool repeat = wrap == Wrap::Repeat;
@@ -26,6 +26,8 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
     };
     const std::vector<float>& t = map.texels();
     for (int cy = 0; cy < finest.height; ++cy) {
+        control.throwIfCancelled();
+        control.report(double(cy) / double(finest.height));
         int j0, j1;
         corners(cy, H, j0, j1);
         for (int cx = 0; cx < finest.width; ++cx) {
@@ -51,6 +53,7 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap) : mWrap(wrap) {
             }
         mLevels.push_back(std::move(coarse));
     }
+    control.report(1.0);
 }
 
 size_t MaxPyramid::bytes() const {
@@ -70,11 +73,11 @@ int nextPowerOfTwo(int n) {
 int MaxPyramid::paddedWidth() const { return nextPowerOfTwo(mLevels.front().width); }
 int MaxPyramid::paddedHeight() const { return nextPowerOfTwo(mLevels.front().height); }
 
-std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap) {
+std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control) {
     using Key = std::tuple<uint64_t, int, int, int>;
     static RecentCache<Key, MaxPyramid> cache;
     return cache.get({map.contentHash(), map.width(), map.height(), int(wrap)},
-                     [&] { return std::make_shared<const MaxPyramid>(map, wrap); });
+                     [&] { return std::make_shared<const MaxPyramid>(map, wrap, control); });
 }
 
 }  // namespace plab

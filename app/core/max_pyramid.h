@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/heightmap.h"
+#include "core/work_control.h"
 
 namespace plab {
 
@@ -26,8 +27,9 @@ public:
     //   clamp:  (W + 1) x (H + 1), cell 0 stands for every patch left of the first texel centre,
     //           cell i (1..W-1) for the patch between centres i - 1 and i, cell W for every patch
     //           right of the last centre (h is constant across those outer strips).
-    // Throws std::invalid_argument for an empty map.
-    MaxPyramid(const HeightMap& map, Wrap wrap);
+    // Throws std::invalid_argument for an empty map, WorkCancelled once `control`'s flag is set
+    // (checked every row of level 0); reports the fraction of level 0's rows done.
+    MaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control = {});
 
     int levelCount() const { return int(mLevels.size()); }
     const Level& level(int k) const { return mLevels[size_t(k)]; }
@@ -58,7 +60,8 @@ inline void cellCorners(int64_t c, int64_t n, Wrap wrap, int64_t& i0, int64_t& i
     }
 }
 
-// Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid.
-std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap);
+// Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid. A
+// cancelled build throws WorkCancelled and caches nothing.
+std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control = {});
 
 }  // namespace plab

@@ -112,16 +112,18 @@ float sampleBilinearF(const HeightMap& map, Wrap wrap, glm::vec2 uv) {
     return glm::mix(glm::mix(h00, h10, ax), glm::mix(h01, h11, ax), ay);
 }
 
-TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap) {
+TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                                      const WorkControl& control) {
     const TechniqueSettings s = settings.sanitized();
     TechniqueResources r;
     if (map.empty()) return r;
     const TechniqueInfo* info = findTechnique(s.kind);
     const unsigned needs = info ? info->structures : kNoStructure;
-    if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap);
-    if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap);
+    const bool larger = (needs & (kNeedsConeMap | kNeedsDistanceVolume)) != 0;  // then the pyramid's share is ms
+    if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap, larger ? control.cancelOnly() : control);
+    if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap, control);
     if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
-        r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceLayers, s.heightScale);
+        r.distanceVolume = cachedDistanceVolume(map, wrap, s.distanceLayers, s.heightScale, control);
     return r;
 }
 

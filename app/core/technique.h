@@ -71,8 +71,10 @@ struct TechniqueResources {
 bool needsResources(TechniqueKind kind);
 // What `settings` needs, from the in-memory caches (built on first use, keyed by the map's
 // content hash, so a second call or reopening a preset does not rebuild). Distance volumes are
-// built for settings.heightScale.
-TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap);
+// built for settings.heightScale. `control` (core/work_control.h) reaches every builder: a set
+// cancel flag ends the build early with WorkCancelled; progress is the largest structure's.
+TechniqueResources techniqueResources(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                                      const WorkControl& control = {});
 
 // The parameter block every technique reads (shaders/techniques/params.glsl), for `settings.sanitized()`
 // on this map and wrap with these structures (a null one leaves its fields 0): what the twin runs

@@ -44,11 +44,13 @@ std::string structureName(const TechniqueSettings& settings) {
 
 StructureJob::StructureJob(std::function<void()> onDone, Work work) : mOnDone(std::move(onDone)), mWork(std::move(work)) {
     if (!mWork)
-        mWork = [](const TechniqueSettings& s, const HeightMap& map, Wrap wrap) { techniqueResources(s, map, wrap); };
+        mWork = [](const TechniqueSettings& s, const HeightMap& map, Wrap wrap, const WorkControl& control) {
+            techniqueResources(s, map, wrap, control);
+        };
 }
 
 StructureJob::~StructureJob() {
-    if (mCurrent) mDropped.push_back(std::move(mCurrent));
+    cancel();
     for (auto& w : mDropped)
         if (w->thread.joinable()) w->thread.join();
 }
@@ -66,7 +68,9 @@ bool StructureJob::ready(const StructureKey& key, const TechniqueSettings& setti
     // The worker owns copies: the document's map may change (or go) while it runs.
     w->thread = std::thread([raw, work = mWork, onDone = mOnDone, s = settings, m = map, wrap] {
         try {
-            work(s, m, wrap);
+            work(s, m, wrap, WorkControl{&raw->cancel, &raw->progress});
+        } catch (const WorkCancelled&) {
+            raw->cancelled = true;
         } catch (const std::exception& e) {
             raw->error = e.what();
         } catch (...) {
@@ -80,13 +84,16 @@ bool StructureJob::ready(const StructureKey& key, const TechniqueSettings& setti
 }
 
 void StructureJob::cancel() {
-    if (mCurrent) mDropped.push_back(std::move(mCurrent));
+    if (!mCurrent) return;
+    mCurrent->cancel.store(true, std::memory_order_relaxed);
+    mDropped.push_back(std::move(mCurrent));
 }
 
 StructureJob::Poll StructureJob::poll() {
     for (auto it = mDropped.begin(); it != mDropped.end();) {
         if ((*it)->done.load(std::memory_order_acquire)) {
             (*it)->thread.join();
+            mCancelledCount += (*it)->cancelled ? 1 : 0;
             it = mDropped.erase(it);
         } else {
             ++it;
@@ -110,6 +117,10 @@ StructureJob::Poll StructureJob::poll() {
 std::optional<StructureKey> StructureJob::building() const {
     if (!mCurrent) return std::nullopt;
     return mCurrent->key;
+}
+
+float StructureJob::progress() const {
+    return mCurrent ? mCurrent->progress.load(std::memory_order_relaxed) : 0.0f;
 }
 
 double StructureJob::elapsedSeconds() const {

@@ -2,9 +2,9 @@
 // techniqueResources, which fills the core's in-memory caches) built on a worker thread, so the
 // editor's UI thread never waits for one: it asks whether a technique's structures are ready,
 // draws a fallback meanwhile, and uploads (GL, on the UI thread) once the worker is done. A new
-// request drops the old one's result (cancelled); the core builders cannot be interrupted inside
-// one structure, so a dropped worker finishes in the background and is joined when it ends (its
-// structure stays in the cache). Pure std + core; GL-free.
+// request cancels the old one: its cancel flag is set, which the core builders poll between rows
+// or layers (core/work_control.h), so a dropped worker ends within one of them, caches nothing,
+// and is joined once it has. Progress is the builder's fraction done. Pure std + core; GL-free.
 #pragma once
 
 #include <atomic>
@@ -21,6 +21,7 @@
 
 #include "core/heightmap.h"
 #include "core/technique.h"
+#include "core/work_control.h"
 
 namespace plab::ui {
 
@@ -47,11 +48,12 @@ std::string structureName(const TechniqueSettings& settings);
 
 class StructureJob {
 public:
-    // `work` builds the structures (default: techniqueResources); `onDone` runs on the worker when
-    // it ends (the editor wakes its event loop). Both may be empty.
-    using Work = std::function<void(const TechniqueSettings&, const HeightMap&, Wrap)>;
+    // `work` builds the structures (default: techniqueResources), polling the control's cancel flag
+    // and reporting its progress; `onDone` runs on the worker when it ends (the editor wakes its
+    // event loop). Both may be empty. A work that throws WorkCancelled was cancelled, not failed.
+    using Work = std::function<void(const TechniqueSettings&, const HeightMap&, Wrap, const WorkControl&)>;
     explicit StructureJob(std::function<void()> onDone = {}, Work work = {});
-    ~StructureJob();  // joins every worker (a build in flight finishes first)
+    ~StructureJob();  // cancels and joins every worker
     StructureJob(const StructureJob&) = delete;
     StructureJob& operator=(const StructureJob&) = delete;
 
@@ -69,9 +71,11 @@ public:
     std::optional<StructureKey> building() const;
     std::string buildingName() const { return mCurrent ? mCurrent->name : std::string(); }
     double elapsedSeconds() const;  // of the current worker
+    float progress() const;         // of the current worker: its builder's fraction done, 0..1
     const std::string& error() const { return mError; }
     size_t droppedWorkers() const { return mDropped.size(); }  // still finishing
-    // Drops the current worker's result (it finishes in the background).
+    size_t cancelledWorkers() const { return mCancelledCount; }  // dropped ones that ended early, so far
+    // Drops the current worker: its cancel flag is set and it ends early in the background.
     void cancel();
 
 private:
@@ -79,8 +83,11 @@ private:
         StructureKey key;
         std::string name;
         std::chrono::steady_clock::time_point start;
+        std::atomic<bool> cancel{false};
+        std::atomic<float> progress{0.0f};
         std::atomic<bool> done{false};
-        std::string error;  // written by the worker before `done`
+        bool cancelled = false;  // ended by WorkCancelled; written by the worker before `done`
+        std::string error;       // likewise
         std::thread thread;
     };
     std::function<void()> mOnDone;
@@ -90,6 +97,7 @@ private:
     std::set<StructureKey> mBuilt;
     std::set<StructureKey> mFailed;  // not retried: ready() stays false, error() says why
     std::string mError;
+    size_t mCancelledCount = 0;
 };
 
 }  // namespace plab::ui

@@ -250,7 +250,7 @@ StructureJob::Poll pollUntilDone(StructureJob& j) {
 TEST(StructureJob, CompletesThenReportsTheKeyBuilt) {
     std::atomic<int> builds{0}, wakeups{0};
     std::atomic<bool> release{false};
-    job::StructureJob j([&] { ++wakeups; }, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+    job::StructureJob j([&] { ++wakeups; }, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap, const plab::WorkControl&) {
         while (!release) std::this_thread::yield();
         ++builds;
     });
@@ -274,7 +274,7 @@ TEST(StructureJob, CompletesThenReportsTheKeyBuilt) {
 TEST(StructureJob, ANewRequestDropsTheOldResult) {
     std::atomic<bool> release{false};
     std::atomic<int> builds{0};
-    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap, const plab::WorkControl&) {
         while (!release) std::this_thread::yield();
         ++builds;
     });
@@ -299,7 +299,7 @@ TEST(StructureJob, ANewRequestDropsTheOldResult) {
 
 TEST(StructureJob, AFailureIsReportedOnceAndNotRetried) {
     std::atomic<int> builds{0};
-    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap) {
+    job::StructureJob j({}, [&](const plab::TechniqueSettings&, const plab::HeightMap&, plab::Wrap, const plab::WorkControl&) {
         ++builds;
         throw std::runtime_error("too large");
     });
