@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <glm/glm.hpp>
 
@@ -16,35 +17,59 @@ bool surfaceAt(const Image& uvTo, int x, int y) {
 }
 }  // namespace
 
-ExactField exactField(const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver, double heightScale,
-                      double referencePlane, int stride) {
+ExactField exactFieldLayout(int width, int height, int stride) {
     ExactField f;
-    f.width = uvTo.width;
-    f.height = uvTo.height;
+    f.width = width;
+    f.height = height;
     f.stride = std::max(stride, 1);
     f.gridWidth = (f.width + f.stride - 1) / f.stride;
     f.gridHeight = (f.height + f.stride - 1) / f.stride;
     f.hits.resize(size_t(f.gridWidth) * size_t(f.gridHeight));
-    for (int gy = 0; gy < f.gridHeight; ++gy)
+    return f;
+}
+
+void exactFieldRows(ExactField& f, const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver,
+                    double heightScale, double referencePlane, int gridRowBegin, int gridRowEnd,
+                    const WorkControl& control) {
+    gridRowBegin = std::max(gridRowBegin, 0);
+    gridRowEnd = std::min(gridRowEnd, f.gridHeight);
+    for (int gy = gridRowBegin; gy < gridRowEnd; ++gy)
         for (int gx = 0; gx < f.gridWidth; ++gx) {
+            control.throwIfCancelled();  // one relaxed load beside ~2.5 us of ray walk
             const int x = gx * f.stride, y = gy * f.stride;
             if (!surfaceAt(uvTo, x, y)) continue;  // default: NotFrontFacing
             const glm::dvec2 To(uvTo.at(x, y, 2), uvTo.at(x, y, 3));
             const glm::dvec3 E(eyeSteps.at(x, y, 0), eyeSteps.at(x, y, 1), eyeSteps.at(x, y, 2));
             f.hits[size_t(gy) * f.gridWidth + gx] = solver.intersect(To, E, heightScale, referencePlane);
         }
+}
+
+ExactField exactField(const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver, double heightScale,
+                      double referencePlane, int stride, const WorkControl& control) {
+    ExactField f = exactFieldLayout(uvTo.width, uvTo.height, stride);
+    for (int gy = 0; gy < f.gridHeight; ++gy) {
+        exactFieldRows(f, uvTo, eyeSteps, solver, heightScale, referencePlane, gy, gy + 1, control);
+        control.report(double(gy + 1) / double(f.gridHeight));
+    }
     return f;
 }
 
-ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth, int mapHeight) {
+ErrorField errorFieldLayout(int width, int height) {
     ErrorField f;
-    f.width = uvTo.width;
-    f.height = uvTo.height;
+    f.width = width;
+    f.height = height;
     const size_t n = size_t(f.width) * size_t(f.height);
     f.error.assign(n, NAN);
     f.signedError.assign(n, NAN);
-    if (exact.width != f.width || exact.height != f.height) return f;
-    for (int y = 0; y < f.height; ++y)
+    return f;
+}
+
+void errorFieldRows(ErrorField& f, const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth,
+                    int mapHeight, int rowBegin, int rowEnd) {
+    if (exact.width != f.width || exact.height != f.height) return;
+    rowBegin = std::max(rowBegin, 0);
+    rowEnd = std::min(rowEnd, f.height);
+    for (int y = rowBegin; y < rowEnd; ++y)
         for (int x = 0; x < f.width; ++x) {
             if (!surfaceAt(uvTo, x, y)) continue;
             const int sx = (x / exact.stride) * exact.stride, sy = (y / exact.stride) * exact.stride;
@@ -61,6 +86,11 @@ ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField
             f.signedError[i] = float(signedErrorTexels(uv, b.uv, E, mapWidth, mapHeight));
             ++f.pixels;
         }
+}
+
+ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth, int mapHeight) {
+    ErrorField f = errorFieldLayout(uvTo.width, uvTo.height);
+    errorFieldRows(f, uvTo, eyeSteps, exact, mapWidth, mapHeight, 0, f.height);
     return f;
 }
 
@@ -73,32 +103,33 @@ glm::vec3 heatColour(double x) {
     return glm::mix(kStops[i], kStops[i + 1], float(t - i));
 }
 
-HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const HeatMapOptions& options) {
-    HeatMapImage out;
-    const int w = eyeSteps.width, h = eyeSteps.height;
-    out.rgba = Image(w, h, 4);
-    const bool error = options.kind == HeatMapKind::Error;
-    if (error && (!errors || errors->width != w || errors->height != h)) return out;
-    std::vector<float> values(size_t(w) * size_t(h), NAN);
-    std::vector<char> surface(values.size(), 0);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const size_t i = size_t(y) * w + x;
-            surface[i] = std::isfinite(eyeSteps.at(x, y, 2)) ? 1 : 0;
-            if (!surface[i]) continue;
-            values[i] = error ? errors->error[i] : eyeSteps.at(x, y, 3);
-            if (std::isfinite(values[i]))
-                out.dataMax = std::max(out.dataMax, double(values[i]));
-        }
-    out.legendMin = 0.0;
-    out.legendMax = options.legendMax > 0.0 ? options.legendMax : std::max(out.dataMax, 1.0);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const size_t i = size_t(y) * w + x;
-            if (!surface[i]) continue;  // transparent
+namespace {
+// A surface pixel's value (NaN: none), and whether the pixel is surface at all.
+bool heatValue(const Image& eyeSteps, const ErrorField* errors, bool error, int x, int y, float& value) {
+    if (!std::isfinite(eyeSteps.at(x, y, 2))) return false;
+    value = error ? errors->error[size_t(y) * size_t(eyeSteps.width) + size_t(x)] : eyeSteps.at(x, y, 3);
+    return true;
+}
+
+double dataMaxOfRows(const Image& eyeSteps, const ErrorField* errors, bool error, int y0, int y1) {
+    double m = 0.0;
+    float v = 0.0f;
+    for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < eyeSteps.width; ++x)
+            if (heatValue(eyeSteps, errors, error, x, y, v) && std::isfinite(v)) m = std::max(m, double(v));
+    return m;
+}
+
+// Colours rows [y0, y1) of `out` over its legend, adding to its counts.
+void colourRows(HeatMapImage& out, const Image& eyeSteps, const ErrorField* errors, bool error, float alpha, int y0,
+                int y1) {
+    float v = 0.0f;
+    for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < eyeSteps.width; ++x) {
+            if (!heatValue(eyeSteps, errors, error, x, y, v)) continue;  // transparent
             glm::vec3 c(0.5f);
-            if (std::isfinite(values[i])) {
-                c = heatColour((double(values[i]) - out.legendMin) / (out.legendMax - out.legendMin));
+            if (std::isfinite(v)) {
+                c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
                 ++out.pixels;
             } else {
                 ++out.undefined;
@@ -106,9 +137,57 @@ HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const
             out.rgba.at(x, y, 0) = c.r;
             out.rgba.at(x, y, 1) = c.g;
             out.rgba.at(x, y, 2) = c.b;
-            out.rgba.at(x, y, 3) = options.alpha;
+            out.rgba.at(x, y, 3) = alpha;
         }
+}
+}  // namespace
+
+HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const HeatMapOptions& options) {
+    HeatMapImage out;
+    const int w = eyeSteps.width, h = eyeSteps.height;
+    out.rgba = Image(w, h, 4);
+    const bool error = options.kind == HeatMapKind::Error;
+    if (error && (!errors || errors->width != w || errors->height != h)) return out;
+    out.dataMax = dataMaxOfRows(eyeSteps, errors, error, 0, h);
+    out.legendMin = 0.0;
+    out.legendMax = options.legendMax > 0.0 ? options.legendMax : std::max(out.dataMax, 1.0);
+    colourRows(out, eyeSteps, errors, error, options.alpha, 0, h);
     return out;
+}
+
+ErrorHeatMapBands::ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightScale, double referencePlane, int stride,
+                                     int mapWidth, int mapHeight, HeatMapOptions options)
+    : mUvTo(std::move(uvTo)), mEyeSteps(std::move(eyeSteps)), mHeightScale(heightScale),
+      mReferencePlane(referencePlane), mMapWidth(mapWidth), mMapHeight(mapHeight), mOptions(options) {
+    mOptions.kind = HeatMapKind::Error;
+    mExact = exactFieldLayout(mUvTo.width, mUvTo.height, stride);
+    mErrors = errorFieldLayout(mUvTo.width, mUvTo.height);
+    mImage.rgba = Image(mEyeSteps.width, mEyeSteps.height, 4);
+    mImage.legendMin = 0.0;
+    mImage.legendMax = mOptions.legendMax > 0.0 ? mOptions.legendMax : 1.0;  // auto: set at the end
+}
+
+int ErrorHeatMapBands::step(const ExactHitSolver& solver, int gridRows, const WorkControl& control) {
+    if (done()) return mRowsFinal;
+    const int end = std::min(mGridRowsDone + std::max(gridRows, 1), mExact.gridHeight);
+    // Grid rows are whole or not at all: a cancel inside one leaves them to be redone.
+    exactFieldRows(mExact, mUvTo, mEyeSteps, solver, mHeightScale, mReferencePlane, mGridRowsDone, end, control);
+    mGridRowsDone = end;
+    // Pixel rows whose sample rows (y / stride) are all computed now.
+    const int y0 = mErrorRowsDone, y1 = done() ? mErrors.height : std::min(end * mExact.stride, mErrors.height);
+    errorFieldRows(mErrors, mUvTo, mEyeSteps, mExact, mMapWidth, mMapHeight, y0, y1);
+    mErrorRowsDone = y1;
+    mImage.dataMax = std::max(mImage.dataMax, dataMaxOfRows(mEyeSteps, &mErrors, true, y0, y1));
+    if (mOptions.legendMax > 0.0) {
+        colourRows(mImage, mEyeSteps, &mErrors, true, mOptions.alpha, y0, y1);
+        mRowsFinal = y1;
+    } else if (done()) {  // an automatic legend needs every row's maximum first
+        mImage.legendMax = std::max(mImage.dataMax, 1.0);
+        colourRows(mImage, mEyeSteps, &mErrors, true, mOptions.alpha, 0, mErrors.height);
+        mRowsFinal = mErrors.height;
+    }
+    control.report(fractionDone());
+    return mRowsFinal;
 }
 
 }  // namespace plab

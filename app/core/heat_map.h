@@ -1,7 +1,9 @@
 // Heat maps of the renderer's float targets (uvTo, eyeSteps; core/image.h layout, NaN = background):
 // steps taken per pixel, or error against the exact hit B (ExactHitSolver per pixel, optionally on a
 // coarser grid), as an RGBA image with its legend range. Also the per-pixel error field the editor's
-// accuracy panel summarises. Pure (GLM + std); uploading and drawing belong to the editor.
+// accuracy panel summarises, and the same error heat map built band by band (ErrorHeatMapBands),
+// which the editor's worker fills progressively. Pure (GLM + std); uploading and drawing belong to
+// the editor.
 #pragma once
 
 #include <vector>
@@ -10,6 +12,7 @@
 
 #include "core/exact_hit.h"
 #include "core/image.h"
+#include "core/work_control.h"
 
 namespace plab {
 
@@ -23,8 +26,15 @@ struct ExactField {
     int gridWidth = 0, gridHeight = 0;
     std::vector<ExactHit> hits;  // gridWidth * gridHeight, row-major
 };
+// `control`: cancel (WorkCancelled; checked at every pixel) and the fraction of grid rows done.
 ExactField exactField(const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver, double heightScale,
-                      double referencePlane, int stride = 1);
+                      double referencePlane, int stride = 1, const WorkControl& control = {});
+// The field's layout for targets of `width` x `height` (every hit NotFrontFacing), and B for its
+// grid rows [gridRowBegin, gridRowEnd): exactField is the two over every row.
+ExactField exactFieldLayout(int width, int height, int stride);
+void exactFieldRows(ExactField& field, const Image& uvTo, const Image& eyeSteps, const ExactHitSolver& solver,
+                    double heightScale, double referencePlane, int gridRowBegin, int gridRowEnd,
+                    const WorkControl& control = {});
 
 // Per target pixel: error (texels, errorTexels) and signed error (signedErrorTexels) of the uv in
 // `uvTo` against the B of the field cell holding the pixel's grid sample (stride 1: its own B);
@@ -37,6 +47,11 @@ struct ErrorField {
     long long undefined = 0;  // surface pixels without B
 };
 ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth, int mapHeight);
+// Pixel rows [rowBegin, rowEnd) of `field` (sized to the targets, NaN elsewhere, as errorField
+// starts), adding to its counts; they read only the exact field's grid rows of those pixel rows.
+ErrorField errorFieldLayout(int width, int height);
+void errorFieldRows(ErrorField& field, const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth,
+                    int mapHeight, int rowBegin, int rowEnd);
 
 // Colour ramp for x in [0, 1] (clamped): dark blue, cyan, green, yellow, red (Turbo-like).
 glm::vec3 heatColour(double x);
@@ -57,5 +72,38 @@ struct HeatMapImage {
 
 // Steps: eyeSteps.w per pixel. Error: `errors` (an errorField of the same targets) per pixel.
 HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const HeatMapOptions& options);
+
+// The error heat map of one frame's targets, computed a band of grid rows at a time: each step()
+// finds B for the next rows, their pixels' errors and, when the legend is fixed (legendMax > 0),
+// their colours, so the finished rows can be shown while the rest is computed. Once done(),
+// image() and errors() equal buildHeatMap(eyeSteps, errorField(exactField(...)), options) exactly
+// (with an automatic legend nothing is coloured before the last band: colours need the maximum).
+// Not thread-aware: one thread steps it; rows below rowsFinal() are not written again.
+class ErrorHeatMapBands {
+public:
+    ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightScale, double referencePlane, int stride, int mapWidth,
+                      int mapHeight, HeatMapOptions options);
+    // The next `gridRows` (at least 1) grid rows; throws WorkCancelled when `control` says so (the
+    // rows already final stay final). Returns rowsFinal().
+    int step(const ExactHitSolver& solver, int gridRows, const WorkControl& control = {});
+    bool done() const { return mGridRowsDone >= mExact.gridHeight; }
+    int rowsFinal() const { return mRowsFinal; }  // pixel rows [0, n) of image() are final
+    int gridRowsDone() const { return mGridRowsDone; }
+    double fractionDone() const { return mExact.gridHeight ? double(mGridRowsDone) / mExact.gridHeight : 1.0; }
+    const HeatMapImage& image() const { return mImage; }
+    const ErrorField& errors() const { return mErrors; }
+    const ExactField& exact() const { return mExact; }
+    const HeatMapOptions& options() const { return mOptions; }
+
+private:
+    Image mUvTo, mEyeSteps;
+    double mHeightScale, mReferencePlane;
+    int mMapWidth, mMapHeight;
+    HeatMapOptions mOptions;
+    ExactField mExact;
+    ErrorField mErrors;
+    HeatMapImage mImage;
+    int mGridRowsDone = 0, mErrorRowsDone = 0, mRowsFinal = 0;
+};
 
 }  // namespace plab

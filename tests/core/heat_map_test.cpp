@@ -1,10 +1,15 @@
 // Heat maps built from synthetic float targets of a known scene: a constant map (B analytic), a
-// grid of fragments with known answers and steps, background pixels, and a coarser error grid.
+// grid of fragments with known answers and steps, background pixels, and a coarser error grid; and
+// the same error heat map built band by band (as the editor's worker fills it), and cancelled.
+#include <atomic>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <gtest/gtest.h>
 
+#include "core/generators.h"
 #include "core/heat_map.h"
 
 namespace plab {
@@ -109,6 +114,128 @@ TEST(HeatMap, RampIsOrderedAndClamped) {
     EXPECT_EQ(heatColour(2.0), heatColour(1.0));
     EXPECT_EQ(heatColour(NAN), heatColour(0.0));
     EXPECT_LT(heatColour(0.0).r + heatColour(0.0).g, heatColour(0.75).r + heatColour(0.75).g);
+}
+
+// A scene where B varies: a noise map, To over two tiles, E turning across the image, a
+// background corner; the technique's answer is To shifted by a varying fraction of the way to B.
+struct VariedScene {
+    static constexpr int kWidth = 37, kHeight = 23;
+    HeightMap map;
+    Image uvTo{kWidth, kHeight, 4}, eyeSteps{kWidth, kHeight, 4};
+    VariedScene() {
+        GeneratorSpec spec;
+        spec.name = "noise";
+        spec.width = spec.height = 32;
+        map = generateHeightMap(spec);
+        for (int y = 0; y < kHeight; ++y)
+            for (int x = 0; x < kWidth; ++x) {
+                const bool bg = x + y < 4;
+                const glm::vec3 E = glm::normalize(glm::vec3(0.7f - 0.03f * x, 0.2f + 0.02f * y, 0.35f + 0.01f * y));
+                const glm::vec2 To(0.05f * x, 0.09f * y);
+                const glm::vec2 uv = To + (0.02f + 0.001f * float(x * y)) * glm::vec2(-E.x, -E.y);
+                const float v[8] = {uv.x, uv.y, To.x, To.y, E.x, E.y, E.z, float(x)};
+                for (int c = 0; c < 4; ++c) {
+                    uvTo.at(x, y, c) = bg ? NAN : v[c];
+                    eyeSteps.at(x, y, c) = bg ? NAN : v[4 + c];
+                }
+            }
+    }
+};
+
+bool sameFloat(float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+// The editor fills the error heat map a band of grid rows at a time on a worker: once done it is
+// the synchronous one exactly (colours, errors, counts, legend), and a row once final never
+// changes afterwards. Every stride, band height and legend mode.
+struct BandsCase {
+    const char* name;
+    int stride, gridRowsPerStep;
+    double legendMax;  // 0: automatic (nothing is coloured before the last band)
+};
+class HeatMapBands : public ::testing::TestWithParam<BandsCase> {};
+
+TEST_P(HeatMapBands, OnceDoneEqualTheSynchronousHeatMapAndFinalRowsStayFinal) {
+    const BandsCase c = GetParam();
+    const VariedScene scene;
+    const ExactHitSolver solver(scene.map, Wrap::Repeat);
+    const HeatMapOptions options{HeatMapKind::Error, c.legendMax, 0.7f};
+    const ExactField exact = exactField(scene.uvTo, scene.eyeSteps, solver, 0.08, 1.0, c.stride);
+    const ErrorField errors = errorField(scene.uvTo, scene.eyeSteps, exact, 32, 32);
+    const HeatMapImage want = buildHeatMap(scene.eyeSteps, &errors, options);
+    ASSERT_GT(want.pixels, 300) << "a scene with errors to colour";
+
+    ErrorHeatMapBands bands(scene.uvTo, scene.eyeSteps, 0.08, 1.0, c.stride, 32, 32, options);
+    std::vector<Image> snapshots;  // the image after each step
+    std::vector<int> finalRows;
+    while (!bands.done()) {
+        const int rows = bands.step(solver, c.gridRowsPerStep);
+        EXPECT_EQ(rows, bands.rowsFinal());
+        if (!finalRows.empty()) EXPECT_GE(rows, finalRows.back());
+        finalRows.push_back(rows);
+        snapshots.push_back(bands.image().rgba);
+    }
+    EXPECT_EQ(bands.rowsFinal(), VariedScene::kHeight);
+    EXPECT_GT(finalRows.size(), c.gridRowsPerStep < exact.gridHeight ? 1u : 0u);
+    const Image& got = bands.image().rgba;
+    for (size_t i = 0; i < want.rgba.pixels.size(); ++i) ASSERT_EQ(got.pixels[i], want.rgba.pixels[i]) << i;
+    for (size_t i = 0; i < errors.error.size(); ++i) {
+        ASSERT_TRUE(sameFloat(bands.errors().error[i], errors.error[i])) << i;
+        ASSERT_TRUE(sameFloat(bands.errors().signedError[i], errors.signedError[i])) << i;
+    }
+    EXPECT_EQ(bands.errors().pixels, errors.pixels);
+    EXPECT_EQ(bands.errors().undefined, errors.undefined);
+    EXPECT_EQ(bands.image().pixels, want.pixels);
+    EXPECT_EQ(bands.image().undefined, want.undefined);
+    EXPECT_EQ(bands.image().dataMax, want.dataMax);
+    EXPECT_EQ(bands.image().legendMax, want.legendMax);
+    // A row final after step k already held its final colours then.
+    const size_t rowFloats = size_t(VariedScene::kWidth) * 4;
+    for (size_t k = 0; k < snapshots.size(); ++k)
+        for (size_t i = 0; i < size_t(finalRows[k]) * rowFloats; ++i)
+            ASSERT_EQ(snapshots[k].pixels[i], got.pixels[i]) << "step " << k << " float " << i;
+    if (c.legendMax <= 0.0) {
+        EXPECT_EQ(finalRows.front(), finalRows.size() == 1 ? VariedScene::kHeight : 0);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, HeatMapBands,
+                         ::testing::Values(BandsCase{"stride1_band1_fixed", 1, 1, 4.0},
+                                           BandsCase{"stride2_band3_fixed", 2, 3, 2.0},
+                                           BandsCase{"stride3_band2_auto", 3, 2, 0.0},
+                                           BandsCase{"stride1_oneband_fixed", 1, 1000, 4.0},
+                                           BandsCase{"stride5_band1_auto", 5, 1, 0.0}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// A set cancel flag stops the computation at once (WorkCancelled): the synchronous field computes
+// nothing, and the bands keep the rows finished before it and go on from there once cleared.
+TEST(HeatMapBands, ACancelStopsTheWorkAndKeepsTheRowsDone) {
+    const VariedScene scene;
+    const ExactHitSolver solver(scene.map, Wrap::Repeat);
+    std::atomic<bool> cancel{true};
+    std::atomic<float> progress{0.0f};
+    EXPECT_THROW(exactField(scene.uvTo, scene.eyeSteps, solver, 0.08, 1.0, 1, WorkControl{&cancel, &progress}),
+                 WorkCancelled);
+    EXPECT_EQ(progress.load(), 0.0f);
+
+    const HeatMapOptions options{HeatMapKind::Error, 4.0, 1.0f};
+    ErrorHeatMapBands bands(scene.uvTo, scene.eyeSteps, 0.08, 1.0, 1, 32, 32, options);
+    cancel = false;
+    const int rows = bands.step(solver, 2, WorkControl{&cancel, &progress});
+    EXPECT_EQ(rows, 2);
+    EXPECT_FLOAT_EQ(progress.load(), 2.0f / VariedScene::kHeight);
+    cancel = true;
+    EXPECT_THROW(bands.step(solver, 2, WorkControl{&cancel, &progress}), WorkCancelled);
+    EXPECT_EQ(bands.rowsFinal(), 2);
+    EXPECT_EQ(bands.gridRowsDone(), 2);
+    EXPECT_FALSE(bands.done());
+    cancel = false;
+    while (!bands.done()) bands.step(solver, 5, WorkControl{&cancel, &progress});
+    EXPECT_EQ(progress.load(), 1.0f);
+    const ErrorField errors = errorField(scene.uvTo, scene.eyeSteps,
+                                         exactField(scene.uvTo, scene.eyeSteps, solver, 0.08, 1.0, 1), 32, 32);
+    const HeatMapImage want = buildHeatMap(scene.eyeSteps, &errors, options);
+    EXPECT_EQ(bands.image().rgba.pixels, want.rgba.pixels);
+    EXPECT_EQ(bands.errors().pixels, errors.pixels);
 }
 
 }  // namespace
