@@ -141,6 +141,31 @@ const ExactHit& ExactHits::at(glm::ivec2 size, glm::ivec2 pixel, glm::vec2 To, g
     return p.exact;
 }
 
+void ExactHits::fill(const RenderTargets& t, const WorkControl& control) {
+    const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
+    for (int y = 0; y < size.y; ++y) {
+        control.throwIfCancelled();
+        control.report(double(y) / double(std::max(size.y, 1)));
+        for (int x = 0; x < size.x; ++x) {
+            if (!t.covered(x, y)) continue;
+            at(size, {x, y}, {t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)},
+               {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)});
+        }
+    }
+    control.report(1.0);
+}
+
+bool ExactHits::needsFill(const RenderTargets& t) const {
+    const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
+    if (size != mSize) return true;
+    for (int y = 0; y < size.y; ++y)
+        for (int x = 0; x < size.x; ++x)
+            if (t.covered(x, y) &&
+                mPixels[size_t(y) * size_t(size.x) + size_t(x)].To != glm::vec2(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)))
+                return true;
+    return false;
+}
+
 Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
                          bool recordSamples) {
     Accuracy a;

@@ -16,6 +16,7 @@
 #include "core/exact_hit.h"
 #include "core/preset.h"
 #include "core/technique_table.h"
+#include "core/work_control.h"
 #include "gl/renderer.h"
 
 namespace plab {
@@ -71,6 +72,13 @@ public:
     ExactHits(const ExactHitSolver& solver, double heightScale, double referencePlane)
         : mSolver(&solver), mHeightScale(heightScale), mReferencePlane(referencePlane) {}
     const ExactHit& at(glm::ivec2 size, glm::ivec2 pixel, glm::vec2 To, glm::vec3 E);
+    // B for every covered pixel of `targets`, as measureAccuracy would ask for them (so it then
+    // finds them all kept): the expensive part of a measurement (~2.5 us a pixel), pure CPU, which
+    // may run on a worker thread while nothing else touches this object. `control`: cancel
+    // (WorkCancelled; the pixels done stay kept) and the fraction of rows done.
+    void fill(const RenderTargets& targets, const WorkControl& control = {});
+    // Whether fill() would compute any B (the raster differs from the kept one somewhere).
+    bool needsFill(const RenderTargets& targets) const;
 
 private:
     struct Pixel {

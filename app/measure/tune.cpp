@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/exact_hit.h"
 #include "core/technique_table.h"
@@ -20,44 +21,58 @@ std::vector<float> tuneElevations(float presetElevationDeg, float bandDeg) {
     return out;
 }
 
-TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap& map, const Image& albedo,
-                      double maxErrorTexels, const std::vector<float>& elevationsDeg, glm::ivec2 size,
-                      const std::function<void(size_t, size_t)>& progress) {
-    TuneResult result;
-    result.elevationsDeg = elevationsDeg;
-    result.size = size;
-    const std::vector<BenchSetting> sweep = benchSweep(false);
-    for (const BenchSetting& s : sweep) result.candidates.push_back({s});
-    const ExactHitSolver solver(map, preset.wrap);
-    const TechniqueSettings base = preset.technique.sanitized();
-    const glm::ivec2 mapSize(map.width(), map.height());
-    const size_t total = elevationsDeg.size() * sweep.size();
-    size_t done = 0;
-    for (float elevation : elevationsDeg) {
-        Preset view = preset;
-        view.camera.elevationDeg = elevation;
-        view.renderSize = size;
-        view.effects = {};
-        view.normalMap.reset();  // unlit: nothing reads it
-        ExactHits exact(solver, base.heightScale, base.referencePlane);  // the same To per pixel for every setting
-        bool first = true;
-        for (TuneCandidate& c : result.candidates) {
-            view.technique = c.setting.apply(base);
-            if (first) renderer.setScene(view, map, albedo);
-            else renderer.setView(view);
-            first = false;
-            const RenderTargets t = countedReadback(renderer);
-            const Accuracy a = measureAccuracy(t, exact, mapSize, stepCap(view.technique));
-            c.worstP99 = std::max(c.worstP99, a.errors.p99);
-            c.fetches += a.fetches.mean / double(elevationsDeg.size());
-            c.iterations += a.iterations.mean / double(elevationsDeg.size());
-            c.worstCapFraction = std::max(c.worstCapFraction, a.capFraction);
-            if (progress) progress(++done, total);
-        }
+TuneSweep::TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, double maxErrorTexels,
+                     std::vector<float> elevationsDeg, glm::ivec2 size)
+    : mView(preset), mMap(map), mAlbedo(albedo), mMaxErrorTexels(maxErrorTexels), mSolver(map, preset.wrap),
+      mBase(preset.technique.sanitized()) {
+    mResult.elevationsDeg = std::move(elevationsDeg);
+    mResult.size = size;
+    for (const BenchSetting& s : benchSweep(false)) mResult.candidates.push_back({s});
+    mTotal = mResult.elevationsDeg.size() * mResult.candidates.size();
+    mView.renderSize = size;
+    mView.effects = {};
+    mView.normalMap.reset();  // unlit: nothing reads it
+}
+
+void TuneSweep::render(Renderer& renderer) {
+    if (finished()) return;
+    const size_t candidate = mDone % mResult.candidates.size();
+    const bool first = candidate == 0;  // of its elevation
+    if (first) {
+        mView.camera.elevationDeg = mResult.elevationsDeg[mDone / mResult.candidates.size()];
+        // The same To per pixel for every setting of this view: B once.
+        mExact = std::make_unique<ExactHits>(mSolver, mBase.heightScale, mBase.referencePlane);
     }
+    mView.technique = mResult.candidates[candidate].setting.apply(mBase);
+    if (first) renderer.setScene(mView, mMap, mAlbedo);
+    else renderer.setView(mView);
+    mTargets = countedReadback(renderer);
+}
+
+bool TuneSweep::needsExactHits() const { return mTargets && mExact->needsFill(*mTargets); }
+
+void TuneSweep::exactHits(const WorkControl& control) {
+    if (mTargets) mExact->fill(*mTargets, control);
+}
+
+void TuneSweep::measure() {
+    if (!mTargets) return;
+    TuneCandidate& c = mResult.candidates[mDone % mResult.candidates.size()];
+    const double views = double(mResult.elevationsDeg.size());
+    const Accuracy a = measureAccuracy(*mTargets, *mExact, {mMap.width(), mMap.height()}, stepCap(mView.technique));
+    c.worstP99 = std::max(c.worstP99, a.errors.p99);
+    c.fetches += a.fetches.mean / views;
+    c.iterations += a.iterations.mean / views;
+    c.worstCapFraction = std::max(c.worstCapFraction, a.capFraction);
+    mTargets.reset();
+    ++mDone;
+}
+
+TuneResult TuneSweep::result() const {
+    TuneResult result = mResult;
     for (size_t i = 0; i < result.candidates.size(); ++i) {
         TuneCandidate& c = result.candidates[i];
-        c.meets = c.worstP99 <= maxErrorTexels;
+        c.meets = c.worstP99 <= mMaxErrorTexels;
         if (result.mostAccurate < 0 || c.worstP99 < result.candidates[size_t(result.mostAccurate)].worstP99)
             result.mostAccurate = int(i);
         if (!c.meets) continue;
@@ -70,6 +85,19 @@ TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap&
             result.chosen = int(i);
     }
     return result;
+}
+
+TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap& map, const Image& albedo,
+                      double maxErrorTexels, const std::vector<float>& elevationsDeg, glm::ivec2 size,
+                      const std::function<void(size_t, size_t)>& progress) {
+    TuneSweep sweep(preset, map, albedo, maxErrorTexels, elevationsDeg, size);
+    while (!sweep.finished()) {
+        sweep.render(renderer);
+        sweep.exactHits();
+        sweep.measure();
+        if (progress) progress(sweep.done(), sweep.total());
+    }
+    return sweep.result();
 }
 
 }  // namespace plab

@@ -4,9 +4,13 @@
 // setting with the fewest texture fetches per pixel (docs/design.md "Steps, fetches, iterations")
 // whose worst p99 over the views is within the budget. Fetches, not time: they are the same on
 // every machine and do not drift with its load. Needs a current GL context; writes no files.
+// TuneSweep is the same sweep one candidate at a time, for a caller that must stay responsive (the
+// editor's UI thread): GL steps on the context's thread, the exact hits on any thread.
 #pragma once
 
 #include <functional>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -39,6 +43,40 @@ struct TuneResult {
 // The preset's camera elevation and `bandDeg` either side, clamped to [2, 90] degrees, without
 // repeats (a band of 0 is the preset's view alone).
 std::vector<float> tuneElevations(float presetElevationDeg, float bandDeg);
+
+// The sweep of tunePreset in steps. Per candidate (in sweep order, for each elevation in turn):
+// render() draws it and reads its targets back (GL: the renderer's context must be current),
+// exactHits() finds B for every covered pixel where the kept ones do not apply (pure CPU, the
+// first candidate of each view only; it may run on another thread while nothing else touches the
+// sweep), measure() scores the candidate against them and moves to the next. result() after the
+// last is what tunePreset returns: it is tunePreset's own loop, so the choice is the same.
+class TuneSweep {
+public:
+    // `map` and `albedo` must outlive the sweep.
+    TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, double maxErrorTexels,
+              std::vector<float> elevationsDeg, glm::ivec2 size);
+    size_t total() const { return mTotal; }  // candidates x elevations
+    size_t done() const { return mDone; }
+    bool finished() const { return mDone >= mTotal; }
+
+    void render(Renderer& renderer);
+    bool needsExactHits() const;  // after render(): exactHits() has work
+    void exactHits(const WorkControl& control = {});
+    void measure();
+    TuneResult result() const;  // the choice, once finished()
+
+private:
+    Preset mView;
+    const HeightMap& mMap;
+    const Image& mAlbedo;
+    double mMaxErrorTexels;
+    TuneResult mResult;
+    ExactHitSolver mSolver;
+    TechniqueSettings mBase;
+    size_t mTotal = 0, mDone = 0;
+    std::unique_ptr<ExactHits> mExact;   // the current elevation's (one raster, every candidate)
+    std::optional<RenderTargets> mTargets;  // read by render(), scored by measure()
+};
 
 // The preset's own view (mesh, camera, wrap, maps) at each elevation, at `size`, unlit (the uv and
 // the technique's counts do not depend on the shading). Cheapest: fewest mean fetches, then fewest

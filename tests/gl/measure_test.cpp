@@ -1,10 +1,13 @@
 // The bench's measuring layer (app/measure): the sweep is the one `plab bench` has always run (every
 // setting, in order), and the per-pixel accuracy agrees with the heat maps' error field
-// (core/heat_map.h), which the editor's accuracy panel computed before it used this layer.
+// (core/heat_map.h), which the editor's accuracy panel computed before it used this layer. tune's
+// sweep taken a step at a time (as the editor runs it) chooses what tunePreset chooses.
 // Nothing about time is asserted.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,6 +16,7 @@
 #include "core/heat_map.h"
 #include "gl_fixture.h"
 #include "measure/measure.h"
+#include "measure/tune.h"
 
 namespace plab::test {
 namespace {
@@ -106,6 +110,72 @@ TEST(Measure, AccuracyAgreesWithTheErrorField) {
             EXPECT_LT(a.errors.p99, 1e-2);
         }
     }
+}
+
+}  // namespace
+}  // namespace plab::test
+
+namespace plab::test {
+namespace {
+
+// The editor's cheapest button runs tune's sweep a step at a time, the exact hits on another
+// thread (measure/tune.h TuneSweep): its result is tunePreset's, candidate for candidate, with two
+// elevations so a second view's exact hits are computed again.
+TEST(Measure, TuneSweepInStepsWithExactHitsOnAThreadIsTunePreset) {
+    const Preset p = makePreset(TechniqueKind::Pom, "noise", MeshKind::Plane, 35.0f, 0.08f, 1.0f, {56, 40});
+    const HeightMap map = generateHeightMap(p.heightMap.generator);
+    const Image albedo = deriveAlbedo(map);
+    const std::vector<float> elevations = {30.0f, 50.0f};
+    Renderer& r = glRenderer();
+    const TuneResult blocking = tunePreset(r, p, map, albedo, 0.5, elevations, {56, 40});
+    TuneSweep sweep(p, map, albedo, 0.5, elevations, {56, 40});
+    int exactViews = 0;
+    while (!sweep.finished()) {
+        sweep.render(r);
+        if (sweep.needsExactHits()) {
+            ++exactViews;
+            std::thread worker([&] { sweep.exactHits(); });
+            worker.join();
+            EXPECT_FALSE(sweep.needsExactHits());
+        }
+        sweep.measure();
+    }
+    EXPECT_EQ(exactViews, 2) << "B is computed once per view, not once per setting";
+    const TuneResult stepped = sweep.result();
+    ASSERT_EQ(stepped.candidates.size(), blocking.candidates.size());
+    for (size_t i = 0; i < stepped.candidates.size(); ++i) {
+        SCOPED_TRACE(stepped.candidates[i].setting.label());
+        EXPECT_EQ(stepped.candidates[i].worstP99, blocking.candidates[i].worstP99);
+        EXPECT_EQ(stepped.candidates[i].fetches, blocking.candidates[i].fetches);
+        EXPECT_EQ(stepped.candidates[i].iterations, blocking.candidates[i].iterations);
+        EXPECT_EQ(stepped.candidates[i].meets, blocking.candidates[i].meets);
+    }
+    EXPECT_EQ(stepped.chosen, blocking.chosen);
+    EXPECT_EQ(stepped.mostAccurate, blocking.mostAccurate);
+    EXPECT_GE(blocking.chosen, 0) << "the budget is met by some setting, so the choice is tested";
+}
+
+// ExactHits::fill stops at a set cancel flag (WorkCancelled) before the raster is done, and what
+// it had not done is still to do.
+TEST(Measure, ACancelledExactHitsFillStopsAndIsStillNeeded) {
+    Preset p = makePreset(TechniqueKind::Pom, "noise", MeshKind::Plane, 35.0f, 0.08f, 1.0f, {48, 32});
+    p = benchView(p, 25.0f, {48, 32});
+    const HeightMap map = generateHeightMap(p.heightMap.generator);
+    Renderer& r = glRenderer();
+    r.setScene(p, map, deriveAlbedo(map));
+    r.render(true);
+    const RenderTargets t = r.readback(true);
+    const ExactHitSolver solver(map, p.wrap);
+    ExactHits exact(solver, p.technique.heightScale, p.technique.referencePlane);
+    std::atomic<bool> cancel{true};
+    std::atomic<float> progress{0.0f};
+    EXPECT_THROW(exact.fill(t, WorkControl{&cancel, &progress}), WorkCancelled);
+    EXPECT_LT(progress.load(), 1.0f);
+    EXPECT_TRUE(exact.needsFill(t));
+    cancel = false;
+    exact.fill(t, WorkControl{&cancel, &progress});
+    EXPECT_EQ(progress.load(), 1.0f);
+    EXPECT_FALSE(exact.needsFill(t));
 }
 
 }  // namespace
