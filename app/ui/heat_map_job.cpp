@@ -1,0 +1,54 @@
+// ui::HeatMapJob (ui/heat_map_job.h): ErrorHeatMapBands stepped on a ui::Worker.
+#include "ui/heat_map_job.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace plab::ui {
+
+HeatMapJob::HeatMapJob(std::function<void()> onRows, int gridRowsPerBand)
+    : mOnRows(std::move(onRows)), mGridRowsPerBand(std::max(gridRowsPerBand, 1)) {}
+
+void HeatMapJob::cancel() {
+    mWorker.reset();  // sets the flag and joins: the solver polls it at every sample
+    mBands.reset();
+    mScene.reset();
+    mRowsFinal.store(0, std::memory_order_relaxed);
+    mRowsTaken = 0;
+}
+
+void HeatMapJob::start(HeatMapRequest r) {
+    cancel();
+    mScene = std::move(r.scene);
+    mFrame = r.frame;
+    r.options.kind = HeatMapKind::Error;
+    const int mapWidth = mScene->map.width(), mapHeight = mScene->map.height();
+    mBands = std::make_unique<ErrorHeatMapBands>(std::move(r.uvTo), std::move(r.eyeSteps), r.heightScale,
+                                                 r.referencePlane, r.stride, mapWidth, mapHeight, r.options);
+    ErrorHeatMapBands* bands = mBands.get();
+    const ExactHitSolver* solver = &mScene->solver;
+    mWorker = std::make_unique<Worker>([this, bands, solver](const WorkControl& control) {
+        while (!bands->done()) {
+            const int rows = bands->step(*solver, mGridRowsPerBand, control);
+            mRowsFinal.store(rows, std::memory_order_release);  // those rows are not written again
+            if (mOnRows) mOnRows();
+        }
+    });
+}
+
+HeatMapJob::Rows HeatMapJob::takeRows() {
+    Rows r;
+    if (!mWorker) return r;
+    const bool done = mWorker->done();  // acquire: everything the worker wrote is visible
+    r.begin = mRowsTaken;
+    r.end = std::max(mRowsTaken, mRowsFinal.load(std::memory_order_acquire));
+    mRowsTaken = r.end;
+    if (done) {
+        if (mWorker->failed()) r.error = mWorker->error();
+        r.finished = r.error.empty() && mBands->done();
+        mWorker.reset();  // joined; bands() stays readable until the next start or cancel
+    }
+    return r;
+}
+
+}  // namespace plab::ui
