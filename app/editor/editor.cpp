@@ -29,6 +29,8 @@
 
 #include "editor/editor.h"
 
+#include "editor/sweeps.h"
+
 #include "gl/renderer.h"
 #include "io/scene_io.h"
 #include "measure/measure.h"
@@ -51,6 +53,7 @@
 #include "platform/frame_trial.h"
 #include "platform/glfw_window.h"
 #include "ui/editor_state.h"
+#include "ui/heat_map_job.h"
 #include "ui/panels.h"
 #include "ui/random_edits.h"
 #include "ui/structure_job.h"
@@ -130,8 +133,19 @@ private:
     void writeScreenshot(const std::string& path);
     void updatePixelProbe();
     void updateHeatMap();
-    void runAccuracy();
-    void runCheapest();
+    void startHeatMapJob(RenderTargets targets, double readbackMs);
+    void takeHeatMapRows();
+    void updateSweeps();
+    void startSweep(bool accuracy);
+    void finishAccuracy();
+    void finishCheapest();
+    bool jobsActive() const {
+        return mStructures.running() || mHeatJob.active() || mAccuracySweep || mCheapestSweep;
+    }
+    // A sweep with GL work for the next frame (else it waits for its worker, or none runs).
+    bool sweepWantsFrame() const {
+        return (mAccuracySweep && !mAccuracySweep->waiting()) || (mCheapestSweep && !mCheapestSweep->waiting());
+    }
     Preset drawableView(bool exactScale);
     void pollStructures(int& framesToDraw);
     void sceneChanged();
@@ -168,13 +182,28 @@ private:
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
 
     // Seeing the math: what the probe and the heat maps are computed from.
-    std::unique_ptr<ExactHitSolver> mSolver;  // for mHeightMap and the document's wrap
+    // mHeightMap (a copy) and its solver for the document's wrap, shared with the workers below.
+    std::shared_ptr<const ui::SolverScene> mExact;
     Mesh mMesh;                               // the document's mesh (CPU ray casts)
     uint64_t mRenderGeneration = 0;           // bumped by every render of the scene
     std::optional<std::pair<glm::ivec2, uint64_t>> mProbedAt;  // pixel and generation of panels.math.pixel
     uint64_t mHeatGeneration = ~uint64_t(0);
     GLuint mHeatTexture = 0;
     std::unique_ptr<Renderer> mBench;  // the accuracy check's own low-resolution renderer
+    // Long work off the UI thread (issue 16 item 2): the error heat map's exact hits on a worker,
+    // filled in as bands arrive; the accuracy panel's sweeps one GL unit a frame, their exact hits
+    // on a worker. A change to the document (mDocumentVersion) cancels the heat map's job (a new
+    // frame starts another) and restarts a sweep on the new view.
+    ui::HeatMapJob mHeatJob;
+    Clock::time_point mHeatStart;
+    int mHeatFrames = 0;  // frames drawn while it filled
+    std::unique_ptr<AccuracySweep> mAccuracySweep;
+    std::unique_ptr<CheapestSweep> mCheapestSweep;
+    uint64_t mDocumentVersion = 0;  // bumped by every change to the view, scene or maps
+    uint64_t mSweepVersion = 0;     // the version the sweep in flight measures
+    Clock::time_point mSweepStart;
+    int mSweepFrames = 0;
+    bool mSweepFrame = false;  // this frame did a sweep's GL work
     TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
 
     // Reduced-resolution frames while interacting (core/frame_budget.h): a frame that changes the
@@ -418,6 +447,7 @@ void Editor::updateDirty() {
 
 void Editor::applyChanges(const ui::Changes& changes) {
     if (!changes.any()) return;
+    ++mDocumentVersion;
     try {
         if (changes.maps) {
             try {
@@ -501,9 +531,9 @@ void Editor::pollStructures(int& framesToDraw) {
             framesToDraw = std::max(framesToDraw, 1);
             break;
         case ui::StructureJob::Poll::Running:
-            mState.statusLine = fmt::format("{} for {} on its way ({:.1f} s): drawing {} meanwhile",
+            mState.statusLine = fmt::format("{} for {} on its way ({:.0f}%, {:.1f} s): drawing {} meanwhile",
                                             mStructures.buildingName(), techniqueName(mState.preset.technique.kind),
-                                            mStructures.elapsedSeconds(),
+                                            100.0f * mStructures.progress(), mStructures.elapsedSeconds(),
                                             techniqueName(mRenderer.variant().technique));
             break;
         default: break;
@@ -667,7 +697,8 @@ void Editor::rebuildProgram(PendingReloadLog pending) {
 // [SECTION] editor: seeing the math --------------------------------------------------------------
 // The exact-hit solver and the mesh follow the document's height map, wrap and mesh.
 void Editor::sceneChanged() {
-    mSolver = std::make_unique<ExactHitSolver>(mHeightMap, mState.preset.wrap);
+    mExact = std::make_shared<const ui::SolverScene>(mHeightMap, mState.preset.wrap);
+    ++mDocumentVersion;
     mMesh = makeMesh(mState.preset.mesh);
     mProbedAt.reset();
     mPanels.math.heatDirty = true;
@@ -723,7 +754,7 @@ void Editor::updatePixelProbe() {
         p.frame = ui::fragmentFrame(mMesh, camera, size, *pixel, light);
         std::vector<TechniqueKind> kinds;
         for (int k = 0; k < kTechniqueCount; ++k) kinds.push_back(TechniqueKind(k));
-        p.probe = probeFragment(mState.preset.technique, *mSolver, p.To, p.eyeTS, kinds);
+        p.probe = probeFragment(mState.preset.technique, mExact->solver, p.To, p.eyeTS, kinds);
         p.section = buildCrossSection(p.probe, mState.preset.technique, mHeightMap, mState.preset.wrap);
     }
     if (mOptions.logProbe) {
@@ -748,100 +779,216 @@ void Editor::updatePixelProbe() {
     math.pixel = std::move(p);
 }
 
-// The heat map over the viewport: built on the CPU from a full readback of the float targets,
-// only when the frame or the heat map's settings changed; uploaded as an RGBA float texture.
+// The heat map over the viewport, from a full readback of the float targets, only when the frame
+// or the heat map's settings changed. Steps: built here (one pass over the pixels). Error: the exact
+// hits are a worker's (ui/heat_map_job.h); the texture starts transparent and takes each band of
+// rows as it is done. A new frame cancels the job in flight; the reduced frames drawn while the
+// view moves do not start one (full-resolution frames only).
 void Editor::updateHeatMap() {
     ui::MathView& math = mPanels.math;
-    if (math.heatMap == ui::HeatMapView::Off || reducedOnScreen()) return;  // full-resolution frames only
-    if (!math.heatDirty && mHeatGeneration == mRenderGeneration) return;
-    const RenderTargets t = mRenderer.readback(true);
-    HeatMapOptions options;
-    options.alpha = math.heatAlpha;
-    HeatMapImage image;
-    if (math.heatMap == ui::HeatMapView::Steps) {
-        options.kind = HeatMapKind::Steps;
-        image = buildHeatMap(t.eyeSteps, nullptr, options);
-    } else {
-        options.kind = HeatMapKind::Error;
-        options.legendMax = math.errorLegendMax;
-        const TechniqueSettings s = mState.preset.technique.sanitized();
-        const ExactField exact = exactField(t.uvTo, t.eyeSteps, *mSolver, s.heightScale, s.referencePlane,
-                                            math.errorStride);
-        const ErrorField errors = errorField(t.uvTo, t.eyeSteps, exact, mHeightMap.width(), mHeightMap.height());
-        image = buildHeatMap(t.eyeSteps, &errors, options);
+    if (mHeatJob.active() && (math.heatMap != ui::HeatMapView::Error || mHeatJob.frame() != mRenderGeneration)) {
+        mHeatJob.cancel();  // joins within one sample's walk
+        math.heatFraction = 1.0f;
+        log(fmt::format("heat map: exact hits cancelled after {:.0f} ms ({} frames): the frame changed",
+                        msBetween(mHeatStart, Clock::now()), mHeatFrames));
     }
+    if (math.heatMap == ui::HeatMapView::Off || reducedOnScreen()) return;  // full-resolution frames only
+    if (math.heatDirty || mHeatGeneration != mRenderGeneration) {
+        const Clock::time_point readStart = Clock::now();
+        RenderTargets t = mRenderer.readback(true);
+        const double readbackMs = msBetween(readStart, Clock::now());
+        math.heatDirty = false;
+        mHeatGeneration = mRenderGeneration;
+        if (math.heatMap == ui::HeatMapView::Error) {
+            startHeatMapJob(std::move(t), readbackMs);
+        } else {
+            HeatMapOptions options;
+            options.alpha = math.heatAlpha;
+            options.kind = HeatMapKind::Steps;
+            HeatMapImage image = buildHeatMap(t.eyeSteps, nullptr, options);
+            if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
+            glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
+                         image.rgba.pixels.data());
+            glBindTexture(GL_TEXTURE_2D, 0);
+            math.heatTexture = mHeatTexture;
+            image.rgba = Image();
+            math.heatLegend = std::move(image);
+            if (mOptions.logProbe)
+                fmt::print("heatmap steps {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
+                           t.eyeSteps.width, t.eyeSteps.height, math.heatLegend.legendMin, math.heatLegend.legendMax,
+                           math.heatLegend.dataMax, math.heatLegend.pixels, math.heatLegend.undefined);
+        }
+    }
+    if (mHeatJob.active()) takeHeatMapRows();
+}
+
+void Editor::startHeatMapJob(RenderTargets t, double readbackMs) {
+    ui::MathView& math = mPanels.math;
+    const int w = t.uvTo.width, h = t.uvTo.height;
+    ui::HeatMapRequest r;
+    r.scene = mExact;
+    r.uvTo = std::move(t.uvTo);
+    r.eyeSteps = std::move(t.eyeSteps);
+    const TechniqueSettings s = mState.preset.technique.sanitized();
+    r.heightScale = s.heightScale;
+    r.referencePlane = s.referencePlane;
+    r.stride = math.errorStride;
+    r.options.kind = HeatMapKind::Error;
+    r.options.legendMax = math.errorLegendMax;
+    r.options.alpha = math.heatAlpha;
+    r.frame = mRenderGeneration;
+    if (mHeatJob.active())
+        log(fmt::format("heat map: exact hits restarted after {:.0f} ms ({} frames): the settings changed",
+                        msBetween(mHeatStart, Clock::now()), mHeatFrames));
+    mHeatJob.start(std::move(r));
+    mHeatStart = Clock::now();
+    mHeatFrames = 0;
+    log(fmt::format("heat map: exact hits started for frame {} ({}x{}, every {} px; readback {:.1f} ms)",
+                    mRenderGeneration, w, h, math.errorStride, readbackMs));
+    math.heatFraction = 0.0f;
+    // A transparent texture of the frame's size, filled band by band.
     if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
     glBindTexture(GL_TEXTURE_2D, mHeatTexture);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
-                 image.rgba.pixels.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+    const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    glClearTexImage(mHeatTexture, 0, GL_RGBA, GL_FLOAT, clear);
     glBindTexture(GL_TEXTURE_2D, 0);
     math.heatTexture = mHeatTexture;
-    image.rgba = Image();
-    math.heatLegend = std::move(image);
-    math.heatDirty = false;
-    mHeatGeneration = mRenderGeneration;
-    if (mOptions.logProbe)
-        fmt::print("heatmap {} {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
-                   options.kind == HeatMapKind::Error ? "error" : "steps", t.eyeSteps.width, t.eyeSteps.height,
-                   math.heatLegend.legendMin, math.heatLegend.legendMax, math.heatLegend.dataMax,
-                   math.heatLegend.pixels, math.heatLegend.undefined);
 }
 
-// The technique's step settings as `plab bench` names them (core/technique_table.h), "-" for none.
-std::string settingKey(const TechniqueSettings& t) {
-    const std::string key = settingsKey(stepSettings(t));
-    return key.empty() ? "-" : key;
-}
-
-// The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique at
-// the document's settings: time (glFinish + steady clock, median of a few frames; timer queries lie
-// on llvmpipe) and every pixel's error against B, measured as `plab bench` measures them
-// (measure/measure.h), summarised and put on a Pareto frontier (core/bench_stats.h).
-void Editor::runAccuracy() {
+// The rows the worker has finished since the last frame go into the texture; once all are, the
+// legend takes the final counts.
+void Editor::takeHeatMapRows() {
     ui::MathView& math = mPanels.math;
-    math.accuracyRequested = false;
-    constexpr int kWarmup = 1, kFrames = 3;
-    Preset p = ui::viewPreset(mState);
-    p.renderSize = glm::clamp(p.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
-    p.effects = {};
-    p.normalMap.reset();  // unlit: nothing reads it
-    ui::AccuracyReport report;
-    report.size = p.renderSize;
-    report.frames = kFrames;
-    try {
-        if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
-        mBench->setScene(p, mHeightMap, mAlbedo);
-        const TechniqueSettings document = p.technique.sanitized();
-        ExactHits exact(*mSolver, document.heightScale, document.referencePlane);  // B once, for every technique
-        double flatMs = 0.0;
-        std::vector<FrontierCandidate> candidates;
-        for (int k = 0; k < kTechniqueCount; ++k) {
-            p.technique.kind = TechniqueKind(k);
-            mBench->setView(p);
-            const FrameTiming timing = timeFrames(*mBench, p, nullptr, kWarmup, kFrames);
-            const RenderTargets t = mBench->readback(true);
-            const TechniqueSettings s = p.technique.sanitized();
-            const Accuracy accuracy = measureAccuracy(t, exact, {mHeightMap.width(), mHeightMap.height()}, 0);
-            ui::AccuracyRow row;
-            row.kind = TechniqueKind(k);
-            row.setting = settingKey(s);
-            row.errors = accuracy.errors;
-            row.medianMs = timing.medianMs;
-            if (k == 0) flatMs = row.medianMs;
-            row.timeRatio = flatMs > 0.0 ? row.medianMs / flatMs : 0.0;
-            candidates.push_back({techniqueName(row.kind), row.setting, row.errors.p99, row.timeRatio});
-            report.rows.push_back(std::move(row));
-        }
-        for (const FrontierCandidate& f : paretoFrontier(candidates))
-            for (ui::AccuracyRow& row : report.rows)
-                if (f.technique == techniqueName(row.kind)) row.onFrontier = true;
-    } catch (const std::exception& e) {
-        report.note = fmt::format("accuracy check failed: {}", e.what());
+    ++mHeatFrames;
+    const ui::HeatMapJob::Rows rows = mHeatJob.takeRows();
+    const ErrorHeatMapBands* bands = mHeatJob.bands();
+    if (rows.end > rows.begin && bands) {
+        const Image& rgba = bands->image().rgba;
+        glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTexSubImage2D(GL_TEXTURE_2D, 0, 0, rows.begin, rgba.width, rows.end - rows.begin, GL_RGBA, GL_FLOAT,
+                        rgba.pixels.data() + size_t(rows.begin) * size_t(rgba.width) * 4);
+        glBindTexture(GL_TEXTURE_2D, 0);
     }
+    math.heatFraction = mHeatJob.active() ? mHeatJob.progress() : 1.0f;
+    if (!rows.error.empty()) {
+        mState.statusLine = "heat map failed: " + rows.error;
+        log(mState.statusLine);
+        math.heatFraction = 1.0f;
+        return;
+    }
+    if (!rows.finished || !bands) return;
+    HeatMapImage legend;
+    legend.legendMin = bands->image().legendMin;
+    legend.legendMax = bands->image().legendMax;
+    legend.dataMax = bands->image().dataMax;
+    legend.pixels = bands->image().pixels;
+    legend.undefined = bands->image().undefined;
+    math.heatLegend = std::move(legend);
+    math.heatFraction = 1.0f;
+    log(fmt::format("heat map: exact hits {}x{} (every {} px) done in {:.0f} ms, {} frames drawn meanwhile",
+                    bands->exact().gridWidth, bands->exact().gridHeight, bands->exact().stride,
+                    msBetween(mHeatStart, Clock::now()), mHeatFrames));
+    if (mOptions.logProbe)
+        fmt::print("heatmap error {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
+                   bands->image().rgba.width, bands->image().rgba.height, math.heatLegend.legendMin,
+                   math.heatLegend.legendMax, math.heatLegend.dataMax, math.heatLegend.pixels,
+                   math.heatLegend.undefined);
+}
+
+// The accuracy panel's sweeps (editor/sweeps.h), one unit a frame. A request (the panel's buttons,
+// --run-accuracy, --run-cheapest) replaces the sweep in flight; a change to the document restarts
+// it on the new view; Cancel drops it.
+void Editor::updateSweeps() {
+    ui::MathView& math = mPanels.math;
+    mSweepFrame = false;
+    if (std::exchange(math.cancelSweepRequested, false) && (mAccuracySweep || mCheapestSweep)) {
+        const std::string what = mAccuracySweep ? "accuracy check" : "cheapest setting";
+        mAccuracySweep.reset();
+        mCheapestSweep.reset();
+        mState.statusLine = what + " cancelled";
+        log(mState.statusLine);
+    }
+    if (std::exchange(math.accuracyRequested, false)) startSweep(true);
+    if (std::exchange(math.cheapestRequested, false)) startSweep(false);
+    if ((mAccuracySweep || mCheapestSweep) && mSweepVersion != mDocumentVersion) {
+        log(fmt::format("{}: the view changed after {:.0f} ms; restarted on the new view",
+                        mAccuracySweep ? "accuracy check" : "cheapest setting", msBetween(mSweepStart, Clock::now())));
+        startSweep(bool(mAccuracySweep));
+    }
+    try {
+        if (mAccuracySweep) {
+            mSweepFrame = !mAccuracySweep->waiting();
+            mAccuracySweep->step(*mBench);
+            ++mSweepFrames;
+            if (mAccuracySweep->finished()) finishAccuracy();
+        } else if (mCheapestSweep) {
+            mSweepFrame = !mCheapestSweep->waiting();
+            mCheapestSweep->step(*mBench, 8.0);  // a few settings a frame: each is a few ms at 320 px
+            ++mSweepFrames;
+            if (mCheapestSweep->finished()) finishCheapest();
+        }
+    } catch (const std::exception& e) {
+        if (mAccuracySweep) {
+            ui::AccuracyReport report;
+            report.note = fmt::format("accuracy check failed: {}", e.what());
+            math.accuracy = std::move(report);
+        } else {
+            math.cheapestNote = fmt::format("cheapest setting failed: {}", e.what());
+            mState.statusLine = math.cheapestNote;
+            log("cheapest: " + math.cheapestNote);
+        }
+        mAccuracySweep.reset();
+        mCheapestSweep.reset();
+    }
+    if (mAccuracySweep)
+        math.sweepStatus = "accuracy check: " + mAccuracySweep->status();
+    else if (mCheapestSweep)
+        math.sweepStatus = "cheapest setting: " + mCheapestSweep->status();
+    else
+        math.sweepStatus.clear();
+    math.sweepFraction = mAccuracySweep ? mAccuracySweep->fraction() : mCheapestSweep ? mCheapestSweep->fraction() : 0.0f;
+}
+
+// The accuracy panel: this view, unlit, at a quarter of the viewport's size, with every technique
+// at the document's settings. The cheapest: plab tune's sweep (measure/tune.h) over this view
+// alone (its camera elevation, no band), unlit, long side at most 320 pixels.
+void Editor::startSweep(bool accuracy) {
+    mAccuracySweep.reset();  // cancels and joins its worker
+    mCheapestSweep.reset();
+    if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
+    Preset view = ui::viewPreset(mState);
+    if (accuracy) {
+        view.renderSize = glm::clamp(view.renderSize / 4, glm::ivec2(32), glm::ivec2(480));
+        view.effects = {};
+        view.normalMap.reset();  // unlit: nothing reads it
+        mAccuracySweep = std::make_unique<AccuracySweep>(view, mExact, mAlbedo);
+    } else {
+        const glm::ivec2 full = view.renderSize;
+        const float shrink = std::min(1.0f, 320.0f / float(std::max(full.x, full.y)));
+        const glm::ivec2 size = glm::max(glm::ivec2(glm::round(glm::vec2(full) * shrink)), glm::ivec2(8));
+        mCheapestSweep =
+            std::make_unique<CheapestSweep>(view, mExact, mAlbedo, double(mPanels.math.errorBudgetTexels), size);
+    }
+    mSweepVersion = mDocumentVersion;
+    mSweepStart = Clock::now();
+    mSweepFrames = 0;
+}
+
+void Editor::finishAccuracy() {
+    ui::MathView& math = mPanels.math;
+    ui::AccuracyReport report = mAccuracySweep->report();
+    mAccuracySweep.reset();
+    log(fmt::format("accuracy check: done in {:.0f} ms, {} frames drawn meanwhile", msBetween(mSweepStart, Clock::now()),
+                    mSweepFrames));
     if (mOptions.logProbe) {
         for (const ui::AccuracyRow& row : report.rows)
             fmt::print("accuracy {} {} p50={:.4f} p99={:.4f} ms={:.3f} ratio={:.3f} frontier={}\n",
@@ -852,41 +999,32 @@ void Editor::runAccuracy() {
     math.accuracy = std::move(report);
 }
 
-// The accuracy panel's "cheapest that meets N texels": plab tune's sweep (measure/tune.h) over this
-// view alone (its camera elevation, no band), unlit, long side at most 320 pixels; the setting with
-// the fewest fetches per pixel whose p99 meets the budget replaces the document's technique
-// undoably (ui::applyTechniqueUndoably; Ctrl+Z). Fetches, not time: the same on every machine.
-void Editor::runCheapest() {
+// The setting with the fewest fetches per pixel whose p99 meets the budget replaces the document's
+// technique undoably (ui::applyTechniqueUndoably; Ctrl+Z). Fetches, not time: the same on every machine.
+void Editor::finishCheapest() {
     ui::MathView& math = mPanels.math;
-    math.cheapestRequested = false;
-    const Preset view = ui::viewPreset(mState);
-    const glm::ivec2 full = view.renderSize;
-    const float shrink = std::min(1.0f, 320.0f / float(std::max(full.x, full.y)));
-    const glm::ivec2 size = glm::max(glm::ivec2(glm::round(glm::vec2(full) * shrink)), glm::ivec2(8));
-    const double budget = math.errorBudgetTexels;
-    try {
-        if (!mBench) mBench = std::make_unique<Renderer>(mRenderer.shaderDir());
-        const TuneResult r = tunePreset(*mBench, view, mHeightMap, mAlbedo, budget,
-                                        tuneElevations(view.camera.elevationDeg, 0.0f), size);
-        if (r.chosen < 0) {
-            const TuneCandidate& best = r.candidates[size_t(r.mostAccurate)];
-            math.cheapestNote = fmt::format("No setting meets p99 <= {:g} texels in this view ({}x{}); the most "
-                                            "accurate is {} (p99 {:.3g}). Nothing changed.",
-                                            budget, size.x, size.y, best.setting.label(), best.worstP99);
-        } else {
-            const TuneCandidate& c = r.candidates[size_t(r.chosen)];
-            const std::string what = fmt::format("cheapest meeting {:g} texels: {}", budget, c.setting.label());
-            ui::applyTechniqueUndoably(mState, c.setting.apply(mState.preset.technique), what);
-            math.cheapestNote = fmt::format("Applied {} (p99 {:.3g} texels, {:.1f} fetches/px over this view at "
-                                            "{}x{}, of {} settings). Ctrl+Z undoes.",
-                                            c.setting.label(), c.worstP99, c.fetches, size.x, size.y,
-                                            r.candidates.size());
-            ui::Changes changes;
-            changes.view = true;
-            applyChanges(changes);
-        }
-    } catch (const std::exception& e) {
-        math.cheapestNote = fmt::format("cheapest setting failed: {}", e.what());
+    const TuneResult r = mCheapestSweep->result();
+    const glm::ivec2 size = mCheapestSweep->size();
+    const double budget = mCheapestSweep->budget();
+    mCheapestSweep.reset();
+    log(fmt::format("cheapest setting: sweep done in {:.0f} ms, {} frames drawn meanwhile",
+                    msBetween(mSweepStart, Clock::now()), mSweepFrames));
+    if (r.chosen < 0) {
+        const TuneCandidate& best = r.candidates[size_t(r.mostAccurate)];
+        math.cheapestNote = fmt::format("No setting meets p99 <= {:g} texels in this view ({}x{}); the most "
+                                        "accurate is {} (p99 {:.3g}). Nothing changed.",
+                                        budget, size.x, size.y, best.setting.label(), best.worstP99);
+    } else {
+        const TuneCandidate& c = r.candidates[size_t(r.chosen)];
+        const std::string what = fmt::format("cheapest meeting {:g} texels: {}", budget, c.setting.label());
+        ui::applyTechniqueUndoably(mState, c.setting.apply(mState.preset.technique), what);
+        math.cheapestNote = fmt::format("Applied {} (p99 {:.3g} texels, {:.1f} fetches/px over this view at "
+                                        "{}x{}, of {} settings). Ctrl+Z undoes.",
+                                        c.setting.label(), c.worstP99, c.fetches, size.x, size.y,
+                                        r.candidates.size());
+        ui::Changes changes;
+        changes.view = true;
+        applyChanges(changes);
     }
     mState.statusLine = math.cheapestNote;
     log("cheapest: " + math.cheapestNote);
@@ -956,10 +1094,9 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     mPanels.math.renderSize = mRenderer.framebufferSize();
     updatePixelProbe();
     updateHeatMap();
+    updateSweeps();
     // A sweep's frame says nothing about the scene's cost: the governor does not learn from it.
-    const bool sweep = mPanels.math.accuracyRequested || mPanels.math.cheapestRequested;
-    if (mPanels.math.accuracyRequested) runAccuracy();
-    if (mPanels.math.cheapestRequested) runCheapest();
+    const bool sweep = mSweepFrame;
     if (std::exchange(mPanels.math.undoRequested, false) && ui::undoLast(mState)) {
         mState.statusLine = "undone";
         ui::Changes undone;
@@ -1134,6 +1271,7 @@ int Editor::run() {
     std::optional<Clock::time_point> idleStart;
     int idleFrames = 0;
     std::vector<double> frameMs;  // scripted runs: wall time per frame (swap to swap)
+    std::vector<double> drawMs;   // scripted runs: every frame's own work (drawFrame), the settling ones too
     Clock::time_point frameStart = Clock::now();
     while (!quit) {
         const bool scripted = mOptions.frames > 0;
@@ -1146,11 +1284,16 @@ int Editor::run() {
             if (settleWait == 0.0) framesToDraw = std::max(framesToDraw, 1);
         }
         // A trial in flight is polled often; the last good program keeps drawing meanwhile.
-        // Scripted runs past their N frames wait for the settled view and for the structures (the
-        // worker's end posts an event; a frame every 50 ms meanwhile).
-        const bool settling =
-            scripted && framesDrawn >= mOptions.frames && (reducedOnScreen() || mStructures.running());
-        if (mStructures.running()) settleWait = std::min(settleWait, 0.05);
+        // Scripted runs past their N frames wait for the settled view and for the work in flight
+        // (structures, heat map, sweeps). Work in flight: a sweep with GL work for the next frame
+        // draws at once; a worker's progress is drawn every 50 ms (a structure's end posts an event).
+        const bool settling = scripted && framesDrawn >= mOptions.frames && (reducedOnScreen() || jobsActive());
+        if (jobsActive()) {
+            const double jobWait =
+                sweepWantsFrame() ? 0.0 : std::max(0.0, 0.05 - msBetween(frameStart, Clock::now()) / 1000.0);
+            settleWait = std::min(settleWait, jobWait);
+            if (jobWait == 0.0) framesToDraw = std::max(framesToDraw, 1);
+        }
         GlfwWindow::waitEvents(settling                          ? settleWait
                                : scripted || framesToDraw > 0    ? 0.0
                                                                  : std::min(settleWait, mPendingTrial ? 0.02 : 0.25));
@@ -1182,8 +1325,10 @@ int Editor::run() {
             // (frames go on while a reduced one is on screen; a screenshot frame is never reduced).
             // Likewise after the structures the document's technique reads are built.
             bool last = scripted && framesDrawn + 1 >= mOptions.frames && !mSpinning && !reducedOnScreen() &&
-                        !mStructures.running();
+                        !jobsActive();
+            const Clock::time_point drawStart = Clock::now();
             drawFrame(last ? mOptions.screenshot : std::string());
+            if (scripted) drawMs.push_back(msBetween(drawStart, Clock::now()));
             last = last && !reducedOnScreen();
             ++framesDrawn;
             if (idleStart) ++idleFrames;
@@ -1218,11 +1363,15 @@ int Editor::run() {
     if (frameMs.size() > 2) {
         frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
         std::sort(frameMs.begin(), frameMs.end());
+        // draw_max_ms: the longest frame's own work over every frame after those two, the ones
+        // drawn while the view settles and the work in flight ends included.
+        drawMs.erase(drawMs.begin(), drawMs.begin() + std::min<ptrdiff_t>(2, ptrdiff_t(drawMs.size())));
+        const double drawMax = drawMs.empty() ? 0.0 : *std::max_element(drawMs.begin(), drawMs.end());
         log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{} budget_ms={:g} "
-                        "reduced_frames={} min_scale={:.2f} drawn={} median_scale={:.2f}",
+                        "reduced_frames={} min_scale={:.2f} drawn={} median_scale={:.2f} draw_max_ms={:.2f}",
                         frameMs.size(), frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
                         mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(), mReducedFrames, mMinScale,
-                        framesDrawn, medianScale()));
+                        framesDrawn, medianScale(), drawMax));
     }
     return 0;
 }

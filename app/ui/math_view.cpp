@@ -343,8 +343,11 @@ void heatLegend(const MathView& view, glm::vec2 viewPos, glm::vec2 viewSize) {
     }
     const bool error = view.heatMap == HeatMapView::Error;
     char title[96], lo[32], hi[32];
-    std::snprintf(title, sizeof title, error ? "error vs B, texels (max %.2f)" : "steps (height fetches, max %.0f)",
-                  h.dataMax);
+    if (error && view.heatFraction < 1.0f)
+        std::snprintf(title, sizeof title, "error vs B: exact hits %.0f%% (from the top)", 100.0 * view.heatFraction);
+    else
+        std::snprintf(title, sizeof title, error ? "error vs B, texels (max %.2f)" : "steps (height fetches, max %.0f)",
+                      h.dataMax);
     std::snprintf(lo, sizeof lo, "%g", h.legendMin);
     std::snprintf(hi, sizeof hi, error ? ">= %.3g" : "%.0f", h.legendMax);
     dl->AddText(ImVec2(a.x, a.y - 18), kColText, title);
@@ -355,9 +358,10 @@ void heatLegend(const MathView& view, glm::vec2 viewPos, glm::vec2 viewSize) {
 // [SECTION] accuracy ------------------------------------------------------------------------------
 void accuracyPanel(MathView& view, const EditorState& state) {
     if (ImGui::Button("Run accuracy check (low resolution)")) view.accuracyRequested = true;
-    if (view.accuracyRequested) {
+    if (!view.sweepStatus.empty()) {  // runs over several frames; a change to the view restarts it
+        ImGui::ProgressBar(view.sweepFraction, ImVec2(240.0f, 0.0f), view.sweepStatus.c_str());
         ImGui::SameLine();
-        ImGui::TextDisabled("running...");
+        if (ImGui::Button("Cancel")) view.cancelSweepRequested = true;
     }
     ImGui::SetNextItemWidth(120.0f);
     ImGui::InputFloat("Error budget (texels)", &view.errorBudgetTexels, 0.1f, 1.0f, "%.2f");

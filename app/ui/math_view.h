@@ -94,6 +94,12 @@ struct MathView {
     bool undoRequested = false;      // the host undoes the last applied choice (ui::undoLast)
     std::string cheapestNote;        // what the last "cheapest" run chose, or why nothing
     bool heatDirty = true;           // the host rebuilds the heat map
+    // Work the host does over several frames (its worker threads): the error heat map fills in
+    // while its exact hits are computed; a sweep (accuracy check or cheapest) shows its phase.
+    float heatFraction = 1.0f;         // of the error heat map's exact hits; below 1 while it fills
+    std::string sweepStatus;           // "accuracy check: exact hits 40%"; "" when no sweep runs
+    float sweepFraction = 0.0f;        // of that phase
+    bool cancelSweepRequested = false; // the panel's Cancel: the host drops the sweep
 };
 
 // The probed pixel: pinned, else the hovered one.

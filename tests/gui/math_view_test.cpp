@@ -125,9 +125,33 @@ TEST(MathView, ScreenshotsShowTheGizmoTheSectionThePinAndTheHeatMap) {
     EXPECT_NE(h.out.find("heatmap error"), std::string::npos) << h.out;
 }
 
+// The accuracy check runs over several frames (its exact hits on a worker, one technique a frame):
+// while the camera turns (--spin) each change restarts it on the new view, and once the view has
+// settled it ends with a row per technique, flat's time ratio 1, and the window drew frames
+// meanwhile.
+TEST(MathView, TheAccuracyCheckSpansFramesAndRestartsWhenTheViewChanges) {
+    const CommandResult r = runShell(std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " +
+                                     preset("pom_grazing_noise.json") +
+                                     " --window 960x600 --frames 4 --spin --run-accuracy --log-probe --log-reloads");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("accuracy check: the view changed"), std::string::npos) << r.out;
+    std::smatch done;
+    ASSERT_TRUE(std::regex_search(r.out, done, std::regex(R"(accuracy check: done in \d+ ms, (\d+) frames drawn meanwhile)")))
+        << r.out;
+    EXPECT_GE(std::stoi(done[1]), 10) << "one technique a frame, after the exact hits";
+    const std::regex row(R"(accuracy (\w+) \S+ p50=\S+ p99=\S+ ms=\S+ ratio=(\S+) frontier=[01])");
+    int rows = 0;
+    for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), row); it != std::sregex_iterator(); ++it, ++rows)
+        if ((*it)[1] == "flat") {
+            EXPECT_EQ((*it)[2], "1.000");
+        }
+    EXPECT_EQ(rows, 10) << r.out;
+}
+
 // The accuracy panel's "cheapest that meets N texels" (--run-cheapest presses it): the setting it
 // applies is the one `plab tune` chooses over the same view (band 0, the size the editor measured
-// at), and the saved document carries it.
+// at), and the saved document carries it. The sweep runs over several frames; the scripted run
+// ends only once it has applied its choice.
 TEST(MathView, CheapestThatMeetsTheBudgetIsWhatPlabTuneChoosesForTheView) {
     const fs::path dir = scratch("cheapest");
     const std::string saved = (dir / "saved.json").string();
