@@ -167,6 +167,20 @@ ErrorHeatMapBands::ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightSc
     mImage.legendMax = mOptions.legendMax > 0.0 ? mOptions.legendMax : 1.0;  // auto: set at the end
 }
 
+int ErrorHeatMapBands::rowsNeeded(int gridRows) const {
+    const int end = std::min(mGridRowsDone + std::max(gridRows, 1), mExact.gridHeight);
+    return end >= mExact.gridHeight ? mUvTo.height : std::min(end * mExact.stride, mUvTo.height);
+}
+
+void ErrorHeatMapBands::setRows(int rowBegin, const Image& uvToRows, const Image& eyeStepsRows) {
+    const size_t floats = size_t(mUvTo.width) * 4;
+    for (int k = 0; k < uvToRows.height && rowBegin + k < mUvTo.height; ++k) {
+        const size_t to = size_t(rowBegin + k) * floats, from = size_t(k) * floats;
+        std::copy_n(uvToRows.pixels.begin() + ptrdiff_t(from), floats, mUvTo.pixels.begin() + ptrdiff_t(to));
+        std::copy_n(eyeStepsRows.pixels.begin() + ptrdiff_t(from), floats, mEyeSteps.pixels.begin() + ptrdiff_t(to));
+    }
+}
+
 int ErrorHeatMapBands::step(const ExactHitSolver& solver, int gridRows, const WorkControl& control) {
     if (done()) return mRowsFinal;
     const int end = std::min(mGridRowsDone + std::max(gridRows, 1), mExact.gridHeight);

@@ -86,6 +86,12 @@ public:
     // The next `gridRows` (at least 1) grid rows; throws WorkCancelled when `control` says so (the
     // rows already final stay final). Returns rowsFinal().
     int step(const ExactHitSolver& solver, int gridRows, const WorkControl& control = {});
+    // The targets' rows that step(gridRows) reads: [0, n). A caller that reads the targets back a
+    // band at a time (the editor) supplies rows with setRows before stepping past them.
+    int rowsNeeded(int gridRows) const;
+    // Target rows [rowBegin, rowBegin + uvToRows.height) from images of the targets' width holding
+    // just those rows; only rows no step has read yet may be set.
+    void setRows(int rowBegin, const Image& uvToRows, const Image& eyeStepsRows);
     bool done() const { return mGridRowsDone >= mExact.gridHeight; }
     int rowsFinal() const { return mRowsFinal; }  // pixel rows [0, n) of image() are final
     int gridRowsDone() const { return mGridRowsDone; }

@@ -133,7 +133,7 @@ private:
     void writeScreenshot(const std::string& path);
     void updatePixelProbe();
     void updateHeatMap();
-    void startHeatMapJob(RenderTargets targets, double readbackMs);
+    void startHeatMapJob(glm::ivec2 size);
     void takeHeatMapRows();
     void updateSweeps();
     void startSweep(bool accuracy);
@@ -142,9 +142,11 @@ private:
     bool jobsActive() const {
         return mStructures.running() || mHeatJob.active() || mAccuracySweep || mCheapestSweep;
     }
-    // A sweep with GL work for the next frame (else it waits for its worker, or none runs).
-    bool sweepWantsFrame() const {
-        return (mAccuracySweep && !mAccuracySweep->waiting()) || (mCheapestSweep && !mCheapestSweep->waiting());
+    // GL work for the next frame: a sweep's unit, or the heat map's next band of targets to read
+    // back (else the work in flight waits for its worker, or there is none).
+    bool workWantsFrame() const {
+        return (mAccuracySweep && !mAccuracySweep->waiting()) || (mCheapestSweep && !mCheapestSweep->waiting()) ||
+               mHeatJob.wantsRows();
     }
     Preset drawableView(bool exactScale);
     void pollStructures(int& framesToDraw);
@@ -197,6 +199,8 @@ private:
     ui::HeatMapJob mHeatJob;
     Clock::time_point mHeatStart;
     int mHeatFrames = 0;  // frames drawn while it filled
+    int mHeatReadRows = 32;     // target rows read back a frame (adapts to the readback's speed)
+    double mHeatReadMs = 0.0;   // spent reading back for the job in flight
     std::unique_ptr<AccuracySweep> mAccuracySweep;
     std::unique_ptr<CheapestSweep> mCheapestSweep;
     uint64_t mDocumentVersion = 0;  // bumped by every change to the view, scene or maps
@@ -794,14 +798,12 @@ void Editor::updateHeatMap() {
     }
     if (math.heatMap == ui::HeatMapView::Off || reducedOnScreen()) return;  // full-resolution frames only
     if (math.heatDirty || mHeatGeneration != mRenderGeneration) {
-        const Clock::time_point readStart = Clock::now();
-        RenderTargets t = mRenderer.readback(true);
-        const double readbackMs = msBetween(readStart, Clock::now());
         math.heatDirty = false;
         mHeatGeneration = mRenderGeneration;
         if (math.heatMap == ui::HeatMapView::Error) {
-            startHeatMapJob(std::move(t), readbackMs);
+            startHeatMapJob(mRenderer.framebufferSize());
         } else {
+            const RenderTargets t = mRenderer.readback(true);
             HeatMapOptions options;
             options.alpha = math.heatAlpha;
             options.kind = HeatMapKind::Steps;
@@ -827,13 +829,13 @@ void Editor::updateHeatMap() {
     if (mHeatJob.active()) takeHeatMapRows();
 }
 
-void Editor::startHeatMapJob(RenderTargets t, double readbackMs) {
+void Editor::startHeatMapJob(glm::ivec2 size) {
     ui::MathView& math = mPanels.math;
-    const int w = t.uvTo.width, h = t.uvTo.height;
+    const int w = size.x, h = size.y;
     ui::HeatMapRequest r;
     r.scene = mExact;
-    r.uvTo = std::move(t.uvTo);
-    r.eyeSteps = std::move(t.eyeSteps);
+    r.width = w;
+    r.height = h;
     const TechniqueSettings s = mState.preset.technique.sanitized();
     r.heightScale = s.heightScale;
     r.referencePlane = s.referencePlane;
@@ -848,8 +850,9 @@ void Editor::startHeatMapJob(RenderTargets t, double readbackMs) {
     mHeatJob.start(std::move(r));
     mHeatStart = Clock::now();
     mHeatFrames = 0;
-    log(fmt::format("heat map: exact hits started for frame {} ({}x{}, every {} px; readback {:.1f} ms)",
-                    mRenderGeneration, w, h, math.errorStride, readbackMs));
+    mHeatReadMs = 0.0;
+    log(fmt::format("heat map: exact hits started for frame {} ({}x{}, every {} px)", mRenderGeneration, w, h,
+                    math.errorStride));
     math.heatFraction = 0.0f;
     // A transparent texture of the frame's size, filled band by band.
     if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
@@ -868,6 +871,19 @@ void Editor::startHeatMapJob(RenderTargets t, double readbackMs) {
 void Editor::takeHeatMapRows() {
     ui::MathView& math = mPanels.math;
     ++mHeatFrames;
+    if (mHeatJob.wantsRows()) {
+        // The frame's targets a band a frame (a whole float target takes ~0.1 s to read back on
+        // llvmpipe at 1280x720), sized to take about kHeatReadMs.
+        constexpr double kHeatReadMs = 6.0;
+        const int begin = mHeatJob.rowsSupplied();
+        const int end = std::min(begin + mHeatReadRows, mHeatJob.height());
+        const Clock::time_point start = Clock::now();
+        const RenderTargets band = mRenderer.readbackRayTargets(begin, end);
+        const double ms = msBetween(start, Clock::now());
+        mHeatJob.supplyRows(band.uvTo, band.eyeSteps);
+        mHeatReadMs += ms;
+        mHeatReadRows = std::clamp(int(double(end - begin) * kHeatReadMs / std::max(ms, 0.1)), 8, 512);
+    }
     const ui::HeatMapJob::Rows rows = mHeatJob.takeRows();
     const ErrorHeatMapBands* bands = mHeatJob.bands();
     if (rows.end > rows.begin && bands) {
@@ -894,9 +910,10 @@ void Editor::takeHeatMapRows() {
     legend.undefined = bands->image().undefined;
     math.heatLegend = std::move(legend);
     math.heatFraction = 1.0f;
-    log(fmt::format("heat map: exact hits {}x{} (every {} px) done in {:.0f} ms, {} frames drawn meanwhile",
+    log(fmt::format("heat map: exact hits {}x{} (every {} px) done in {:.0f} ms, {} frames drawn meanwhile, "
+                    "readback {:.0f} ms over them",
                     bands->exact().gridWidth, bands->exact().gridHeight, bands->exact().stride,
-                    msBetween(mHeatStart, Clock::now()), mHeatFrames));
+                    msBetween(mHeatStart, Clock::now()), mHeatFrames, mHeatReadMs));
     if (mOptions.logProbe)
         fmt::print("heatmap error {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
                    bands->image().rgba.width, bands->image().rgba.height, math.heatLegend.legendMin,
@@ -1290,7 +1307,7 @@ int Editor::run() {
         const bool settling = scripted && framesDrawn >= mOptions.frames && (reducedOnScreen() || jobsActive());
         if (jobsActive()) {
             const double jobWait =
-                sweepWantsFrame() ? 0.0 : std::max(0.0, 0.05 - msBetween(frameStart, Clock::now()) / 1000.0);
+                workWantsFrame() ? 0.0 : std::max(0.0, 0.05 - msBetween(frameStart, Clock::now()) / 1000.0);
             settleWait = std::min(settleWait, jobWait);
             if (jobWait == 0.0) framesToDraw = std::max(framesToDraw, 1);
         }

@@ -47,18 +47,22 @@ GLuint makeTexture(const Image& image, GLenum internalFormat, Wrap wrap, bool mi
     return tex;
 }
 
-Image readTexture(GLuint fbo, GLenum attachment, glm::ivec2 size, GLenum format, int channels) {
-    Image image(size.x, size.y, channels);
+// Image rows [rowBegin, rowEnd) of the attachment (all of them by default), top first.
+Image readTexture(GLuint fbo, GLenum attachment, glm::ivec2 size, GLenum format, int channels, int rowBegin = 0,
+                  int rowEnd = -1) {
+    if (rowEnd < 0) rowEnd = size.y;
+    const int height = rowEnd - rowBegin;
+    Image image(size.x, height, channels);
     std::vector<float> rows(image.pixels.size());
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     if (attachment != GL_DEPTH_ATTACHMENT) glReadBuffer(attachment);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, size.x, size.y, format, GL_FLOAT, rows.data());
-    checkGl("readback");
     // GL's row 0 is the bottom one; images are top-first.
+    glReadPixels(0, size.y - rowEnd, size.x, height, format, GL_FLOAT, rows.data());
+    checkGl("readback");
     const size_t stride = size_t(size.x) * channels;
-    for (int y = 0; y < size.y; ++y)
-        std::copy_n(rows.begin() + ptrdiff_t(size_t(size.y - 1 - y) * stride), stride,
+    for (int y = 0; y < height; ++y)
+        std::copy_n(rows.begin() + ptrdiff_t(size_t(height - 1 - y) * stride), stride,
                     image.pixels.begin() + ptrdiff_t(size_t(y) * stride));
     return image;
 }
@@ -403,6 +407,15 @@ RenderTargets Renderer::readback(bool debugTargets) const {
         if (mCountCost) out.cost = readTexture(mFbo, GL_COLOR_ATTACHMENT3, mFbSize, GL_RGBA, 4);
         out.depth = readTexture(mFbo, GL_DEPTH_ATTACHMENT, mFbSize, GL_DEPTH_COMPONENT, 1);
     }
+    return out;
+}
+
+RenderTargets Renderer::readbackRayTargets(int rowBegin, int rowEnd) const {
+    rowBegin = std::clamp(rowBegin, 0, mFbSize.y);
+    rowEnd = std::clamp(rowEnd, rowBegin, mFbSize.y);
+    RenderTargets out;
+    out.uvTo = readTexture(mFbo, GL_COLOR_ATTACHMENT1, mFbSize, GL_RGBA, 4, rowBegin, rowEnd);
+    out.eyeSteps = readTexture(mFbo, GL_COLOR_ATTACHMENT2, mFbSize, GL_RGBA, 4, rowBegin, rowEnd);
     return out;
 }
 

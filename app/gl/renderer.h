@@ -77,6 +77,10 @@ public:
     // when `finish`, for timing.
     void render(bool finish = false);
     RenderTargets readback(bool debugTargets = true) const;
+    // Only uvTo and eyeSteps, and only the image rows [rowBegin, rowEnd) (row 0 = top; the images
+    // are that many rows high): what the editor's error heat map reads, a band a frame, because a
+    // whole float target takes ~0.1 s to read back on llvmpipe at 1280x720.
+    RenderTargets readbackRayTargets(int rowBegin, int rowEnd) const;
     // Whether frames also write each pixel's technique cost (fetches, iterations) into a fourth
     // target that readback returns as `cost` (off by default: the bench turns it on for its
     // readback frame, so timed frames do not pay for the extra float target).

@@ -2,6 +2,8 @@
 #include "ui/heat_map_job.h"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <utility>
 
 namespace plab::ui {
@@ -14,7 +16,9 @@ void HeatMapJob::cancel() {
     mBands.reset();
     mScene.reset();
     mRowsFinal.store(0, std::memory_order_relaxed);
+    mRowsSupplied.store(0, std::memory_order_relaxed);
     mRowsTaken = 0;
+    mHeight = 0;
 }
 
 void HeatMapJob::start(HeatMapRequest r) {
@@ -23,17 +27,34 @@ void HeatMapJob::start(HeatMapRequest r) {
     mFrame = r.frame;
     r.options.kind = HeatMapKind::Error;
     const int mapWidth = mScene->map.width(), mapHeight = mScene->map.height();
-    mBands = std::make_unique<ErrorHeatMapBands>(std::move(r.uvTo), std::move(r.eyeSteps), r.heightScale,
+    mHeight = std::max(r.height, 0);
+    mBands = std::make_unique<ErrorHeatMapBands>(Image(std::max(r.width, 0), mHeight, 4),
+                                                 Image(std::max(r.width, 0), mHeight, 4), r.heightScale,
                                                  r.referencePlane, r.stride, mapWidth, mapHeight, r.options);
     ErrorHeatMapBands* bands = mBands.get();
     const ExactHitSolver* solver = &mScene->solver;
     mWorker = std::make_unique<Worker>([this, bands, solver](const WorkControl& control) {
         while (!bands->done()) {
+            // The rows this band reads, supplied by the UI thread (acquire: their texels are visible).
+            const int needed = bands->rowsNeeded(mGridRowsPerBand);
+            while (mRowsSupplied.load(std::memory_order_acquire) < needed) {
+                control.throwIfCancelled();
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            }
             const int rows = bands->step(*solver, mGridRowsPerBand, control);
             mRowsFinal.store(rows, std::memory_order_release);  // those rows are not written again
             if (mOnRows) mOnRows();
         }
     });
+}
+
+void HeatMapJob::supplyRows(const Image& uvToRows, const Image& eyeStepsRows) {
+    if (!mBands) return;
+    const int begin = mRowsSupplied.load(std::memory_order_relaxed);
+    const int rows = std::min(uvToRows.height, mHeight - begin);
+    if (rows <= 0) return;
+    mBands->setRows(begin, uvToRows, eyeStepsRows);  // rows the worker has not read: it waits for them
+    mRowsSupplied.store(begin + rows, std::memory_order_release);
 }
 
 HeatMapJob::Rows HeatMapJob::takeRows() {

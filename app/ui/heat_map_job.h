@@ -1,8 +1,9 @@
 // The error heat map's exact hits (core/heat_map.h ErrorHeatMapBands, ~2.5 us a sample) computed
-// on a worker thread, a band of rows at a time, so the editor's UI thread only uploads the rows
-// that are done: the heat map fills in from the top while the window stays live. A new frame's
-// request cancels the one in flight (the solver polls the flag at every sample, so it stops within
-// microseconds) and joins it. Pure std + core; uploading belongs to the editor.
+// on a worker thread, a band of rows at a time, so the editor's UI thread only reads the frame's
+// targets back a band a frame (supplyRows) and uploads the rows that are done: the heat map fills
+// in from the top while the window stays live. The worker waits for the rows it needs. A new
+// frame's request cancels the one in flight (the solver polls the flag at every sample, the wait
+// every millisecond) and joins it. Pure std + core; reading back and uploading belong to the editor.
 #pragma once
 
 #include <atomic>
@@ -32,7 +33,7 @@ struct SolverScene {
 
 struct HeatMapRequest {
     std::shared_ptr<const SolverScene> scene;
-    Image uvTo, eyeSteps;  // the frame's float targets (gl RenderTargets), moved in
+    int width = 0, height = 0;  // of the frame's float targets (gl RenderTargets), supplied later
     double heightScale = 0.0, referencePlane = 1.0;
     int stride = 1;
     HeatMapOptions options;  // kind is Error
@@ -45,8 +46,14 @@ public:
     explicit HeatMapJob(std::function<void()> onRows = {}, int gridRowsPerBand = 4);
     ~HeatMapJob() = default;  // the worker is cancelled and joined
 
-    // Cancels and joins the one in flight, then starts this one.
+    // Cancels and joins the one in flight, then starts this one: its worker waits for rows.
     void start(HeatMapRequest request);
+    // The targets' next rows, in order from the top: images of the targets' width holding rows
+    // [rowsSupplied(), rowsSupplied() + uvToRows.height).
+    void supplyRows(const Image& uvToRows, const Image& eyeStepsRows);
+    int rowsSupplied() const { return mRowsSupplied.load(std::memory_order_relaxed); }
+    int height() const { return mHeight; }
+    bool wantsRows() const { return running() && rowsSupplied() < mHeight; }
     void cancel();  // cancels and joins; nothing is in flight after it
     bool active() const { return bool(mWorker); }  // started and not yet taken as finished
     bool running() const { return mWorker && !mWorker->done(); }
@@ -71,7 +78,9 @@ private:
     int mGridRowsPerBand;
     std::shared_ptr<const SolverScene> mScene;
     std::unique_ptr<ErrorHeatMapBands> mBands;
-    std::atomic<int> mRowsFinal{0};  // published by the worker after each band
+    std::atomic<int> mRowsFinal{0};     // published by the worker after each band
+    std::atomic<int> mRowsSupplied{0};  // published by supplyRows
+    int mHeight = 0;
     int mRowsTaken = 0;
     uint64_t mFrame = 0;
     std::unique_ptr<Worker> mWorker;  // last: destroyed (cancelled, joined) first

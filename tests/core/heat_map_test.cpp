@@ -170,7 +170,9 @@ TEST_P(HeatMapBands, OnceDoneEqualTheSynchronousHeatMapAndFinalRowsStayFinal) {
     while (!bands.done()) {
         const int rows = bands.step(solver, c.gridRowsPerStep);
         EXPECT_EQ(rows, bands.rowsFinal());
-        if (!finalRows.empty()) EXPECT_GE(rows, finalRows.back());
+        if (!finalRows.empty()) {
+            EXPECT_GE(rows, finalRows.back());
+        }
         finalRows.push_back(rows);
         snapshots.push_back(bands.image().rgba);
     }
@@ -204,7 +206,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, HeatMapBands,
                                            BandsCase{"stride3_band2_auto", 3, 2, 0.0},
                                            BandsCase{"stride1_oneband_fixed", 1, 1000, 4.0},
                                            BandsCase{"stride5_band1_auto", 5, 1, 0.0}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param) { return std::string(param.param.name); });
 
 // A set cancel flag stops the computation at once (WorkCancelled): the synchronous field computes
 // nothing, and the bands keep the rows finished before it and go on from there once cleared.

@@ -80,7 +80,7 @@ TEST_P(BuilderControl, ACancelledBuildEndsEarlyCachesNothingAndAFullOneReportsTh
 }
 
 INSTANTIATE_TEST_SUITE_P(Builders, BuilderControl, ::testing::ValuesIn(kBuilders),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param) { return std::string(param.param.name); });
 
 // techniqueResources passes the control to every builder it calls.
 TEST(BuilderControl, TechniqueResourcesStopsAtTheCancelFlag) {

@@ -3,10 +3,12 @@
 // heat map job's rows, once all handed out, are the synchronous error heat map, and a new request
 // cancels the one in flight. Work functions here wait on flags the test sets, so no outcome depends
 // on timing; waits are bounded only so a broken job fails instead of hanging.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -127,8 +129,8 @@ plab::ui::HeatMapRequest request(const std::shared_ptr<const plab::ui::SolverSce
                                  uint64_t frame) {
     plab::ui::HeatMapRequest r;
     r.scene = scene;
-    r.uvTo = f.uvTo;
-    r.eyeSteps = f.eyeSteps;
+    r.width = f.uvTo.width;
+    r.height = f.uvTo.height;
     r.heightScale = 0.08;
     r.referencePlane = 1.0;
     r.stride = 2;
@@ -143,19 +145,39 @@ plab::HeatMapImage synchronous(const plab::ui::SolverScene& scene, const Frame& 
     return plab::buildHeatMap(f.eyeSteps, &errors, {plab::HeatMapKind::Error, 4.0, 0.85f});
 }
 
-// Rows taken until the job finishes: they cover the image once, in order, and the image then is
-// the synchronous heat map. A second request made while the first runs replaces it.
+// Rows `[begin, begin + n)` of a frame's targets, as the editor reads them back a band at a time.
+std::pair<plab::Image, plab::Image> band(const Frame& f, int begin, int n) {
+    std::pair<plab::Image, plab::Image> out{plab::Image(Frame::kW, n, 4), plab::Image(Frame::kW, n, 4)};
+    const size_t floats = size_t(Frame::kW) * 4;
+    std::copy_n(f.uvTo.pixels.begin() + ptrdiff_t(begin * floats), n * floats, out.first.pixels.begin());
+    std::copy_n(f.eyeSteps.pixels.begin() + ptrdiff_t(begin * floats), n * floats, out.second.pixels.begin());
+    return out;
+}
+
+// The targets supplied a band at a time, the rows taken until the job finishes: they cover the
+// image once, in order, never beyond the rows supplied, and the image then is the synchronous heat
+// map. A second request made while the first waits for rows replaces it.
 TEST(HeatMapJob, RowsArriveInOrderAndTheFinishedImageIsTheSynchronousOne) {
     const auto scene = noiseScene();
     const Frame first(0.2f), second(0.6f);
     plab::ui::HeatMapJob job({}, 1);
     job.start(request(scene, first, 1));
+    const auto firstBand = band(first, 0, 5);
+    job.supplyRows(firstBand.first, firstBand.second);
+    EXPECT_TRUE(job.wantsRows());
     job.start(request(scene, second, 2));  // the frame changed: the first is cancelled and joined
     EXPECT_EQ(job.frame(), 2u);
+    EXPECT_EQ(job.rowsSupplied(), 0);
     int covered = 0;
     plab::ui::HeatMapJob::Rows rows;
     ASSERT_TRUE(waitFor([&] {
+        if (job.wantsRows()) {  // 7 rows at a time, as the editor reads them back
+            const int begin = job.rowsSupplied();
+            const auto b = band(second, begin, std::min(7, Frame::kH - begin));
+            job.supplyRows(b.first, b.second);
+        }
         rows = job.takeRows();
+        EXPECT_LE(rows.end, job.active() ? job.rowsSupplied() : Frame::kH);
         EXPECT_EQ(rows.begin, covered);
         covered = rows.end;
         return rows.finished || !rows.error.empty();
