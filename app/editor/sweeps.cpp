@@ -9,7 +9,9 @@
 #include <fmt/format.h>
 
 #include "core/bench_stats.h"
+#include "core/technique.h"
 #include "core/technique_table.h"
+#include "ui/structure_job.h"
 
 namespace plab::editor {
 
@@ -40,12 +42,22 @@ AccuracySweep::AccuracySweep(const Preset& view, std::shared_ptr<const ui::Solve
 
 void AccuracySweep::step(Renderer& bench) {
     if (mWorker) {
-        if (workerEnded(mWorker)) measure();
+        // Ended: the technique's exact hits (then it is measured) or its structures (then timed next).
+        if (workerEnded(mWorker) && mTargets.uvTo.width > 0) measure();
         return;
     }
     if (mNext >= kTechniqueCount) return;
-    if (mNext == 0) bench.setScene(mView, mScene->map, mAlbedo);
     mView.technique.kind = TechniqueKind(mNext);
+    if (needsResources(mView.technique.kind) && mPrepared.insert(mView.technique.kind).second) {
+        // Its structures first, on the worker (a cone map can take a second): this frame has no GL.
+        mWorkerPhase = ui::structureName(mView.technique);
+        mWorker = std::make_unique<ui::Worker>(
+            [scene = mScene, settings = mView.technique, wrap = mView.wrap](const WorkControl& control) {
+                techniqueResources(settings, scene->map, wrap, control);
+            });
+        return;
+    }
+    if (mNext == 0) bench.setScene(mView, mScene->map, mAlbedo);
     bench.setView(mView);
     mTiming = timeFrames(bench, mView, nullptr, kWarmup, kFrames);
     mTargets = bench.readback(true);
@@ -55,6 +67,7 @@ void AccuracySweep::step(Renderer& bench) {
     }
     // The first technique: B for every pixel (the same for all), on the worker; nothing else
     // touches mExact or mTargets until it has ended.
+    mWorkerPhase = "exact hits";
     mWorker = std::make_unique<ui::Worker>([this](const WorkControl& control) { mExact.fill(mTargets, control); });
 }
 
@@ -77,7 +90,7 @@ float AccuracySweep::fraction() const {
 }
 
 std::string AccuracySweep::status() const {
-    if (mWorker) return fmt::format("exact hits {:.0f}%", 100.0f * mWorker->progress());
+    if (mWorker) return fmt::format("{} {:.0f}%", mWorkerPhase, 100.0f * mWorker->progress());
     if (mNext >= kTechniqueCount) return "done";
     return fmt::format("timing {} ({} of {})", techniqueName(TechniqueKind(mNext)), mNext + 1, kTechniqueCount);
 }
@@ -95,19 +108,34 @@ ui::AccuracyReport AccuracySweep::report() {
 // [SECTION] cheapest ------------------------------------------------------------------------------
 CheapestSweep::CheapestSweep(const Preset& view, std::shared_ptr<const ui::SolverScene> scene, const Image& albedo,
                              double budget, glm::ivec2 size)
-    : mScene(std::move(scene)), mAlbedo(albedo), mBudget(budget), mSize(size),
+    : mScene(std::move(scene)), mAlbedo(albedo), mWrap(view.wrap), mBudget(budget), mSize(size),
       mSweep(view, mScene->map, mAlbedo, budget, tuneElevations(view.camera.elevationDeg, 0.0f), size) {}
 
 void CheapestSweep::step(Renderer& bench, double sliceMs) {
     using Clock = std::chrono::steady_clock;
     if (mWorker) {
         if (!workerEnded(mWorker)) return;
-        mSweep.measure();
+        mSweep.measure();  // no-op after a structures worker: nothing was read back
     }
     const Clock::time_point start = Clock::now();
     while (!mSweep.finished()) {
+        const TechniqueSettings next = mSweep.nextSettings().sanitized();
+        // The structures depend on the kind, the distance layers and the height scale, not the steps.
+        const auto same = [&](const TechniqueSettings& s) {
+            return s.kind == next.kind && s.distanceLayers == next.distanceLayers && s.heightScale == next.heightScale;
+        };
+        if (needsResources(next.kind) && std::none_of(mPrepared.begin(), mPrepared.end(), same)) {
+            mPrepared.push_back(next);
+            mWorkerPhase = ui::structureName(next);
+            mWorker = std::make_unique<ui::Worker>(
+                [scene = mScene, next, wrap = mWrap](const WorkControl& control) {
+                    techniqueResources(next, scene->map, wrap, control);
+                });
+            return;
+        }
         mSweep.render(bench);
         if (mSweep.needsExactHits()) {  // the first setting of the view: B on the worker
+            mWorkerPhase = "exact hits";
             mWorker = std::make_unique<ui::Worker>([this](const WorkControl& control) { mSweep.exactHits(control); });
             return;
         }
@@ -121,7 +149,7 @@ float CheapestSweep::fraction() const {
 }
 
 std::string CheapestSweep::status() const {
-    if (mWorker) return fmt::format("exact hits {:.0f}%", 100.0f * mWorker->progress());
+    if (mWorker) return fmt::format("{} {:.0f}%", mWorkerPhase, 100.0f * mWorker->progress());
     return fmt::format("setting {} of {}", mSweep.done() + 1, mSweep.total());
 }
 

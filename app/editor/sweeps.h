@@ -1,13 +1,17 @@
 // The accuracy panel's two sweeps, run a small unit at a time so the editor's UI thread stays
 // live: the GL work (a technique timed and read back, or one setting of plab tune's sweep
 // rendered) runs on the UI thread, where the context is, one unit per frame; the exact hits, the
-// expensive part (~2.5 us a pixel), run on a ui::Worker between them. The results are those of
+// expensive part (~2.5 us a pixel), and the structures a technique reads (cone map, distance
+// volume, pyramid: techniqueResources into the core's caches, which the renderer then finds) run
+// on a ui::Worker between them. The results are those of
 // the blocking versions: AccuracySweep measures as the panel always has, CheapestSweep is
 // measure/tune.h's TuneSweep, tunePreset's own loop. Destroying one cancels and joins its worker.
 #pragma once
 
 #include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <glm/vec2.hpp>
 
@@ -34,11 +38,13 @@ public:
     bool waiting() const { return bool(mWorker); }  // for the worker: no GL work to do this frame
     bool finished() const { return mNext >= kTechniqueCount && !mWorker; }
     float fraction() const;      // of the phase in status(): the exact hits, then the techniques
-    std::string status() const;  // "exact hits 40%", "timing pom (5 of 10)"
+    std::string status() const;  // "exact hits 40%", "cone map 20%", "timing pom (5 of 10)"
     ui::AccuracyReport report();  // once finished (the frontier marked)
 
 private:
     void measure();
+    std::set<TechniqueKind> mPrepared;  // techniques whose structures the worker has built
+    std::string mWorkerPhase;           // what the worker computes
     Preset mView;
     std::shared_ptr<const ui::SolverScene> mScene;
     Image mAlbedo;
@@ -70,6 +76,9 @@ public:
 private:
     std::shared_ptr<const ui::SolverScene> mScene;
     Image mAlbedo;
+    Wrap mWrap;
+    std::vector<TechniqueSettings> mPrepared;  // settings whose structures the worker has built
+    std::string mWorkerPhase;                  // what the worker computes
     double mBudget;
     glm::ivec2 mSize;
     TuneSweep mSweep;

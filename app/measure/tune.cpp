@@ -34,6 +34,11 @@ TuneSweep::TuneSweep(const Preset& preset, const HeightMap& map, const Image& al
     mView.normalMap.reset();  // unlit: nothing reads it
 }
 
+TechniqueSettings TuneSweep::nextSettings() const {
+    if (finished()) return mBase;
+    return mResult.candidates[mDone % mResult.candidates.size()].setting.apply(mBase);
+}
+
 void TuneSweep::render(Renderer& renderer) {
     if (finished()) return;
     const size_t candidate = mDone % mResult.candidates.size();

@@ -59,6 +59,9 @@ public:
     size_t done() const { return mDone; }
     bool finished() const { return mDone >= mTotal; }
 
+    // The technique settings render() draws next (its structures may be built beforehand, on any
+    // thread, into the core's caches: techniqueResources).
+    TechniqueSettings nextSettings() const;
     void render(Renderer& renderer);
     bool needsExactHits() const;  // after render(): exactHits() has work
     void exactHits(const WorkControl& control = {});
