@@ -52,6 +52,7 @@
 #include "platform/file_watcher.h"
 #include "platform/frame_trial.h"
 #include "platform/glfw_window.h"
+#include "platform/thread_priority.h"
 #include "ui/editor_state.h"
 #include "ui/heat_map_job.h"
 #include "ui/panels.h"
@@ -259,6 +260,7 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
       mWindow("plab", options.windowSize.x, options.windowSize.y),
       mImGui(mWindow.handle()),
       mRenderer(findShaderDir(options.shaders)) {
+    ui::Worker::setThreadStart([] { lowerThisThreadPriority(); });  // workers yield to the frames
     mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q, GLFW_KEY_Z};
     mState.presetPath = scene.preset.path;
     adoptScene(std::move(scene));

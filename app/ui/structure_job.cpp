@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/technique_table.h"
+#include "ui/worker.h"
 
 namespace plab::ui {
 
@@ -67,6 +68,7 @@ bool StructureJob::ready(const StructureKey& key, const TechniqueSettings& setti
     Worker* raw = w.get();
     // The worker owns copies: the document's map may change (or go) while it runs.
     w->thread = std::thread([raw, work = mWork, onDone = mOnDone, s = settings, m = map, wrap] {
+        ui::Worker::runThreadStart();  // the ui layer's worker class, not this file's struct
         try {
             work(s, m, wrap, WorkControl{&raw->cancel, &raw->progress});
         } catch (const WorkCancelled&) {

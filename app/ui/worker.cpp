@@ -6,8 +6,22 @@
 
 namespace plab::ui {
 
+namespace {
+std::function<void()>& threadStartHook() {
+    static std::function<void()> hook;
+    return hook;
+}
+}  // namespace
+
+void Worker::setThreadStart(std::function<void()> hook) { threadStartHook() = std::move(hook); }
+
+void Worker::runThreadStart() {
+    if (threadStartHook()) threadStartHook()();
+}
+
 Worker::Worker(Task task, std::function<void()> onEnd) {
     mThread = std::thread([this, task = std::move(task), onEnd = std::move(onEnd)] {
+        runThreadStart();
         try {
             task(WorkControl{&mCancel, &mProgress});
         } catch (const WorkCancelled&) {

@@ -31,6 +31,11 @@ public:
     bool failed() const { return done() && !mError.empty(); }
     const std::string& error() const { return mError; }
 
+    // Runs first on every worker thread of the ui layer (these and StructureJob's), if set: the
+    // editor lowers their priority there (platform/thread_priority.h). Set it before any starts.
+    static void setThreadStart(std::function<void()> hook);
+    static void runThreadStart();
+
 private:
     std::atomic<bool> mCancel{false};
     std::atomic<float> mProgress{0.0f};
