@@ -832,6 +832,7 @@ void Editor::updateHeatMap() {
 }
 
 void Editor::startHeatMapJob(glm::ivec2 size) {
+    const Clock::time_point startMs = Clock::now();
     ui::MathView& math = mPanels.math;
     const int w = size.x, h = size.y;
     ui::HeatMapRequest r;
@@ -850,11 +851,11 @@ void Editor::startHeatMapJob(glm::ivec2 size) {
         log(fmt::format("heat map: exact hits restarted after {:.0f} ms ({} frames): the settings changed",
                         msBetween(mHeatStart, Clock::now()), mHeatFrames));
     mHeatJob.start(std::move(r));
+    const double jobMs = msBetween(startMs, Clock::now());
     mHeatStart = Clock::now();
     mHeatFrames = 0;
     mHeatReadMs = 0.0;
-    log(fmt::format("heat map: exact hits started for frame {} ({}x{}, every {} px)", mRenderGeneration, w, h,
-                    math.errorStride));
+    const Clock::time_point texStart = Clock::now();
     math.heatFraction = 0.0f;
     // A transparent texture of the frame's size, filled band by band.
     if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
@@ -866,6 +867,8 @@ void Editor::startHeatMapJob(glm::ivec2 size) {
     glClearTexImage(mHeatTexture, 0, GL_RGBA, GL_FLOAT, clear);
     glBindTexture(GL_TEXTURE_2D, 0);
     math.heatTexture = mHeatTexture;
+    log(fmt::format("heat map: exact hits started for frame {} ({}x{}, every {} px; job {:.1f} ms, texture {:.1f} ms)",
+                    mRenderGeneration, w, h, math.errorStride, jobMs, msBetween(texStart, Clock::now())));
 }
 
 // The rows the worker has finished since the last frame go into the texture; once all are, the

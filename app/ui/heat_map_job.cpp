@@ -17,6 +17,7 @@ void HeatMapJob::cancel() {
     mScene.reset();
     mRowsFinal.store(0, std::memory_order_relaxed);
     mRowsSupplied.store(0, std::memory_order_relaxed);
+    mReady.store(false, std::memory_order_relaxed);
     mRowsTaken = 0;
     mHeight = 0;
 }
@@ -28,12 +29,13 @@ void HeatMapJob::start(HeatMapRequest r) {
     r.options.kind = HeatMapKind::Error;
     const int mapWidth = mScene->map.width(), mapHeight = mScene->map.height();
     mHeight = std::max(r.height, 0);
-    mBands = std::make_unique<ErrorHeatMapBands>(Image(std::max(r.width, 0), mHeight, 4),
-                                                 Image(std::max(r.width, 0), mHeight, 4), r.heightScale,
-                                                 r.referencePlane, r.stride, mapWidth, mapHeight, r.options);
-    ErrorHeatMapBands* bands = mBands.get();
     const ExactHitSolver* solver = &mScene->solver;
-    mWorker = std::make_unique<Worker>([this, bands, solver](const WorkControl& control) {
+    mWorker = std::make_unique<Worker>([this, r, mapWidth, mapHeight, solver](const WorkControl& control) {
+        const int width = std::max(r.width, 0);
+        mBands = std::make_unique<ErrorHeatMapBands>(Image(width, mHeight, 4), Image(width, mHeight, 4), r.heightScale,
+                                                     r.referencePlane, r.stride, mapWidth, mapHeight, r.options);
+        ErrorHeatMapBands* bands = mBands.get();
+        mReady.store(true, std::memory_order_release);  // the UI thread reads mBands only after this
         while (!bands->done()) {
             // The rows this band reads, supplied by the UI thread (acquire: their texels are visible).
             const int needed = bands->rowsNeeded(mGridRowsPerBand);
@@ -49,7 +51,7 @@ void HeatMapJob::start(HeatMapRequest r) {
 }
 
 void HeatMapJob::supplyRows(const Image& uvToRows, const Image& eyeStepsRows) {
-    if (!mBands) return;
+    if (!ready()) return;
     const int begin = mRowsSupplied.load(std::memory_order_relaxed);
     const int rows = std::min(uvToRows.height, mHeight - begin);
     if (rows <= 0) return;
@@ -66,7 +68,7 @@ HeatMapJob::Rows HeatMapJob::takeRows() {
     mRowsTaken = r.end;
     if (done) {
         if (mWorker->failed()) r.error = mWorker->error();
-        r.finished = r.error.empty() && mBands->done();
+        r.finished = r.error.empty() && ready() && mBands->done();
         mWorker.reset();  // joined; bands() stays readable until the next start or cancel
     }
     return r;

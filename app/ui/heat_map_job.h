@@ -53,7 +53,9 @@ public:
     void supplyRows(const Image& uvToRows, const Image& eyeStepsRows);
     int rowsSupplied() const { return mRowsSupplied.load(std::memory_order_relaxed); }
     int height() const { return mHeight; }
-    bool wantsRows() const { return running() && rowsSupplied() < mHeight; }
+    // The worker allocates the job's buffers first (~50 MB at 1280x720, whose page faults cost
+    // ~0.2 s in this VM): rows are wanted once it has.
+    bool wantsRows() const { return running() && ready() && rowsSupplied() < mHeight; }
     void cancel();  // cancels and joins; nothing is in flight after it
     bool active() const { return bool(mWorker); }  // started and not yet taken as finished
     bool running() const { return mWorker && !mWorker->done(); }
@@ -71,7 +73,7 @@ public:
     Rows takeRows();
     // The job's bands (its image, errors, exact field); only the rows takeRows() handed out (all of
     // them once finished) may be read while it runs.
-    const ErrorHeatMapBands* bands() const { return mBands.get(); }
+    const ErrorHeatMapBands* bands() const { return ready() ? mBands.get() : nullptr; }
 
 private:
     std::function<void()> mOnRows;
@@ -80,6 +82,8 @@ private:
     std::unique_ptr<ErrorHeatMapBands> mBands;
     std::atomic<int> mRowsFinal{0};     // published by the worker after each band
     std::atomic<int> mRowsSupplied{0};  // published by supplyRows
+    std::atomic<bool> mReady{false};    // mBands made by the worker (release), readable after (acquire)
+    bool ready() const { return mReady.load(std::memory_order_acquire); }
     int mHeight = 0;
     int mRowsTaken = 0;
     uint64_t mFrame = 0;

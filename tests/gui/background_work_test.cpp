@@ -162,8 +162,10 @@ TEST(HeatMapJob, RowsArriveInOrderAndTheFinishedImageIsTheSynchronousOne) {
     const Frame first(0.2f), second(0.6f);
     plab::ui::HeatMapJob job({}, 1);
     job.start(request(scene, first, 1));
+    ASSERT_TRUE(waitFor([&] { return job.wantsRows(); }));  // its worker has made its buffers
     const auto firstBand = band(first, 0, 5);
     job.supplyRows(firstBand.first, firstBand.second);
+    EXPECT_EQ(job.rowsSupplied(), 5);
     EXPECT_TRUE(job.wantsRows());
     job.start(request(scene, second, 2));  // the frame changed: the first is cancelled and joined
     EXPECT_EQ(job.frame(), 2u);
