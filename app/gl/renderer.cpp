@@ -220,9 +220,6 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        if (p.levelCount() > kMaxPyramidLevels)
-            throw std::runtime_error(fmt::format("max pyramid of {} levels: the shader walks at most {}",
-                                                 p.levelCount(), kMaxPyramidLevels));
         std::vector<float> texels;
         for (int k = 0; k < p.levelCount(); ++k) {
             const MaxPyramid::Level& l = p.level(k);

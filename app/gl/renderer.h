@@ -23,9 +23,6 @@
 
 namespace plab {
 
-// The most max-pyramid levels the shader walks (shaders/techniques/maxmip.glsl
-// PLAB_MAXMIP_MAX_LEVELS: 2^15 cells a side).
-inline constexpr int kMaxPyramidLevels = 16;
 
 struct RenderTargets {
     Image color;      // RGBA in [0, 1], sRGB-encoded (what the PNG holds); row 0 = top

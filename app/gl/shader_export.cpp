@@ -21,7 +21,6 @@
 #include "core/technique.h"
 #include "core/technique_table.h"
 #include "core/variant.h"
-#include "gl/renderer.h"  // kMaxPyramidLevels
 #include "gl/shader_source.h"
 
 namespace plab {
@@ -319,7 +318,7 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     if (structures & kNeedsMaxPyramid)
         h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of R32F holding every level of the max pyramid\n"
              "//                     (core/max_pyramid.h) row-major, level 0 first, one level after another (level k\n"
-             "//                     is ceil(cells / 2^k) a side, at most " + std::to_string(kMaxPyramidLevels) + " levels; the shader derives the layout)\n";
+             "//                     is ceil(cells / 2^k) a side; the shader derives the layout)\n";
     if (structures & kNeedsConeMap)
         h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
     if (structures & kNeedsDistanceVolume)

@@ -15,7 +15,8 @@
 // Rays that cross more patches than this along an axis (or start that far out under clamp) are
 // beyond float's exact patch indices: they report the cap as reached.
 #define PLAB_MAXMIP_MAX_PATCHES 4194304.0f
-// Levels a pyramid can have (a side of at most 2^15 cells; core/limits.h bounds maps well below).
+// A cap on the levels below the walk's start (the loop that finds where that level begins): the
+// start is half the log2 of a footprint under PLAB_MAXMIP_MAX_PATCHES patches, so at most 11.
 #define PLAB_MAXMIP_MAX_LEVELS 16
 
 // The patch index holding x for a ray moving with sign(g): at a boundary the ray is in the patch it

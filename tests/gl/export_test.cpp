@@ -217,7 +217,6 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     std::vector<GLuint> pyramidBuffers;
     if (r.pyramid) {
         std::vector<float> texels;
-        EXPECT_LE(r.pyramid->levelCount(), kMaxPyramidLevels);
         for (int k = 0; k < r.pyramid->levelCount(); ++k) {
             const MaxPyramid::Level& l = r.pyramid->level(k);
             texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
