@@ -51,7 +51,7 @@ static_assert(std::size(kBounds) == size_t(kTechniqueCount), "every technique ne
 
 inline constexpr float kParallaxMinEz = 1e-3f;  // PLAB_PARALLAX_MIN_EZ (shaders/techniques/common.glsl)
 inline constexpr float kMinEz = 1e-7f;          // PLAB_MIN_EZ
-inline constexpr double kMaxExactPatches = 4194304.0;  // PLAB_MAXMIP_MAX_PATCHES (techniques/maxmip.glsl)
+inline constexpr double kMaxExactPatches = 4194304.0;  // PLAB_MAXMIP_MAX_PATCHES (techniques/patch.glsl)
 
 // [SECTION] the factors and an all-pairs covering design -----------------------------------------
 struct Factor {

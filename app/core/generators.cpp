@@ -209,6 +209,98 @@ double spikes(const Context& c, double u, double v) {
     return hash01(uint32_t(i), uint32_t(j), toSeed(c.p[2])) < c.p[0] ? c.p[1] : 0.0;
 }
 
+// Periodic offset of a from b on the unit torus, per axis in [-0.5, 0.5).
+double torusDelta(double a, double b) {
+    const double d = a - b;
+    return d - std::floor(d + 0.5);
+}
+
+// A plateau at 1 with `count` round pits of full depth (floor 0, vertical walls): centres and radii
+// (in [radius_min, radius_max], fractions of the tile) by hash; pits may overlap and wrap across
+// the tile edge. What a ray at a grazing angle must not step over: a pit's far wall.
+double pits(const Context& c, double u, double v) {
+    const int count = int(c.p[0]);
+    const double rMin = std::min(c.p[1], c.p[2]), rMax = std::max(c.p[1], c.p[2]);
+    const uint32_t seed = toSeed(c.p[3]);
+    for (int k = 0; k < count; ++k) {
+        const double cu = hash01(uint32_t(k), 0u, seed), cv = hash01(uint32_t(k), 1u, seed);
+        const double r = rMin + (rMax - rMin) * hash01(uint32_t(k), 2u, seed);
+        const double du = torusDelta(u, cu), dv = torusDelta(v, cv);
+        if (du * du + dv * dv < r * r) return 0.0;
+    }
+    return 1.0;
+}
+
+// A plate at 1 pierced by small square holes to a floor of 0, one per cell of a count x count
+// grid, each placed by hash within its cell: narrow shafts a coarse march steps across.
+double holes(const Context& c, double u, double v) {
+    const int count = int(c.p[0]);
+    const double size = c.p[1];  // "width"
+    const uint32_t seed = toSeed(c.p[2]);
+    const double x = u * count, y = v * count;
+    const double cx = std::floor(x), cy = std::floor(y);
+    const auto i = uint32_t(wrapIndex(int64_t(cx), count)), j = uint32_t(wrapIndex(int64_t(cy), count));
+    // The hole's low corner in the cell, so that it stays inside it.
+    const double ox = (1.0 - size) * hash01(i, j, seed), oy = (1.0 - size) * hash01(i, j, seed + 1u);
+    const double fx = x - cx - ox, fy = y - cy - oy;
+    return (fx >= 0.0 && fx < size && fy >= 0.0 && fy < size) ? 0.0 : 1.0;
+}
+
+// Thin walls of height 1 on a floor of 0 along the lines of a count x count grid: rooms whose walls
+// are `thickness` of a cell thick (about two texels at the defaults on 256^2).
+double thinWalls(const Context& c, double u, double v) {
+    double fx = 0.0, fy = 0.0;
+    cellLocal(u, v, int(c.p[0]), fx, fy);
+    const double half = 0.5 * c.p[1];
+    return (0.5 - std::abs(fx) < half || 0.5 - std::abs(fy) < half) ? 1.0 : 0.0;
+}
+
+// Hexagonal tiles: the Voronoi cells of the lattice ((i + (j odd) / 2) / columns, j / rows), rows
+// even so that it tiles, with grout at 0 where a point is within grout / 2 (of a cell's height
+// 1 / rows) of the cell's edge, a bevel ramp inside it and a hashed top in [1 - variation, 1].
+double hexTiles(const Context& c, double u, double v) {
+    const int columns = int(c.p[0]), rows = 2 * int(c.p[1]);
+    const double grout = c.p[2], bevel = c.p[3], variation = c.p[4];
+    const uint32_t seed = toSeed(c.p[5]);
+    const double jy = std::floor(v * rows);
+    struct Site {
+        double u, v;
+        int64_t i, j;
+    };
+    std::array<Site, 12> sites{};
+    size_t n = 0;
+    for (int dj = -1; dj <= 1; ++dj) {
+        const int64_t j = int64_t(jy) + dj;
+        const double shift = (wrapIndex(j, rows) & 1) ? 0.5 : 0.0;
+        const double ix = std::floor(u * columns - shift);
+        for (int di = -1; di <= 2 && n < sites.size(); ++di) {
+            const int64_t i = int64_t(ix) + di;
+            sites[n++] = {(double(i) + shift) / columns, double(j) / rows + 0.5 / rows, wrapIndex(i, columns),
+                          wrapIndex(j, rows)};
+        }
+    }
+    size_t best = 0;
+    double bestD = 1e300;
+    for (size_t k = 0; k < n; ++k) {
+        const double du = u - sites[k].u, dv = v - sites[k].v, d = du * du + dv * dv;
+        if (d < bestD) bestD = d, best = k;
+    }
+    // Distance to the nearest bisector: (|p - b|^2 - |p - a|^2) / (2 |b - a|).
+    double edge = 1e300;
+    for (size_t k = 0; k < n; ++k) {
+        if (k == best) continue;
+        const double du = u - sites[k].u, dv = v - sites[k].v;
+        const double bu = sites[k].u - sites[best].u, bv = sites[k].v - sites[best].v;
+        edge = std::min(edge, (du * du + dv * dv - bestD) / (2.0 * std::sqrt(bu * bu + bv * bv)));
+    }
+    const double inside = edge * rows - 0.5 * grout;  // in cell heights
+    if (inside <= 0.0) return 0.0;
+    const double ramp = bevel > 0.0 ? std::min(1.0, inside / bevel) : 1.0;
+    const double top =
+        1.0 - variation * hash01(uint32_t(sites[best].i), uint32_t(sites[best].j), seed);
+    return top * ramp;
+}
+
 double constant(const Context& c, double, double) {
     return c.p[0];
 }
@@ -276,6 +368,33 @@ const std::vector<Entry>& entries() {
            {"height", 1, 0, 1, "spike height", false},
            {"seed", 0, 0, kSeedMax, "spike placement seed", true}}},
          spikes},
+        {{"pits",
+          "a plateau at 1 with round pits of full depth at hashed places (vertical walls)",
+          {{"count", 60, 1, 512, "pits per tile", true},
+           {"radius_min", 2.0 / 256.0, 0.001, 0.25, "smallest pit radius, fraction of the tile", false},
+           {"radius_max", 12.0 / 256.0, 0.001, 0.25, "largest pit radius, fraction of the tile", false},
+           {"seed", 0, 0, kSeedMax, "placement seed", true}}},
+         pits},
+        {{"holes",
+          "a plate at 1 pierced by one small square hole to 0 per grid cell, placed by hash",
+          {{"count", 16, 1, 64, "cells per tile along u and v", true},
+           {"width", 0.2, 0.01, 0.9, "hole side, fraction of a cell", false},
+           {"seed", 0, 0, kSeedMax, "placement seed", true}}},
+         holes},
+        {{"thin_walls",
+          "thin walls of height 1 on a floor of 0 along a square grid (rooms)",
+          {{"count", 8, 1, 64, "rooms per tile along u and v", true},
+           {"thickness", 0.08, 0.001, 0.5, "wall thickness, fraction of a room (a wall narrower than a texel may fall between texel centres)", false}}},
+         thinWalls},
+        {{"hex_tiles",
+          "hexagonal tiles with grout, bevelled edges and a hashed height per tile",
+          {{"columns", 8, 1, 64, "tiles per row per tile", true},
+           {"row_pairs", 5, 1, 32, "pairs of tile rows per tile (rows are offset by half a tile)", true},
+           {"grout", 0.08, 0, 0.5, "grout width, fraction of a row's height", false},
+           {"bevel", 0.1, 0, 0.5, "width of the edge ramp, fraction of a row's height (0 = vertical)", false},
+           {"variation", 0.2, 0, 1, "tile tops lie in [1 - variation, 1], by hash", false},
+           {"seed", 0, 0, kSeedMax, "seed of the per-tile variation", true}}},
+         hexTiles},
         {{"constant", "the same height everywhere", {{"value", 0.5, 0, 1, "the height", false}}}, constant},
     };
     return kEntries;

@@ -36,7 +36,8 @@ struct GeneratorInfo {
     std::vector<GeneratorParamInfo> params;
 };
 
-// Every generator: bricks, bumps, sine, pyramids, pillars, steps, noise, spikes, constant.
+// Every generator: bricks, bumps, sine, pyramids, pillars, steps, noise, spikes, pits, holes,
+// thin_walls, hex_tiles, constant.
 const std::vector<GeneratorInfo>& generators();
 const GeneratorInfo* findGenerator(std::string_view name);
 // "bricks, bumps, ..." for messages and help.

@@ -30,13 +30,13 @@ const std::array<SettingInfo, kSettingCount>& settingTable() {
         {kMaxStepsRange.key, "Max steps", "most linear-search steps (pom: the layers at grazing angles)",
          kMaxStepsRange, SettingType::Int, SettingRole::Steps, true, true, nullptr, nullptr, &S::maxSteps},
         {kRefineStepsRange.key, "Refine steps",
-         "binary / secant refinement steps (cone: binary steps after the cone steps; distance: height fetches "
-         "of the march and bisection after the trace, plus the trace's unused steps; 0 = sphere tracing only)",
+         "binary / secant refinement steps (cone: binary steps after the cone steps; distance: exact patch "
+         "tests near the relief, fetches beyond distance_steps; 0 = sphere tracing only)",
          kRefineStepsRange, SettingType::Int, SettingRole::Steps, true, false, nullptr, nullptr, &S::refineSteps},
         {kConeStepsRange.key, "Cone steps", "cone: relaxed cone steps", kConeStepsRange, SettingType::Int,
          SettingRole::Steps, false, true, nullptr, nullptr, &S::coneSteps},
         {kDistanceStepsRange.key, "Distance steps",
-         "distance: fetches of the trace (sphere steps, and march steps near the relief)", kDistanceStepsRange,
+         "distance: fetches of the trace (sphere steps, and exact patch tests near the relief)", kDistanceStepsRange,
          SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::distanceSteps},
         {kDistanceLayersRange.key, "Distance layers",
          "distance: height layers of the distance volume (its u, v resolution is the map's), built at load for the "
@@ -85,13 +85,13 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
              {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},
              [](const S& t) { return t.coneSteps + t.refineSteps; }, kNeedsConeMap},
             {K::Distance, "distance",
-             "sphere tracing a distance volume, a march near the relief, then bisection (Donnelly 2005)",
+             "sphere tracing a distance volume, exact patch tests near the relief (Donnelly 2005)",
              {s, r, {setting(kDistanceSteps), {8, 16, 32, 64, 128}, {16}}, refine6, {setting(kDistanceLayers), {}, {}}},
-             [](const S& t) { return t.distanceSteps + t.refineSteps; }, kNeedsDistanceVolume},
+             [](const S& t) { return t.distanceSteps + t.refineSteps; }, kNeedsDistanceVolume, true},
             {K::Maxmip, "maxmip",
              "max-pyramid traversal with the exact patch test: B up to float rounding (Tevs, Ihrke & Seidel 2008)",
              {s, r, {setting(kMaxmipSteps), {64, 256, 1024}, {1024}}}, [](const S& t) { return t.maxmipSteps; },
-             kNeedsMaxPyramid},
+             kNeedsMaxPyramid, true},
         }};
     }();
     return table;

@@ -76,6 +76,13 @@ struct TechniqueInfo {
     std::vector<SettingUse> settings;  // what it reads, in the order its labels list them
     int (*stepCap)(const TechniqueSettings& sanitized);  // most steps (fetches) it may make
     unsigned structures;  // StructureFlags
+    // Conservative: never returns a point past the first hit B along the ray (signed error <= the
+    // final test's float rounding), at every setting; where its fetches run out it answers the
+    // last point known above the relief, short of B. maxmip (exact patch tests over a max
+    // pyramid) and distance (sphere steps by a lower bound, exact patch tests near the relief).
+    // The fixed-step marches and relaxed cones trade this for speed: they can step over a sliver
+    // of relief thinner than a step (tests/core/conservative_test.cpp, tests/gl/conservative_gpu_test.cpp).
+    bool conservative = false;
 
     const SettingUse* use(const SettingInfo& s) const;
     bool reads(const SettingInfo& s) const { return use(s) != nullptr; }

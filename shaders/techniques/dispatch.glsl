@@ -7,6 +7,7 @@
 #include "techniques/parallax.glsl"
 #include "techniques/march.glsl"
 #include "techniques/cone.glsl"
+#include "techniques/patch.glsl"
 #include "techniques/distance.glsl"
 #include "techniques/maxmip.glsl"
 

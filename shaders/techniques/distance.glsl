@@ -1,30 +1,47 @@
 // distance: sphere tracing through a 3D distance volume (Donnelly, "Per-Pixel Displacement Mapping
-// with Distance Functions", GPU Gems 2 ch. 8, 2005), then a march and a bisection near the relief.
+// with Distance Functions", GPU Gems 2 ch. 8, 2005), and near the relief the exact test of each
+// bilinear patch the ray crosses (the patch quadratic maxmip uses, techniques/patch.glsl), so it
+// never steps past the first hit: a conservative technique (core/technique_table.h).
 // The volume (core/distance_volume.h) is at the map's xy resolution and holds the distance to a
 // slightly dilated solid; its trilinear value less a voxel's half diagonal hd (at the built scale,
 // from distanceVoxel) is a lower bound on the distance to the solid below the relief anywhere, in
 // uv units for the height scale it was built for. For another height scale s it is rescaled by
 // min(1, s / sBuilt), still a lower bound (the z axis is stretched by s / sBuilt). Includer
-// supplies float distanceAt(vec3 uvw), w = the height level (z / s + r) in [0, 1].
+// supplies float distanceAt(vec3 uvw), w = the height level (z / s + r) in [0, 1], and
+// patchCornersAt (techniques/patch.glsl).
 //
-// 1. Trace, at most distanceSteps fetches. Where the bound d exceeds a march step (hd / 2 at this
-//    s) the ray advances by d: a sphere step, which never passes the relief. Closer (the bound is
-//    up to hd short of the true distance, so sphere steps there would shrink geometrically:
-//    Donnelly's stall) the ray is in the band: it fetches the height where it is, once on entering
-//    (which also finds a ray that touches the relief at To), then advances by march steps with a
-//    height fetch at each end, as POM's layers do. While the height above the relief stays below
-//    hd + a march step no volume fetch is made (the bound, typically about hd short of the
-//    distance, which is at most that height, seldom allows a longer step there); above that the
-//    volume is asked again before each march step. The trace ends at the first sample on
-//    or below the relief.
-// 2. Refine, with refineSteps fetches plus the trace's unused ones: the march goes on if the trace
-//    found no sample below; once one is, bisection of [last above, first below] down to a 48th of
-//    a march step, and the answer is the last bracket intersected linearly as in POM (its midpoint
-//    if the height above the relief at its upper end was never fetched). refineSteps = 0: sphere
-//    tracing only, no height fetch (what tests/core/safe_techniques_test.cpp checks never passes
-//    the first hit); march steps, like POM's layers, can step over a feature thinner than a step.
-// Every loop has a hard cap: PLAB_MAX_STEPS_CAP passes for the trace, PLAB_MAX_STEPS_CAP +
-// PLAB_MAX_REFINE_CAP for the refinement; steps <= distanceSteps + refineSteps.
+// Why a march near the relief is not enough. Until 2026-12 this technique marched fixed steps of
+// hd / 2 (path length) near the relief and bisected the first bracket: a ray that clips a sliver
+// of solid shorter than a step (the rim of a pit, a thin wall's top, a pillar's corner) stepped
+// over it and hit the relief behind it, up to a pit's width later (issue 23: 0.1-10% of pixels
+// overshooting by up to 68 texels on real texture sets). The bound cannot take the ray closer than
+// about hd to the relief either (Donnelly's stall: it is up to hd short of the true distance).
+//
+// The walk, at most distanceSteps + refineSteps fetches in all:
+// - Sphere step: where the bound d (path length) exceeds `band` (hd / 2 at this s), the ray
+//   advances by d, which never passes the relief.
+// - Patch test: closer, the ray is in the band. It tests the bilinear patch it is in exactly over
+//   the stretch of the ray inside it (one gather of the four corners) and returns the first root
+//   there if there is one; else it moves into the next patch along the ray. Patch indices only
+//   move forward, one patch per test, so rounding cannot undo progress.
+// - Leaving the band: after a patch with no hit, when the ray leaves it higher above the patch's
+//   highest corner than hd + band (the bound, about hd short of the distance, which is at most
+//   that height, could then allow a sphere step), the volume is asked again.
+// Every point of the ray above the descent t it has reached lies above the relief (sphere steps
+// by the bound, patches by their exact test), so when the fetches run out the answer is that
+// point: short of B, never past it. refineSteps = 0: sphere tracing only, no patch test (the
+// trace stops where the bound reaches 0, above the relief).
+// Float patch indices: as maxmip, a ray crossing more than PLAB_MAXMIP_MAX_PATCHES patches (or
+// starting that far out under clamp) is only sphere-traced.
+// Every loop has a hard cap: PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP passes;
+// steps <= distanceSteps + refineSteps.
+
+// GL filters with sub-texel weights of limited precision (the spec leaves the bits to the
+// implementation; Vulkan's least subTexelPrecisionBits is 4). A weight off by 2^-4 along an axis
+// moves a lerp of two voxels at most 2^-4 of their difference, which G's 1-Lipschitz values keep
+// within that axis's voxel extent: the bound subtracts (ex + ey + ez) / 16 beyond hd, so that it
+// holds on any conforming filter, not only on an exact one.
+#define PLAB_DISTANCE_WEIGHT_ERROR (1.0f / 16.0f)
 
 vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
@@ -33,106 +50,87 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float zTop, dz;
     if (!plabMarchSetup(E, p, n, dir, zTop, dz) || !(p.distanceScale > 0.0f)) return To;
     float s = p.heightScale;
+    float r = p.referencePlane;
     float scale = min(1.0f, s / p.distanceScale);
     vec3 v = p.distanceVoxel;
     float vzBuilt = v.z * p.distanceScale;
-    float offset = 0.5f * sqrt(v.x * v.x + v.y * v.y + vzBuilt * vzBuilt);  // hd at the built scale
+    float offset = 0.5f * sqrt(v.x * v.x + v.y * v.y + vzBuilt * vzBuilt) +
+                   PLAB_DISTANCE_WEIGHT_ERROR * (v.x + v.y + vzBuilt);  // at the built scale
     float halfDiag = 0.5f * sqrt(v.x * v.x + v.y * v.y + (v.z * s) * (v.z * s));  // hd at this s
-    float march = 0.5f * halfDiag;              // a march step, path length; below it, the band
-    float stepT = max(march * E.z, 1e-7f * s);  // its descent
+    float band = 0.5f * halfDiag;  // path length; below it, patch tests
     int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
-    bool marches = refine > 0;
+    int budget = n + refine;
 
-    float tA = 0.0f;   // descent below the slab top of the last point known above the relief
-    float gA = -1.0f;  // its height above the relief, where fetched (else < 0)
-    float tB = s;      // the first sample on or below it, once found
-    float gB = 0.0f;
-    bool bracketed = false;
-    bool near = false;  // in the march band: skip the volume while the height above stays small
+    // Texel space, as maxmip (techniques/patch.glsl).
+    int W = p.mapWidth;
+    int H = p.mapHeight;
+    bool repeat = p.wrapRepeat != 0;
+    vec2 tile = repeat ? floor(To) : vec2(0.0f);
+    float gx = -dir.x * float(W);  // patches per unit of descent t
+    float gy = -dir.y * float(H);
+    float x0 = (To.x - tile.x) * float(W) - 0.5f - zTop * gx;
+    float y0 = (To.y - tile.y) * float(H) - 0.5f - zTop * gy;
+    bool patches = refine > 0 && W > 0 && H > 0 && abs(gx) * s < PLAB_MAXMIP_MAX_PATCHES &&
+                   abs(gy) * s < PLAB_MAXMIP_MAX_PATCHES && abs(x0) < PLAB_MAXMIP_MAX_PATCHES &&
+                   abs(y0) < PLAB_MAXMIP_MAX_PATCHES;
+    float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
+    float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
+
+    float t = 0.0f;     // descent below the slab top: the ray above it is above the relief
+    bool near = false;  // in the band: test patches, do not ask the volume
+    bool walked = false;
+    int px = 0;
+    int py = 0;
     int used = 0;
-    // 1. Trace.
-    for (int i = 0; i < PLAB_MAX_STEPS_CAP; ++i) {
-        if (used >= n || tA >= s) break;
+    for (int i = 0; i < PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP; ++i) {
+        if (used >= budget || t >= s) break;
         plabIterationCount += 1;
-        if (!near || gA > offset * scale + march) {
-            float z = zTop - tA;
+        if (!near) {
+            float z = zTop - t;
             vec2 uv = To + dir * z;
-            float d = (distanceAt(vec3(uv.x, uv.y, z / s + p.referencePlane)) - offset) * scale;
+            float d = (distanceAt(vec3(uv.x, uv.y, z / s + r)) - offset) * scale;
             used += 1;
             steps += 1;
             PLAB_RECORD(uv, z);
-            if (!marches) {
-                if (!(d > 0.0f)) break;
-                tA = min(tA + d * E.z, s);  // path length d descends by d * E.z
+            if (d > band || (!patches && d > 0.0f)) {
+                t = min(t + d * E.z, s);  // path length d descends by d * E.z
                 continue;
             }
-            if (d > march) {
-                tA = min(tA + d * E.z, s);
-                gA = -1.0f;
-                near = false;
-                continue;
-            }
+            if (!patches) break;  // sphere tracing only: the bound has reached 0
             near = true;
-            if (used >= n) break;
-            if (!(gA > 0.0f)) {
-                // Entering the band from a sphere step (or the slab top, where the ray may touch the
-                // relief at To itself): the height above it here, for the bracket's upper end.
-                float g0 = plabAbove(uv, z, p);
-                used += 1;
-                steps += 1;
-                PLAB_RECORD(uv, z);
-                if (g0 <= 0.0f) {
-                    tB = tA;
-                    gB = g0;
-                    bracketed = true;
-                    break;
-                }
-                gA = g0;
-                if (used >= n) break;
+            // The patch holding the ray at t; never behind the one the walk last left.
+            int nx = plabDirFloor(x0 + gx * t, gx);
+            int ny = plabDirFloor(y0 + gy * t, gy);
+            if (walked) {
+                nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
+                ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
             }
+            px = nx;
+            py = ny;
+            walked = true;
+            if (used >= budget) break;
         }
-        float tI = min(tA + stepT, s);
-        float zI = zTop - tI;
-        vec2 uvI = To + dir * zI;
-        float g = plabAbove(uvI, zI, p);
+        // The exact test of patch (px, py) over the stretch of the ray inside it.
+        int cx = plabMaxmipCell(px, W, repeat);
+        int cy = plabMaxmipCell(py, H, repeat);
+        // Clamp's outer strips have no far edge: the ray stays in them.
+        bool openX = gx == 0.0f || (!repeat && (gx > 0.0f ? cx == W : cx == 0));
+        bool openY = gy == 0.0f || (!repeat && (gy > 0.0f ? cy == H : cy == 0));
+        float tx = openX ? 3.0e38f : (float(gx > 0.0f ? px + 1 : px) - x0) * invGx;
+        float ty = openY ? 3.0e38f : (float(gy > 0.0f ? py + 1 : py) - y0) * invGy;
+        float tExit = max(min(tx, ty), t);
+        float tOut = min(tExit, s);
+        vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
         used += 1;
         steps += 1;
-        PLAB_RECORD(uvI, zI);
-        if (g <= 0.0f) {
-            tB = tI;
-            gB = g;
-            bracketed = true;
-            break;
-        }
-        tA = tI;
-        gA = g;
+        PLAB_RECORD(To + dir * (zTop - t), zTop - t);
+        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, repeat, zTop, s, r);
+        if (sigma >= 0.0f) return To + dir * (zTop - min(t + sigma * (tOut - t), s));
+        if (tx <= ty) px += gx > 0.0f ? 1 : -1;
+        if (ty <= tx) py += gy > 0.0f ? 1 : -1;
+        t = tOut;
+        float highest = max(max(corners.x, corners.y), max(corners.z, corners.w));
+        if ((zTop - t) - s * (highest - r) > offset * scale + band) near = false;
     }
-    if (!marches || tA >= s) return To + dir * (zTop - tA);
-    // 2. Refine: march on until a sample is below, then bisect.
-    int budget = refine + (n - used);
-    for (int i = 0; i < PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP; ++i) {
-        if (i >= budget) break;
-        // Down to a 48th of a march step (6 halvings of a full one; not a power of two, so that
-        // rounding cannot flip the count between GPU and twin).
-        if (bracketed && !(tB - tA > stepT * (1.0f / 48.0f))) break;
-        plabIterationCount += 1;
-        float tI = bracketed ? 0.5f * (tA + tB) : min(tA + stepT, s);
-        if (bracketed && !(tI > tA && tI < tB)) break;  // the bracket is down to float spacing
-        float zI = zTop - tI;
-        vec2 uv = To + dir * zI;
-        float g = plabAbove(uv, zI, p);
-        steps += 1;
-        PLAB_RECORD(uv, zI);
-        if (g <= 0.0f) {
-            tB = tI;
-            gB = g;
-            bracketed = true;
-        } else {
-            tA = tI;
-            gA = g;
-        }
-    }
-    if (!bracketed) return To + dir * (zTop - tA);
-    if (!(gA > 0.0f)) return To + dir * (zTop - 0.5f * (tA + tB));  // the upper end's height never fetched
-    return To + dir * (zTop - mix(tA, tB, gA / (gA - gB)));
+    return To + dir * (zTop - t);
 }

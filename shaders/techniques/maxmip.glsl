@@ -12,22 +12,11 @@
 // corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP). The root (the
 // map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch.
 
-// Rays that cross more patches than this along an axis (or start that far out under clamp) are
-// beyond float's exact patch indices: they report the cap as reached.
-#define PLAB_MAXMIP_MAX_PATCHES 4194304.0f
 // A cap on the levels below the walk's start (the loop that finds where that level begins): the
 // start is half the log2 of a footprint under PLAB_MAXMIP_MAX_PATCHES patches, so at most 11.
 #define PLAB_MAXMIP_MAX_LEVELS 16
 
-// The patch index holding x for a ray moving with sign(g): at a boundary the ray is in the patch it
-// moves into.
-int plabDirFloor(float x, float g) { return g >= 0.0f ? int(floor(x)) : int(ceil(x)) - 1; }
 
-// Level-0 cell of relative patch index pIdx along an axis of n texels.
-int plabMaxmipCell(int pIdx, int n, bool repeat) {
-    if (repeat) return plabWrapIndex(pIdx, n);
-    return clamp(pIdx, -1, n - 1) + 1;
-}
 
 // The cell after a move of d patches to relative index pIdx, from the cell c before it; |d| <= 2n.
 int plabMaxmipCellStep(int c, int pIdx, int d, int n, bool repeat) {
@@ -52,38 +41,6 @@ int plabMaxmipEdge(int pIdx, int c, int level, int n, bool repeat, float g, PLAB
     return (repeat ? pIdx - c : -1) + (g > 0.0f ? hiC : loC);
 }
 
-// First sigma in [0, 1] with q(sigma) = C + B*sigma + A*sigma^2 <= 0, or -1 (the patch quadratic
-// of Ramsey, Potter & Hansen, JGT 2004, as in core/exact_hit.cpp, in float).
-float plabPatchFirstRoot(float A, float B, float C) {
-    if (C <= 0.0f) return 0.0f;
-    float q1 = C + B + A;
-    if (q1 <= 0.0f) {
-        if (A == 0.0f) return clamp(-C / B, 0.0f, 1.0f);
-        float sq = sqrt(max(0.0f, B * B - 4.0f * A * C));
-        // Numerical Recipes 5.6: q = -(B + sign(B) sqrt(D)) / 2, roots q/A and C/q.
-        float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
-        float best = 2.0f;
-        float r0 = q / A;
-        float r1 = q != 0.0f ? C / q : 2.0f;
-        if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
-        if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
-        if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
-        // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1).
-        float lo = 0.0f, hi = 1.0f;
-        for (int k = 0; k < 32; ++k) {
-            plabIterationCount += 1;
-            float mid = 0.5f * (lo + hi);
-            if (C + mid * (B + mid * A) > 0.0f) lo = mid;
-            else hi = mid;
-        }
-        return hi;
-    }
-    // Both ends above: a crossing needs a convex q dipping below 0 inside (0, 1).
-    if (A <= 0.0f || B >= 0.0f || -B >= 2.0f * A) return -1.0f;
-    float disc = B * B - 4.0f * A * C;
-    if (disc < 0.0f) return -1.0f;
-    return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
-}
 
 // The walk's one move from the level-`level` node holding cell (cx, cy), whose exit is at tx, ty
 // through edges ex, ey (plabMaxmipEdge), to the ray's point at tNew; returns the level to test
@@ -220,33 +177,10 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
         plabIterationCount += 1;
         steps += 1;
         PLAB_RECORD(To + dir * (z0 - t), z0 - t);
-        bool boundedX = repeat || (cx != 0 && cx != W);
-        bool boundedY = repeat || (cy != 0 && cy != H);
         float tOut = min(tExit, s);
         vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
-        float h00 = corners.w;
-        float h10 = corners.z;
-        float h01 = corners.x;
-        float h11 = corners.y;
-        float aIn = boundedX ? clamp(x0 + gx * t - float(px), 0.0f, 1.0f) : 0.0f;
-        float bIn = boundedY ? clamp(y0 + gy * t - float(py), 0.0f, 1.0f) : 0.0f;
-        float da = boundedX ? clamp(x0 + gx * tOut - float(px), 0.0f, 1.0f) - aIn : 0.0f;
-        float db = boundedY ? clamp(y0 + gy * tOut - float(py), 0.0f, 1.0f) - bIn : 0.0f;
-        float dt = tOut - t;
-        float c1 = h10 - h00;
-        float c2 = h01 - h00;
-        float c3 = (h00 - h10) - (h01 - h11);
-        float hIn = mix(mix(h00, h10, aIn), mix(h01, h11, aIn), bIn);
-        float C = (z0 - t) - s * (hIn - r);
-        float B = -dt - s * ((c1 + c3 * bIn) * da + (c2 + c3 * aIn) * db);
-        float A = -s * c3 * da * db;
-        float sigma = plabPatchFirstRoot(A, B, C);
-        // The slab bottom is never above the relief (h >= 0).
-        if (sigma < 0.0f && tOut >= s) sigma = 1.0f;
-        if (sigma >= 0.0f) {
-            float tHit = min(t + sigma * dt, s);
-            return To + dir * (z0 - tHit);
-        }
+        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, repeat, z0, s, r);
+        if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
         level = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, repeat, cx, cy, px, py);
         base += level > 0 ? plabMaxmipLevelTexels(cellsX, cellsY, 0) : 0;
         t = tExit;

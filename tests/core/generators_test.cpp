@@ -56,6 +56,18 @@ const std::vector<ParamCase> kParamCases = {
     {"noise_single", "noise", {{"octaves", 1}, {"frequency", 1}, {"gain", 0}}},
     {"spikes_default", "spikes", {}},
     {"spikes_dense", "spikes", {{"density", 1}, {"height", 0.7}, {"seed", 3}}},
+    {"pits_default", "pits", {}},
+    {"pits_many_big", "pits", {{"count", 512}, {"radius_min", 0.25}, {"radius_max", 0.25}, {"seed", 9}}},
+    {"pits_tiny", "pits", {{"count", 1}, {"radius_min", 0.001}, {"radius_max", 0.001}}},
+    {"holes_default", "holes", {}},
+    {"holes_extremes", "holes", {{"count", 64}, {"width", 0.9}, {"seed", 5}}},
+    {"holes_one", "holes", {{"count", 1}, {"width", 0.01}}},
+    {"thin_walls_default", "thin_walls", {}},
+    {"thin_walls_thick", "thin_walls", {{"count", 1}, {"thickness", 0.5}}},
+    {"thin_walls_hairline", "thin_walls", {{"count", 64}, {"thickness", 0.001}}},
+    {"hex_tiles_default", "hex_tiles", {}},
+    {"hex_tiles_sharp", "hex_tiles", {{"grout", 0.5}, {"bevel", 0}, {"variation", 1}, {"seed", 2}}},
+    {"hex_tiles_one", "hex_tiles", {{"columns", 1}, {"row_pairs", 1}}},
     {"constant_default", "constant", {}},
     {"constant_top", "constant", {{"value", 1}}},
 };
@@ -116,7 +128,8 @@ TEST(GeneratorRange, EveryDocumentedGeneratorExists) {
         }
     }
     EXPECT_EQ(names, (std::set<std::string>{"bricks", "bumps", "sine", "pyramids", "pillars", "steps",
-                                            "noise", "spikes", "constant"}));
+                                            "noise", "spikes", "pits", "holes", "thin_walls",
+                                            "hex_tiles", "constant"}));
     EXPECT_EQ(findGenerator("nope"), nullptr);
 }
 
@@ -238,6 +251,7 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         ShiftCase{"pillars", "pillars", {{"count", 8}, {"width", 0.12}}, 8, 8},
         ShiftCase{"bumps", "bumps", {{"count", 6}}, 6, 6},
+        ShiftCase{"thin_walls", "thin_walls", {{"count", 6}, {"thickness", 0.05}}, 6, 6},
         ShiftCase{"pyramids", "pyramids", {{"count", 5}}, 5, 5},
         // Running bond: one brick along u, two rows along v.
         ShiftCase{
@@ -342,8 +356,7 @@ INSTANTIATE_TEST_SUITE_P(
                             "generator \"steps\": size 8x5000 is outside [1, 4096] texels per side"},
                     BadCase{"unknown_generator", spec("marble", 8, 8),
                             "unknown generator \"marble\" (known: bricks, bumps, sine, pyramids, pillars, "
-                            "steps, noise, spikes, "
-                            "constant)"}),
+                            "steps, noise, spikes, pits, holes, thin_walls, hex_tiles, constant)"}),
     caseName<BadCase>);
 
 //-------------------------------------------------------------------------------------------------

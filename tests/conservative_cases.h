@@ -1,0 +1,77 @@
+// What "conservative" (core/technique_table.h) is tested on, shared by the CPU twin's test
+// (tests/core/conservative_test.cpp) and the GPU's (tests/gl/conservative_gpu_test.cpp): the maps
+// where a step can pass an occluder (pits, holes, thin walls, pillars, bricks with vertical edges;
+// the GPU test adds a shipped texture-set preset), each conservative technique at its default and
+// at larger settings, and the tolerance on the signed error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/generators.h"
+#include "core/technique.h"
+#include "core/technique_table.h"
+
+namespace plab::test {
+
+// A conservative answer lies on the ray at or before B; what it may pass B by is the float
+// rounding of its final exact patch test (measured on these maps: at most 8.6e-5 texel on the
+// CPU twin's random rays, 7.0e-4 on the GPU and on the twin at the GPU's inputs, on the texture
+// set at 20 degrees; the twin/GPU tolerance of tests/gl/twin_test.cpp is 1e-3). The march that
+// distance made near the relief until issue 23 passed B by up to 164 texels on the pillars here,
+// 29 on the pits.
+inline constexpr double kConservativeTolTexels = 2e-3;
+
+struct ConservativeMap {
+    const char* name;
+    GeneratorSpec spec;
+};
+
+inline GeneratorSpec conservativeSpec(const char* name, std::map<std::string, double> params,
+                                      int size = 256) {
+    GeneratorSpec g;
+    g.name = name;
+    g.width = size;
+    g.height = size;
+    g.params = std::move(params);
+    return g;
+}
+
+inline std::vector<ConservativeMap> conservativeMaps() {
+    return {
+        {"pits", conservativeSpec("pits", {})},
+        {"holes", conservativeSpec("holes", {{"count", 24}, {"width", 0.12}}, 192)},
+        // 200 texels over 6 rooms: the walls (a texel thick) do not sit on texel edges, where a wall
+        // thinner than two texels would fall between texel centres.
+        {"thin_walls", conservativeSpec("thin_walls", {{"count", 6}, {"thickness", 0.03}}, 200)},
+        {"pillars", conservativeSpec("pillars", {{"count", 16}, {"width", 0.1}}, 160)},
+        {"bricks", conservativeSpec("bricks", {{"bevel", 0}, {"variation", 0.3}}, 160)},
+    };
+}
+
+// Each conservative technique at its default settings and at larger ones.
+struct ConservativeSetting {
+    std::string name;
+    TechniqueSettings settings;
+};
+
+inline std::vector<ConservativeSetting> conservativeSettings(float heightScale, float referencePlane) {
+    std::vector<ConservativeSetting> out;
+    for (const TechniqueInfo& info : techniques()) {
+        if (!info.conservative) continue;
+        TechniqueSettings base;
+        base.kind = info.kind;
+        base.heightScale = heightScale;
+        base.referencePlane = referencePlane;
+        out.push_back({std::string(info.name) + "_default", base});
+        TechniqueSettings more = base;
+        more.distanceSteps = 128;
+        more.refineSteps = 32;
+        more.distanceLayers = 32;
+        more.maxmipSteps = 1024;
+        out.push_back({std::string(info.name) + "_larger", more});
+    }
+    return out;
+}
+
+}  // namespace plab::test
