@@ -51,3 +51,18 @@ add_executable(plab_effects_bench bench/effects_bench.cpp)
 target_link_libraries(plab_effects_bench PRIVATE plab_gl plab_platform plab_core)
 target_compile_options(plab_effects_bench PRIVATE ${PLAB_WARNINGS})
 target_compile_definitions(plab_effects_bench PRIVATE PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Real texture sets (scripts/fetch-textures: four normal maps with the height in alpha from Debian's
+# ufoai-textures, with a preset each), fetched by CTest before the suites that read them; the
+# download is kept in build/downloads/, so later runs fetch nothing.
+set(PLAB_TEXTURE_SETS_DIR ${CMAKE_BINARY_DIR}/textures/ufoai)
+add_test(NAME textures.Fetch COMMAND ${PROJECT_SOURCE_DIR}/scripts/fetch-textures ${PLAB_TEXTURE_SETS_DIR})
+set_tests_properties(textures.Fetch PROPERTIES FIXTURES_SETUP texture_sets LABELS textures)
+if(TARGET plab_gl_tests)
+  target_compile_definitions(plab_gl_tests PRIVATE PLAB_TEXTURE_SETS_DIR="${PLAB_TEXTURE_SETS_DIR}")
+endif()
+# Included after the suites' lists (the order of TEST_INCLUDE_FILES), so the suites exist.
+set(texture_suites ${CMAKE_CURRENT_BINARY_DIR}/plab_texture_suites.cmake)
+file(WRITE ${texture_suites}
+  "set_tests_properties(gl.ConservativeGpu PROPERTIES FIXTURES_REQUIRED texture_sets)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${texture_suites})

@@ -5,8 +5,13 @@
 // at larger settings, and the tolerance on the signed error.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "core/generators.h"
 #include "core/technique.h"
@@ -21,6 +26,38 @@ namespace plab::test {
 // distance made near the relief until issue 23 passed B by up to 164 texels on the pillars here,
 // 29 on the pits.
 inline constexpr double kConservativeTolTexels = 2e-3;
+
+// A ray can graze the relief: touch it, dip in by less than float can resolve, and leave (at a
+// patch's edge, where the bilinear surface has a kink). In double that touch is B; a float
+// technique may see the ray pass just above and answer the hit behind it, texels past B, without
+// having stepped over any relief of measurable depth. Such an answer is a graze, not a passed
+// occluder: the ray between B and the answer lies nowhere deeper than kGrazeDepth (relative to
+// s) below the relief. Measured: -4.4e-8 at s = 0.06 (7.4e-7 s) on ufoai's vent_round at 20 deg,
+// where a float position off by an ulp of x moves the height by more than that.
+inline constexpr double kGrazeDepth = 1e-5;
+
+// Deepest point below the relief (> 0: inside) of the ray from To along E between heights zFrom
+// and zTo (double, the reference sampler), every 1/32 texel of horizontal travel and at both ends.
+inline double deepestBetween(const HeightMap& map, Wrap wrap, glm::dvec2 To, glm::dvec3 E, double s, double r,
+                             double zFrom, double zTo) {
+    const glm::dvec2 dir(E.x / E.z, E.y / E.z);
+    const double texelsPerZ = std::hypot(dir.x * map.width(), dir.y * map.height());
+    const int n = std::clamp(int(std::ceil(std::abs(zTo - zFrom) * texelsPerZ * 32.0)), 1, 1 << 20);
+    double deepest = -1e300;
+    for (int k = 0; k <= n; ++k) {
+        const double z = zFrom + (zTo - zFrom) * double(k) / double(n);
+        const glm::dvec2 uv = To + dir * z;
+        deepest = std::max(deepest, s * (map.sample(uv.x, uv.y, wrap) - r) - z);
+    }
+    return deepest;
+}
+
+// The height of the ray at the point of it nearest uv (the ray's horizontal line through To).
+inline double rayHeightAt(glm::dvec2 To, glm::dvec3 E, glm::dvec2 uv) {
+    const glm::dvec2 dir(E.x / E.z, E.y / E.z);
+    const double len2 = dir.x * dir.x + dir.y * dir.y;
+    return len2 > 0.0 ? ((uv.x - To.x) * dir.x + (uv.y - To.y) * dir.y) / len2 : 0.0;
+}
 
 struct ConservativeMap {
     const char* name;

@@ -58,7 +58,7 @@ TEST_P(Conservative, NoAnswerPassesTheFirstHit) {
     ASSERT_GE(settings.size(), 5u) << "distance and maxmip, default and larger, are conservative";
     for (const ConservativeSetting& setting : settings) {
         const TechniqueResources resources = techniqueResources(setting.settings, map, wrap);
-        int rays = 0, travelled = 0;
+        int rays = 0, travelled = 0, grazes = 0;
         double worst = -1e300;
         Rng rng{0x5eed + uint64_t(c.referencePlane * 10)};
         for (double elevation : {60.0, 40.0, 20.0, 10.0, 5.0, 3.0})
@@ -74,7 +74,15 @@ TEST_P(Conservative, NoAnswerPassesTheFirstHit) {
                 ASSERT_TRUE(b.found());
                 const TechniqueResult got =
                     runTechnique(setting.settings, map, wrap, To, glm::vec3(E), resources);
-                const double e = signedErrorTexels(glm::dvec2(got.uv), b.uv, E, map.width(), map.height());
+                double e = signedErrorTexels(glm::dvec2(got.uv), b.uv, E, map.width(), map.height());
+                // A graze (kGrazeDepth) counts as at B.
+                if (e > kConservativeTolTexels &&
+                    deepestBetween(map, wrap, glm::dvec2(To), E, kScale, c.referencePlane, b.z,
+                                   rayHeightAt(glm::dvec2(To), E, glm::dvec2(got.uv))) <=
+                        kGrazeDepth * kScale) {
+                    ++grazes;
+                    e = 0.0;
+                }
                 ++rays;
                 // Rays whose B is a texel or more from To: the ones that can pass an occluder.
                 if (errorTexels(glm::dvec2(To), b.uv, map.width(), map.height()) >= 1.0) ++travelled;
@@ -85,8 +93,9 @@ TEST_P(Conservative, NoAnswerPassesTheFirstHit) {
                     << " steps";
             }
         std::printf(
-            "[conservative] %-11s r=%.1f %-22s rays %d (travelling %d)  max signed error %+.2e texels\n",
-            c.map.name, c.referencePlane, setting.name.c_str(), rays, travelled, worst);
+            "[conservative] %-11s r=%.1f %-22s rays %d (travelling %d)  max signed error %+.2e texels "
+            "(grazes %d)\n",
+            c.map.name, c.referencePlane, setting.name.c_str(), rays, travelled, worst, grazes);
         EXPECT_GE(travelled, rays / 10) << "too few rays travel for the check to mean anything";
     }
 }
