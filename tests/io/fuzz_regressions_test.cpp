@@ -1,11 +1,12 @@
 // Reproducers the libFuzzer targets found (tests/fuzz/regressions/<target>/, tests/fuzz/README.md),
 // replayed through the same calls as the targets: every one must end in plab's documented error
 // (ImageError, PresetError) or a value, never another exception or a crash.
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "io/image_io.h"
 #include "io/preset_io.h"
@@ -38,19 +39,70 @@ fs::path regressions(const std::string& target) {
     return fs::path(PLAB_SOURCE_DIR) / "tests/fuzz/regressions" / target;
 }
 
-std::vector<fs::path> inputsOf(const std::string& target) {
-    std::vector<fs::path> inputs;
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(regressions(target), ec)) inputs.push_back(entry.path());
-    return inputs;
-}
-
 std::string bytesOf(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream ss;
     ss << in.rdbuf();
     return ss.str();
 }
+
+// The regression inputs of a target, sorted. A missing or empty folder is a failure of the caller's
+// test: a replay over zero inputs would pass for the wrong reason.
+std::vector<fs::path> inputsOf(const std::string& target) {
+    std::vector<fs::path> inputs;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(regressions(target), ec)) inputs.push_back(entry.path());
+    if (ec) ADD_FAILURE() << regressions(target) << ": " << ec.message();
+    std::sort(inputs.begin(), inputs.end());
+    return inputs;
+}
+
+// The fuzz targets: one corpus folder each (tests/fuzz/corpus/<target>, what scripts/fuzz seeds
+// them with), at least four.
+std::vector<std::string> fuzzTargets() {
+    std::vector<std::string> targets;
+    for (const auto& entry : fs::directory_iterator(fs::path(PLAB_SOURCE_DIR) / "tests/fuzz/corpus"))
+        if (entry.is_directory()) targets.push_back(entry.path().filename().string());
+    std::sort(targets.begin(), targets.end());
+    return targets;
+}
+
+TEST(FuzzRegressions, EveryTargetHasRegressionInputs) {
+    const std::vector<std::string> targets = fuzzTargets();
+    EXPECT_GE(targets.size(), 4u);
+    for (const std::string& target : targets) EXPECT_FALSE(inputsOf(target).empty()) << target;
+}
+
+// The preset targets' folders hold at least the deep-nesting and duplicate-key inputs, and those are
+// refused with the reader's own messages.
+TEST(FuzzRegressions, DeepNestingAndDuplicateKeysAreRefusedWithTheirMessages) {
+    struct Expected {
+        const char* target;
+        const char* file;
+        const char* message;
+    };
+    for (const Expected& e :
+         {Expected{"fuzz_preset_text", "deep-nesting-5000.json", "nested more than 32 levels deep"},
+          Expected{"fuzz_preset_text", "duplicate-key-nested.json",
+                   "/technique/name: duplicate key (each key may appear once)"},
+          Expected{"fuzz_preset_text", "duplicate-key-top.json",
+                   "/plab_preset: duplicate key (each key may appear once)"},
+          Expected{"fuzz_preset_roundtrip", "deep-nesting-in-technique.json",
+                   "nested more than 32 levels deep"},
+          Expected{"fuzz_preset_roundtrip", "duplicate-key-camera.json",
+                   "/camera/fov_deg: duplicate key (each key may appear once)"}}) {
+        SCOPED_TRACE(std::string(e.target) + "/" + e.file);
+        const fs::path input = regressions(e.target) / e.file;
+        ASSERT_TRUE(fs::is_regular_file(input));
+        try {
+            parsePreset(bytesOf(input), "fuzz.json", /*checkFiles=*/false);
+            ADD_FAILURE() << "read";
+        } catch (const PresetError& error) {
+            EXPECT_NE(std::string(error.what()).find(e.message), std::string::npos) << error.what();
+        }
+    }
+}
+
 
 // A PNG cut short inside IDAT: refused, naming the file.
 TEST(FuzzRegressions, TruncatedPngIsAnImageError) {
@@ -61,7 +113,8 @@ TEST(FuzzRegressions, TruncatedPngIsAnImageError) {
         loadHeightMap(source);
         FAIL() << "a truncated PNG was read";
     } catch (const ImageError& e) {
-        EXPECT_NE(std::string(e.what()).find("leak-oiio-png-truncated-idat.png"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("leak-oiio-png-truncated-idat.png"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -75,8 +128,11 @@ TEST(FuzzRegressions, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocat
         FAIL() << "the EXR was read";
     } catch (const ImageError& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("oom-openexr-string-attribute-1.7gb.exr: cannot read image: corrupt EXR: header attribute"),
-                  std::string::npos) << what;
+        EXPECT_NE(
+            what.find(
+                "oom-openexr-string-attribute-1.7gb.exr: cannot read image: corrupt EXR: header attribute"),
+            std::string::npos)
+            << what;
         EXPECT_NE(what.find("more than the file's 403"), std::string::npos) << what;
     }
 }
@@ -101,8 +157,10 @@ TEST(FuzzRegressions, ImageInputsEndInImageErrorOrAMap) {
 }
 
 TEST(FuzzRegressions, PresetInputsEndInPresetErrorOrAStableRoundTrip) {
+    int replayed = 0, read = 0;
     for (const char* target : {"fuzz_preset_text", "fuzz_preset_roundtrip"})
         for (const fs::path& input : inputsOf(target)) {
+            ++replayed;
             SCOPED_TRACE(std::string(target) + "/" + input.filename().string());
             Preset preset;
             try {
@@ -110,9 +168,12 @@ TEST(FuzzRegressions, PresetInputsEndInPresetErrorOrAStableRoundTrip) {
             } catch (const PresetError&) {
                 continue;
             }
+            ++read;
             const std::string once = presetToJson(preset, "fuzz.json");
             EXPECT_EQ(presetToJson(parsePreset(once, "fuzz.json", false), "fuzz.json"), once);
         }
+    EXPECT_GE(replayed, 6);
+    EXPECT_GE(read, 1) << "at least one input reads and is round-tripped";
 }
 
 }  // namespace
