@@ -1,7 +1,8 @@
-// `plab bench --quick`: the JSON has every documented key, its per-pixel errors agree with
-// `plab probe` at the sampled pixels, and the two ends are right: `flat` on a tilted plane is off by
-// the analytic offset, and more steps never make POM worse on a smooth map. Nothing about timing
-// is asserted (tests assert behaviour; timing belongs to the bench itself).
+// `plab bench --quick`: the JSON has every documented key and every run of the sweep, its per-pixel
+// errors agree with `plab probe` at every sampled pixel, and the two ends are right: `flat` on a
+// tilted plane is off by the analytic offset, and more steps never make POM's p99 worse on the
+// smooth map (the bench's own figures, per elevation). Nothing about timing is asserted (tests
+// assert behaviour; timing belongs to the bench itself).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <string>
 
@@ -24,6 +26,7 @@
 #include "core/technique_table.h"
 #include "io/scene_io.h"
 #include "io/image_io.h"
+#include "measure/measure.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -95,7 +98,7 @@ std::string joined(const nlohmann::json& values) {
 
 // Every sampled pixel of every run: the bench measured the GPU's uv and counts; the CPU twin on the
 // same To and E (probeFragment, what `plab probe` prints) agrees within the twin tolerance (1e-3
-// texels, tests/gl/twin_test.cpp) and on the counts exactly. In process for all of them (81 pixels),
+// texels, tests/gl/twin_test.cpp) and on the counts exactly. In process for all of them (every run's three),
 // and through `plab probe` itself for one pixel of each technique below 30 degrees.
 TEST(Bench, PerPixelErrorsAgreeWithProbe) {
     const auto& j = quickRun();
@@ -141,8 +144,32 @@ TEST(Bench, PerPixelErrorsAgreeWithProbe) {
             EXPECT_EQ(c["iterations"], t.result.iterations) << args;
         }
     }
-    EXPECT_GE(checked, 81);  // 27 runs (9 settings, 3 elevations), 3 pixels each
+    // The sweep's own count: every setting of the quick sweep at every quick elevation, three
+    // sampled pixels each (measure.h: (W/2, H/4), (W/2, H/2), (W/5, 3H/4), all on the plane).
+    const size_t runs = plab::benchSweep(true).size() * plab::benchElevations(true).size();
+    EXPECT_EQ(j["runs"].size(), runs);
+    EXPECT_EQ(checked, int(runs) * 3);
     EXPECT_EQ(probedByCli.size(), 10u);
+}
+
+// More steps never make POM worse on a smooth map: at each elevation of the quick sweep, the p99
+// error of POM's larger max_steps is no larger than that of its smaller one.
+TEST(Bench, MorePomStepsNeverRaiseP99OnTheSmoothMap) {
+    const auto& j = quickRun();
+    std::map<double, std::map<int, double>> p99;  // elevation -> max_steps -> p99
+    for (const auto& r : j["runs"])
+        if (r["technique"] == "pom")
+            p99[r["elevation_deg"].get<double>()][r["setting"]["max_steps"].get<int>()] =
+                r["error_texels"]["p99"].get<double>();
+    ASSERT_EQ(p99.size(), plab::benchElevations(true).size());
+    for (const auto& [elevation, bySteps] : p99) {
+        ASSERT_GE(bySteps.size(), 2u) << elevation;
+        double previous = 1e300;
+        for (const auto& [steps, error] : bySteps) {
+            EXPECT_LE(error, previous) << "pom max_steps=" << steps << " at " << elevation << " deg";
+            previous = error;
+        }
+    }
 }
 
 TEST(Bench, TechniquesAndCostChooseWhatIsSweptAndRanked) {
