@@ -1226,16 +1226,23 @@ void Editor::handleRequests(bool& quit) {
 
 namespace {
 
-// Covered pixels (uvTo.x not NaN) whose uv, To, E or steps are not finite, plus colour values
-// that are not finite anywhere.
+// Values out of place in any target: colour not finite or outside [0, 1] anywhere; depth not
+// finite or outside [0, 1] anywhere; on covered pixels (uvTo.x not NaN) a uv, To, E or steps that
+// is not finite, a negative step count, and (when the cost is counted) fetches or iterations that
+// are not finite or negative.
 long long nonFiniteValues(const RenderTargets& t) {
     long long bad = 0;
-    for (float v : t.color.pixels) bad += !std::isfinite(v);
+    for (float v : t.color.pixels) bad += !(v >= 0.0f && v <= 1.0f);
+    for (float v : t.depth.pixels) bad += !(v >= 0.0f && v <= 1.0f);
+    const bool counted = t.cost.width == t.uvTo.width && t.cost.height == t.uvTo.height && t.cost.channels >= 2;
     for (int y = 0; y < t.uvTo.height; ++y)
         for (int x = 0; x < t.uvTo.width; ++x) {
             if (!t.covered(x, y)) continue;  // background
             for (int c = 0; c < 4; ++c)
                 bad += !std::isfinite(t.uvTo.at(x, y, c)) + !std::isfinite(t.eyeSteps.at(x, y, c));
+            bad += !(t.eyeSteps.at(x, y, 3) >= 0.0f);
+            if (counted)
+                for (int c = 0; c < 2; ++c) bad += !(t.cost.at(x, y, c) >= 0.0f && std::isfinite(t.cost.at(x, y, c)));
         }
     return bad;
 }
@@ -1250,12 +1257,14 @@ long residentKb() {
 }  // namespace
 
 // The load test (`--random-edits N`): N edits as the controls make them (ui::RandomEditor), each
-// through applyChanges, the editor's own change path, and a frame after every kRandomEditBatch;
-// every covered pixel of every target must hold finite values. One summary line with the
-// resident memory after the first, the middle and the last batch; exit kEditorFailure on any
-// non-finite value.
+// through applyChanges, the editor's own change path, and a frame after every kRandomEditBatch
+// (so one edited state in kRandomEditBatch is drawn and read back), with the technique cost
+// counted; every target of that frame (colour, uv and To, E and steps, cost, depth) must hold
+// finite values in range (nonFiniteValues). One summary line with the resident memory after the
+// first, the middle and the last batch; exit kEditorFailure on any bad value.
 int Editor::runRandomEdits() {
-    constexpr int kRandomEditBatch = 100;
+    constexpr int kRandomEditBatch = 20;
+    mRenderer.setCountCost(true);
     ui::RandomEditor random(mOptions.randomEditSeed);
     long long nonFinite = 0;
     int frames = 0;

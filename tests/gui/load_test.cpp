@@ -1,8 +1,11 @@
 // The editor under load (issue: faults and hostile input): 10000 random edits as the controls make
-// them (ui::RandomEditor), each through the editor's own change path, a frame after every 100, in
-// a real window under Xvfb. No crash, no non-finite value in any target, and resident memory flat
-// over the second half (with unbounded structure and program caches it grew 150 MB there, and
-// from 300 MB to 1 GB overall; bounded, it moves by a few MB).
+// them (ui::RandomEditor), each through the editor's own change path, in a real window under Xvfb.
+// What it checks: no crash; in the frame drawn after every 20th edit (500 of the 10000 edited
+// states; the 19 between are applied but not drawn), no value out of place in any target (colour
+// and depth finite in [0, 1]; on covered pixels uv, To, E and steps finite, steps and the counted
+// fetches and iterations finite and >= 0); and resident memory flat over the second half (with
+// unbounded structure and program caches it grew 150 MB there, and from 300 MB to 1 GB overall;
+// bounded, it moves by a few MB).
 #include <regex>
 #include <string>
 
@@ -20,7 +23,7 @@ TEST(EditorLoad, TenThousandRandomEditsKeepEveryTargetFiniteAndMemoryFlat) {
     ASSERT_EQ(r.status, 0) << r.out;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(
-        r.out, m, std::regex(R"(random edits 10000 frames 100 non_finite (\d+).* rss_kb first (\d+) middle (\d+) last (\d+))")))
+        r.out, m, std::regex(R"(random edits 10000 frames 500 non_finite (\d+).* rss_kb first (\d+) middle (\d+) last (\d+))")))
         << r.out;
     EXPECT_EQ(std::stoll(m[1]), 0) << r.out;
     const long long middle = std::stoll(m[3]), last = std::stoll(m[4]);
