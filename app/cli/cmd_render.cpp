@@ -22,6 +22,7 @@ int runRender(const RenderOptions& o, const GlobalOptions& global) {
     Headless gl(global);
     gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
     Image color;
+    gl.renderer.warmUp();  // the compile is not the frame's: the limit starts after it
     {
         const FrameDeadline deadline(o.timeLimit, o.preset);
         gl.renderer.render();

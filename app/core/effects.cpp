@@ -163,8 +163,9 @@ void applyVariantRules(TechniqueKind technique, DebugView debug, EffectMask& kep
         rule(Effect::SelfShadow, why);
     }
     if (technique == TechniqueKind::Flat) {
+        // self_shadow stays: it shades from the relief's height at uv = To (shadows on a
+        // bump-lit flat surface), which shows (tests/gl/variants_test.cpp forces it in to see).
         const std::string why = "technique flat has no relief hit (uv = To, depth 0)";
-        rule(Effect::SelfShadow, why);
         rule(Effect::DepthOffset, why);
         rule(Effect::LodFade, "technique flat is what lod_fade fades to");
     }

@@ -148,15 +148,19 @@ struct EffectSelection {
     bool normalMap = false;
     bool has(Effect e) const { return (kept & effectBit(e)) != 0; }
 };
-// Drops what cannot show in `scene` (filterVariant-like); each rule, in order:
-//  1. no light ("light": null)     -> lighting, self_shadow
-//  2. a debug view                 -> lighting, self_shadow (the view replaces the colour)
-//  3. technique `flat`             -> self_shadow, depth_offset, lod_fade (no relief hit: uv = To, z = 0)
-//  4. s = 0                        -> self_shadow, depth_offset, lod_fade (no relief)
-//  5. lighting not kept            -> self_shadow (it scales the lit term only)
-//  6. wrap `repeat`                -> silhouette_clip (no edge to clip at)
+// Drops what cannot show in `scene` (filterVariant-like); each rule, in the order applied (and
+// the order of `dropped`):
+//  1. no light ("light": null)        -> lighting, self_shadow
+//  2. s = 0 (technique not flat)      -> self_shadow, depth_offset, lod_fade (no relief)
+//  3. a debug view                    -> lighting, self_shadow (the view replaces the colour)
+//  4. technique `flat`                -> depth_offset, lod_fade (no relief hit: uv = To, z = 0;
+//                                        lod_fade fades to flat). self_shadow stays: it shades from
+//                                        the relief's height at To, which shows on a flat surface
+//  5. lighting not kept               -> self_shadow (it scales the lit term only)
+//  6. wrap `repeat`                   -> silhouette_clip (no edge to clip at)
 //  7. uv = To (flat or s = 0) and the mesh uv inside [0, 1]^2 -> silhouette_clip (nothing leaves)
-//  8. lighting not kept            -> normal_map (reported as dropped; only lighting reads it)
+//  8. lighting not kept               -> normal_map (reported as dropped; only lighting reads it)
+// Rules 3-5 are the variant rules (isProducible refuses a variant that breaks one).
 // The projection needs no rule: depth_offset moves along the eye ray and lod_fade reads uv
 // derivatives, both right for perspective and orthographic cameras.
 EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& scene);

@@ -81,7 +81,7 @@ inline ShaderVariant variantForPreset(const Preset& preset) {
 
 // Every variant the filter can produce, for one technique or all (the glslang test compiles each):
 // self_shadow only with lighting; a debug view without lighting/self_shadow; flat without
-// self_shadow, depth_offset, lod_fade; each depth layout with depth_offset; the normal map with
+// depth_offset, lod_fade; each depth layout with depth_offset; the normal map with
 // lighting, and each lit variant both with and without it.
 std::vector<ShaderVariant> allVariants(TechniqueKind technique);
 std::vector<ShaderVariant> allVariants();

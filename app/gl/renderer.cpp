@@ -268,7 +268,7 @@ void Renderer::setView(const Preset& preset) {
         throw std::invalid_argument("Renderer::setView: a normal map added or removed needs setScene");
     uploadResources(preset.technique);
     mPreset = preset;
-    mEffects = selectEffects(preset);
+    mEffects = mEffectOverride ? *mEffectOverride : selectEffects(preset);
     mVariant = variantFor(preset.technique.sanitized().kind, mEffects);
     mProgram = &programFor(mVariant);
 }
@@ -334,27 +334,41 @@ void Renderer::applyTechnique() const {
 }
 
 void Renderer::render(bool finish) {
+    drawScene(true);
+    if (finish) glFinish();
+}
+
+void Renderer::warmUp() {
+    drawScene(false);
+    glFinish();
+}
+
+void Renderer::drawScene(bool fragments) {
     if (!mProgram || !mVao) throw std::logic_error("Renderer::render before setScene");
     const glm::ivec2 size = mPreset.renderSize;
     ensureFramebuffer(size);
     glBindFramebuffer(GL_FRAMEBUFFER, mFbo);
     glViewport(0, 0, size.x, size.y);
-    glEnable(GL_SCISSOR_TEST);  // clears touch only the frame's corner of the targets
-    glScissor(0, 0, size.x, size.y);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
-    const glm::vec4 bg(mPreset.background, 1.0f);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    const glm::vec4 none(nan);
-    glClearNamedFramebufferfv(mFbo, GL_COLOR, 0, glm::value_ptr(bg));
-    glClearNamedFramebufferfv(mFbo, GL_COLOR, 1, glm::value_ptr(none));
-    glClearNamedFramebufferfv(mFbo, GL_COLOR, 2, glm::value_ptr(none));
-    if (mCountCost) glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
-    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_SCISSOR_TEST);  // clears touch only the frame's corner of the targets
+    if (fragments) {
+        glScissor(0, 0, size.x, size.y);
+        const glm::vec4 bg(mPreset.background, 1.0f);
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        const glm::vec4 none(nan);
+        glClearNamedFramebufferfv(mFbo, GL_COLOR, 0, glm::value_ptr(bg));
+        glClearNamedFramebufferfv(mFbo, GL_COLOR, 1, glm::value_ptr(none));
+        glClearNamedFramebufferfv(mFbo, GL_COLOR, 2, glm::value_ptr(none));
+        if (mCountCost) glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
+        const float one = 1.0f;
+        glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
+        glDisable(GL_SCISSOR_TEST);
+    } else {
+        glScissor(0, 0, 0, 0);  // the draw validates (and llvmpipe compiles) but covers no pixel
+    }
 
     const GLuint p = mProgram->id();
     glUseProgram(p);
@@ -383,8 +397,8 @@ void Renderer::render(bool finish) {
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);
+    glDisable(GL_SCISSOR_TEST);
     checkGl("draw");
-    if (finish) glFinish();
 }
 
 void Renderer::applyDrawBuffers() const {

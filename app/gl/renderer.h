@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,12 @@ public:
     // Draws one frame into the offscreen framebuffer (preset.renderSize). Returns after glFinish
     // when `finish`, for timing.
     void render(bool finish = false);
+    // The frame's draw with an empty scissor box, then glFinish: the driver validates the state and
+    // builds the program's code for it (llvmpipe generates its fragment code at the first draw),
+    // but no fragment runs, so even a shader loop that never ends returns. What `plab render` and
+    // `replay` do before their --time-limit is armed, so the limit is the frame's, not the
+    // compiler's. Leaves the targets as they were.
+    void warmUp();
     RenderTargets readback(bool debugTargets = true) const;
     // Only uvTo and eyeSteps, and only the image rows [rowBegin, rowEnd) (row 0 = top; the images
     // are that many rows high): what the editor's error heat map reads, a band a frame, because a
@@ -114,6 +121,10 @@ public:
     // The current scene's effect selection (kept, dropped with reasons), and its linked program
     // (for tests that inspect the active uniforms).
     const EffectSelection& effects() const { return mEffects; }
+    // Tests: the next setScene / setView uses exactly this selection instead of the preset's
+    // filtered one (selectEffects), e.g. a dropped effect forced back into the variant to see
+    // what it would have drawn; nullopt restores the filter.
+    void setEffectOverride(std::optional<EffectSelection> selection) { mEffectOverride = std::move(selection); }
     GLuint programId() const { return mProgram ? mProgram->id() : 0; }
     size_t cachedProgramCount() const { return mPrograms.size(); }
     const std::string& shaderDir() const { return mShaderDir; }
@@ -130,6 +141,7 @@ private:
     Preset mPreset;
     ShaderVariant mVariant;
     EffectSelection mEffects;
+    std::optional<EffectSelection> mEffectOverride;
     std::map<uint32_t, Program> mPrograms;  // cache by ShaderVariant::key(), kProgramCacheEntries at most
     std::map<uint32_t, uint64_t> mProgramUse;  // last use of each cached program (mProgramClock)
     uint64_t mProgramClock = 0;
@@ -150,6 +162,7 @@ private:
     GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mCostTex = 0, mDepthTex = 0;
     bool mCountCost = false;
     void applyDrawBuffers() const;
+    void drawScene(bool fragments);  // render (fragments) or warmUp (an empty scissor box)
     glm::ivec2 mFbSize{0, 0};      // the last frame's size: the lower-left corner of the targets
     glm::ivec2 mFbCapacity{0, 0};  // the targets' allocated size (the largest frame so far)
 };

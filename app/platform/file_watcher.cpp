@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -83,10 +84,13 @@ struct FileWatcher::Impl {
     int wakeFd = -1;
     std::atomic<bool> stop{false};
 
-    std::mutex mutex;  // guards the three below
+    std::mutex mutex;  // guards the five below
     std::vector<std::string> requestedFiles;
     bool filesChanged = true;
     std::vector<FileChange> changes;
+    uint64_t requested = 1;  // file sets asked for (the constructor's is the first)
+    uint64_t baselined = 0;  // file sets whose hashes, stamps and watches are taken
+    std::condition_variable baselineTaken;
 
     // Thread-only state.
     std::vector<std::string> files;                       // normalised absolute paths
@@ -112,6 +116,7 @@ struct FileWatcher::Impl {
         std::lock_guard lock(mutex);
         if (!filesChanged) return;
         filesChanged = false;
+        const uint64_t generation = requested;
         files.clear();
         for (const auto& f : requestedFiles)
             files.push_back(std::filesystem::absolute(f).lexically_normal().string());
@@ -122,6 +127,8 @@ struct FileWatcher::Impl {
             stamps[f] = stampOf(f);
         }
         if (!polling()) rewatch();
+        baselined = generation;
+        baselineTaken.notify_all();
     }
 
     void readInotify(Debouncer& debouncer) {
@@ -225,6 +232,7 @@ void FileWatcher::setFiles(std::vector<std::string> files) {
         std::lock_guard lock(mImpl->mutex);
         mImpl->requestedFiles = std::move(files);
         mImpl->filesChanged = true;
+        ++mImpl->requested;
     }
     const uint64_t one = 1;
     [[maybe_unused]] ssize_t r = ::write(mImpl->wakeFd, &one, sizeof one);
@@ -238,5 +246,11 @@ std::vector<FileChange> FileWatcher::takeChanges() {
 }
 
 bool FileWatcher::polling() const { return mImpl->polling(); }
+
+bool FileWatcher::waitForBaseline(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mImpl->mutex);
+    const uint64_t wanted = mImpl->requested;
+    return mImpl->baselineTaken.wait_for(lock, timeout, [&] { return mImpl->baselined >= wanted; });
+}
 
 }  // namespace plab

@@ -74,6 +74,10 @@ public:
     void setFiles(std::vector<std::string> files);  // thread-safe; the new set's hashes are the baseline
     std::vector<FileChange> takeChanges();          // thread-safe
     bool polling() const;                           // true when inotify is not in use
+    // Blocks until the watcher thread has taken the baseline (hashes, stamps, inotify watches) of
+    // the file set last given (constructor or setFiles), so that a write after it is seen as a
+    // change; false if `timeout` passed first. Tests wait on this, not on a sleep.
+    bool waitForBaseline(std::chrono::milliseconds timeout);
 
 private:
     struct Impl;

@@ -26,6 +26,8 @@ using plab::FrameTrialRequest;
 
 bool processGone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
 
+// `limit`: the trial's frame limit, which covers the 160x90 frame only (the child builds its program
+// before arming it, Renderer::warmUp; its start-up has startupAllowanceSeconds of its own).
 FrameTrialRequest requestFor(FrameTrial& trial, const fs::path& shaders, double limit = 2.0) {
     // The default preset as the editor writes it: paths relative to the trial's own directory.
     const plab::Preset preset = plab::loadPreset(plab::test::presetPath("default.json"));

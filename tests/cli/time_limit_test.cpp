@@ -53,6 +53,9 @@ INSTANTIATE_TEST_SUITE_P(Commands, TimeLimit,
                                                                " --out OUT"}),
                          [](const testing::TestParamInfo<Stopped>& i) { return std::string(i.param.name); });
 
+// The limit is the frame's alone: the program is built by Renderer::warmUp (an empty-scissor draw)
+// before it is armed, so llvmpipe's compile, which a loaded machine can stretch past a second,
+// is not in the 2 s; the 96x64 frame itself takes milliseconds.
 TEST(TimeLimitRender, TheRealShadersRenderWithinTheLimit) {
     const fs::path out = plab::test::scratchDir("cli", "time_limit_ok") / "out.png";
     const CommandOutput r =

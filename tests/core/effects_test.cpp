@@ -102,8 +102,8 @@ TEST(Effects, FilterRules) {
          {{"lighting", "no light"}, {"self_shadow", "no light"}}},
         {"debug_view", pomScene(), {"lighting", "self_shadow", "debug_steps"}, {"debug_steps"},
          {{"lighting", "debug_steps replaces the colour"}, {"self_shadow", "debug_steps replaces the colour"}}},
-        {"flat", flat, all, {"lighting"},
-         {{"self_shadow", "flat has no relief hit"}, {"depth_offset", "flat has no relief hit"},
+        {"flat", flat, all, {"lighting", "self_shadow"},
+         {{"depth_offset", "flat has no relief hit"},
           {"lod_fade", "what lod_fade fades to"}, {"silhouette_clip", "uv = To"}}},
         {"flat_mesh_uv_outside_keeps_clip", flatOut, {"silhouette_clip"}, {"silhouette_clip"}, {}},
         {"zero_height_scale", zero, all, {"lighting"},
@@ -184,9 +184,10 @@ TEST(Variant, KeyIsInjectiveAndRoundTrips) {
         EXPECT_EQ(back.effects, v.effects);
         EXPECT_EQ(back.debug, v.debug);
     }
-    // 9 relief techniques x (96 + 32 lit variants with a normal map) + flat x (10 + 2)
-    // (core/variant.h's constraints).
-    EXPECT_EQ(all.size(), 9u * 128u + 12u);
+    // 9 relief techniques x (96 + 32 lit variants with a normal map) + flat x (12 + 4: lighting
+    // with or without self_shadow, or neither, or a debug view, each with or without
+    // silhouette_clip; the lit ones also with a normal map) (core/variant.h's constraints).
+    EXPECT_EQ(all.size(), 9u * 128u + 16u);
     for (const ShaderVariant& v : all) EXPECT_FALSE(v.normalMap && !v.has(Effect::Lighting)) << v.key();
     ShaderVariant v;
     v.technique = TechniqueKind::Pom;

@@ -67,7 +67,7 @@ std::string variantTag(const ShaderVariant& v) {
 }
 
 // Every variant the effect filter can produce (core/variant.h allVariants: 9 x (96 + 32 lit with a
-// normal map) + (10 + 2) = 1164 fragment sources) and each technique's vertex stage, expanded and
+// normal map) + (12 + 4) = 1168 fragment sources) and each technique's vertex stage, expanded and
 // checked by glslang. Budget: about a minute on 2 cores (one glslang process per technique); the
 // count and time are printed, never asserted.
 TEST(Glslang, EveryVariantCompiles) {

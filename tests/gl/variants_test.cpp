@@ -149,24 +149,31 @@ TEST(Variants, NoLightMeansNoLightOrShadowUniforms) {
     EXPECT_TRUE(hasUniform(unlit, "uParams.heightScale"));
 }
 
-// Each rule of filterEffects: the preset with the effect listed renders exactly like the one
-// without (colour and the technique's uv), and the filter says it dropped it.
-TEST(Variants, DroppedEffectLeavesThePictureUnchanged) {
+// Each rule of filterEffects: the filter says it dropped the effect, and the dropped variant's
+// picture (colour and the technique's uv) is exactly what the variant with the effect forced back
+// in draws (Renderer::setEffectOverride past the filter), so the effect could not have shown.
+// Two rules are definitions rather than optimisations and are compared the other way (the
+// picture with the effect listed equals the one without it): lighting without a light ("light":
+// null means unlit; the lighting code forced in would light the scene with a light nobody gave),
+// and silhouette clipping under repeat (a repeating map has no edge: forced in, the clip cuts the
+// surface wherever uv leaves [0, 1], which is everywhere but the first tile).
+TEST(Variants, DroppedEffectCouldNotHaveShown) {
     struct Case {
         const char* name;
         std::function<void(Preset&)> scene;
         std::string effect;
+        bool definitional = false;
     };
     const Case cases[] = {
         {"shadow_without_light", [](Preset& p) { p.light.reset(); }, "self_shadow"},
-        {"lighting_without_light", [](Preset& p) { p.light.reset(); }, "lighting"},
-        {"clip_under_repeat", [](Preset& p) { p.wrap = Wrap::Repeat; }, "silhouette_clip"},
+        {"lighting_without_light", [](Preset& p) { p.light.reset(); }, "lighting", true},
+        {"clip_under_repeat", [](Preset& p) { p.wrap = Wrap::Repeat; }, "silhouette_clip", true},
         {"depth_on_flat", [](Preset& p) { p.technique.kind = TechniqueKind::Flat; }, "depth_offset"},
-        {"shadow_on_flat", [](Preset& p) { p.technique.kind = TechniqueKind::Flat; }, "self_shadow"},
         {"lod_on_flat", [](Preset& p) { p.technique.kind = TechniqueKind::Flat; }, "lod_fade"},
         {"shadow_at_zero_scale", [](Preset& p) { p.technique.heightScale = 0.0f; }, "self_shadow"},
         {"lighting_under_debug_view", [](Preset& p) { p.effects = {"debug_uv"}; }, "lighting"},
     };
+    Renderer& r = glRenderer();
     for (const Case& c : cases) {
         SCOPED_TRACE(c.name);
         Preset without = effectPreset(TechniqueKind::Pom, {"lighting"});
@@ -175,19 +182,38 @@ TEST(Variants, DroppedEffectLeavesThePictureUnchanged) {
                               without.effects.end());
         Preset with = without;
         with.effects.push_back(c.effect);
-        const RenderTargets a = renderPreset(without);
-        const uint32_t keyWithout = glRenderer().variant().key();
-        const RenderTargets b = renderPreset(with);
-        const auto& dropped = glRenderer().effects().dropped;
-        EXPECT_TRUE(std::any_of(dropped.begin(), dropped.end(), [&](const DroppedEffect& d) { return d.name == c.effect; }));
-        EXPECT_EQ(glRenderer().variant().key(), keyWithout);
-        EXPECT_TRUE(sameBits(a.color, b.color)) << "colour differs";
-        EXPECT_TRUE(sameBits(a.uvTo, b.uvTo)) << "uv differs";
+        const RenderTargets dropped = renderPreset(with);
+        const EffectSelection filtered = r.effects();
+        EXPECT_TRUE(std::any_of(filtered.dropped.begin(), filtered.dropped.end(),
+                                [&](const DroppedEffect& d) { return d.name == c.effect; }));
+        const std::optional<Effect> effect = effectFromName(c.effect);
+        ASSERT_TRUE(effect);
+        ASSERT_FALSE(filtered.has(*effect));
+        RenderTargets other;
+        if (c.definitional) {
+            other = renderPreset(without);
+        } else {
+            EffectSelection forced = filtered;
+            forced.kept |= effectBit(*effect);
+            r.setEffectOverride(forced);
+            other = renderPreset(with);
+            r.setEffectOverride(std::nullopt);
+            EXPECT_NE(variantFor(with.technique.kind, forced).key(), variantFor(with.technique.kind, filtered).key())
+                << "forcing the effect in did not change the variant";
+        }
+        EXPECT_TRUE(sameBits(dropped.color, other.color)) << "colour differs";
+        EXPECT_TRUE(sameBits(dropped.uvTo, other.uvTo)) << "uv differs";
     }
     // Control: the same comparison sees a kept effect (so the cases above could fail).
     const RenderTargets plain = renderPreset(effectPreset(TechniqueKind::Pom, {"lighting"}));
     const RenderTargets shadowed = renderPreset(effectPreset(TechniqueKind::Pom, {"lighting", "self_shadow"}));
     EXPECT_FALSE(sameBits(plain.color, shadowed.color));
+    // Self-shadow on `flat` was dropped until this test forced it in and saw it show (it shades from
+    // the relief's height at To): now kept, and it does change the picture.
+    const RenderTargets flatPlain = renderPreset(effectPreset(TechniqueKind::Flat, {"lighting"}));
+    const RenderTargets flatShadowed = renderPreset(effectPreset(TechniqueKind::Flat, {"lighting", "self_shadow"}));
+    EXPECT_TRUE(glRenderer().effects().has(Effect::SelfShadow));
+    EXPECT_FALSE(sameBits(flatPlain.color, flatShadowed.color));
 }
 
 int coveredPixels(const RenderTargets& t) { return int(t.coveredPixels()); }

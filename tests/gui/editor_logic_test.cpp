@@ -95,14 +95,15 @@ class Watcher : public ::testing::TestWithParam<bool> {};  // param: force polli
 
 TEST_P(Watcher, SeesInPlaceWritesAndRenamesIgnoresIdenticalRewrites) {
     const fs::path dir = scratch(GetParam() ? "watch_poll" : "watch_inotify");
-    const fs::path file = dir / "a.glsl", other = dir / "b.glsl";
+    const fs::path file = dir / "a.glsl", other = dir / "b.glsl", sentinel = dir / "c.glsl";
     writeFile(file, "one");
     writeFile(other, "x");
+    writeFile(sentinel, "s0");
     plab::FileWatcherOptions options;
     options.forcePolling = GetParam();
-    plab::FileWatcher w({file.string()}, nullptr, options);
+    plab::FileWatcher w({file.string(), sentinel.string()}, nullptr, options);
     EXPECT_EQ(w.polling(), GetParam());
-    std::this_thread::sleep_for(200ms);  // let it take its baseline
+    ASSERT_TRUE(w.waitForBaseline(10s)) << "the watcher thread never took its baseline";
 
     writeFile(file, "two");  // in place
     auto changes = waitForChanges(w, 5s);
@@ -117,8 +118,13 @@ TEST_P(Watcher, SeesInPlaceWritesAndRenamesIgnoresIdenticalRewrites) {
 
     writeFile(file, "three");  // same content: not a change
     writeFile(other, "y");     // not watched
-    changes = waitForChanges(w, 600ms);
-    EXPECT_TRUE(changes.empty());
+    // Then a real change to another watched file. Its event comes after theirs (one queue, one
+    // thread, earlier debounce deadlines first), so once it is reported they have been weighed
+    // and dropped: waiting for it waits for their outcome, where a quiet spell would only guess.
+    writeFile(sentinel, "s1");
+    changes = waitForChanges(w, 5s);
+    ASSERT_EQ(changes.size(), 1u);
+    EXPECT_EQ(fs::path(changes[0].path), fs::absolute(sentinel).lexically_normal());
 }
 
 INSTANTIATE_TEST_SUITE_P(Gui, Watcher, ::testing::Values(false, true),

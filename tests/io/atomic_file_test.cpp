@@ -123,9 +123,10 @@ TEST(AtomicWrite, RemovesTemporariesOfDeadProcessesOnly) {
 }
 
 TEST(AtomicWrite, AProcessKilledAtAnyMomentLeavesTheOldOrTheNewFileWhole) {
-    // 200 writers killed (SIGKILL) at random moments: half at once or within a few ms of starting
-    // (mostly before their first rename), half a random moment after they said their first write
-    // was done (mid-way through a later one). The file is always `a` or `b`, whole.
+    // 200 writers killed (SIGKILL) at random moments: a quarter before they start (the file must
+    // still be `a`), a quarter within a few ms of starting (before or after their first
+    // rename, as scheduled), half a random moment after they said their first write was done
+    // (mid-way through a later one: the file must be `b`). The file is always `a` or `b`, whole.
     // In a tmpfs where one can be mounted (the rename is as atomic there) and with 64 KiB files: 3.3 s
     // instead of 7.2 s on disk with 1 MiB ones. Still sharp: a writer that truncates and writes the
     // file in place leaves "neither file" by round 7.
@@ -139,12 +140,20 @@ TEST(AtomicWrite, AProcessKilledAtAnyMomentLeavesTheOldOrTheNewFileWhole) {
     for (int i = 0; i < 200; ++i) {
         writeFileAtomically(target.string(), a);  // also removes what the last killed writer left
         const bool afterFirst = i % 2 == 1;
-        int done[2];
+        // Every fourth round the child is killed before it starts writing: it waits for a byte
+        // on `go` that never comes, so the old file must be there (a kill "at once" can land
+        // before or after the child's first rename, as the scheduler decides).
+        const bool beforeStart = i % 4 == 0;
+        int done[2], go[2];
         ASSERT_EQ(::pipe(done), 0);
+        ASSERT_EQ(::pipe(go), 0);
         const pid_t child = ::fork();
         ASSERT_GE(child, 0);
         if (child == 0) {  // writes `b` over and over until killed
             ::close(done[0]);
+            ::close(go[1]);
+            char start = 0;
+            if (beforeStart) (void)!::read(go[0], &start, 1);
             try {
                 writeFileAtomically(target.string(), b);
                 (void)!::write(done[1], "1", 1);
@@ -154,6 +163,7 @@ TEST(AtomicWrite, AProcessKilledAtAnyMomentLeavesTheOldOrTheNewFileWhole) {
             }
         }
         ::close(done[1]);
+        ::close(go[0]);
         char c = 0;
         if (afterFirst) {
             ASSERT_EQ(::read(done[0], &c, 1), 1);
@@ -163,16 +173,19 @@ TEST(AtomicWrite, AProcessKilledAtAnyMomentLeavesTheOldOrTheNewFileWhole) {
         ::kill(child, SIGKILL);
         ::waitpid(child, nullptr, 0);
         ::close(done[0]);
+        ::close(go[1]);
         const std::string now = readFile(target);
         ASSERT_TRUE(now == a || now == b) << "round " << i << ": " << now.size() << " bytes, neither file";
         if (afterFirst) {
             ASSERT_EQ(now, b) << "round " << i;
         }
+        if (beforeStart) {
+            ASSERT_EQ(now, a) << "round " << i << ": killed before it wrote, yet the file changed";
+        }
         ++(now == a ? sawOld : sawNew);
     }
     writeFileAtomically(target.string(), a);
     EXPECT_EQ(entries(dir), std::set<std::string>{"big.bin"});  // every killed writer's temporary removed
-    EXPECT_GT(sawOld, 0);  // killed at once: before any rename
     RecordProperty("old_file_after_kill", sawOld);
     RecordProperty("new_file_after_kill", sawNew);
 }
