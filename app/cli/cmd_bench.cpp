@@ -460,7 +460,7 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     auto opts = std::make_shared<BenchOptions>();
     CLI::App* sub = app.add_subcommand("bench", "The accuracy-versus-time sweep of every technique");
     sub->add_option("presets", opts->presets, "Presets (default: presets/bench/*.json)");
-    sub->add_flag("--quick", opts->quick, "A small sweep for CI (64x64, 3 elevations, 2 settings per technique)");
+    sub->add_flag("--quick", opts->quick, "A small sweep for CI (64x64, 3 elevations, the table's quick settings: two for steep and pom, one for the others)");
     sub->add_option("--json", opts->json, "Write the runs and frontier as JSON");
     sub->add_option("--plot", opts->plot, "Write the accuracy-versus-time plot as PNG");
     sub->add_option("--markdown", opts->markdown, "Write the frontier and settings tables as Markdown");

@@ -144,6 +144,7 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     p.coneSteps = s.coneSteps;
     p.distanceSteps = s.distanceSteps;
     p.maxmipSteps = s.maxmipSteps;
+    p.stepCap = stepCap(s);
     p.mapWidth = map.width();
     p.mapHeight = map.height();
     p.wrapRepeat = wrap == Wrap::Repeat ? 1 : 0;

@@ -1,7 +1,7 @@
 // The live editor (editor/editor.h). Wires the GLFW window,
 // the renderer (scene into its framebuffer, blitted into the viewport), Dear ImGui's backends, the
 // ui panels and the shader file watcher. Panels change a core state; GL work happens only here.
-// [SECTION] options   [SECTION] editor: document   [SECTION] editor: hot reload
+// [SECTION] helpers   [SECTION] the Editor class   [SECTION] editor: document   [SECTION] editor: hot reload
 // [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
 #include <algorithm>
 #include <cctype>
@@ -62,7 +62,7 @@
 
 namespace plab::editor {
 
-// [SECTION] options ------------------------------------------------------------------------------
+// [SECTION] helpers ------------------------------------------------------------------------------
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -104,6 +104,7 @@ struct ImGuiSession {
     ImGuiSession& operator=(const ImGuiSession&) = delete;
 };
 
+// [SECTION] the Editor class ---------------------------------------------------------------------
 class Editor {
 public:
     Editor(const EditorOptions& options, LoadedScene scene);

@@ -71,7 +71,7 @@ std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
             {"distanceVoxel", vecLiteral(p.distanceVoxel)},
             {"distanceScale", floatLiteral(p.distanceScale)},
             {"pyramidMax", floatLiteral(p.pyramidMax)},
-            {"reserved0", floatLiteral(p.reserved0)},
+            {"stepCap", std::to_string(p.stepCap)},
             {"reserved1", floatLiteral(p.reserved1)},
             {"reserved2", floatLiteral(p.reserved2)}};
 }

@@ -3,7 +3,7 @@
 // (app/core/technique_params.h), fills it with plab::techniqueParams and uploads it as it is.
 // Member order makes the std140 layout and the C++ layout the same without padding: twelve 4-byte
 // scalars (offsets 0..44), the vec3 at 48 (std140 aligns a vec3 to 16 bytes), the float after it
-// in the vec3's fourth slot (60), four more scalars (64..76; three reserved, because std140 rounds
+// in the vec3's fourth slot (60), four more scalars (64..76; two reserved, because std140 rounds
 // the block up to 16 bytes and the C++ struct must be as long); 80 bytes. technique_params.h static_asserts the C++ offsets and
 // tests/gl/params_block_test.cpp compares them with the driver's. Common subset of GLSL and C++:
 // no #define here, so none reaches the C++ header.
@@ -12,7 +12,7 @@ struct TechniqueParams {
     float referencePlane;  // r in [0, 1]: the height that lies on the polygon
     int minSteps;          // POM: layer count seen head-on
     int maxSteps;          // steep/relief/secant: linear steps; POM: layers at grazing angles
-    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: march + bisection
+    int refineSteps;       // relief, cone: binary steps; secant: secant steps; distance: patch tests beyond distanceSteps
     int coneSteps;         // cone: relaxed cone steps
     int distanceSteps;     // distance: fetches of the trace
     int maxmipSteps;       // maxmip: node visits + patch tests
@@ -24,7 +24,8 @@ struct TechniqueParams {
     vec3 distanceVoxel;    // voxel size (u, v, height level) of the distance volume (distance)
     float distanceScale;   // the height scale the distance volume was built for (distance)
     float pyramidMax;      // the max pyramid's root, the map's highest patch corner (maxmip; else 1)
-    float reserved0;       // 0: pads the block to a multiple of 16 bytes
-    float reserved1;
+    int stepCap;           // the table's step cap for these settings (core stepCap()): the debug-steps
+                           // view's ramp ends there, as the editor's steps heat map does
+    float reserved1;       // 0: pad the block to a multiple of 16 bytes
     float reserved2;
 };

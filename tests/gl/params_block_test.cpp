@@ -24,7 +24,7 @@ const Member kMembers[] = {
     PLAB_MEMBER(heightScale), PLAB_MEMBER(referencePlane), PLAB_MEMBER(minSteps),      PLAB_MEMBER(maxSteps),
     PLAB_MEMBER(refineSteps), PLAB_MEMBER(coneSteps),      PLAB_MEMBER(distanceSteps), PLAB_MEMBER(maxmipSteps),
     PLAB_MEMBER(mapWidth),    PLAB_MEMBER(mapHeight),      PLAB_MEMBER(wrapRepeat),    PLAB_MEMBER(pyramidLevels),
-    PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale), PLAB_MEMBER(pyramidMax),  PLAB_MEMBER(reserved0),
+    PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale), PLAB_MEMBER(pyramidMax),  PLAB_MEMBER(stepCap),
     PLAB_MEMBER(reserved1),   PLAB_MEMBER(reserved2)};
 #undef PLAB_MEMBER
 
@@ -93,7 +93,9 @@ TEST(ParamsBlock, UploadedBlockIsTheTwinsParameters) {
         EXPECT_EQ(gpu.distanceVoxel, cpu.distanceVoxel);
         EXPECT_EQ(gpu.distanceScale, cpu.distanceScale);
         EXPECT_EQ(gpu.pyramidMax, cpu.pyramidMax);
-        EXPECT_EQ(gpu.reserved0, 0.0f);
+        EXPECT_EQ(gpu.stepCap, cpu.stepCap);
+        EXPECT_EQ(gpu.stepCap, stepCap(p.technique));  // the debug-steps ramp ends at the table's cap
+        EXPECT_EQ(gpu.reserved1, 0.0f);
         EXPECT_EQ(kind == TechniqueKind::Maxmip, gpu.pyramidLevels > 0);
         EXPECT_EQ(kind == TechniqueKind::Distance, gpu.distanceScale > 0.0f);
     }
