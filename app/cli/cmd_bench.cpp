@@ -19,6 +19,7 @@
 
 #include "cli/common.h"
 #include "core/bench_stats.h"
+#include "core/error_budget.h"
 #include "core/technique_table.h"
 #include "io/atomic_file.h"
 #include "io/plot.h"
@@ -148,7 +149,7 @@ std::string frontierTable(const std::vector<Candidate>& cands, Cost cost) {
 // The matched-accuracy summary of issue 6: at p99 <= 0.5 texel over every elevation, the cheapest
 // setting against the cheapest POM that gets there, and exact maxmip against POM with 32 steps.
 std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost) {
-    constexpr double kTarget = 0.5;
+    const double kTarget = kDefaultErrorBudget.value;  // texels
     const Candidate* cheapest = nullptr;
     const Candidate* pom = nullptr;
     const Candidate* pom32 = nullptr;
@@ -228,7 +229,7 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
         for (const Candidate& c : all)
             md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {:.1f} | {:.1f} | {} |\n", techniqueName(c.setting.kind),
                               c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio, c.meanFetches,
-                              c.meanIterations, c.worstP99 <= 0.5 ? "yes" : "no");
+                              c.meanIterations, c.worstP99 <= kDefaultErrorBudget.value ? "yes" : "no");
         writeFileAtomically(markdownPath, md);
         fmt::print("wrote {}\n", markdownPath);
     }

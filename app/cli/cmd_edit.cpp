@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/common.h"
+#include "core/error_budget.h"
 #include "core/limits.h"
 #include "editor/editor.h"
 #include "ui/math_view.h"
@@ -74,7 +75,7 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--run-cheapest", opts->editor.runCheapest,
                   "Press the accuracy panel's \"cheapest that meets\" button once at start-up (applies the setting)");
     sub->add_option("--error-budget", opts->editor.errorBudgetTexels,
-                    "TEXELS: that button's p99 budget (default 0.5)")
+                    "TEXELS: that button's p99 budget (default " + describe(kDefaultErrorBudget) + ")")
         ->check(CLI::Range(0.001, 1000.0));
     sub->add_option("--edit-shader", opts->editor.editShader,
                     "Open the shader editor on FILE (one of the variant's shaders; relative to the shader directory)");

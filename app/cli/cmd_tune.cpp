@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/common.h"
+#include "core/error_budget.h"
 #include "core/technique_table.h"
 #include "io/preset_io.h"
 #include "measure/tune.h"
@@ -16,7 +17,7 @@ namespace {
 
 struct TuneOptions {
     std::string preset, out, size;
-    double maxError = 0.5;
+    double maxError = kDefaultErrorBudget.value;  // texels
     float band = 15.0f;
 };
 
@@ -77,7 +78,7 @@ void registerTune(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     CLI::App* sub = app.add_subcommand(
         "tune", "The cheapest technique setting (fewest texture fetches) whose p99 error meets a budget");
     sub->add_option("preset", opts->preset, "Preset JSON file")->required();
-    sub->add_option("--max-error", opts->maxError, "Error budget: p99 over every view, texels (default 0.5)");
+    sub->add_option("--max-error", opts->maxError, "Error budget: p99 over every view, texels (default " + describe(kDefaultErrorBudget) + ")");
     sub->add_option("-o,--output", opts->out, "Write the preset with the chosen technique and setting here");
     sub->add_option("--band", opts->band,
                     "Also the preset's camera this many degrees lower and higher (default 15; 0: its view alone)");

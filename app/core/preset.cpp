@@ -11,6 +11,14 @@ std::optional<MeshKind> meshFromName(std::string_view name) {
     return std::nullopt;
 }
 
+const char* projectionName(Projection p) { return kProjectionNames[p == Projection::Perspective ? 0 : 1]; }
+
+std::optional<Projection> projectionFromName(std::string_view name) {
+    if (name == kProjectionNames[0]) return Projection::Perspective;
+    if (name == kProjectionNames[1]) return Projection::Orthographic;
+    return std::nullopt;
+}
+
 const char* normalConventionName(NormalConvention convention) {
     return convention == NormalConvention::OpenGl ? "opengl" : "directx";
 }

@@ -30,10 +30,14 @@ struct HeightMapSource {
     GeneratorSpec generator;
 };
 
+// The albedo generators (AlbedoSource::generator), in the order the schema and the editor list
+// them; the first is the default.
+inline constexpr const char* kAlbedoGenerators[] = {"derived", "constant"};
+
 struct AlbedoSource {
     // "derived": a colour ramp of the height map with a fine grid, so parallax shows unlit.
     // "constant": `color`. Or a file.
-    std::string generator = "derived";
+    std::string generator = kAlbedoGenerators[0];
     std::optional<std::string> file;
     glm::vec3 color{0.8f, 0.8f, 0.8f};
 };
@@ -77,6 +81,11 @@ struct MeshSettings {
 };
 
 enum class Projection { Perspective, Orthographic };
+// The JSON spellings, in enum order: what the reader, the writer, the schema and the editor's
+// combo box list.
+inline constexpr const char* kProjectionNames[] = {"perspective", "orthographic"};
+const char* projectionName(Projection p);
+std::optional<Projection> projectionFromName(std::string_view name);
 
 struct Camera {
     // Orbit camera about `target`: azimuth about world +Z (0 deg looks along +Y), elevation

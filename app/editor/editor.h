@@ -10,6 +10,8 @@
 
 #include <glm/vec2.hpp>
 
+#include "core/error_budget.h"
+
 namespace plab::editor {
 
 // An option that names something the editor does not have (a panel, a shader file, an effect):
@@ -36,7 +38,7 @@ struct EditorOptions {
     bool logProbe = false;               // print the probed pixel's GPU and CPU answers when computed
     bool runAccuracy = false;            // run the accuracy check once at start-up
     bool runCheapest = false;            // press the accuracy panel's "cheapest that meets" once at start-up
-    double errorBudgetTexels = 0.5;      // that button's p99 budget, texels (the panel's starting value)
+    double errorBudgetTexels = kDefaultErrorBudget.value;  // that button's p99 budget, texels (the panel's starting value)
     std::string editShader;              // open the shader editor on this file (one of the variant's)
     std::string appendShaderLine;        // scripted: append this line to the shader editor's buffer
     bool saveShader = false;             // scripted: then save it through the panel's save path

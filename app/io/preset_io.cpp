@@ -39,7 +39,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-constexpr std::array<std::string_view, 2> kProjectionNames = {"perspective", "orthographic"};
 
 // ----------------------------------------------------------------------------------------------
 // [SECTION] Messages and JSON pointers
@@ -686,7 +685,7 @@ void Reader::readCamera(const Json& v, const std::string& ptr, Camera& c) const 
     if (const Json* f = field(o, ptr, block, "distance")) c.distance = floatField(*f);
     if (const Json* f = find(o, "target")) c.target = vecField<3>(*f, ptr, block.at("target"));
     if (const Json* f = field(o, ptr, block, "projection"))
-        c.projection = f->get<std::string>() == "perspective" ? Projection::Perspective : Projection::Orthographic;
+        c.projection = *projectionFromName(f->get<std::string>());  // a choice of the table: known
     if (const Json* f = field(o, ptr, block, "fov_deg")) c.fovDeg = floatField(*f);
     if (const Json* f = field(o, ptr, block, "ortho_height")) c.orthoHeight = floatField(*f);
 }
@@ -845,7 +844,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     c[kElevationRange.key] = num(p.camera.elevationDeg);
     c[kDistanceRange.key] = num(p.camera.distance);
     c["target"] = vecJson(p.camera.target);
-    c["projection"] = kProjectionNames[p.camera.projection == Projection::Perspective ? 0 : 1];
+    c["projection"] = projectionName(p.camera.projection);
     c[kFovRange.key] = num(p.camera.fovDeg);
     c[kOrthoHeightRange.key] = num(p.camera.orthoHeight);
 

@@ -9,6 +9,7 @@
 #include "io/preset_keys.h"
 
 #include <deque>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -175,7 +176,7 @@ struct Table {
             a.required = {"file"};
             albedoFile = add(std::move(a));
             PresetBlock b = named("albedo (generator)", "surface colour, generated");
-            b.keys.push_back(choice("generator", {"derived", "constant"},
+            b.keys.push_back(choice("generator", {std::begin(kAlbedoGenerators), std::end(kAlbedoGenerators)},
                                     "derived: a colour ramp of the height; constant: color", "albedo generator"));
             b.keys.push_back(vector("color", 3, kUnitRange, "linear colour (constant; ignored by derived)"));
             b.required = {"generator"};
@@ -221,7 +222,7 @@ struct Table {
             c.keys.push_back(number(kElevationRange.key, kElevationRange, "degrees above the XY plane"));
             c.keys.push_back(number(kDistanceRange.key, kDistanceRange, "eye to target, world units"));
             c.keys.push_back(vector(kTargetRange.key, 3, kTargetRange, "orbit centre, world units"));
-            c.keys.push_back(choice("projection", {"perspective", "orthographic"}, "projection", "projection"));
+            c.keys.push_back(choice("projection", {std::begin(kProjectionNames), std::end(kProjectionNames)}, "projection", "projection"));
             c.keys.push_back(number(kFovRange.key, kFovRange, "vertical field of view, perspective"));
             c.keys.push_back(number(kOrthoHeightRange.key, kOrthoHeightRange,
                                     "world units visible vertically, orthographic"));

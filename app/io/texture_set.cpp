@@ -237,7 +237,7 @@ void applyTextureSet(const TextureSet& set, Preset& preset) {
         preset.albedo.file = fs::path(set.albedo->path).lexically_normal().string();
     } else {
         preset.albedo.file.reset();
-        preset.albedo.generator = "derived";
+        preset.albedo.generator = kAlbedoGenerators[0];  // derived
     }
 }
 

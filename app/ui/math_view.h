@@ -13,6 +13,7 @@
 #include <glm/vec2.hpp>
 
 #include "core/bench_stats.h"
+#include "core/error_budget.h"
 #include "core/cross_section.h"
 #include "core/heat_map.h"
 #include "ui/editor_state.h"
@@ -89,7 +90,7 @@ struct MathView {
     HeatMapImage heatLegend;   // legend range and counts (its rgba is not kept)
     std::optional<AccuracyReport> accuracy;
     bool accuracyRequested = false;  // the host runs it on the next frame
-    float errorBudgetTexels = 0.5f;  // "cheapest that meets": p99 at most this, over the current view
+    float errorBudgetTexels = float(kDefaultErrorBudget.value);  // "cheapest that meets": p99 at most this (texels), over the current view
     bool cheapestRequested = false;  // the host runs the sweep (measure/tune.h) and applies the choice
     bool undoRequested = false;      // the host undoes the last applied choice (ui::undoLast)
     std::string cheapestNote;        // what the last "cheapest" run chose, or why nothing

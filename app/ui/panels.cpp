@@ -5,6 +5,7 @@
 #include "ui/panels.h"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <imgui.h>
 
 #include "core/camera.h"
+#include "core/effects.h"
 #include "core/generators.h"
 #include "core/limits.h"
 #include "core/technique.h"
@@ -178,18 +180,20 @@ bool albedoControls(AlbedoSource& a) {
         ImGui::TextWrapped("Albedo file: %s", std::filesystem::path(*a.file).filename().string().c_str());
         if (!ImGui::Button("Derive from the height map")) return false;
         a.file.reset();
-        a.generator = "derived";
+        a.generator = kAlbedoGenerators[0];  // derived
         return true;
     }
     bool changed = fileChooser("albedo file (PNG, EXR)", "albedo", a.file);
     if (changed) return true;
-    static const char* const kAlbedoKinds[] = {"derived", "constant"};
-    int kind = a.generator == "constant" ? 1 : 0;
-    if (ImGui::Combo("Albedo", &kind, kAlbedoKinds, 2)) {
-        a.generator = kAlbedoKinds[kind];
+    const int kinds = int(std::size(kAlbedoGenerators));
+    int kind = int(std::find(std::begin(kAlbedoGenerators), std::end(kAlbedoGenerators), a.generator) -
+                   std::begin(kAlbedoGenerators));
+    if (kind >= kinds) kind = 0;
+    if (ImGui::Combo("Albedo", &kind, kAlbedoGenerators, kinds)) {
+        a.generator = kAlbedoGenerators[kind];
         changed = true;
     }
-    if (kind == 1) changed |= ImGui::ColorEdit3("Albedo colour", &a.color.x);
+    if (kind == 1 /* constant */) changed |= ImGui::ColorEdit3("Albedo colour", &a.color.x);
     return changed;
 }
 
@@ -271,14 +275,10 @@ Changes meshControls(Preset& p) {
 
 bool lightControls(Preset& p) {
     bool changed = false;
-    bool lighting = std::find(p.effects.begin(), p.effects.end(), "lighting") != p.effects.end();
-    if (ImGui::Checkbox("Lighting effect", &lighting)) {
-        if (lighting)
-            p.effects.push_back("lighting");
-        else
-            p.effects.erase(std::remove(p.effects.begin(), p.effects.end(), "lighting"), p.effects.end());
-        changed = true;
-    }
+    // The same request logic as the Variants panel's checkbox (ui/variants_panel.h).
+    const std::string lightingName = effectName(Effect::Lighting);
+    bool lighting = effectRequested(p, lightingName);
+    if (ImGui::Checkbox("Lighting effect", &lighting)) changed |= setEffectRequested(p, lightingName, lighting);
     bool hasLight = p.light.has_value();
     if (ImGui::Checkbox("Light", &hasLight)) {
         p.light = hasLight ? std::optional<Light>(Light{}) : std::nullopt;
@@ -303,9 +303,8 @@ bool cameraControls(EditorState& state) {
     changed |= sliderFloat("Elevation", c.elevationDeg, kElevationRange, false, "%.1f deg");
     changed |= sliderFloat("Distance", c.distance, kDistanceRange, true);
     changed |= dragFloats("Target", &c.target.x, 3, 0.01f, ParamRange{"target", -1e6, 1e6});
-    static const char* const kProjections[] = {"perspective", "orthographic"};
     int projection = int(c.projection);
-    if (ImGui::Combo("Projection", &projection, kProjections, 2)) {
+    if (ImGui::Combo("Projection", &projection, kProjectionNames, int(std::size(kProjectionNames)))) {
         c.projection = Projection(projection);
         changed = true;
     }

@@ -48,10 +48,8 @@ Changes RandomEditor::apply(EditorState& state) {
         mLast = std::string("technique.") + info.key + " = " + std::to_string(info.get(t));
         c.view = true;
     } else if (kind < 50) {  // the Variants panel's checkboxes
-        static constexpr std::array<std::string_view, 8> kToggles = {
-            "lighting", "self_shadow", "silhouette_clip", "depth_offset", "lod_fade",
-            "debug_uv", "debug_steps", "debug_eye"};
-        const std::string name(kToggles[size_t(integer(0, int(kToggles.size()) - 1))]);
+        const std::vector<std::string_view>& toggles = effectNames();  // the effects, then the debug views
+        const std::string name(toggles[size_t(integer(0, int(toggles.size()) - 1))]);
         const bool on = !effectRequested(p, name);
         setEffectRequested(p, name, on);
         mLast = "effect " + name + (on ? " on" : " off");
