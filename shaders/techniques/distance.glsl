@@ -18,8 +18,11 @@
 // about hd to the relief either (Donnelly's stall: it is up to hd short of the true distance).
 //
 // The walk, at most distanceSteps + refineSteps fetches in all:
-// - Sphere step: where the bound d (path length) exceeds `band` (hd / 2 at this s), the ray
-//   advances by d, which never passes the relief.
+// - Sphere step: where the bound d (path length) exceeds `band` (hd / 4 at this s), the ray
+//   advances by d, which never passes the relief. (Measured side by side, time / flat over five
+//   maps at 128x128, default settings: band hd / 10 6.62, hd / 4 6.84 but converging (p99
+//   2.2e-5 at 128 steps, 10.7 with hd / 10), hd / 2 7.23, hd 7.96, 2 hd 9.24; 0: 6.69 and a
+//   Zeno stall, p99 49 at 128 steps.)
 // - Patch test: closer, the ray is in the band. It tests the bilinear patch it is in exactly over
 //   the stretch of the ray inside it (one gather of the four corners) and returns the first root
 //   there if there is one; else it moves into the next patch along the ray. Patch indices only
@@ -33,7 +36,8 @@
 // trace stops where the bound reaches 0, above the relief).
 // Float patch indices: as maxmip, a ray crossing more than PLAB_MAXMIP_MAX_PATCHES patches (or
 // starting that far out under clamp) is only sphere-traced.
-// Every loop has a hard cap: PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP passes;
+// Every loop has a hard cap: PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP passes (each pass of the
+// outer loop makes at least one fetch, so the fetch budget ends it first);
 // steps <= distanceSteps + refineSteps.
 
 // GL filters with sub-texel weights of limited precision (the spec leaves the bits to the
@@ -57,7 +61,7 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float offset = 0.5f * sqrt(v.x * v.x + v.y * v.y + vzBuilt * vzBuilt) +
                    PLAB_DISTANCE_WEIGHT_ERROR * (v.x + v.y + vzBuilt);  // at the built scale
     float halfDiag = 0.5f * sqrt(v.x * v.x + v.y * v.y + (v.z * s) * (v.z * s));  // hd at this s
-    float band = 0.5f * halfDiag;  // path length; below it, patch tests
+    float band = 0.25f * halfDiag;  // path length; below it, patch tests
     int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
     int budget = n + refine;
 
@@ -76,16 +80,22 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
     float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
 
-    float t = 0.0f;     // descent below the slab top: the ray above it is above the relief
-    bool near = false;  // in the band: test patches, do not ask the volume
-    bool walked = false;
+    float t = 0.0f;  // descent below the slab top: the ray above it is above the relief
     int px = 0;
     int py = 0;
+    bool walked = false;
     int used = 0;
-    for (int i = 0; i < PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP; ++i) {
+    // Two inner loops, sphere steps and patch tests, rather than one loop with a branch: a SIMD
+    // machine runs both sides of a branch for the whole group, but skips a loop no lane enters,
+    // so a lane in one phase does not pay for the other's work on every step (as in maxmip).
+    int cap = PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP;
+    for (int pass = 0; pass < cap; ++pass) {
         if (used >= budget || t >= s) break;
-        plabIterationCount += 1;
-        if (!near) {
+        // Sphere steps while the bound allows more than a band's length.
+        bool near = false;
+        for (int i = 0; i < cap; ++i) {
+            if (used >= budget || t >= s) break;
+            plabIterationCount += 1;
             float z = zTop - t;
             vec2 uv = To + dir * z;
             float d = (distanceAt(vec3(uv.x, uv.y, z / s + r)) - offset) * scale;
@@ -96,41 +106,44 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
                 t = min(t + d * E.z, s);  // path length d descends by d * E.z
                 continue;
             }
-            if (!patches) break;  // sphere tracing only: the bound has reached 0
             near = true;
-            // The patch holding the ray at t; never behind the one the walk last left.
-            int nx = plabDirFloor(x0 + gx * t, gx);
-            int ny = plabDirFloor(y0 + gy * t, gy);
-            if (walked) {
-                nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
-                ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
-            }
-            px = nx;
-            py = ny;
-            walked = true;
-            if (used >= budget) break;
+            break;
         }
-        // The exact test of patch (px, py) over the stretch of the ray inside it.
-        int cx = plabMaxmipCell(px, W, repeat);
-        int cy = plabMaxmipCell(py, H, repeat);
-        // Clamp's outer strips have no far edge: the ray stays in them.
-        bool openX = gx == 0.0f || (!repeat && (gx > 0.0f ? cx == W : cx == 0));
-        bool openY = gy == 0.0f || (!repeat && (gy > 0.0f ? cy == H : cy == 0));
-        float tx = openX ? 3.0e38f : (float(gx > 0.0f ? px + 1 : px) - x0) * invGx;
-        float ty = openY ? 3.0e38f : (float(gy > 0.0f ? py + 1 : py) - y0) * invGy;
-        float tExit = max(min(tx, ty), t);
-        float tOut = min(tExit, s);
-        vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
-        used += 1;
-        steps += 1;
-        PLAB_RECORD(To + dir * (zTop - t), zTop - t);
-        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, repeat, zTop, s, r);
-        if (sigma >= 0.0f) return To + dir * (zTop - min(t + sigma * (tOut - t), s));
-        if (tx <= ty) px += gx > 0.0f ? 1 : -1;
-        if (ty <= tx) py += gy > 0.0f ? 1 : -1;
-        t = tOut;
-        float highest = max(max(corners.x, corners.y), max(corners.z, corners.w));
-        if ((zTop - t) - s * (highest - r) > offset * scale + band) near = false;
+        if (!near || !patches) break;  // the fetches ran out, or sphere tracing only reached 0
+        // The patch holding the ray at t; never behind the one the walk last left.
+        int nx = plabDirFloor(x0 + gx * t, gx);
+        int ny = plabDirFloor(y0 + gy * t, gy);
+        if (walked) {
+            nx = gx > 0.0f ? max(nx, px) : (gx < 0.0f ? min(nx, px) : px);
+            ny = gy > 0.0f ? max(ny, py) : (gy < 0.0f ? min(ny, py) : py);
+        }
+        px = nx;
+        py = ny;
+        walked = true;
+        // Exact tests of the patches the ray crosses, until a hit or the ray leaves the band.
+        for (int i = 0; i < cap; ++i) {
+            if (used >= budget || t >= s) break;
+            plabIterationCount += 1;
+            int cx = plabMaxmipCell(px, W, repeat);
+            int cy = plabMaxmipCell(py, H, repeat);
+            // Clamp's outer strips have no far edge: the ray stays in them.
+            bool openX = gx == 0.0f || (!repeat && (gx > 0.0f ? cx == W : cx == 0));
+            bool openY = gy == 0.0f || (!repeat && (gy > 0.0f ? cy == H : cy == 0));
+            float tx = openX ? 3.0e38f : (float(gx > 0.0f ? px + 1 : px) - x0) * invGx;
+            float ty = openY ? 3.0e38f : (float(gy > 0.0f ? py + 1 : py) - y0) * invGy;
+            float tOut = min(max(min(tx, ty), t), s);
+            vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
+            used += 1;
+            steps += 1;
+            PLAB_RECORD(To + dir * (zTop - t), zTop - t);
+            float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, repeat, zTop, s, r);
+            if (sigma >= 0.0f) return To + dir * (zTop - min(t + sigma * (tOut - t), s));
+            if (tx <= ty) px += gx > 0.0f ? 1 : -1;
+            if (ty <= tx) py += gy > 0.0f ? 1 : -1;
+            t = tOut;
+            float highest = max(max(corners.x, corners.y), max(corners.z, corners.w));
+            if ((zTop - t) - s * (highest - r) > offset * scale + band) break;  // ask the volume again
+        }
     }
     return To + dir * (zTop - t);
 }
