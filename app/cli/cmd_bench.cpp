@@ -49,6 +49,7 @@ struct Run {
     double msPerMpix = 0, timeRatio = 0;
     double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
+    PixelErrorSummary errorsPx;        // the same in screen pixels (core/screen_error.h)
     CountSummary fetches, iterations;  // per covered pixel (measure/measure.h)
     Json samples = Json::array();
 };
@@ -72,6 +73,11 @@ private:
 // What the frontier, the Markdown and the plot rank by (--cost): the time ratio to flat measured
 // side by side, or the mean texture fetches per pixel the shader counted (the same on any machine).
 enum class Cost { Time, Fetches };
+// What the frontier, the Markdown and the plot measure error in (--error): texels of the map, or
+// screen pixels through each pixel's footprint (core/screen_error.h).
+enum class ErrorMeasure { Texels, Pixels };
+const char* unitOf(ErrorMeasure m) { return m == ErrorMeasure::Texels ? "texels" : "px"; }
+double p99Of(const Run& r, ErrorMeasure m) { return m == ErrorMeasure::Texels ? r.errors.p99 : r.errorsPx.p99; }
 
 struct Candidate {
     Setting setting;
@@ -83,14 +89,14 @@ struct Candidate {
 // Each setting's worst per-elevation p99 and mean time ratio and counts, over `preset`'s runs (all
 // when empty).
 std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vector<Setting>& settings,
-                                  const std::string& preset = "") {
+                                  ErrorMeasure measure, const std::string& preset = "") {
     std::vector<Candidate> out;
     for (const Setting& s : settings) {
         Candidate c{s};
         int n = 0;
         for (const Run& r : runs)
             if (r.setting.key() == s.key() && r.setting.kind == s.kind && (preset.empty() || r.preset == preset)) {
-                c.worstP99 = std::max(c.worstP99, r.errors.p99);
+                c.worstP99 = std::max(c.worstP99, p99Of(r, measure));
                 c.meanRatio += r.timeRatio;
                 c.meanFetches += r.fetches.mean;
                 c.meanIterations += r.iterations.mean;
@@ -132,11 +138,11 @@ const Candidate* findCandidate(const std::vector<Candidate>& cands, const Fronti
     return nullptr;
 }
 
-std::string frontierTable(const std::vector<Candidate>& cands, Cost cost) {
-    std::string md = fmt::format("Frontier by {}.\n\n| technique | setting | p99 error (texels, worst over elevations) | "
+std::string frontierTable(const std::vector<Candidate>& cands, Cost cost, ErrorMeasure measure) {
+    std::string md = fmt::format("Frontier by {}.\n\n| technique | setting | p99 error ({}, worst over elevations) | "
                                  "time / flat (mean) | fetches / pixel (mean) | iterations / pixel (mean) |\n"
                                  "|---|---|---:|---:|---:|---:|\n",
-                                 cost == Cost::Time ? "time" : "fetches");
+                                 cost == Cost::Time ? "time" : "fetches", unitOf(measure));
     for (const auto& f : frontierOf(cands, cost)) {
         const Candidate* c = findCandidate(cands, f);
         md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {:.1f} | {:.1f} |\n", f.technique,
@@ -148,8 +154,8 @@ std::string frontierTable(const std::vector<Candidate>& cands, Cost cost) {
 
 // The matched-accuracy summary of issue 6: at p99 <= 0.5 texel over every elevation, the cheapest
 // setting against the cheapest POM that gets there, and exact maxmip against POM with 32 steps.
-std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost) {
-    const double kTarget = kDefaultErrorBudget.value;  // texels
+std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, ErrorMeasure measure) {
+    const double kTarget = kDefaultErrorBudget.value;  // in the measure's unit: 0.5 texel or 0.5 px
     const Candidate* cheapest = nullptr;
     const Candidate* pom = nullptr;
     const Candidate* pom32 = nullptr;
@@ -168,8 +174,8 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost) {
                  : std::string("none within its cap");
     };
     const char* unit = cost == Cost::Time ? "time" : "fetches";
-    std::string md = fmt::format("- cheapest at p99 <= {} (by {}): {}\n- cheapest POM at p99 <= {}: {}\n", kTarget,
-                                 unit, name(cheapest), kTarget, name(pom));
+    std::string md = fmt::format("- cheapest at p99 <= {} {} (by {}): {}\n- cheapest POM at p99 <= {} {}: {}\n", kTarget,
+                                 unitOf(measure), unit, name(cheapest), kTarget, unitOf(measure), name(pom));
     if (cheapest && pom)
         md += fmt::format("- cheapest / tuned POM ({}): {:.2f}x\n", unit, cheapest->cost(cost) / pom->cost(cost));
     if (maxmip && pom32)
@@ -178,11 +184,13 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost) {
     return md;
 }
 
-PlotSpec plotOf(const std::vector<Candidate>& cands, Cost cost, const Json& machine, const std::string& title) {
+PlotSpec plotOf(const std::vector<Candidate>& cands, Cost cost, ErrorMeasure measure, const Json& machine,
+                const std::string& title) {
     const std::vector<FrontierCandidate> frontier = frontierOf(cands, cost);
     PlotSpec plot;
     plot.title = title;
-    plot.xLabel = "p99 error against the exact hit, texels (worst over elevations)";
+    plot.xLabel = measure == ErrorMeasure::Texels ? "p99 error against the exact hit, texels (worst over elevations)"
+                                                  : "p99 error against the exact hit, screen px (worst over elevations)";
     plot.yLabel = cost == Cost::Time ? "time / flat" : "texture fetches / pixel";
     PlotSeries f;
     f.label = "Pareto frontier";
@@ -211,21 +219,21 @@ PlotSpec plotOf(const std::vector<Candidate>& cands, Cost cost, const Json& mach
 // Markdown and plots: over all presets run, and per preset when there are several (plots
 // <stem>-<preset>.png beside the main one).
 void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
-                 const std::string& plotPath, const std::string& markdownPath) {
+                 ErrorMeasure measure, const std::string& plotPath, const std::string& markdownPath) {
     std::vector<std::string> presets;
     for (const Run& r : runs)
         if (std::find(presets.begin(), presets.end(), r.preset) == presets.end()) presets.push_back(r.preset);
-    const std::vector<Candidate> all = candidates(runs, settings);
+    const std::vector<Candidate> all = candidates(runs, settings, measure);
     if (!markdownPath.empty()) {
         std::string md = fmt::format("Frontier over {} (worst p99 over presets and elevations):\n\n", fmt::join(presets, ", "));
-        md += frontierTable(all, cost) + "\n" + matchedAccuracy(all, cost);
+        md += frontierTable(all, cost, measure) + "\n" + matchedAccuracy(all, cost, measure);
         if (presets.size() > 1)
             for (const auto& p : presets) {
-                const std::vector<Candidate> c = candidates(runs, settings, p);
-                md += fmt::format("\n### {}\n\n", p) + frontierTable(c, cost) + "\n" + matchedAccuracy(c, cost);
+                const std::vector<Candidate> c = candidates(runs, settings, measure, p);
+                md += fmt::format("\n### {}\n\n", p) + frontierTable(c, cost, measure) + "\n" + matchedAccuracy(c, cost, measure);
             }
         md += "\nEvery setting (all presets):\n\n| technique | setting | p99 (worst) | time / flat | fetches / pixel | "
-              "iterations / pixel | reaches 0.5 texel |\n|---|---|---:|---:|---:|---:|---|\n";
+              "iterations / pixel | reaches " + fmt::format("{} {}", kDefaultErrorBudget.value, unitOf(measure)) + " |\n|---|---|---:|---:|---:|---:|---|\n";
         for (const Candidate& c : all)
             md += fmt::format("| {} | {} | {:.3g} | {:.2f} | {:.1f} | {:.1f} | {} |\n", techniqueName(c.setting.kind),
                               c.setting.key().empty() ? "-" : c.setting.key(), c.worstP99, c.meanRatio, c.meanFetches,
@@ -234,7 +242,7 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
         fmt::print("wrote {}\n", markdownPath);
     }
     if (!plotPath.empty()) {
-        writePlot(plotOf(all, cost, machine,
+        writePlot(plotOf(all, cost, measure, machine,
                          fmt::format("Accuracy versus {}, all presets (lower left is better)",
                                      cost == Cost::Time ? "time" : "fetches")),
                   plotPath);
@@ -243,8 +251,8 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
             for (const auto& p : presets) {
                 const fs::path out = fs::path(plotPath).parent_path() /
                                      (fs::path(plotPath).stem().string() + "-" + p + fs::path(plotPath).extension().string());
-                const std::vector<Candidate> c = candidates(runs, settings, p);
-                writePlot(plotOf(c, cost, machine,
+                const std::vector<Candidate> c = candidates(runs, settings, measure, p);
+                writePlot(plotOf(c, cost, measure, machine,
                                  fmt::format("Accuracy versus {}: {}", cost == Cost::Time ? "time" : "fetches", p)),
                           out.string());
                 fmt::print("wrote {}\n", out.string());
@@ -255,8 +263,10 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
 Json countJson(const CountSummary& c) { return {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
 
 void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
-                  const std::string& jsonPath, const std::string& plotPath, const std::string& markdownPath) {
-    const std::vector<Candidate> cands = candidates(runs, settings);
+                  ErrorMeasure measure, const std::string& jsonPath, const std::string& plotPath,
+                  const std::string& markdownPath) {
+    const std::vector<Candidate> cands = candidates(runs, settings, ErrorMeasure::Texels);
+    const std::vector<Candidate> candsPx = candidates(runs, settings, ErrorMeasure::Pixels);
     const std::vector<FrontierCandidate> frontier = frontierOf(cands, Cost::Time);
 
     if (!jsonPath.empty()) {
@@ -273,6 +283,8 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"ms_per_mpix_iqr", r.timing.medianMs > 0 ? r.msPerMpix * r.timing.iqrMs / r.timing.medianMs : 0.0},
                           {"time_ratio_to_flat", r.timeRatio},
                           {"error_texels", {{"p50", r.errors.p50}, {"p99", r.errors.p99}, {"max", r.errors.max}}},
+                          {"error_px", {{"p50", r.errorsPx.p50}, {"p99", r.errorsPx.p99}, {"max", r.errorsPx.max},
+                                        {"pixels", r.errorsPx.pixels}, {"undefined_pixels", r.errorsPx.undefinedPixels}}},
                           {"miss_fraction", r.errors.missFraction},
                           {"overshoot_fraction", r.errors.overshootFraction},
                           {"undershoot_fraction", r.errors.undershootFraction},
@@ -299,16 +311,25 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                            {"fetches_per_pixel", c->meanFetches}});
         }
         j["frontier_by_fetches"] = jff;
+        // The frontier by time with error in screen pixels (core/screen_error.h).
+        Json jfp = Json::array();
+        for (const auto& f : frontierOf(candsPx, Cost::Time)) {
+            const Candidate* c = findCandidate(candsPx, f);
+            jfp.push_back({{"technique", f.technique}, {"setting", settingJson(c->setting)}, {"error_px", {{"p99", f.p99}}},
+                           {"time_ratio_to_flat", c->meanRatio}, {"fetches_per_pixel", c->meanFetches}});
+        }
+        j["frontier_px"] = jfp;
         writeFileAtomically(jsonPath, j.dump(1) + "\n");
         fmt::print("wrote {}\n", jsonPath);
     }
 
-    writeReport(runs, settings, machine, cost, plotPath, markdownPath);
+    writeReport(runs, settings, machine, cost, measure, plotPath, markdownPath);
 
-    fmt::print("frontier by {} (p99 texels, worst over elevations; time / flat and fetches / pixel, means):\n",
-               cost == Cost::Time ? "time" : "fetches");
-    for (const auto& f : frontierOf(cands, cost)) {
-        const Candidate* c = findCandidate(cands, f);
+    const std::vector<Candidate>& shown = measure == ErrorMeasure::Texels ? cands : candsPx;
+    fmt::print("frontier by {} (p99 {}, worst over elevations; time / flat and fetches / pixel, means):\n",
+               cost == Cost::Time ? "time" : "fetches", unitOf(measure));
+    for (const auto& f : frontierOf(shown, cost)) {
+        const Candidate* c = findCandidate(shown, f);
         fmt::print("  {:<15} {:<28} p99 {:>9.4g}  time {:>6.2f}x  fetches {:>7.1f}\n", f.technique, f.settingKey, f.p99,
                    c->meanRatio, c->meanFetches);
     }
@@ -322,6 +343,7 @@ struct BenchOptions {
     std::string replot;  // a previous --json: rewrite --plot / --markdown from it, measuring nothing
     int frames = 0;
     Cost cost = Cost::Time;
+    ErrorMeasure error = ErrorMeasure::Texels;
     std::vector<std::string> techniques;  // --techniques: only these (flat always runs: the time reference)
 };
 
@@ -348,7 +370,7 @@ int replotBench(const BenchOptions& o) {
             const SettingInfo* info = findSetting(it.key());
             if (info && it.value().is_number_integer()) s.values.emplace_back(info, it.value().get<int>());
         }
-        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}, {}, {}};
+        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}, {}, {}, {}};
         for (auto [key, count] : {std::pair{"fetches_per_pixel", &run.fetches}, {"iterations_per_pixel", &run.iterations}})
             if (r.contains(key) && r[key].is_object()) {
                 count->counted = true;
@@ -359,12 +381,20 @@ int replotBench(const BenchOptions& o) {
         run.errors.p50 = r["error_texels"]["p50"];
         run.errors.p99 = r["error_texels"]["p99"];
         run.errors.max = r["error_texels"]["max"];
+        if (r.contains("error_px")) {  // written since issue 23
+            run.errorsPx.p50 = r["error_px"].value("p50", 0.0);
+            run.errorsPx.p99 = r["error_px"].value("p99", 0.0);
+            run.errorsPx.max = r["error_px"].value("max", 0.0);
+        } else if (o.error == ErrorMeasure::Pixels) {
+            throw UsageError(fmt::format("--replot {}: --error px needs a bench JSON with error_px (written since "
+                                         "issue 23); this one has texels only", o.replot));
+        }
         runs.push_back(run);
         if (std::none_of(settings.begin(), settings.end(),
                          [&](const Setting& x) { return x.kind == s.kind && x.key() == s.key(); }))
             settings.push_back(s);
     }
-    writeReport(runs, settings, j["machine"], o.cost, o.plot, o.markdown);
+    writeReport(runs, settings, j["machine"], o.cost, o.error, o.plot, o.markdown);
     return kExitOk;
 }
 
@@ -426,7 +456,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo, scene.normalMap);
                 else gl.renderer.setView(view);
                 first = false;
-                Run run{name, s, el, {}, 0, 0, 0, {}, {}, {}, Json::array()};
+                Run run{name, s, el, {}, 0, 0, 0, {}, {}, {}, {}, Json::array()};
                 const bool isFlat = s.kind == TechniqueKind::Flat;
                 run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
                 if (isFlat) flatView = view;
@@ -434,12 +464,17 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 const Accuracy a = measureAccuracy(t, exact, {scene.heightMap.width(), scene.heightMap.height()},
                                                    stepCap(view.technique), true);
                 // A few pixels spelled out, so the numbers can be checked with `plab probe`.
-                for (const PixelError& e : a.samples)
-                    run.samples.push_back({{"pixel", {e.pixel.x, e.pixel.y}}, {"to", {e.To.x, e.To.y}},
-                                           {"eye", {e.E.x, e.E.y, e.E.z}}, {"uv", {e.uv.x, e.uv.y}},
-                                           {"error_texels", e.errorTexels}, {"fetches", e.fetches},
-                                           {"iterations", e.iterations}});
+                for (const PixelError& e : a.samples) {
+                    Json sample = {{"pixel", {e.pixel.x, e.pixel.y}}, {"to", {e.To.x, e.To.y}},
+                                   {"eye", {e.E.x, e.E.y, e.E.z}}, {"uv", {e.uv.x, e.uv.y}},
+                                   {"error_texels", e.errorTexels}};
+                    sample["error_px"] = e.errorPx ? Json(*e.errorPx) : Json(nullptr);  // null: singular footprint
+                    sample["fetches"] = e.fetches;
+                    sample["iterations"] = e.iterations;
+                    run.samples.push_back(std::move(sample));
+                }
                 run.errors = a.errors;
+                run.errorsPx = a.errorsPx;
                 run.capFraction = a.capFraction;
                 run.fetches = a.fetches;
                 run.iterations = a.iterations;
@@ -451,7 +486,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
             }
         }
     }
-    writeOutputs(runs, settings, machine, o.cost, o.json, o.plot, o.markdown);
+    writeOutputs(runs, settings, machine, o.cost, o.error, o.json, o.plot, o.markdown);
     return kExitOk;
 }
 
@@ -472,6 +507,11 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "What the frontier, Markdown and plot rank by: time (ratio to flat, side by side) or fetches "
                     "(texture reads per pixel, counted in the shader; the same on every machine)")
         ->transform(CLI::CheckedTransformer(std::map<std::string, Cost>{{"time", Cost::Time}, {"fetches", Cost::Fetches}}));
+    sub->add_option("--error", opts->error,
+                    "What the frontier, Markdown and plot measure error in: texels (of the map) or px (screen pixels, "
+                    "|J^-1 duv| through each pixel's footprint); the JSON has both")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, ErrorMeasure>{{"texels", ErrorMeasure::Texels}, {"px", ErrorMeasure::Pixels}}));
     sub->add_option("--techniques", opts->techniques,
                     "Sweep only these techniques, comma-separated (flat always runs: it is the time reference)")
         ->delimiter(',');

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/common.h"
+#include "core/screen_error.h"
 #include "core/probe.h"
 #include "core/technique_table.h"
 
@@ -18,6 +19,7 @@ namespace {
 struct ProbeOptions {
     std::string preset;
     std::string pixel;
+    std::string footprint;
     std::string uv;
     std::string eye;
     std::string technique;
@@ -70,6 +72,14 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
 
     glm::vec2 To(0.0f);
     glm::vec3 E(0.0f);
+    // The pixel's footprint J = dTo/d(x, y) (core/screen_error.h): from the targets for --pixel,
+    // from --footprint for --uv/--eye, else none (error_px null).
+    std::optional<glm::dmat2> footprint;
+    if (!o.footprint.empty()) {
+        if (byPixel) throw UsageError("--footprint: only with --uv/--eye (--pixel takes the pixel's own)");
+        const std::vector<double> f = parseNumbers(o.footprint, 4, "--footprint");
+        footprint = glm::dmat2(f[0], f[1], f[2], f[3]);  // columns dTo/dx, dTo/dy
+    }
     nlohmann::ordered_json out;
     out["plab_probe"] = 1;
     if (byPixel) {
@@ -88,6 +98,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         To = {t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)};
         E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};
         out["pixel"] = {x, y};
+        footprint = footprintAt(t.uvTo, x, y);
         out["gpu"] = {{"technique", techniqueName(scene.preset.technique.kind)},
                       {"uv", {t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1)}},
                       {"steps", int(t.eyeSteps.at(x, y, 3))}};
@@ -103,6 +114,10 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     out["to"] = {r.To.x, r.To.y};
     out["eye"] = {r.eyeTS.x, r.eyeTS.y, r.eyeTS.z};
     out["height_map"] = {scene.heightMap.width(), scene.heightMap.height()};
+    if (footprint)
+        out["footprint"] = {{(*footprint)[0][0], (*footprint)[0][1]}, {(*footprint)[1][0], (*footprint)[1][1]}};
+    else
+        out["footprint"] = nullptr;
     if (r.exact.found()) {
         out["exact"] = {{"uv", {r.exact.uv.x, r.exact.uv.y}}, {"z", r.exact.z}};
     } else {
@@ -116,6 +131,9 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         techniques[techniqueName(p.kind)] = {{"uv", {p.result.uv.x, p.result.uv.y}},
                                              {"error_texels", nullable(p.errorTexels)},
                                              {"signed_error_texels", nullable(p.signedErrorTexels)},
+                                             {"error_px", nullable(footprint && r.exact.found()
+                                                                       ? errorPixels(*footprint, glm::dvec2(p.result.uv) - r.exact.uv)
+                                                                       : std::nullopt)},
                                              {"steps", p.result.steps},
                                              {"fetches", p.result.fetches},
                                              {"iterations", p.result.iterations},
@@ -136,6 +154,9 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--eye", opts->eye, "X,Y,Z: E in texture space (normalised inside)");
     sub->add_option("--technique", opts->technique, "Only this technique (default: all)");
     sub->add_option("--size", opts->size, "Render size for --pixel (default: the preset's)");
+    sub->add_option("--footprint", opts->footprint,
+                    "DUDX,DVDX,DUDY,DVDY: with --uv/--eye, the pixel's footprint J = dTo/d(x, y) in uv per pixel, "
+                    "for error_px (--pixel takes its own from the render)");
     // The step counts of the technique table: --min-steps, --max-steps, ..., --maxmip-steps.
     for (size_t i = 0; i < techniqueSettings().size(); ++i) {
         const SettingInfo& s = techniqueSettings()[i];

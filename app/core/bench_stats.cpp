@@ -15,6 +15,17 @@ double percentile(std::vector<double>& values, double q) {
     return values[lo] + (values[hi] - values[lo]) * (pos - double(lo));
 }
 
+PixelErrorSummary summarizePixelErrors(std::vector<double> errorsPx, long long undefinedPixels) {
+    PixelErrorSummary s;
+    s.pixels = (long long)errorsPx.size();
+    s.undefinedPixels = undefinedPixels;
+    if (errorsPx.empty()) return s;
+    s.p50 = percentile(errorsPx, 0.5);
+    s.p99 = percentile(errorsPx, 0.99);
+    s.max = errorsPx.back();  // percentile sorted them
+    return s;
+}
+
 ErrorSummary summarizeErrors(std::vector<double> errors, const std::vector<double>& signedErrors,
                              long long undefinedPixels) {
     ErrorSummary s;

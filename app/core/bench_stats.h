@@ -24,6 +24,15 @@ struct ErrorSummary {
     long long undefinedPixels = 0;    // where B was not found (budget): left out of the stats
 };
 
+// The same error in screen pixels (core/screen_error.h) over the pixels where it is defined: B
+// found and the footprint not singular.
+struct PixelErrorSummary {
+    double p50 = 0.0, p99 = 0.0, max = 0.0;
+    long long pixels = 0;
+    long long undefinedPixels = 0;  // B found but the footprint singular (silhouette): left out
+};
+PixelErrorSummary summarizePixelErrors(std::vector<double> errorsPx, long long undefinedPixels);
+
 // `errors` and `signedErrors` per pixel where B exists (same length).
 ErrorSummary summarizeErrors(std::vector<double> errors, const std::vector<double>& signedErrors,
                              long long undefinedPixels);

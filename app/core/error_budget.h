@@ -7,16 +7,22 @@
 
 namespace plab {
 
-enum class ErrorUnit { Texels };
+enum class ErrorUnit {
+    Texels,  // of the height map (docs/design.md "Error of a technique")
+    Pixels,  // on screen, through each pixel's footprint (core/screen_error.h)
+};
 
 struct ErrorBudget {
     double value = 0.5;
     ErrorUnit unit = ErrorUnit::Texels;
+    // A bare number is a budget in texels, as every budget was before screen pixels.
+    constexpr ErrorBudget(double v = 0.5, ErrorUnit u = ErrorUnit::Texels) : value(v), unit(u) {}
 };
 
 inline const char* errorUnitName(ErrorUnit unit) {
     switch (unit) {
         case ErrorUnit::Texels: return "texels";
+        case ErrorUnit::Pixels: return "px";
     }
     return "?";
 }
@@ -31,5 +37,7 @@ inline std::string describe(const ErrorBudget& b) {
 
 // p99 at most half a texel over every view: where the bench calls a setting accurate.
 inline constexpr ErrorBudget kDefaultErrorBudget{0.5, ErrorUnit::Texels};
+// The same in screen pixels: `plab tune`'s default budget, half a pixel.
+inline constexpr ErrorBudget kDefaultPixelBudget{0.5, ErrorUnit::Pixels};
 
 }  // namespace plab

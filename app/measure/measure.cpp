@@ -11,6 +11,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "core/probe.h"
+#include "core/screen_error.h"
 
 namespace plab {
 
@@ -170,7 +171,8 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
                          bool recordSamples) {
     Accuracy a;
     const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
-    std::vector<double> errors, signedErrors, fetches, iterations;
+    std::vector<double> errors, signedErrors, fetches, iterations, errorsPx;
+    long long undefinedPx = 0;
     const bool counted = t.cost.width == size.x && t.cost.height == size.y;
     long long undefinedPixels = 0, capped = 0;
     for (int y = 0; y < size.y; ++y)
@@ -193,12 +195,17 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             const double e = errorTexels(uv, b.uv, mapSize.x, mapSize.y);
             errors.push_back(e);
             signedErrors.push_back(signedErrorTexels(uv, b.uv, glm::dvec3(E), mapSize.x, mapSize.y));
+            std::optional<double> px;
+            if (const std::optional<glm::dmat2> J = footprintAt(t.uvTo, x, y)) px = errorPixels(*J, uv - b.uv);
+            if (px) errorsPx.push_back(*px);
+            else ++undefinedPx;
             if (recordSamples &&
                 ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4)))
-                a.samples.push_back({{x, y}, To, E, uv, e, counted ? int(t.cost.at(x, y, 0)) : -1,
+                a.samples.push_back({{x, y}, To, E, uv, e, px, counted ? int(t.cost.at(x, y, 0)) : -1,
                                      counted ? int(t.cost.at(x, y, 1)) : -1});
         }
     a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
+    a.errorsPx = summarizePixelErrors(std::move(errorsPx), undefinedPx);
     a.capFraction = a.coveredPixels ? double(capped) / double(a.coveredPixels) : 0.0;
     a.fetches = summarizeCounts(counted, fetches);
     a.iterations = summarizeCounts(counted, iterations);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -97,6 +98,7 @@ struct PixelError {  // one pixel spelled out, for `plab probe` to reproduce
     glm::vec3 E{0.0f};
     glm::dvec2 uv{0.0};
     double errorTexels = 0;
+    std::optional<double> errorPx;      // core/screen_error.h; null where the footprint is singular
     int fetches = -1, iterations = -1;  // the technique's counts there (-1: not counted)
 };
 
@@ -109,6 +111,7 @@ struct CountSummary {
 
 struct Accuracy {
     ErrorSummary errors;        // over the pixels with a B (core/bench_stats.h)
+    PixelErrorSummary errorsPx; // the same in screen pixels (core/screen_error.h)
     long long coveredPixels = 0;
     double capFraction = 0;     // of covered pixels whose steps reached `stepCap` (0: not counted)
     CountSummary fetches, iterations;  // from targets.cost where the frame counted them
@@ -116,8 +119,9 @@ struct Accuracy {
 };
 
 // Every covered pixel of `targets` (Renderer::readback(true)): its uv against B, in texels of a
-// `mapSize` map (docs/design.md "Error of a technique"), and its fetches and iterations where the
-// frame counted them.
+// `mapSize` map (docs/design.md "Error of a technique") and in screen pixels through the pixel's
+// footprint in targets.uvTo (core/screen_error.h), and its fetches and iterations where the frame
+// counted them.
 Accuracy measureAccuracy(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
                          bool recordSamples = false);
 

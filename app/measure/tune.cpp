@@ -21,9 +21,9 @@ std::vector<float> tuneElevations(float presetElevationDeg, float bandDeg) {
     return out;
 }
 
-TuneSweep::TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, double maxErrorTexels,
+TuneSweep::TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, ErrorBudget budget,
                      std::vector<float> elevationsDeg, glm::ivec2 size)
-    : mView(preset), mMap(map), mAlbedo(albedo), mMaxErrorTexels(maxErrorTexels), mSolver(map, preset.wrap),
+    : mView(preset), mMap(map), mAlbedo(albedo), mBudget(budget), mSolver(map, preset.wrap),
       mBase(preset.technique.sanitized()) {
     mResult.elevationsDeg = std::move(elevationsDeg);
     mResult.size = size;
@@ -65,7 +65,7 @@ void TuneSweep::measure() {
     TuneCandidate& c = mResult.candidates[mDone % mResult.candidates.size()];
     const double views = double(mResult.elevationsDeg.size());
     const Accuracy a = measureAccuracy(*mTargets, *mExact, {mMap.width(), mMap.height()}, stepCap(mView.technique));
-    c.worstP99 = std::max(c.worstP99, a.errors.p99);
+    c.worstP99 = std::max(c.worstP99, mBudget.unit == ErrorUnit::Pixels ? a.errorsPx.p99 : a.errors.p99);
     c.fetches += a.fetches.mean / views;
     c.iterations += a.iterations.mean / views;
     c.worstCapFraction = std::max(c.worstCapFraction, a.capFraction);
@@ -77,7 +77,7 @@ TuneResult TuneSweep::result() const {
     TuneResult result = mResult;
     for (size_t i = 0; i < result.candidates.size(); ++i) {
         TuneCandidate& c = result.candidates[i];
-        c.meets = c.worstP99 <= mMaxErrorTexels;
+        c.meets = c.worstP99 <= mBudget.value;
         if (result.mostAccurate < 0 || c.worstP99 < result.candidates[size_t(result.mostAccurate)].worstP99)
             result.mostAccurate = int(i);
         if (!c.meets) continue;
@@ -93,9 +93,9 @@ TuneResult TuneSweep::result() const {
 }
 
 TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap& map, const Image& albedo,
-                      double maxErrorTexels, const std::vector<float>& elevationsDeg, glm::ivec2 size,
+                      ErrorBudget budget, const std::vector<float>& elevationsDeg, glm::ivec2 size,
                       const std::function<void(size_t, size_t)>& progress) {
-    TuneSweep sweep(preset, map, albedo, maxErrorTexels, elevationsDeg, size);
+    TuneSweep sweep(preset, map, albedo, budget, elevationsDeg, size);
     while (!sweep.finished()) {
         sweep.render(renderer);
         sweep.exactHits();

@@ -15,6 +15,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "core/error_budget.h"
 #include "core/heightmap.h"
 #include "core/image.h"
 #include "core/preset.h"
@@ -25,7 +26,7 @@ namespace plab {
 
 struct TuneCandidate {
     BenchSetting setting;
-    double worstP99 = 0;          // texels, worst over the views
+    double worstP99 = 0;          // in the budget's unit (texels or px), worst over the views
     double fetches = 0;           // per covered pixel, mean over the views
     double iterations = 0;        // likewise
     double worstCapFraction = 0;  // pixels whose steps reached the technique's cap, worst view
@@ -53,7 +54,7 @@ std::vector<float> tuneElevations(float presetElevationDeg, float bandDeg);
 class TuneSweep {
 public:
     // `map` and `albedo` must outlive the sweep.
-    TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, double maxErrorTexels,
+    TuneSweep(const Preset& preset, const HeightMap& map, const Image& albedo, ErrorBudget budget,
               std::vector<float> elevationsDeg, glm::ivec2 size);
     size_t total() const { return mTotal; }  // candidates x elevations
     size_t done() const { return mDone; }
@@ -72,7 +73,7 @@ private:
     Preset mView;
     const HeightMap& mMap;
     const Image& mAlbedo;
-    double mMaxErrorTexels;
+    ErrorBudget mBudget;
     TuneResult mResult;
     ExactHitSolver mSolver;
     TechniqueSettings mBase;
@@ -85,7 +86,7 @@ private:
 // the technique's counts do not depend on the shading). Cheapest: fewest mean fetches, then fewest
 // iterations, then sweep order. `progress` (may be empty) is called after each candidate.
 TuneResult tunePreset(Renderer& renderer, const Preset& preset, const HeightMap& map, const Image& albedo,
-                      double maxErrorTexels, const std::vector<float>& elevationsDeg, glm::ivec2 size,
+                      ErrorBudget budget, const std::vector<float>& elevationsDeg, glm::ivec2 size,
                       const std::function<void(size_t done, size_t total)>& progress = {});
 
 }  // namespace plab

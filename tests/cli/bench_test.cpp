@@ -66,6 +66,14 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
                               "undershoot_fraction"})
             ASSERT_TRUE(r.contains(k)) << k;
         for (const char* k : {"p50", "p99", "max"}) ASSERT_TRUE(r["error_texels"][k].is_number()) << k;
+        // The same error in screen pixels (core/screen_error.h), over the pixels with a B whose
+        // footprint is not singular: together with the undefined ones, every pixel with a B.
+        ASSERT_TRUE(r.contains("error_px"));
+        for (const char* k : {"p50", "p99", "max"}) ASSERT_TRUE(r["error_px"][k].is_number()) << k;
+        EXPECT_LE(r["error_px"]["p50"].get<double>(), r["error_px"]["p99"].get<double>());
+        EXPECT_LE(r["error_px"]["p99"].get<double>(), r["error_px"]["max"].get<double>());
+        EXPECT_EQ(r["error_px"]["pixels"].get<long long>() + r["error_px"]["undefined_pixels"].get<long long>(),
+                  r["pixels"].get<long long>());
         EXPECT_GT(r["ms_per_mpix"].get<double>(), 0.0);
         // The portable cost: flat reads nothing; every other technique reads the height map at least
         // once a pixel; the tail is no lower than the mean's floor and the max no lower than p99.
@@ -80,6 +88,8 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
         if (r["technique"] == "flat") EXPECT_EQ(fetches, 0.0);
         else EXPECT_GE(fetches, 1.0) << r["technique"];
     }
+    ASSERT_FALSE(j["frontier_px"].empty());
+    for (const auto& f : j["frontier_px"]) EXPECT_TRUE(f["error_px"]["p99"].is_number());
     ASSERT_FALSE(j["frontier"].empty());
     for (const auto& f : j["frontier"])
         for (const char* k : {"technique", "setting", "error_texels", "time_ratio_to_flat"}) EXPECT_TRUE(f.contains(k)) << k;

@@ -80,4 +80,18 @@ TEST(Tune, ABudgetNothingMeetsOrABadOneIsOneLine) {
     EXPECT_NE(bad.out.find("--max-error -1"), std::string::npos) << bad.out;
 }
 
+// The default budget is half a screen pixel (core/error_budget.h kDefaultPixelBudget); the two
+// budgets exclude each other.
+TEST(Tune, TheDefaultBudgetIsHalfAPixelAndOneBudgetAtATime) {
+    const plab::test::CommandOutput px = plab::test::runPlab(
+        fmt::format("tune {} --size 16x16 --band 0", plab::test::presetPath("bench/smooth.json")));
+    EXPECT_EQ(px.status, 0) << px.out;
+    EXPECT_NE(px.out.find("p99 px"), std::string::npos) << px.out;
+    EXPECT_NE(px.out.find(" px (<= 0.5)"), std::string::npos) << px.out;
+    const plab::test::CommandOutput both = plab::test::runPlab(fmt::format(
+        "tune {} --max-error 0.5 --max-error-px 0.5", plab::test::presetPath("bench/smooth.json")));
+    EXPECT_EQ(both.status, 2) << both.out;
+    EXPECT_NE(both.out.find("give one budget, not both"), std::string::npos) << both.out;
+}
+
 }  // namespace
