@@ -7,6 +7,7 @@
 // accuracy panel); this file runs them over presets and elevations and writes the outputs.
 // [SECTION] sweep definition   [SECTION] measuring   [SECTION] outputs   [SECTION] command
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,7 +78,14 @@ enum class Cost { Time, Fetches };
 // screen pixels through each pixel's footprint (core/screen_error.h).
 enum class ErrorMeasure { Texels, Pixels };
 const char* unitOf(ErrorMeasure m) { return m == ErrorMeasure::Texels ? "texels" : "px"; }
-double p99Of(const Run& r, ErrorMeasure m) { return m == ErrorMeasure::Texels ? r.errors.p99 : r.errorsPx.p99; }
+// A run with no pixel to judge in that unit (no B, or every footprint singular) is no evidence of
+// accuracy: infinitely far from any budget, never on a frontier.
+double p99Of(const Run& r, ErrorMeasure m) {
+    const long long judged = m == ErrorMeasure::Texels ? r.errors.pixels : r.errorsPx.pixels;
+    if (judged <= 0 && (m == ErrorMeasure::Pixels || r.errors.undefinedPixels > 0))
+        return std::numeric_limits<double>::infinity();
+    return m == ErrorMeasure::Texels ? r.errors.p99 : r.errorsPx.p99;
+}
 
 struct Candidate {
     Setting setting;
@@ -260,6 +268,16 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
     }
 }
 
+// null statistics where no pixel could be judged (every footprint singular), not a perfect 0.
+Json pixelErrorJson(const PixelErrorSummary& e) {
+    const bool any = e.pixels > 0;
+    return {{"p50", any ? Json(e.p50) : Json(nullptr)},
+            {"p99", any ? Json(e.p99) : Json(nullptr)},
+            {"max", any ? Json(e.max) : Json(nullptr)},
+            {"pixels", e.pixels},
+            {"undefined_pixels", e.undefinedPixels}};
+}
+
 Json countJson(const CountSummary& c) { return {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
 
 void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
@@ -283,8 +301,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"ms_per_mpix_iqr", r.timing.medianMs > 0 ? r.msPerMpix * r.timing.iqrMs / r.timing.medianMs : 0.0},
                           {"time_ratio_to_flat", r.timeRatio},
                           {"error_texels", {{"p50", r.errors.p50}, {"p99", r.errors.p99}, {"max", r.errors.max}}},
-                          {"error_px", {{"p50", r.errorsPx.p50}, {"p99", r.errorsPx.p99}, {"max", r.errorsPx.max},
-                                        {"pixels", r.errorsPx.pixels}, {"undefined_pixels", r.errorsPx.undefinedPixels}}},
+                          {"error_px", pixelErrorJson(r.errorsPx)},
                           {"miss_fraction", r.errors.missFraction},
                           {"overshoot_fraction", r.errors.overshootFraction},
                           {"undershoot_fraction", r.errors.undershootFraction},
@@ -381,10 +398,16 @@ int replotBench(const BenchOptions& o) {
         run.errors.p50 = r["error_texels"]["p50"];
         run.errors.p99 = r["error_texels"]["p99"];
         run.errors.max = r["error_texels"]["max"];
-        if (r.contains("error_px")) {  // written since issue 23
-            run.errorsPx.p50 = r["error_px"].value("p50", 0.0);
-            run.errorsPx.p99 = r["error_px"].value("p99", 0.0);
-            run.errorsPx.max = r["error_px"].value("max", 0.0);
+        run.errors.pixels = r.value("pixels", 0LL);
+        run.errors.undefinedPixels = r.value("undefined_pixels", 0LL);
+        if (r.contains("error_px")) {  // written since issue 23; null statistics: no pixel judged
+            const Json& e = r["error_px"];
+            auto number = [&](const char* k) { return e.contains(k) && e[k].is_number() ? e[k].get<double>() : 0.0; };
+            run.errorsPx.p50 = number("p50");
+            run.errorsPx.p99 = number("p99");
+            run.errorsPx.max = number("max");
+            run.errorsPx.pixels = e.value("pixels", 0LL);
+            run.errorsPx.undefinedPixels = e.value("undefined_pixels", 0LL);
         } else if (o.error == ErrorMeasure::Pixels) {
             throw UsageError(fmt::format("--replot {}: --error px needs a bench JSON with error_px (written since "
                                          "issue 23); this one has texels only", o.replot));

@@ -192,11 +192,13 @@ EffectSelection filterEffects(const EffectRequest& request, const SceneFacts& sc
         drop(Effect::Lighting, "the scene has no light (\"light\": null)");
         drop(Effect::SelfShadow, "the scene has no light (\"light\": null)");
     }
-    if (noRelief && !flat) {
+    if (noRelief) {
         const std::string why = "height_scale is 0: there is no relief";
-        drop(Effect::SelfShadow, why);
-        drop(Effect::DepthOffset, why);
-        drop(Effect::LodFade, why);
+        drop(Effect::SelfShadow, why);  // flat too: its shadow needs relief as well
+        if (!flat) {  // flat's own rule drops these two with its reason
+            drop(Effect::DepthOffset, why);
+            drop(Effect::LodFade, why);
+        }
     }
     // What no variant of this technique and debug view could show.
     applyVariantRules(scene.technique, s.debug, s.kept, dropped);

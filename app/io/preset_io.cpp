@@ -758,20 +758,20 @@ std::string relativeName(const std::string& file, const std::string& presetPath)
 }
 
 Json toJsonTree(const Preset& p, const std::string& path) {
-    // Every key is spelled once, in the reader's key table (io/preset_keys.h): key() returns the
+    // Every key is spelled once, in the reader's key table (io/preset_keys.h): keyOf() returns the
     // table's name, and a key the table lacks throws (std::logic_error), which every save in the
     // tests would hit.
     const PresetKeyTable& keys = presetKeys();
-    const auto key = [](const PresetBlock& block, std::string_view name) -> const std::string& {
+    const auto keyOf = [](const PresetBlock& block, std::string_view name) -> const std::string& {
         return block.at(name).key;
     };
     Json j;
-    j[key(keys.top, "plab_preset")] = kPresetVersion;
-    if (!p.schema.empty()) j[key(keys.top, "$schema")] = p.schema;
-    j[key(keys.top, "description")] = p.description;
+    j[keyOf(keys.top, "plab_preset")] = kPresetVersion;
+    if (!p.schema.empty()) j[keyOf(keys.top, "$schema")] = p.schema;
+    j[keyOf(keys.top, "description")] = p.description;
 
-    Json& t = j[key(keys.top, "technique")];
-    t[key(keys.technique, "name")] = techniqueName(p.technique.kind);
+    Json& t = j[keyOf(keys.top, "technique")];
+    t[keyOf(keys.technique, "name")] = techniqueName(p.technique.kind);
     // In the table's order. A key that is not alwaysWritten (the structure techniques' own) is
     // written for the technique that reads it, or when it differs from the default (so that nothing
     // a user set is lost, and older presets keep their text).
@@ -784,19 +784,19 @@ Json toJsonTree(const Preset& p, const std::string& path) {
         }
     }
 
-    Json& h = j[key(keys.top, "height_map")];
+    Json& h = j[keyOf(keys.top, "height_map")];
     if (p.heightMap.file) {
-        h[key(keys.heightMapFile, "file")] = relativeName(*p.heightMap.file, path);
-        h[key(keys.heightMapFile, "channel")] = p.heightMap.channel;
-        h[key(keys.heightMapFile, "normalize")] = p.heightMap.normalize;
-        h[key(keys.heightMapFile, "invert")] = p.heightMap.invert;
+        h[keyOf(keys.heightMapFile, "file")] = relativeName(*p.heightMap.file, path);
+        h[keyOf(keys.heightMapFile, "channel")] = p.heightMap.channel;
+        h[keyOf(keys.heightMapFile, "normalize")] = p.heightMap.normalize;
+        h[keyOf(keys.heightMapFile, "invert")] = p.heightMap.invert;
     } else {
         const GeneratorSpec& g = p.heightMap.generator;
         // "generator", "size" and "invert" are in every generator's block; an unknown generator
         // (refused on read) is written with the first one's spelling of them.
         const PresetBlock& gen = *keys.heightMapGenerator(findGenerator(g.name) ? g.name : generators().front().name);
-        h[key(gen, "generator")] = g.name;
-        h[key(gen, kMapSizeRange.key)] = {g.width, g.height};
+        h[keyOf(gen, "generator")] = g.name;
+        h[keyOf(gen, kMapSizeRange.key)] = {g.width, g.height};
         // Table order, defaults filled in; keys not in the table are kept (and refused on read).
         if (const GeneratorInfo* info = findGenerator(g.name))
             for (const GeneratorParamInfo& param : info->params) {
@@ -809,68 +809,68 @@ Json toJsonTree(const Preset& p, const std::string& path) {
             }
         for (const auto& [key, value] : g.params)
             if (!h.contains(key)) h[key] = num(value);
-        h[key(gen, "invert")] = p.heightMap.invert;
+        h[keyOf(gen, "invert")] = p.heightMap.invert;
     }
 
-    Json& a = j[key(keys.top, "albedo")];
+    Json& a = j[keyOf(keys.top, "albedo")];
     if (p.albedo.file) {
-        a[key(keys.albedoFile, "file")] = relativeName(*p.albedo.file, path);
+        a[keyOf(keys.albedoFile, "file")] = relativeName(*p.albedo.file, path);
     } else {
-        a[key(keys.albedoGenerator, "generator")] = p.albedo.generator;
-        a[key(keys.albedoGenerator, "color")] = vecJson(p.albedo.color);
+        a[keyOf(keys.albedoGenerator, "generator")] = p.albedo.generator;
+        a[keyOf(keys.albedoGenerator, "color")] = vecJson(p.albedo.color);
     }
     if (p.normalMap) {
-        Json& n = j[key(keys.top, "normal_map")];
-        n[key(keys.normalMap, "file")] = relativeName(p.normalMap->file, path);
-        n[key(keys.normalMap, "convention")] = normalConventionName(p.normalMap->convention);
+        Json& n = j[keyOf(keys.top, "normal_map")];
+        n[keyOf(keys.normalMap, "file")] = relativeName(p.normalMap->file, path);
+        n[keyOf(keys.normalMap, "convention")] = normalConventionName(p.normalMap->convention);
     } else {
-        j[key(keys.top, "normal_map")] = nullptr;
+        j[keyOf(keys.top, "normal_map")] = nullptr;
     }
 
-    j[key(keys.top, "wrap")] = wrapName(p.wrap);
-    j[key(keys.top, "effects")] = p.effects;
+    j[keyOf(keys.top, "wrap")] = wrapName(p.wrap);
+    j[keyOf(keys.top, "effects")] = p.effects;
 
     if (p.light) {
-        Json& l = j[key(keys.top, "light")];
-        l[key(keys.light, "direction")] = vecJson(p.light->direction);
-        l[key(keys.light, "color")] = vecJson(p.light->color);
-        l[key(keys.light, kIntensityRange.key)] = num(p.light->intensity);
-        l[key(keys.light, "ambient")] = num(p.light->ambient);
+        Json& l = j[keyOf(keys.top, "light")];
+        l[keyOf(keys.light, "direction")] = vecJson(p.light->direction);
+        l[keyOf(keys.light, "color")] = vecJson(p.light->color);
+        l[keyOf(keys.light, kIntensityRange.key)] = num(p.light->intensity);
+        l[keyOf(keys.light, "ambient")] = num(p.light->ambient);
     } else {
-        j[key(keys.top, "light")] = nullptr;
+        j[keyOf(keys.top, "light")] = nullptr;
     }
 
-    Json& m = j[key(keys.top, "mesh")];
+    Json& m = j[keyOf(keys.top, "mesh")];
     if (p.mesh.file)
-        m[key(keys.mesh, "file")] = relativeName(*p.mesh.file, path);
+        m[keyOf(keys.mesh, "file")] = relativeName(*p.mesh.file, path);
     else
-        m[key(keys.mesh, "kind")] = meshName(p.mesh.kind);
-    m[key(keys.mesh, kUvScaleRange.key)] = vecJson(p.mesh.uvScale);
-    m[key(keys.mesh, kUvOffsetRange.key)] = vecJson(p.mesh.uvOffset);
-    if (!p.mesh.file) m[key(keys.mesh, kSegmentsRange.key)] = p.mesh.segments;
+        m[keyOf(keys.mesh, "kind")] = meshName(p.mesh.kind);
+    m[keyOf(keys.mesh, kUvScaleRange.key)] = vecJson(p.mesh.uvScale);
+    m[keyOf(keys.mesh, kUvOffsetRange.key)] = vecJson(p.mesh.uvOffset);
+    if (!p.mesh.file) m[keyOf(keys.mesh, kSegmentsRange.key)] = p.mesh.segments;
 
-    Json& c = j[key(keys.top, "camera")];
-    c[key(keys.camera, kAzimuthRange.key)] = num(p.camera.azimuthDeg);
-    c[key(keys.camera, kElevationRange.key)] = num(p.camera.elevationDeg);
-    c[key(keys.camera, kDistanceRange.key)] = num(p.camera.distance);
-    c[key(keys.camera, "target")] = vecJson(p.camera.target);
-    c[key(keys.camera, "projection")] = projectionName(p.camera.projection);
-    c[key(keys.camera, kFovRange.key)] = num(p.camera.fovDeg);
-    c[key(keys.camera, kOrthoHeightRange.key)] = num(p.camera.orthoHeight);
+    Json& c = j[keyOf(keys.top, "camera")];
+    c[keyOf(keys.camera, kAzimuthRange.key)] = num(p.camera.azimuthDeg);
+    c[keyOf(keys.camera, kElevationRange.key)] = num(p.camera.elevationDeg);
+    c[keyOf(keys.camera, kDistanceRange.key)] = num(p.camera.distance);
+    c[keyOf(keys.camera, "target")] = vecJson(p.camera.target);
+    c[keyOf(keys.camera, "projection")] = projectionName(p.camera.projection);
+    c[keyOf(keys.camera, kFovRange.key)] = num(p.camera.fovDeg);
+    c[keyOf(keys.camera, kOrthoHeightRange.key)] = num(p.camera.orthoHeight);
 
-    Json& r = j[key(keys.top, "render")];
-    r[key(keys.render, kRenderSizeRange.key)] = {p.renderSize.x, p.renderSize.y};
-    r[key(keys.render, "background")] = vecJson(p.background);
+    Json& r = j[keyOf(keys.top, "render")];
+    r[keyOf(keys.render, kRenderSizeRange.key)] = {p.renderSize.x, p.renderSize.y};
+    r[keyOf(keys.render, "background")] = vecJson(p.background);
 
     if (p.check) {
-        Json& k = j[key(keys.top, "check")];
-        k[key(keys.check, "reference")] = relativeName(p.check->reference, path);
-        k[key(keys.check, "renderer")] = p.check->renderer;
-        k[key(keys.check, "fail_threshold")] = num(p.check->failThreshold);
-        k[key(keys.check, "max_fail_fraction")] = num(p.check->maxFailFraction);
-        k[key(keys.check, "max_error")] = num(p.check->maxError);
+        Json& k = j[keyOf(keys.top, "check")];
+        k[keyOf(keys.check, "reference")] = relativeName(p.check->reference, path);
+        k[keyOf(keys.check, "renderer")] = p.check->renderer;
+        k[keyOf(keys.check, "fail_threshold")] = num(p.check->failThreshold);
+        k[keyOf(keys.check, "max_fail_fraction")] = num(p.check->maxFailFraction);
+        k[keyOf(keys.check, "max_error")] = num(p.check->maxError);
     } else {
-        j[key(keys.top, "check")] = nullptr;
+        j[keyOf(keys.top, "check")] = nullptr;
     }
     return j;
 }

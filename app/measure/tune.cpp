@@ -3,6 +3,7 @@
 #include "measure/tune.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <utility>
 
@@ -65,7 +66,11 @@ void TuneSweep::measure() {
     TuneCandidate& c = mResult.candidates[mDone % mResult.candidates.size()];
     const double views = double(mResult.elevationsDeg.size());
     const Accuracy a = measureAccuracy(*mTargets, *mExact, {mMap.width(), mMap.height()}, stepCap(mView.technique));
-    c.worstP99 = std::max(c.worstP99, mBudget.unit == ErrorUnit::Pixels ? a.errorsPx.p99 : a.errors.p99);
+    // A view with no pixel to judge (no B, or every footprint singular) cannot meet any budget.
+    const bool px = mBudget.unit == ErrorUnit::Pixels;
+    const long long judged = px ? a.errorsPx.pixels : a.errors.pixels;
+    const double p99 = judged > 0 ? (px ? a.errorsPx.p99 : a.errors.p99) : std::numeric_limits<double>::infinity();
+    c.worstP99 = std::max(c.worstP99, p99);
     c.fetches += a.fetches.mean / views;
     c.iterations += a.iterations.mean / views;
     c.worstCapFraction = std::max(c.worstCapFraction, a.capFraction);

@@ -140,10 +140,17 @@ struct FileWatcher::Impl {
             for (ssize_t at = 0; at < n;) {
                 const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
                 at += ssize_t(sizeof(inotify_event) + e->len);
-                if (e->mask & IN_IGNORED) {  // the directory went away: try to watch it again later
+                if (e->mask & IN_IGNORED) {
+                    // A watch rewatch() removed itself is no longer in watchDirs: nothing to do (taking
+                    // the baseline again for it would loop, each rewatch queueing more of these, and
+                    // absorb real writes into the baseline). One that is: its directory went away;
+                    // try to watch it again later, unless a new file set is already pending.
+                    if (watchDirs.erase(e->wd) == 0) continue;
                     std::lock_guard lock(mutex);
-                    filesChanged = true;
-                    requestedFiles = files;
+                    if (!filesChanged) {
+                        filesChanged = true;
+                        requestedFiles = files;
+                    }
                     continue;
                 }
                 auto dir = watchDirs.find(e->wd);

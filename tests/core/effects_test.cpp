@@ -92,6 +92,9 @@ TEST(Effects, FilterRules) {
     repeat.wrap = Wrap::Repeat;
     flatOut.technique = TechniqueKind::Flat;
     flatOut.meshUvInsideUnitSquare = false;
+    SceneFacts flatZero = flat;
+    flatZero.heightScale = 0.0f;
+    flatZero.meshUvInsideUnitSquare = false;
     SceneFacts normal = pomScene(), normalNoLight = pomScene();
     normal.hasNormalMap = true;
     normalNoLight.hasNormalMap = true;
@@ -106,6 +109,8 @@ TEST(Effects, FilterRules) {
          {{"depth_offset", "flat has no relief hit"},
           {"lod_fade", "what lod_fade fades to"}, {"silhouette_clip", "uv = To"}}},
         {"flat_mesh_uv_outside_keeps_clip", flatOut, {"silhouette_clip"}, {"silhouette_clip"}, {}},
+        {"flat_at_zero_height_scale", flatZero, {"lighting", "self_shadow"}, {"lighting"},
+         {{"self_shadow", "height_scale is 0"}}},
         {"zero_height_scale", zero, all, {"lighting"},
          {{"self_shadow", "height_scale is 0"}, {"depth_offset", "height_scale is 0"},
           {"lod_fade", "height_scale is 0"}, {"silhouette_clip", "uv = To"}}},

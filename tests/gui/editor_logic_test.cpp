@@ -125,6 +125,19 @@ TEST_P(Watcher, SeesInPlaceWritesAndRenamesIgnoresIdenticalRewrites) {
     changes = waitForChanges(w, 5s);
     ASSERT_EQ(changes.size(), 1u);
     EXPECT_EQ(fs::path(changes[0].path), fs::absolute(sentinel).lexically_normal());
+
+    // A new file set (what the editor gives it when an #include changes): its baseline is taken
+    // once, and writes after it are changes. (inotify: removing the old watches queues an
+    // IN_IGNORED for each, which once made the watcher take its baseline again and again,
+    // absorbing writes into it.)
+    w.setFiles({file.string(), sentinel.string()});
+    ASSERT_TRUE(w.waitForBaseline(10s));
+    for (int round = 0; round < 3; ++round) {
+        writeFile(file, "after setFiles " + std::to_string(round));
+        changes = waitForChanges(w, 5s);
+        ASSERT_EQ(changes.size(), 1u) << "round " << round;
+        EXPECT_EQ(fs::path(changes[0].path), fs::absolute(file).lexically_normal());
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Gui, Watcher, ::testing::Values(false, true),
