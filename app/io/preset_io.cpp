@@ -384,6 +384,17 @@ private:
     void onlyKeys(const Json& obj, const std::string& ptr, const PresetBlock& block) const {
         onlyKeys(obj, ptr, block.keyNames(false), block.keyNames(true));
     }
+    // The block's exclusive pairs (its table's messages, at the named key's path).
+    void exclusivePairs(const Json& obj, const std::string& ptr, const PresetBlock& block) const {
+        for (const ExclusivePair& e : block.exclusive)
+            if (find(obj, e.key) && find(obj, e.other)) fail(child(ptr, e.at), e.message);
+    }
+    // The block's required keys that carry a message in the table (requiredMessages).
+    void requiredKeys(const Json& obj, const std::string& ptr, const PresetBlock& block) const {
+        for (const std::string& k : block.required)
+            if (const auto m = block.requiredMessages.find(k); m != block.requiredMessages.end() && !find(obj, k))
+                fail(ptr, m->second);
+    }
     // The value of `key` in `obj`, checked against its row of `block`; null when absent.
     const Json* field(const Json& obj, const std::string& ptr, const PresetBlock& block, std::string_view key) const {
         const PresetKey& k = block.at(key);
@@ -519,11 +530,9 @@ void Reader::readTechnique(const Json& v, const std::string& ptr, TechniqueSetti
         const Json* f = field(o, ptr, block, s.key);
         if (f) s.set(t, f->get<double>());
     }
+    exclusivePairs(o, ptr, block);  // distance_volume_size with distance_layers
     if (const Json* f = find(o, kOldDistanceVolumeSize)) {
         const std::string vptr = child(ptr, kOldDistanceVolumeSize);
-        if (find(o, kDistanceLayersRange.key))
-            fail(vptr, fmt::format("the older spelling of \"{}\" (its height count); give one of them",
-                                   kDistanceLayersRange.key));
         const ParamRange oldRange = block.at(kOldDistanceVolumeSize).range;
         const Json* layers = f;
         if (!f->is_number()) {
@@ -621,8 +630,8 @@ void Reader::readNormalMap(const Json& v, const std::string& ptr, std::optional<
     const Json& o = object(v, ptr);
     const PresetBlock& block = presetKeys().normalMap;
     onlyKeys(o, ptr, block);
+    requiredKeys(o, ptr, block);
     const Json* file = find(o, "file");
-    if (!file) fail(ptr, "needs \"file\" (the normal map image, relative to the preset)");
     NormalMapSource source;
     source.file = readableFile(*file, child(ptr, "file"));
     if (const Json* c = field(o, ptr, block, "convention"))
@@ -663,13 +672,8 @@ void Reader::readMesh(const Json& v, const std::string& ptr, MeshSettings& m) co
     const Json& o = object(v, ptr);
     const PresetBlock& block = presetKeys().mesh;
     onlyKeys(o, ptr, block);
-    // The reader's own messages for the two pairs the block's `exclusive` lists.
-    if (const Json* f = find(o, "file")) {
-        if (find(o, "kind")) fail(child(ptr, "kind"), "give either \"kind\" (plane, sphere) or \"file\", not both");
-        if (find(o, kSegmentsRange.key))
-            fail(child(ptr, kSegmentsRange.key), "applies to the sphere, not to a mesh file");
-        m.file = readableFile(*f, child(ptr, "file"));
-    }
+    exclusivePairs(o, ptr, block);  // kind or file; segments only without a file
+    if (const Json* f = find(o, "file")) m.file = readableFile(*f, child(ptr, "file"));
     if (const Json* f = field(o, ptr, block, "kind")) m.kind = *meshFromName(f->get<std::string>());
     if (const Json* f = find(o, "uv_scale")) m.uvScale = vecField<2>(*f, ptr, block.at("uv_scale"));
     if (const Json* f = find(o, "uv_offset")) m.uvOffset = vecField<2>(*f, ptr, block.at("uv_offset"));
@@ -707,8 +711,8 @@ void Reader::readCheck(const Json& v, const std::string& ptr, std::optional<Chec
     const PresetBlock& block = presetKeys().check;
     onlyKeys(o, ptr, block);
     CheckBlock c;
+    requiredKeys(o, ptr, block);
     const Json* ref = find(o, "reference");
-    if (!ref) fail(ptr, "needs \"reference\" (the reference image, relative to the preset)");
     c.reference = fileName(*ref, child(ptr, "reference"));  // may not exist yet: replay --update makes it
     if (const Json* f = field(o, ptr, block, "renderer")) c.renderer = f->get<std::string>();
     if (const Json* f = field(o, ptr, block, "fail_threshold")) c.failThreshold = f->get<double>();

@@ -141,7 +141,9 @@ struct Table {
                                      "the height is read as distance_layers");
             old.deprecated = true;
             t.keys.push_back(old);
-            t.exclusive.emplace_back(kOldVolumeRange.key, kDistanceLayersRange.key);
+            t.exclusive.push_back({kOldVolumeRange.key, kDistanceLayersRange.key, kOldVolumeRange.key,
+                                   std::string("the older spelling of \"") + kDistanceLayersRange.key +
+                                       "\" (its height count); give one of them"});
             technique = add(std::move(t));
         }
         {
@@ -190,6 +192,7 @@ struct Table {
                                      normalConventionName(NormalConvention::DirectX)},
                                     "green up the image (opengl) or down it (directx)", "normal map convention"));
             n.required = {"file"};
+            n.requiredMessages["file"] = "needs \"file\" (the normal map image, relative to the preset)";
             normalMap = add(std::move(n));
         }
         {
@@ -212,8 +215,9 @@ struct Table {
             m.keys.push_back(vector(kUvScaleRange.key, 2, kUvScaleRange, "repeats of the map across the mesh", true));
             m.keys.push_back(vector(kUvOffsetRange.key, 2, kUvOffsetRange, "added to every uv", true));
             m.keys.push_back(integer(kSegmentsRange.key, kSegmentsRange, "sphere: longitude segments"));
-            m.exclusive.emplace_back("kind", "file");
-            m.exclusive.emplace_back("file", kSegmentsRange.key);
+            m.exclusive.push_back({"kind", "file", "kind", "give either \"kind\" (plane, sphere) or \"file\", not both"});
+            m.exclusive.push_back({"file", kSegmentsRange.key, kSegmentsRange.key,
+                                   "applies to the sphere, not to a mesh file"});
             mesh = add(std::move(m));
         }
         {
@@ -242,6 +246,7 @@ struct Table {
             k.keys.push_back(number("max_fail_fraction", kUnitRange, "most failing pixels, as a fraction"));
             k.keys.push_back(number("max_error", kUnitRange, "largest channel difference allowed anywhere"));
             k.required = {"reference"};
+            k.requiredMessages["reference"] = "needs \"reference\" (the reference image, relative to the preset)";
             check = add(std::move(k));
         }
         {
@@ -298,8 +303,9 @@ Json blockSchema(const PresetBlock& b, const Json* defaults) {
     if (!b.exclusive.empty()) {
         Json dep = Json::object();
         // A key excluding several others: "not" any of them.
-        for (const auto& [a, other] : b.exclusive) {
-            const Json req{{"required", {other}}};
+        for (const ExclusivePair& e : b.exclusive) {
+            const std::string& a = e.key;
+            const Json req{{"required", {e.other}}};
             if (!dep.contains(a))
                 dep[a] = Json{{"not", req}};
             else if (dep[a]["not"].contains("anyOf"))

@@ -5,6 +5,7 @@
 // from the writer's output for a default Preset, i.e. from core/preset.h's structs.
 #pragma once
 
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,14 +47,24 @@ struct PresetKey {
     std::vector<const PresetBlock*> blocks;      // Block
 };
 
+// Two keys that may not both be given (an older spelling and the key it became; mesh kind and
+// file): the reader fails with `message` at the JSON path of key `at`; the schema has a
+// dependentSchemas entry.
+struct ExclusivePair {
+    std::string key, other;
+    std::string at;       // which of the two the reader's message names
+    std::string message;  // the reader's one line
+};
+
 struct PresetBlock {
     std::string name;  // "camera"; a variant: "height_map (generator bricks)"
     std::string doc;
     std::vector<PresetKey> keys;
     std::vector<std::string> required;
-    // Pairs of keys that may not both be given (an older spelling and the key it became; mesh kind
-    // and file). The reader gives its own message for each; the schema a dependentSchemas entry.
-    std::vector<std::pair<std::string, std::string>> exclusive;
+    // The reader's message for a missing required key, where it checks it from the table (the
+    // version key and the height map's and albedo's file-or-generator choice have their own logic).
+    std::map<std::string, std::string> requiredMessages;
+    std::vector<ExclusivePair> exclusive;
 
     const PresetKey* find(std::string_view key) const;
     // The key named `key`; a key the table lacks is a bug in the reader (std::logic_error).
