@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include <glm/glm.hpp>
 
 #include "core/probe.h"
+#include "core/screen_error.h"
 
 namespace plab {
 
@@ -61,6 +63,7 @@ ErrorField errorFieldLayout(int width, int height) {
     const size_t n = size_t(f.width) * size_t(f.height);
     f.error.assign(n, NAN);
     f.signedError.assign(n, NAN);
+    f.errorPx.assign(n, NAN);
     return f;
 }
 
@@ -84,6 +87,12 @@ void errorFieldRows(ErrorField& f, const Image& uvTo, const Image& eyeSteps, con
             const size_t i = size_t(y) * f.width + x;
             f.error[i] = float(errorTexels(uv, b.uv, mapWidth, mapHeight));
             f.signedError[i] = float(signedErrorTexels(uv, b.uv, E, mapWidth, mapHeight));
+            // The sample pixel's footprint, like its answer (it reads the rows beside it: see
+            // ErrorHeatMapBands::rowsNeeded).
+            std::optional<double> px;
+            if (const std::optional<glm::dmat2> J = footprintAt(uvTo, sx, sy)) px = errorPixels(*J, uv - b.uv);
+            if (px) f.errorPx[i] = float(*px);
+            else ++f.undefinedPx;
             ++f.pixels;
         }
 }
@@ -105,28 +114,30 @@ glm::vec3 heatColour(double x) {
 
 namespace {
 // A surface pixel's value (NaN: none), and whether the pixel is surface at all.
-bool heatValue(const Image& eyeSteps, const ErrorField* errors, bool error, int x, int y, float& value) {
+// `error`: the values are the error field's, in texels or (px) screen pixels.
+bool heatValue(const Image& eyeSteps, const ErrorField* errors, bool error, bool px, int x, int y, float& value) {
     if (!std::isfinite(eyeSteps.at(x, y, 2))) return false;
-    value = error ? errors->error[size_t(y) * size_t(eyeSteps.width) + size_t(x)] : eyeSteps.at(x, y, 3);
+    const size_t i = size_t(y) * size_t(eyeSteps.width) + size_t(x);
+    value = error ? (px ? errors->errorPx[i] : errors->error[i]) : eyeSteps.at(x, y, 3);
     return true;
 }
 
-double dataMaxOfRows(const Image& eyeSteps, const ErrorField* errors, bool error, int y0, int y1) {
+double dataMaxOfRows(const Image& eyeSteps, const ErrorField* errors, bool error, bool px, int y0, int y1) {
     double m = 0.0;
     float v = 0.0f;
     for (int y = y0; y < y1; ++y)
         for (int x = 0; x < eyeSteps.width; ++x)
-            if (heatValue(eyeSteps, errors, error, x, y, v) && std::isfinite(v)) m = std::max(m, double(v));
+            if (heatValue(eyeSteps, errors, error, px, x, y, v) && std::isfinite(v)) m = std::max(m, double(v));
     return m;
 }
 
 // Colours rows [y0, y1) of `out` over its legend, adding to its counts.
-void colourRows(HeatMapImage& out, const Image& eyeSteps, const ErrorField* errors, bool error, float alpha, int y0,
-                int y1) {
+void colourRows(HeatMapImage& out, const Image& eyeSteps, const ErrorField* errors, bool error, bool px, float alpha,
+                int y0, int y1) {
     float v = 0.0f;
     for (int y = y0; y < y1; ++y)
         for (int x = 0; x < eyeSteps.width; ++x) {
-            if (!heatValue(eyeSteps, errors, error, x, y, v)) continue;  // transparent
+            if (!heatValue(eyeSteps, errors, error, px, x, y, v)) continue;  // transparent
             glm::vec3 c(0.5f);
             if (std::isfinite(v)) {
                 c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
@@ -146,12 +157,12 @@ HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const
     HeatMapImage out;
     const int w = eyeSteps.width, h = eyeSteps.height;
     out.rgba = Image(w, h, 4);
-    const bool error = options.kind == HeatMapKind::Error;
+    const bool error = options.kind != HeatMapKind::Steps, px = options.kind == HeatMapKind::ErrorPx;
     if (error && (!errors || errors->width != w || errors->height != h)) return out;
-    out.dataMax = dataMaxOfRows(eyeSteps, errors, error, 0, h);
+    out.dataMax = dataMaxOfRows(eyeSteps, errors, error, px, 0, h);
     out.legendMin = 0.0;
     out.legendMax = options.legendMax > 0.0 ? options.legendMax : std::max(out.dataMax, 1.0);
-    colourRows(out, eyeSteps, errors, error, options.alpha, 0, h);
+    colourRows(out, eyeSteps, errors, error, px, options.alpha, 0, h);
     return out;
 }
 
@@ -159,7 +170,7 @@ ErrorHeatMapBands::ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightSc
                                      int mapWidth, int mapHeight, HeatMapOptions options)
     : mUvTo(std::move(uvTo)), mEyeSteps(std::move(eyeSteps)), mHeightScale(heightScale),
       mReferencePlane(referencePlane), mMapWidth(mapWidth), mMapHeight(mapHeight), mOptions(options) {
-    mOptions.kind = HeatMapKind::Error;
+    if (mOptions.kind == HeatMapKind::Steps) mOptions.kind = HeatMapKind::Error;  // an error map, texels or px
     mExact = exactFieldLayout(mUvTo.width, mUvTo.height, stride);
     mErrors = errorFieldLayout(mUvTo.width, mUvTo.height);
     mImage.rgba = Image(mEyeSteps.width, mEyeSteps.height, 4);
@@ -169,7 +180,9 @@ ErrorHeatMapBands::ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightSc
 
 int ErrorHeatMapBands::rowsNeeded(int gridRows) const {
     const int end = std::min(mGridRowsDone + std::max(gridRows, 1), mExact.gridHeight);
-    return end >= mExact.gridHeight ? mUvTo.height : std::min(end * mExact.stride, mUvTo.height);
+    // One row more than the sample rows: a sample's footprint (core/screen_error.h) reads the row
+    // below it.
+    return end >= mExact.gridHeight ? mUvTo.height : std::min(end * mExact.stride + 1, mUvTo.height);
 }
 
 void ErrorHeatMapBands::setRows(int rowBegin, const Image& uvToRows, const Image& eyeStepsRows) {
@@ -191,13 +204,14 @@ int ErrorHeatMapBands::step(const ExactHitSolver& solver, int gridRows, const Wo
     const int y0 = mErrorRowsDone, y1 = done() ? mErrors.height : std::min(end * mExact.stride, mErrors.height);
     errorFieldRows(mErrors, mUvTo, mEyeSteps, mExact, mMapWidth, mMapHeight, y0, y1);
     mErrorRowsDone = y1;
-    mImage.dataMax = std::max(mImage.dataMax, dataMaxOfRows(mEyeSteps, &mErrors, true, y0, y1));
+    const bool px = mOptions.kind == HeatMapKind::ErrorPx;
+    mImage.dataMax = std::max(mImage.dataMax, dataMaxOfRows(mEyeSteps, &mErrors, true, px, y0, y1));
     if (mOptions.legendMax > 0.0) {
-        colourRows(mImage, mEyeSteps, &mErrors, true, mOptions.alpha, y0, y1);
+        colourRows(mImage, mEyeSteps, &mErrors, true, px, mOptions.alpha, y0, y1);
         mRowsFinal = y1;
     } else if (done()) {  // an automatic legend needs every row's maximum first
         mImage.legendMax = std::max(mImage.dataMax, 1.0);
-        colourRows(mImage, mEyeSteps, &mErrors, true, mOptions.alpha, 0, mErrors.height);
+        colourRows(mImage, mEyeSteps, &mErrors, true, px, mOptions.alpha, 0, mErrors.height);
         mRowsFinal = mErrors.height;
     }
     control.report(fractionDone());

@@ -16,7 +16,8 @@
 
 namespace plab {
 
-enum class HeatMapKind { Steps, Error };
+// Error: texels of the map; ErrorPx: screen pixels through each pixel's footprint (core/screen_error.h).
+enum class HeatMapKind { Steps, Error, ErrorPx };
 
 // B at every `stride`-th pixel (both axes, from (0, 0)) of the targets; NotFrontFacing where the
 // pixel is background or its E is unusable. Grid of ceil(W / stride) x ceil(H / stride).
@@ -43,8 +44,10 @@ void exactFieldRows(ExactField& field, const Image& uvTo, const Image& eyeSteps,
 struct ErrorField {
     int width = 0, height = 0;
     std::vector<float> error, signedError;  // width * height
+    std::vector<float> errorPx;             // the same error in screen pixels (NaN: footprint singular)
     long long pixels = 0;     // with an error
     long long undefined = 0;  // surface pixels without B
+    long long undefinedPx = 0;  // with B but a singular footprint (no px error)
 };
 ErrorField errorField(const Image& uvTo, const Image& eyeSteps, const ExactField& exact, int mapWidth, int mapHeight);
 // Pixel rows [rowBegin, rowEnd) of `field` (sized to the targets, NaN elsewhere, as errorField

@@ -844,7 +844,7 @@ void Editor::startHeatMapJob(glm::ivec2 size) {
     r.heightScale = s.heightScale;
     r.referencePlane = s.referencePlane;
     r.stride = math.errorStride;
-    r.options.kind = HeatMapKind::Error;
+    r.options.kind = math.errorInPixels ? HeatMapKind::ErrorPx : HeatMapKind::Error;
     r.options.legendMax = math.errorLegendMax;
     r.options.alpha = math.heatAlpha;
     r.frame = mRenderGeneration;

@@ -77,6 +77,7 @@ void AccuracySweep::measure() {
     row.kind = TechniqueKind(mNext);
     row.setting = settingKey(mView.technique.sanitized());
     row.errors = accuracy.errors;
+    row.errorsPx = accuracy.errorsPx;
     row.medianMs = mTiming.medianMs;
     if (mNext == 0) mFlatMs = row.medianMs;
     row.timeRatio = mFlatMs > 0.0 ? row.medianMs / mFlatMs : 0.0;

@@ -26,7 +26,7 @@ void HeatMapJob::start(HeatMapRequest r) {
     cancel();
     mScene = std::move(r.scene);
     mFrame = r.frame;
-    r.options.kind = HeatMapKind::Error;
+    if (r.options.kind == HeatMapKind::Steps) r.options.kind = HeatMapKind::Error;  // texels or px
     const int mapWidth = mScene->map.width(), mapHeight = mScene->map.height();
     mHeight = std::max(r.height, 0);
     const ExactHitSolver* solver = &mScene->solver;

@@ -323,8 +323,12 @@ void statsPanel(MathView& view, const std::optional<PixelProbe>& p, const Editor
     view.heatMap = HeatMapView(heat);
     changed |= ImGui::SliderFloat("Heat opacity", &view.heatAlpha, 0.1f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
     if (view.heatMap == HeatMapView::Error) {
-        changed |= ImGui::SliderFloat("Error scale (texels)", &view.errorLegendMax, 0.25f, 64.0f, "%.2f",
-                                      ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        changed |= ImGui::Checkbox("In screen pixels", &view.errorInPixels);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("|J^-1 duv|: how far on screen the shown texel is from where it belongs (J: the pixel's "
+                              "footprint, dTo/d(x, y))");
+        changed |= ImGui::SliderFloat(view.errorInPixels ? "Error scale (px)" : "Error scale (texels)", &view.errorLegendMax,
+                                      0.25f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
         changed |= ImGui::SliderInt("Exact hit every n px", &view.errorStride, 1, 8, "%d", ImGuiSliderFlags_AlwaysClamp);
     }
     if (changed) view.heatDirty = true;
@@ -346,7 +350,9 @@ void heatLegend(const MathView& view, glm::vec2 viewPos, glm::vec2 viewSize) {
     if (error && view.heatFraction < 1.0f)
         std::snprintf(title, sizeof title, "error vs B: exact hits %.0f%% (from the top)", 100.0 * view.heatFraction);
     else
-        std::snprintf(title, sizeof title, error ? "error vs B, texels (max %.2f)" : "steps (height fetches, max %.0f)",
+        std::snprintf(title, sizeof title,
+                      error ? (view.errorInPixels ? "error vs B, screen px (max %.2f)" : "error vs B, texels (max %.2f)")
+                            : "steps (height fetches, max %.0f)",
                       h.dataMax);
     std::snprintf(lo, sizeof lo, "%g", h.legendMin);
     std::snprintf(hi, sizeof hi, error ? ">= %.3g" : "%.0f", h.legendMax);
@@ -386,8 +392,9 @@ void accuracyPanel(MathView& view, const EditorState& state) {
                 r.frames);
     if (!r.note.empty()) ImGui::TextDisabled("%s", r.note.c_str());
     const ImGuiTableFlags flags = ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit;
-    if (!ImGui::BeginTable("accuracy", 7, flags)) return;
-    for (const char* h : {"technique", "setting", "p50 tx", "p99 tx", "miss %", "ms", "x flat"}) ImGui::TableSetupColumn(h);
+    if (!ImGui::BeginTable("accuracy", 8, flags)) return;
+    for (const char* h : {"technique", "setting", "p50 tx", "p99 tx", "p99 px", "miss %", "ms", "x flat"})
+        ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const AccuracyRow& row : r.rows) {
         ImGui::TableNextRow();
@@ -401,6 +408,9 @@ void accuracyPanel(MathView& view, const EditorState& state) {
         ImGui::Text("%.3f", row.errors.p50);
         ImGui::TableNextColumn();
         ImGui::Text("%.3f", row.errors.p99);
+        ImGui::TableNextColumn();
+        if (row.errorsPx.pixels > 0) ImGui::Text("%.3f", row.errorsPx.p99);
+        else ImGui::TextDisabled("-");
         ImGui::TableNextColumn();
         ImGui::Text("%.1f", row.errors.missFraction * 100.0);
         ImGui::TableNextColumn();

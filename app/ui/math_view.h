@@ -58,6 +58,7 @@ struct AccuracyRow {
     TechniqueKind kind = TechniqueKind::Flat;
     std::string setting;      // e.g. "max_steps=32"
     ErrorSummary errors;
+    PixelErrorSummary errorsPx;  // the same in screen pixels (core/screen_error.h)
     double medianMs = 0.0, timeRatio = 0.0;  // time / flat's
     bool onFrontier = false;
 };
@@ -73,7 +74,8 @@ struct MathView {
     bool showVariants = false;  // the Variants panel (ui/variants_panel.h)
     bool allAnswers = false;  // cross-section: every technique's answer
     HeatMapView heatMap = HeatMapView::Off;
-    float errorLegendMax = 4.0f;  // texels at the top of the error heat map's scale
+    float errorLegendMax = 4.0f;  // texels (or px) at the top of the error heat map's scale
+    bool errorInPixels = false;   // the error heat map in screen pixels (core/screen_error.h), not texels
     int errorStride = 2;          // exact hit at every n-th pixel
     float heatAlpha = 0.85f;
     std::optional<glm::ivec2> pinned;  // viewport pixel; else the hovered one

@@ -89,6 +89,29 @@ TEST(HeatMap, ErrorAgainstTheExactHitOfAKnownScene) {
     for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(h.rgba.at(6, 3, c), top[c]);
 }
 
+// The same field in screen pixels: the scene's To moves 0.05 uv per pixel along x and 0.07 along y
+// (J = diag(0.05, 0.07)), and pixel x's answer is 0.5 x texels = x / 32 uv off along u, so its
+// error is (x / 32) / 0.05 = 0.625 x px; a heat map in px colours by it.
+TEST(HeatMap, ErrorInScreenPixelsThroughEachPixelsFootprint) {
+    const Scene scene;
+    HeightMap map(kMap, kMap, std::vector<float>(size_t(kMap) * kMap, float(kH0)));
+    const ExactHitSolver solver(map, Wrap::Repeat);
+    const ExactField exact = exactField(scene.uvTo, scene.eyeSteps, solver, kS, kR);
+    const ErrorField errors = errorField(scene.uvTo, scene.eyeSteps, exact, kMap, kMap);
+    int checked = 0;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 1; x < kW; ++x) {  // column 0 is background; column 1's footprint is one-sided
+            const float px = errors.errorPx[size_t(y) * kW + size_t(x)];
+            ASSERT_TRUE(std::isfinite(px)) << x << "," << y;
+            EXPECT_NEAR(px, 0.625 * x, 1e-3 * (1.0 + x)) << x << "," << y;
+            ++checked;
+        }
+    EXPECT_EQ(checked, kH * (kW - 1));
+    EXPECT_EQ(errors.undefinedPx, 0);
+    const HeatMapImage img = buildHeatMap(scene.eyeSteps, &errors, {HeatMapKind::ErrorPx, 0.0, 1.0f});
+    EXPECT_NEAR(img.dataMax, 0.625 * (kW - 1), 1e-2);
+}
+
 TEST(HeatMap, CoarseGridUsesEachCellsSamplePixel) {
     const Scene scene;
     const HeightMap map(kMap, kMap, std::vector<float>(kMap * kMap, float(kH0)));
@@ -151,6 +174,7 @@ struct BandsCase {
     const char* name;
     int stride, gridRowsPerStep;
     double legendMax;  // 0: automatic (nothing is coloured before the last band)
+    bool px = false;   // the map in screen pixels (HeatMapKind::ErrorPx)
 };
 class HeatMapBands : public ::testing::TestWithParam<BandsCase> {};
 
@@ -158,7 +182,7 @@ TEST_P(HeatMapBands, OnceDoneEqualTheSynchronousHeatMapAndFinalRowsStayFinal) {
     const BandsCase c = GetParam();
     const VariedScene scene;
     const ExactHitSolver solver(scene.map, Wrap::Repeat);
-    const HeatMapOptions options{HeatMapKind::Error, c.legendMax, 0.7f};
+    const HeatMapOptions options{c.px ? HeatMapKind::ErrorPx : HeatMapKind::Error, c.legendMax, 0.7f};
     const ExactField exact = exactField(scene.uvTo, scene.eyeSteps, solver, 0.08, 1.0, c.stride);
     const ErrorField errors = errorField(scene.uvTo, scene.eyeSteps, exact, 32, 32);
     const HeatMapImage want = buildHeatMap(scene.eyeSteps, &errors, options);
@@ -183,6 +207,7 @@ TEST_P(HeatMapBands, OnceDoneEqualTheSynchronousHeatMapAndFinalRowsStayFinal) {
     for (size_t i = 0; i < errors.error.size(); ++i) {
         ASSERT_TRUE(sameFloat(bands.errors().error[i], errors.error[i])) << i;
         ASSERT_TRUE(sameFloat(bands.errors().signedError[i], errors.signedError[i])) << i;
+        ASSERT_TRUE(sameFloat(bands.errors().errorPx[i], errors.errorPx[i])) << i;
     }
     EXPECT_EQ(bands.errors().pixels, errors.pixels);
     EXPECT_EQ(bands.errors().undefined, errors.undefined);
@@ -205,7 +230,9 @@ INSTANTIATE_TEST_SUITE_P(Cases, HeatMapBands,
                                            BandsCase{"stride2_band3_fixed", 2, 3, 2.0},
                                            BandsCase{"stride3_band2_auto", 3, 2, 0.0},
                                            BandsCase{"stride1_oneband_fixed", 1, 1000, 4.0},
-                                           BandsCase{"stride5_band1_auto", 5, 1, 0.0}),
+                                           BandsCase{"stride5_band1_auto", 5, 1, 0.0},
+                                           BandsCase{"stride2_band3_px", 2, 3, 2.0, true},
+                                           BandsCase{"stride1_band1_px_auto", 1, 1, 0.0, true}),
                          [](const auto& param) { return std::string(param.param.name); });
 
 // A set cancel flag stops the computation at once (WorkCancelled): the synchronous field computes
