@@ -45,12 +45,13 @@ Json settingJson(const Setting& s) {
 struct Run {
     std::string preset;
     Setting setting;
-    float elevationDeg;
+    float elevationDeg = 0;
     FrameTiming timing;
     double msPerMpix = 0, timeRatio = 0;
     double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
     PixelErrorSummary errorsPx;        // the same in screen pixels (core/screen_error.h)
+    SwimSummary swim;                  // swim and flattening per degree (core/swim.h)
     CountSummary fetches, iterations;  // per covered pixel (measure/measure.h)
     Json samples = Json::array();
 };
@@ -74,6 +75,8 @@ private:
 // What the frontier, the Markdown and the plot rank by (--cost): the time ratio to flat measured
 // side by side, or the mean texture fetches per pixel the shader counted (the same on any machine).
 enum class Cost { Time, Fetches };
+// Swim (core/swim.h) is measured at every kSwimStride-th pixel both ways (1024 samples at 512x512).
+constexpr int kSwimStride = 16;
 // What the frontier, the Markdown and the plot measure error in (--error): texels of the map, or
 // screen pixels through each pixel's footprint (core/screen_error.h).
 enum class ErrorMeasure { Texels, Pixels };
@@ -302,6 +305,11 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"time_ratio_to_flat", r.timeRatio},
                           {"error_texels", {{"p50", r.errors.p50}, {"p99", r.errors.p99}, {"max", r.errors.max}}},
                           {"error_px", pixelErrorJson(r.errorsPx)},
+                          {"swim", {{"texels_per_deg", {{"p50", r.swim.swimP50}, {"p99", r.swim.swimP99}}},
+                                    {"px_per_deg", {{"p50", r.swim.swimPxP50}, {"p99", r.swim.swimPxP99}}},
+                                    {"samples", r.swim.samples}, {"samples_px", r.swim.samplesPx}}},
+                          {"flattening", {{"texels_per_deg", {{"p50", r.swim.flatteningP50}, {"p99", r.swim.flatteningP99}}},
+                                          {"px_per_deg", {{"p50", r.swim.flatteningPxP50}, {"p99", r.swim.flatteningPxP99}}}}},
                           {"miss_fraction", r.errors.missFraction},
                           {"overshoot_fraction", r.errors.overshootFraction},
                           {"undershoot_fraction", r.errors.undershootFraction},
@@ -387,7 +395,13 @@ int replotBench(const BenchOptions& o) {
             const SettingInfo* info = findSetting(it.key());
             if (info && it.value().is_number_integer()) s.values.emplace_back(info, it.value().get<int>());
         }
-        Run run{r["preset"], s, r["elevation_deg"], {}, r["ms_per_mpix"], r["time_ratio_to_flat"], r.value("cap_fraction", 0.0), {}, {}, {}, {}, {}};
+        Run run;
+        run.preset = r["preset"];
+        run.setting = s;
+        run.elevationDeg = r["elevation_deg"];
+        run.msPerMpix = r["ms_per_mpix"];
+        run.timeRatio = r["time_ratio_to_flat"];
+        run.capFraction = r.value("cap_fraction", 0.0);
         for (auto [key, count] : {std::pair{"fetches_per_pixel", &run.fetches}, {"iterations_per_pixel", &run.iterations}})
             if (r.contains(key) && r[key].is_object()) {
                 count->counted = true;
@@ -479,7 +493,10 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo, scene.normalMap);
                 else gl.renderer.setView(view);
                 first = false;
-                Run run{name, s, el, {}, 0, 0, 0, {}, {}, {}, {}, Json::array()};
+                Run run;
+                run.preset = name;
+                run.setting = s;
+                run.elevationDeg = el;
                 const bool isFlat = s.kind == TechniqueKind::Flat;
                 run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
                 if (isFlat) flatView = view;
@@ -498,6 +515,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 }
                 run.errors = a.errors;
                 run.errorsPx = a.errorsPx;
+                run.swim = measureSwim(t, view.technique, scene.heightMap, scene.preset.wrap, solver, kSwimStride);
                 run.capFraction = a.capFraction;
                 run.fetches = a.fetches;
                 run.iterations = a.iterations;

@@ -10,6 +10,7 @@
 
 #include "cli/common.h"
 #include "core/screen_error.h"
+#include "core/swim.h"
 #include "core/probe.h"
 #include "core/technique_table.h"
 
@@ -125,7 +126,24 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         out["exact_status"] = r.exact.status == ExactStatus::BudgetReached ? "budget_reached" : "not_front_facing";
     }
     nlohmann::ordered_json techniques = nlohmann::ordered_json::object();
+    const TechniqueResources structures = techniqueResources(scene.preset.technique, scene.heightMap, scene.preset.wrap);
     for (const ProbedTechnique& p : r.techniques) {
+        // Swim and flattening per degree of elevation (core/swim.h); null where the view cannot tilt.
+        TechniqueSettings settings = scene.preset.technique;
+        settings.kind = p.kind;
+        const TechniqueResources res = needsResources(p.kind)
+                                           ? techniqueResources(settings, scene.heightMap, scene.preset.wrap)
+                                           : structures;
+        const std::optional<ViewMotion> motion = viewMotion(settings, scene.heightMap, scene.preset.wrap, res, solver, To, E);
+        nlohmann::ordered_json swim = nullptr;
+        if (motion) {
+            const SwimSplit st = swimTexels(*motion, scene.heightMap.width(), scene.heightMap.height());
+            const std::optional<SwimSplit> sp = footprint ? swimPixels(*motion, *footprint) : std::nullopt;
+            swim = {{"swim_texels_per_deg", st.swim},
+                    {"flattening_texels_per_deg", st.flattening},
+                    {"swim_px_per_deg", sp ? nlohmann::ordered_json(sp->swim) : nlohmann::ordered_json(nullptr)},
+                    {"flattening_px_per_deg", sp ? nlohmann::ordered_json(sp->flattening) : nlohmann::ordered_json(nullptr)}};
+        }
         nlohmann::ordered_json samples = nlohmann::ordered_json::array();
         for (const auto& s : p.result.samples) samples.push_back({s.x, s.y, s.z});
         techniques[techniqueName(p.kind)] = {{"uv", {p.result.uv.x, p.result.uv.y}},
@@ -137,6 +155,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
                                              {"steps", p.result.steps},
                                              {"fetches", p.result.fetches},
                                              {"iterations", p.result.iterations},
+                                             {"swim", swim},
                                              {"samples", samples}};
     }
     out["techniques"] = techniques;

@@ -12,6 +12,7 @@
 
 #include "core/probe.h"
 #include "core/screen_error.h"
+#include "core/swim.h"
 
 namespace plab {
 
@@ -165,6 +166,41 @@ bool ExactHits::needsFill(const RenderTargets& t) const {
                 mPixels[size_t(y) * size_t(size.x) + size_t(x)].To != glm::vec2(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)))
                 return true;
     return false;
+}
+
+SwimSummary measureSwim(const RenderTargets& t, const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
+                        const ExactHitSolver& solver, int stride) {
+    SwimSummary out;
+    stride = std::max(stride, 1);
+    const TechniqueResources resources = techniqueResources(settings, map, wrap);
+    std::vector<double> swim, flat, swimPx, flatPx;
+    for (int y = stride / 2; y < t.uvTo.height; y += stride)
+        for (int x = stride / 2; x < t.uvTo.width; x += stride) {
+            if (!t.covered(x, y)) continue;
+            const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
+            const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+            const std::optional<ViewMotion> m = viewMotion(settings, map, wrap, resources, solver, To, E);
+            if (!m) continue;
+            const SwimSplit st = swimTexels(*m, map.width(), map.height());
+            swim.push_back(st.swim);
+            flat.push_back(st.flattening);
+            if (const std::optional<glm::dmat2> J = footprintAt(t.uvTo, x, y))
+                if (const std::optional<SwimSplit> sp = swimPixels(*m, *J)) {
+                    swimPx.push_back(sp->swim);
+                    flatPx.push_back(sp->flattening);
+                }
+        }
+    out.samples = (long long)swim.size();
+    out.samplesPx = (long long)swimPx.size();
+    out.swimP50 = percentile(swim, 0.5);
+    out.swimP99 = percentile(swim, 0.99);
+    out.flatteningP50 = percentile(flat, 0.5);
+    out.flatteningP99 = percentile(flat, 0.99);
+    out.swimPxP50 = percentile(swimPx, 0.5);
+    out.swimPxP99 = percentile(swimPx, 0.99);
+    out.flatteningPxP50 = percentile(flatPx, 0.5);
+    out.flatteningPxP99 = percentile(flatPx, 0.99);
+    return out;
 }
 
 Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 mapSize, int stepCap,

@@ -125,4 +125,17 @@ struct Accuracy {
 Accuracy measureAccuracy(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
                          bool recordSamples = false);
 
+// [SECTION] swim ----------------------------------------------------------------------------------
+// Texture swim and flattening (core/swim.h) over a grid of a frame's covered pixels (every
+// `stride`-th pixel both ways, from (stride / 2, stride / 2)): at each, the CPU twin and B at the
+// pixel's To with its E tilted +-0.5 degree in elevation, in texels and in screen pixels (the
+// pixel's footprint) per degree.
+struct SwimSummary {
+    double swimP50 = 0, swimP99 = 0, flatteningP50 = 0, flatteningP99 = 0;  // texels per degree
+    double swimPxP50 = 0, swimPxP99 = 0, flatteningPxP50 = 0, flatteningPxP99 = 0;  // screen px per degree
+    long long samples = 0, samplesPx = 0;  // grid pixels with a motion (and a footprint)
+};
+SwimSummary measureSwim(const RenderTargets& targets, const TechniqueSettings& settings, const HeightMap& map,
+                        Wrap wrap, const ExactHitSolver& solver, int stride);
+
 }  // namespace plab

@@ -88,6 +88,21 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
         if (r["technique"] == "flat") EXPECT_EQ(fetches, 0.0);
         else EXPECT_GE(fetches, 1.0) << r["technique"];
     }
+    // Swim and flattening per degree (core/swim.h): flat is all flattening, no swim; exact maxmip
+    // neither (below 1e-3 texel per degree at every quick elevation).
+    for (const auto& r : j["runs"]) {
+        ASSERT_TRUE(r.contains("swim") && r.contains("flattening")) << r["technique"];
+        EXPECT_GT(r["swim"]["samples"].get<long long>(), 0);
+        const double swim = r["swim"]["texels_per_deg"]["p99"], flat = r["flattening"]["texels_per_deg"]["p50"];
+        if (r["technique"] == "flat") {
+            EXPECT_EQ(swim, 0.0);
+            EXPECT_GT(flat, 0.0);
+        }
+        if (r["technique"] == "maxmip") {
+            EXPECT_LT(swim, 1e-3);
+            EXPECT_LT(r["flattening"]["texels_per_deg"]["p99"].get<double>(), 1e-3);
+        }
+    }
     ASSERT_FALSE(j["frontier_px"].empty());
     for (const auto& f : j["frontier_px"]) EXPECT_TRUE(f["error_px"]["p99"].is_number());
     ASSERT_FALSE(j["frontier"].empty());
