@@ -52,6 +52,7 @@ struct Run {
     ErrorSummary errors;
     PixelErrorSummary errorsPx;        // the same in screen pixels (core/screen_error.h)
     SwimSummary swim;                  // swim and flattening per degree (core/swim.h)
+    std::vector<ElevationBand> bands;  // --view preset: the errors by each pixel's own elevation
     CountSummary fetches, iterations;  // per covered pixel (measure/measure.h)
     Json samples = Json::array();
 };
@@ -281,6 +282,16 @@ Json pixelErrorJson(const PixelErrorSummary& e) {
             {"undefined_pixels", e.undefinedPixels}};
 }
 
+Json bandsJson(const std::vector<ElevationBand>& bands) {
+    Json out = Json::array();
+    for (const ElevationBand& b : bands)
+        out.push_back({{"elevation_deg", {b.loDeg, b.hiDeg}},
+                       {"pixels", b.errors.pixels},
+                       {"error_texels", {{"p50", b.errors.p50}, {"p99", b.errors.p99}, {"max", b.errors.max}}},
+                       {"error_px", pixelErrorJson(b.errorsPx)}});
+    return out;
+}
+
 Json countJson(const CountSummary& c) { return {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
 
 void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
@@ -316,6 +327,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
                           {"pixels", r.errors.pixels},
                           {"undefined_pixels", r.errors.undefinedPixels},
                           {"cap_fraction", r.capFraction},
+                          {"bands", bandsJson(r.bands)},
                           {"fetches_per_pixel", countJson(r.fetches)},
                           {"iterations_per_pixel", countJson(r.iterations)},
                           {"samples", r.samples}});
@@ -369,6 +381,7 @@ struct BenchOptions {
     int frames = 0;
     Cost cost = Cost::Time;
     ErrorMeasure error = ErrorMeasure::Texels;
+    std::string view = "plane";  // --view plane|preset
     std::vector<std::string> techniques;  // --techniques: only these (flat always runs: the time reference)
 };
 
@@ -465,7 +478,11 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
         }
         std::erase_if(settings, [&](const Setting& s) { return std::find(kinds.begin(), kinds.end(), s.kind) == kinds.end(); });
     }
-    const std::vector<float> elevs = benchElevations(o.quick);
+    // --view preset: each preset's own camera (perspective, per-pixel E and footprint) at one
+    // "elevation", the camera's; else the orthographic plane views at the bench's elevations.
+    const bool presetView = o.view == "preset";
+    const std::vector<float> elevs = presetView ? std::vector<float>{std::numeric_limits<float>::quiet_NaN()}
+                                                : benchElevations(o.quick);
 
     Headless gl(global);
     Json machine = {{"renderer", gl.renderer.rendererName()},
@@ -474,8 +491,10 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                     {"resolution", {size.x, size.y}},
                     {"frames", frames},
                     {"warmup_frames", warmup},
-                    {"elevations_deg", elevs},
-                    {"azimuth_deg", kBenchAzimuthDeg}};
+                    {"elevations_deg", presetView ? Json::array() : Json(elevs)},
+                    {"azimuth_deg", kBenchAzimuthDeg},
+                    {"view", presetView ? "preset" : "plane"}};
+    if (presetView) machine["elevation_bands_deg"] = Json::array({{60, 40}, {40, 20}, {20, 10}, {10, 3}});
     Progress progress(scenes.size() * elevs.size() * settings.size());
     std::vector<Run> runs;
     for (size_t si = 0; si < scenes.size(); ++si) {
@@ -488,7 +507,12 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
             std::optional<Preset> flatView;  // the reference each later setting is timed against
             bool first = true;
             for (const Setting& s : settings) {
-                Preset view = benchView(scene.preset, el, size);
+                Preset view = presetView ? scene.preset : benchView(scene.preset, el, size);
+                if (presetView) {
+                    view.renderSize = o.size.empty() && !o.quick ? scene.preset.renderSize : size;
+                    view.effects = {};  // unlit, as the plane views: the bench times the technique
+                }
+                const float elevation = presetView ? scene.preset.camera.elevationDeg : el;
                 view.technique = s.apply(base);
                 if (first) gl.renderer.setScene(view, scene.heightMap, scene.albedo, scene.normalMap);
                 else gl.renderer.setView(view);
@@ -496,7 +520,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 Run run;
                 run.preset = name;
                 run.setting = s;
-                run.elevationDeg = el;
+                run.elevationDeg = elevation;
                 const bool isFlat = s.kind == TechniqueKind::Flat;
                 run.timing = timeFrames(gl.renderer, view, isFlat || !flatView ? nullptr : &*flatView, warmup, frames);
                 if (isFlat) flatView = view;
@@ -516,6 +540,9 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 run.errors = a.errors;
                 run.errorsPx = a.errorsPx;
                 run.swim = measureSwim(t, view.technique, scene.heightMap, scene.preset.wrap, solver, kSwimStride);
+                if (presetView)
+                    run.bands = accuracyByElevation(t, exact, {scene.heightMap.width(), scene.heightMap.height()},
+                                                    {{60, 40}, {40, 20}, {20, 10}, {10, 3}});
                 run.capFraction = a.capFraction;
                 run.fetches = a.fetches;
                 run.iterations = a.iterations;
@@ -553,6 +580,11 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "|J^-1 duv| through each pixel's footprint); the JSON has both")
         ->transform(CLI::CheckedTransformer(
             std::map<std::string, ErrorMeasure>{{"texels", ErrorMeasure::Texels}, {"px", ErrorMeasure::Pixels}}));
+    sub->add_option("--view", opts->view,
+                    "plane: the preset's map on a plane seen orthographically at the bench's elevations (default); "
+                    "preset: the preset's own camera and mesh, per-pixel E and footprint, with the errors also by "
+                    "the pixels' own elevation (60-40, 40-20, 20-10, 10-3 degrees)")
+        ->check(CLI::IsMember({"plane", "preset"}));
     sub->add_option("--techniques", opts->techniques,
                     "Sweep only these techniques, comma-separated (flat always runs: it is the time reference)")
         ->delimiter(',');

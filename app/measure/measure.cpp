@@ -168,6 +168,50 @@ bool ExactHits::needsFill(const RenderTargets& t) const {
     return false;
 }
 
+std::vector<ElevationBand> accuracyByElevation(const RenderTargets& t, ExactHits& exact, glm::ivec2 mapSize,
+                                               const std::vector<std::pair<double, double>>& bandsDeg) {
+    const size_t n = bandsDeg.size();
+    std::vector<std::vector<double>> errors(n), signedErrors(n), px(n);
+    std::vector<long long> undefinedB(n, 0), undefinedPx(n, 0);
+    const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
+    for (int y = 0; y < size.y; ++y)
+        for (int x = 0; x < size.x; ++x) {
+            if (!t.covered(x, y)) continue;
+            const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
+            const double len = glm::length(glm::dvec3(E));
+            if (!(len > 0.0)) continue;
+            const double el = glm::degrees(std::asin(std::clamp(double(E.z) / len, -1.0, 1.0)));
+            size_t band = n;
+            for (size_t k = 0; k < n; ++k) {
+                const double lo = std::min(bandsDeg[k].first, bandsDeg[k].second);
+                const double hi = std::max(bandsDeg[k].first, bandsDeg[k].second);
+                if (el >= lo && el < hi) band = k;
+            }
+            if (band == n) continue;
+            const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
+            const ExactHit& b = exact.at(size, {x, y}, To, E);
+            if (!b.found()) {
+                ++undefinedB[band];
+                continue;
+            }
+            const glm::dvec2 uv(t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1));
+            errors[band].push_back(errorTexels(uv, b.uv, mapSize.x, mapSize.y));
+            signedErrors[band].push_back(signedErrorTexels(uv, b.uv, glm::dvec3(E), mapSize.x, mapSize.y));
+            std::optional<double> e;
+            if (const std::optional<glm::dmat2> J = footprintAt(t.uvTo, x, y)) e = errorPixels(*J, uv - b.uv);
+            if (e) px[band].push_back(*e);
+            else ++undefinedPx[band];
+        }
+    std::vector<ElevationBand> out(n);
+    for (size_t k = 0; k < n; ++k) {
+        out[k].loDeg = bandsDeg[k].first;
+        out[k].hiDeg = bandsDeg[k].second;
+        out[k].errors = summarizeErrors(std::move(errors[k]), signedErrors[k], undefinedB[k]);
+        out[k].errorsPx = summarizePixelErrors(std::move(px[k]), undefinedPx[k]);
+    }
+    return out;
+}
+
 SwimSummary measureSwim(const RenderTargets& t, const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
                         const ExactHitSolver& solver, int stride) {
     SwimSummary out;

@@ -125,6 +125,17 @@ struct Accuracy {
 Accuracy measureAccuracy(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize, int stepCap,
                          bool recordSamples = false);
 
+// The same errors split by each pixel's own elevation (asin E.z, degrees): what a perspective view
+// (`plab bench --view preset`) reports besides its whole-frame figures. A band holds the pixels
+// with lo <= elevation < hi (the bench's: 60-40, 40-20, 20-10, 10-3).
+struct ElevationBand {
+    double loDeg = 0, hiDeg = 0;
+    ErrorSummary errors;
+    PixelErrorSummary errorsPx;
+};
+std::vector<ElevationBand> accuracyByElevation(const RenderTargets& targets, ExactHits& exact, glm::ivec2 mapSize,
+                                               const std::vector<std::pair<double, double>>& bandsDeg);
+
 // [SECTION] swim ----------------------------------------------------------------------------------
 // Texture swim and flattening (core/swim.h) over a grid of a frame's covered pixels (every
 // `stride`-th pixel both ways, from (stride / 2, stride / 2)): at each, the CPU twin and B at the

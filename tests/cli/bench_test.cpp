@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "test_paths.h"
 #include <nlohmann/json.hpp>
 
 #include "core/exact_hit.h"
@@ -194,6 +195,35 @@ TEST(Bench, MorePomStepsNeverRaiseP99OnTheSmoothMap) {
             EXPECT_LE(error, previous) << "pom max_steps=" << steps << " at " << elevation << " deg";
             previous = error;
         }
+    }
+}
+
+// --view preset: the receding floor seen by its own perspective camera; every run's errors also in
+// the four bands of the pixels' own elevation, which hold pixels (the scene spans about 60 to 3
+// degrees) and no more than the run has; exact maxmip stays exact in every band, in px too.
+TEST(Bench, PresetViewReportsTheErrorsByThePixelsOwnElevation) {
+    const fs::path d = outDir();
+    const Output r = plab(fmt::format("bench {} --view preset --size 96x96 --frames 1 --techniques pom,maxmip --json {}",
+                                      plab::test::presetPath("scenes/receding_floor.json"), (d / "preset_view.json").string()));
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::ifstream in(d / "preset_view.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["machine"]["view"], "preset");
+    ASSERT_FALSE(j["runs"].empty());
+    for (const auto& run : j["runs"]) {
+        ASSERT_EQ(run["bands"].size(), 4u);
+        long long inBands = 0;
+        for (const auto& b : run["bands"]) {
+            EXPECT_GT(b["pixels"].get<long long>(), 0) << b["elevation_deg"].dump();
+            inBands += b["pixels"].get<long long>();
+            if (run["technique"] == "maxmip") {
+                EXPECT_LT(b["error_texels"]["p99"].get<double>(), 1e-3);
+                EXPECT_LT(b["error_px"]["p99"].get<double>(), 1e-2);
+            }
+        }
+        EXPECT_LE(inBands, run["pixels"].get<long long>());
+        EXPECT_GT(inBands, run["pixels"].get<long long>() / 2);
+        EXPECT_EQ(run["elevation_deg"], 31.0);  // the camera's
     }
 }
 
