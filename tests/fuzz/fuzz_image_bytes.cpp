@@ -1,6 +1,6 @@
 // Bytes -> a file in the scratch directory -> plab::loadHeightMap or plab::loadAlbedo (both via
 // plab::readImage). plab's reader takes a path, not an OIIO IOProxy, so the bytes go through a
-// real file. Its extension follows the magic number (PNG, EXR, TIFF, JPEG, else TGA, which has
+// real file. Its extension follows the magic number (PNG, EXR, TIFF, JPEG, BMP, WebP, else TGA, which has
 // none); OIIO falls back to trying every reader when the extension's one refuses the file.
 // ImageError is the documented refusal; anything else escaping, or a sanitizer report, is a finding.
 #include <cstddef>
@@ -21,6 +21,8 @@ const char* extensionFor(std::string_view b) {
     if (starts(std::string_view("\x76\x2f\x31\x01", 4))) return ".exr";
     if (starts("II*") || starts(std::string_view("MM\0*", 4))) return ".tif";
     if (starts("\xff\xd8")) return ".jpg";
+    if (starts("BM")) return ".bmp";  // texture_set.cpp accepts BMP and WebP too
+    if (starts("RIFF") && b.size() >= 12 && b.substr(8, 4) == "WEBP") return ".webp";
     return ".tga";
 }
 

@@ -38,5 +38,7 @@ int main(int argc, char** argv) {
     ok &= write(d + "gray_float.tif", 4, 4, 1, TypeDesc::FLOAT, 1, 0);
     ok &= write(d + "rgb8.jpg", 8, 8, 3, TypeDesc::UINT8, 1, 0);
     ok &= write(d + "rgba8.tga", 4, 4, 4, TypeDesc::UINT8, 1, 0);
+    ok &= write(d + "rgb8.bmp", 4, 4, 3, TypeDesc::UINT8, 1, 0);
+    ok &= write(d + "rgba8.webp", 4, 4, 4, TypeDesc::UINT8, 1, 0);
     return ok ? 0 : 1;
 }
