@@ -2,6 +2,8 @@
 // loading a preset's scene (maps through io) into a headless renderer.
 #pragma once
 
+#include "core/error.h"
+
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -24,8 +26,8 @@ inline constexpr int kExitBadInput = 2;  // a file, value or option is wrong
 inline constexpr int kExitFailure = 3;   // the machine could not do it (no GL context, ...)
 
 // Bad input the user can fix: printed as one line, exit 2.
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct UsageError : ErrorOf<ErrorKind::BadInput, false> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 struct GlobalOptions {

@@ -48,28 +48,14 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         fmt::print(stderr, "plab: {}\n", e.what());
         return kExitBadInput;
-    } catch (const plab::PresetError& e) {
-        fmt::print(stderr, "{}\n", e.what());
-        return kExitBadInput;
-    } catch (const plab::WriteError& e) {
-        fmt::print(stderr, "{}\n", e.what());
-        return kExitFailure;
-    } catch (const plab::ImageError& e) {
-        fmt::print(stderr, "{}\n", e.what());
-        return kExitBadInput;
-    } catch (const plab::MeshFileError& e) {
-        fmt::print(stderr, "{}\n", e.what());
-        return kExitBadInput;
-    } catch (const UsageError& e) {
-        fmt::print(stderr, "plab: {}\n", e.what());
-        return kExitBadInput;
-    } catch (const plab::ShaderSourceError& e) {
-        fmt::print(stderr, "{}\n", e.what());
-        return kExitBadInput;
-    } catch (const plab::ContextError& e) {
-        fmt::print(stderr, "plab: {}\n", e.what());
-        return kExitFailure;
+    } catch (const plab::Error& e) {
+        // Every layer's error (core/error.h): its kind is the exit code; a message that does not
+        // name its file or option gets the program's name.
+        fmt::print(stderr, "{}{}\n", e.namesItsSubject ? "" : "plab: ", e.what());
+        return e.kind == plab::ErrorKind::BadInput ? kExitBadInput : kExitFailure;
     } catch (const std::exception& e) {
+        // Anything else, the platform layer's ContextError among them (it stays outside core):
+        // a failure, named by the program.
         fmt::print(stderr, "plab: {}\n", e.what());
         return kExitFailure;
     }

@@ -4,6 +4,8 @@
 // at the author's file and line. File access only; no GL calls.
 #pragma once
 
+#include "core/error.h"
+
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -13,8 +15,8 @@
 
 namespace plab {
 
-struct ShaderSourceError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct ShaderSourceError : ErrorOf<ErrorKind::BadInput, true> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 struct ExpandedSource {

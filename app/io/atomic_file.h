@@ -5,6 +5,8 @@
 // (docs/design.md "Files plab writes"). It does not encode anything: callers pass finished bytes.
 #pragma once
 
+#include "core/error.h"
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -12,8 +14,8 @@
 
 namespace plab {
 
-struct WriteError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct WriteError : ErrorOf<ErrorKind::Failure, true> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 struct AtomicWriteOptions {

@@ -2,6 +2,8 @@
 // channel), albedo, 8-bit PNG output (atomic), and image comparison for replay.
 #pragma once
 
+#include "core/error.h"
+
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -12,8 +14,8 @@
 
 namespace plab {
 
-struct ImageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct ImageError : ErrorOf<ErrorKind::BadInput, true> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 // What an image file may be, checked from its header before any pixel is allocated: at most

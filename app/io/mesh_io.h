@@ -4,6 +4,8 @@
 // Validates what Assimp returns; never a partial mesh. docs/presets.md "Mesh files".
 #pragma once
 
+#include "core/error.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -12,8 +14,8 @@
 namespace plab {
 
 // "PATH: what is wrong" (one line).
-struct MeshFileError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct MeshFileError : ErrorOf<ErrorKind::BadInput, true> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 struct MeshFileInfo {

@@ -3,6 +3,8 @@
 // path named, paths resolved relative to the preset, saves atomic (temporary file + rename).
 #pragma once
 
+#include "core/error.h"
+
 #include <stdexcept>
 #include <string>
 
@@ -11,8 +13,8 @@
 namespace plab {
 
 // One line: "<file>: <json path>: <what is wrong>" (or "<file>: <what>" for whole-file problems).
-struct PresetError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+struct PresetError : ErrorOf<ErrorKind::BadInput, true> {  // core/error.h
+    using ErrorOf::ErrorOf;
 };
 
 // What a preset file may be, checked before it is parsed (a bigger or deeper one is refused, so
