@@ -9,11 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/common.h"
-#include "gl/shader_source.h"
-#include "io/atomic_file.h"
-#include "io/image_io.h"
-#include "io/mesh_io.h"
-#include "io/preset_io.h"
+#include "core/error.h"
 
 int main(int argc, char** argv) {
     using namespace plab::cli;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <fontconfig/fontconfig.h>
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
@@ -16,7 +18,32 @@ using namespace OIIO;
 
 namespace {
 
-constexpr const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+// The labels' font, found through fontconfig: the best match for "DejaVu Sans" (the one the plots
+// were drawn with; Debian's fonts-dejavu-core), else for "sans-serif"; "" when neither names a
+// file that exists.
+std::string plotFont() {
+    static const std::string path = [] {
+        if (!FcInit()) return std::string();
+        for (const char* name : {"DejaVu Sans", "sans-serif"}) {
+            FcPattern* pattern = FcNameParse(reinterpret_cast<const FcChar8*>(name));
+            if (!pattern) continue;
+            FcConfigSubstitute(nullptr, pattern, FcMatchPattern);
+            FcDefaultSubstitute(pattern);
+            FcResult result = FcResultNoMatch;
+            FcPattern* match = FcFontMatch(nullptr, pattern, &result);
+            std::string file;
+            FcChar8* found = nullptr;
+            if (match && FcPatternGetString(match, FC_FILE, 0, &found) == FcResultMatch && found)
+                file = reinterpret_cast<const char*>(found);
+            if (match) FcPatternDestroy(match);
+            FcPatternDestroy(pattern);
+            std::error_code ec;
+            if (!file.empty() && std::filesystem::is_regular_file(file, ec)) return file;
+        }
+        return std::string();
+    }();
+    return path;
+}
 
 struct Axis {
     double lo, hi;
@@ -56,8 +83,12 @@ void thickLine(ImageBuf& img, int x1, int y1, int x2, int y2, const float* c, in
 }  // namespace
 
 void writePlot(const PlotSpec& spec, const std::string& path) {
-    if (!std::filesystem::exists(kFont))
-        throw ImageError(fmt::format("{}: font for plot labels not found (install fonts-dejavu-core)", kFont));
+    const std::string font = plotFont();
+    if (font.empty())
+        throw ImageError(fmt::format("{}: no font for the plot's labels (fontconfig matches none for \"DejaVu Sans\" or "
+                                     "\"sans-serif\"; install fonts-dejavu-core)",
+                                     path));
+    const char* kFont = font.c_str();
     ImageBuf img(ImageSpec(spec.width, spec.height, 3, TypeDesc::FLOAT));
     const float white[3] = {1, 1, 1}, black[3] = {0.1f, 0.1f, 0.1f}, grid[3] = {0.88f, 0.88f, 0.88f},
                 gray[3] = {0.35f, 0.35f, 0.35f};
