@@ -126,14 +126,12 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         out["exact_status"] = r.exact.status == ExactStatus::BudgetReached ? "budget_reached" : "not_front_facing";
     }
     nlohmann::ordered_json techniques = nlohmann::ordered_json::object();
-    const TechniqueResources structures = techniqueResources(scene.preset.technique, scene.heightMap, scene.preset.wrap);
     for (const ProbedTechnique& p : r.techniques) {
         // Swim and flattening per degree of elevation (core/swim.h); null where the view cannot tilt.
         TechniqueSettings settings = scene.preset.technique;
         settings.kind = p.kind;
-        const TechniqueResources res = needsResources(p.kind)
-                                           ? techniqueResources(settings, scene.heightMap, scene.preset.wrap)
-                                           : structures;
+        // Empty for a technique that reads no structure; cached for the others.
+        const TechniqueResources res = techniqueResources(settings, scene.heightMap, scene.preset.wrap);
         const std::optional<ViewMotion> motion = viewMotion(settings, scene.heightMap, scene.preset.wrap, res, solver, To, E);
         nlohmann::ordered_json swim = nullptr;
         if (motion) {

@@ -14,20 +14,10 @@
 #include "conservative_cases.h"
 #include "core/exact_hit.h"
 #include "core/probe.h"
+#include "hash_rng.h"
 
 namespace plab::test {
 namespace {
-
-// splitmix64: uniform doubles in [0, 1), the same on every library.
-struct Rng {
-    uint64_t state;
-    double next() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    }
-};
 
 struct Case {
     ConservativeMap map;
@@ -60,7 +50,7 @@ TEST_P(Conservative, NoAnswerPassesTheFirstHit) {
         const TechniqueResources resources = techniqueResources(setting.settings, map, wrap);
         int rays = 0, travelled = 0, grazes = 0;
         double worst = -1e300;
-        Rng rng{0x5eed + uint64_t(c.referencePlane * 10)};
+        HashRng rng{0x5eed + uint64_t(c.referencePlane * 10)};
         for (double elevation : {60.0, 40.0, 20.0, 10.0, 5.0, 3.0})
             for (int k = 0; k < 150; ++k) {
                 const double az = 2.0 * M_PI * rng.next(), el = elevation * M_PI / 180.0;

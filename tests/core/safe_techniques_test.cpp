@@ -15,20 +15,10 @@
 #include "core/generators.h"
 #include "core/max_pyramid.h"
 #include "core/technique.h"
+#include "hash_rng.h"
 
 namespace plab::test {
 namespace {
-
-// splitmix64: uniform doubles in [0, 1).
-struct HashRng {
-    uint64_t state;
-    double next() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    }
-};
 
 HeightMap makeMap(const char* generator, int w, int h) {
     GeneratorSpec g;
