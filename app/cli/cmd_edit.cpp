@@ -2,6 +2,7 @@
 // and handed to the editor (app/editor/editor.h), which does the rest.
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include <fmt/format.h>
@@ -89,6 +90,13 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "A rebuilt shader program must draw a frame at the viewport's size within SECONDS in a trial "
                     "process before it replaces the last good one (default 2; 0 = no trial)")
         ->check(CLI::Range(0.0, 600.0));
+    sub->add_option("--trial", opts->editor.trial,
+                    "How the frame trial runs: warm (one process for the session; the frame the editor draws "
+                    "next, then the full one) or spawn (a `plab render` process per save); default warm")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, editor::EditorOptions::Trial>{{"warm", editor::EditorOptions::Trial::Warm},
+                                                                {"spawn", editor::EditorOptions::Trial::Spawn}},
+            CLI::ignore_case));
     sub->add_option("--frame-budget", opts->editor.frameBudgetMs,
                     "While the view changes, render the viewport at the resolution that keeps a frame within MS "
                     "milliseconds (default 33); full resolution once it settles")

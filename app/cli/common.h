@@ -61,5 +61,6 @@ void registerVariants(CLI::App& app, const GlobalOptions& global, int& exitCode)
 void registerTune(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerSchema(CLI::App& app, const GlobalOptions& global, int& exitCode);
 void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode);
+void registerTrialServer(CLI::App& app, const GlobalOptions& global, int& exitCode);
 
 }  // namespace plab::cli

@@ -27,12 +27,13 @@ int main(int argc, char** argv) {
     registerTune(app, global, exitCode);
     registerSchema(app, global, exitCode);
     registerExport(app, global, exitCode);
+    registerTrialServer(app, global, exitCode);
     app.footer(techniqueHelp());  // after the commands, which would otherwise inherit it
     try {
         // `plab [PRESET] [options]` is `plab edit [PRESET] [options]`.
         std::vector<std::string> args(argv + 1, argv + argc);
         const bool help = !args.empty() && (args[0] == "-h" || args[0] == "--help");
-        const std::vector<std::string> commands{"edit", "render", "replay", "probe", "bench", "variants", "tune", "schema", "export"};
+        const std::vector<std::string> commands{"edit", "render", "replay", "probe", "bench", "variants", "tune", "schema", "export", "trial-server"};
         const bool named = !args.empty() && std::find(commands.begin(), commands.end(), args[0]) != commands.end();
         if (!help && !named && (args.empty() || args[0].rfind("--shaders", 0) != 0)) args.insert(args.begin(), "edit");
         std::reverse(args.begin(), args.end());  // CLI11 takes the vector last-argument-first

@@ -51,6 +51,7 @@
 #include "io/texture_set.h"
 #include "platform/file_watcher.h"
 #include "platform/frame_trial.h"
+#include "platform/warm_trial.h"
 #include "platform/glfw_window.h"
 #include "platform/thread_priority.h"
 #include "ui/editor_state.h"
@@ -123,7 +124,10 @@ private:
     struct PendingReloadLog;
     struct PendingTrial;
     void startTrial(PendingTrial trial);
+    void startWarmTrial(PendingTrial trial);
     bool pollTrial();
+    bool pollWarmTrial();
+    void prepareWarmTrial();
     void refuseProgram(const PendingTrial& trial, const std::string& why);
     void rebuildProgram(PendingReloadLog pending);
     void noteBuildFailure(const std::exception& e);
@@ -238,6 +242,7 @@ private:
         bool ok = false;
         Clock::time_point event, confirmed, compileStart, compiled;
         double trialMs = 0.0;  // the frame trial before the build (0: none)
+        bool trialBeside = false;  // the warm trial: tried while the build ran, not before it
         std::vector<ui::LogMessage> errors;
     };
     std::optional<PendingReloadLog> mPendingLog;  // printed once a frame with the result is drawn
@@ -250,9 +255,19 @@ private:
         std::vector<std::string> files;  // the changed files as named in messages
         std::vector<std::pair<std::string, std::optional<uint64_t>>> sources;  // content as tried
         glm::ivec2 size{0};
+        // The warm trial: the sizes tried (the frame the editor draws next, then the full one),
+        // that scale, and whether the candidate (built here meanwhile) already draws.
+        std::vector<glm::ivec2> sizes;
+        float scale = 1.0f;
+        bool adopted = false;
     };
     std::unique_ptr<FrameTrial> mTrial;
+    std::unique_ptr<WarmTrial> mWarm;
     std::optional<PendingTrial> mPendingTrial;
+    uint64_t mSceneGeneration = 0;  // bumped with every new scene: the warm trial loads it again
+    std::optional<uint64_t> mWarmScene;  // the generation the warm trial was last sent
+    // While the warm trial tries the full frame, the adopted program draws only the size it passed.
+    std::optional<std::pair<glm::ivec2, float>> mTrialPin;
 };
 
 // [SECTION] editor: document ---------------------------------------------------------------------
@@ -588,7 +603,191 @@ void Editor::reloadShaders(const std::vector<FileChange>& changes) {
         rebuildProgram(pending);
         return;
     }
-    startTrial(std::move(trial));
+    if (mOptions.trial == EditorOptions::Trial::Warm)
+        startWarmTrial(std::move(trial));
+    else
+        startTrial(std::move(trial));
+}
+
+// The warm trial (platform/warm_trial.h): the child is asked for the frame this editor draws next
+// (the governor's reduced size: a changed program is drawn as a change is) and then the full one,
+// and meanwhile the same program is compiled here as a candidate that does not draw yet. Once the
+// child has passed the first frame the candidate draws, at that size only, until the full frame
+// has passed too (then it settles as usual) or has not (then the last good program draws again).
+// A build that fails here is listed at once, as without a trial; the child's answer is not awaited.
+void Editor::startWarmTrial(PendingTrial trial) {
+    trial.timing.compileStart = Clock::now();
+    trial.timing.trialBeside = true;
+    trial.sources.clear();
+    trial.adopted = false;
+    if (mTrialPin) {  // a newer save while the full frame of the last one was tried: back to good
+        mRenderer.revertProgram();
+        mTrialPin.reset();
+    }
+    const Preset view = drawableView(false);
+    trial.size = view.renderSize;
+    trial.scale = mGovernor.interactiveScale();
+    const glm::ivec2 first = scaledSize(view.renderSize, trial.scale);
+    trial.sizes = {first};
+    if (first != view.renderSize) trial.sizes.push_back(view.renderSize);
+    try {
+        if (!mWarm) mWarm = std::make_unique<WarmTrial>(mRenderer.shaderDir());
+        writeFileAtomically(mWarm->presetPath(), presetToJson(view, mWarm->presetPath()));
+        WarmTrialRequest request;
+        request.scene = mSceneGeneration;
+        for (const glm::ivec2& s : trial.sizes) request.sizes.emplace_back(s.x, s.y);
+        request.timeLimitSeconds = mOptions.frameLimitSeconds;
+        mWarm->start(request);
+        mWarmScene = mSceneGeneration;
+    } catch (const std::exception& e) {  // no trial possible (no temporary directory): build as before
+        log(fmt::format("trial unavailable: {}", e.what()));
+        mPendingTrial.reset();
+        rebuildProgram(trial.timing);
+        return;
+    }
+    log(fmt::format("trial started pid={} size {}x{} then {}x{} limit_s={:g} scene={} spawns={}", mWarm->pid(),
+                    trial.sizes.front().x, trial.sizes.front().y, trial.sizes.back().x, trial.sizes.back().y,
+                    mOptions.frameLimitSeconds, mSceneGeneration, mWarm->spawnCount()));
+    for (const std::string& f : mRenderer.shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
+    const Renderer::Reload build = mRenderer.buildCandidate();  // the child compiles it too, meanwhile
+    trial.timing.compiled = Clock::now();
+    if (!build.ok) {  // listed at its file:line now; the last good program keeps drawing
+        mPendingTrial.reset();
+        PendingReloadLog pending = trial.timing;
+        pending.ok = false;
+        mState.shaders.ok = false;
+        mState.shaders.messages = toLog(build.messages);
+        ++mState.shaders.failures;
+        mPanels.shaderEditor.setMessages(mState.shaders.messages);
+        for (const auto& m : mState.shaders.messages)
+            if (m.severity == "error") pending.errors.push_back(m);
+        mPendingLog = pending;
+        mSceneStale = true;
+        mState.statusLine = "shader build failed: last good program kept";
+        return;
+    }
+    mState.statusLine = fmt::format("trying the new shaders: a {}x{} frame must finish within {:g} s",
+                                    trial.sizes.front().x, trial.sizes.front().y, mOptions.frameLimitSeconds);
+    mPendingTrial = std::move(trial);
+}
+
+// Before the first save and after a new scene, with no trial in flight: the warm trial's child is
+// started (or told the new scene) and loads the maps and structures while nothing waits for it.
+void Editor::prepareWarmTrial() {
+    // After the first scene frame, so the viewport's size (the frame tried) is known.
+    if (mOptions.trial != EditorOptions::Trial::Warm || !(mOptions.frameLimitSeconds > 0.0) || mPendingTrial ||
+        mWarmScene == mSceneGeneration || mRenderGeneration == 0)
+        return;
+    try {
+        if (!mWarm) mWarm = std::make_unique<WarmTrial>(mRenderer.shaderDir());
+        const Preset view = drawableView(false);
+        writeFileAtomically(mWarm->presetPath(), presetToJson(view, mWarm->presetPath()));
+        WarmTrialRequest request;
+        request.scene = mSceneGeneration;
+        // One full frame of the program the editor draws now: the child's targets are allocated
+        // and llvmpipe's draw path started before the first save needs them.
+        request.sizes = {{view.renderSize.x, view.renderSize.y}};
+        request.timeLimitSeconds = mOptions.frameLimitSeconds;
+        mWarm->start(request);
+        log(fmt::format("trial prepared pid={} size {}x{} scene={} spawns={}", mWarm->pid(), view.renderSize.x,
+                        view.renderSize.y, mSceneGeneration, mWarm->spawnCount()));
+    } catch (const std::exception& e) {
+        log(fmt::format("trial unavailable: {}", e.what()));
+    }
+    mWarmScene = mSceneGeneration;
+}
+
+// Once a frame: true when something changed that must be drawn (the candidate adopted, or the
+// last good program back).
+bool Editor::pollWarmTrial() {
+    if (!mPendingTrial) {
+        if (mWarm) mWarm->poll();  // a preparation's answers: read, nothing to do
+        return false;
+    }
+    PendingTrial& trial = *mPendingTrial;
+    const WarmTrial::State state = mWarm->poll();
+    const bool firstPassed = mWarm->passedFrames() >= 1 || state == WarmTrial::State::Passed;
+    if (!trial.adopted && firstPassed) {
+        for (const auto& [file, hash] : trial.sources)
+            if (hashFile(file) != hash) {  // changed while tried: what is on disk now is tried
+                mRenderer.dropCandidate();
+                PendingTrial again = std::move(trial);
+                mPendingTrial.reset();
+                startWarmTrial(std::move(again));
+                return false;
+            }
+        trial.timing.trialMs = mWarm->elapsedSeconds() * 1000.0;
+        log(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f}", trial.sizes.front().x, trial.sizes.front().y,
+                        mWarm->pid(), trial.timing.trialMs));
+        if (!mRenderer.adoptCandidate()) {  // the variant changed since: built from disk as before
+            rebuildProgram(trial.timing);
+            mPendingTrial.reset();
+            return true;
+        }
+        trial.adopted = true;
+        PendingReloadLog pending = trial.timing;
+        pending.ok = true;
+        mPanels.math.frames.reset();
+        mState.shaders.ok = true;
+        mState.shaders.messages.clear();
+        ++mState.shaders.reloads;
+        mPanels.shaderEditor.setMessages(mState.shaders.messages);
+        mPendingLog = pending;
+        mSceneStale = true;
+        mState.statusLine = "shaders reloaded";
+        if (mRenderer.shaderFiles() != mWatchedFiles) {  // an #include was added or removed
+            mWatchedFiles = mRenderer.shaderFiles();
+            mWatcher->setFiles(mWatchedFiles);
+            mPanels.shaderEditor.files = mWatchedFiles;
+        }
+        if (state != WarmTrial::State::Passed) {
+            mTrialPin = std::make_pair(trial.sizes.front(), trial.scale);
+            return true;
+        }
+    }
+    if (state == WarmTrial::State::Running) return trial.adopted && mSceneStale;
+    PendingTrial done = std::move(trial);
+    mPendingTrial.reset();
+    mTrialPin.reset();
+    switch (state) {
+        case WarmTrial::State::Passed:
+            log(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f} spawns={}", done.sizes.back().x,
+                            done.sizes.back().y, mWarm->pid(), mWarm->elapsedSeconds() * 1000.0,
+                            mWarm->spawnCount()));
+            return true;  // the full resolution may follow now
+        case WarmTrial::State::Failed:
+            log(fmt::format("trial failed pid={}: {}", mWarm->pid(), mWarm->message()));
+            if (mWarm->signal() == 0 && !done.adopted) {
+                // The child could not build or load what this editor built: the candidate draws
+                // (as a build without a trial would), the reason logged.
+                if (mRenderer.adoptCandidate()) {
+                    PendingReloadLog pending = done.timing;
+                    pending.ok = true;
+                    mPendingLog = pending;
+                    ++mState.shaders.reloads;
+                    mState.shaders.ok = true;
+                    mSceneStale = true;
+                } else {
+                    rebuildProgram(done.timing);
+                }
+                return true;
+            }
+            if (done.adopted) mRenderer.revertProgram(); else mRenderer.dropCandidate();
+            refuseProgram(done, mWarm->signal() != 0
+                                    ? fmt::format("the new program crashed the frame trial ({})", mWarm->message())
+                                    : mWarm->message());
+            return true;
+        case WarmTrial::State::TimedOut: {
+            log(fmt::format("trial timed out pid={} trial_ms={:.0f} spawns={}", mWarm->pid(),
+                            mWarm->elapsedSeconds() * 1000.0, mWarm->spawnCount()));
+            const glm::ivec2 size = done.sizes[size_t(std::min<int>(mWarm->passedFrames(), int(done.sizes.size()) - 1))];
+            if (done.adopted) mRenderer.revertProgram(); else mRenderer.dropCandidate();
+            refuseProgram(done, fmt::format("the new program did not finish a {}x{} frame within {:g} s", size.x,
+                                            size.y, mOptions.frameLimitSeconds));
+            return true;
+        }
+        default: return false;
+    }
 }
 
 void Editor::startTrial(PendingTrial trial) {
@@ -625,6 +824,7 @@ void Editor::startTrial(PendingTrial trial) {
 // exit status: rebuilt too, so compile errors are listed at their file:line exactly as without a
 // trial (the build fails and keeps the last good program). Timed out or crashed: refused.
 bool Editor::pollTrial() {
+    if (mOptions.trial == EditorOptions::Trial::Warm) return pollWarmTrial();
     if (!mPendingTrial || mTrial->poll() == FrameTrial::State::Running) return false;
     PendingTrial trial = std::move(*mPendingTrial);
     mPendingTrial.reset();
@@ -704,6 +904,7 @@ void Editor::rebuildProgram(PendingReloadLog pending) {
 // [SECTION] editor: seeing the math --------------------------------------------------------------
 // The exact-hit solver and the mesh follow the document's height map, wrap and mesh.
 void Editor::sceneChanged() {
+    ++mSceneGeneration;
     mExact = std::make_shared<const ui::SolverScene>(mHeightMap, mState.preset.wrap);
     ++mDocumentVersion;
     mMesh = makeMesh(mState.preset.mesh);
@@ -1064,11 +1265,12 @@ void Editor::renderScene(bool fullResolution) {
     if (mSceneStale) {
         mLastChange = now;
         if (!fullResolution) scale = mGovernor.interactiveScale();
-    } else if (!(reducedOnScreen() && (fullResolution || settled(now)))) {
+    } else if (mTrialPin || !(reducedOnScreen() && (fullResolution || settled(now)))) {
         return;
     }
     const glm::ivec2 full = ui::viewPreset(mState).renderSize;
-    mRenderer.setRenderSize(scaledSize(full, scale));
+    if (mTrialPin) scale = mTrialPin->second;  // the full frame is still being tried
+    mRenderer.setRenderSize(mTrialPin ? mTrialPin->first : scaledSize(full, scale));
     const Clock::time_point start = Clock::now();
     mRenderer.render(true);
     mSceneMs = msBetween(start, Clock::now());
@@ -1163,7 +1365,8 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
         log(fmt::format("reload {} event_ns={} confirmed_ns={} compiled_ns={} drawn_ns={} detect_ms={:.2f} "
                         "compile_ms={:.2f} total_ms={:.2f} trial_ms={:.0f}",
                         p.ok ? "ok" : "failed", nsOf(p.event), nsOf(p.confirmed), nsOf(p.compiled), nsOf(drawn),
-                        msBetween(p.event, p.compileStart) - p.trialMs, msBetween(p.compileStart, p.compiled),
+                        msBetween(p.event, p.compileStart) - (p.trialBeside ? 0.0 : p.trialMs),
+                        msBetween(p.compileStart, p.compiled),
                         msBetween(p.event, drawn), p.trialMs));
         for (const auto& m : p.errors) log("reload error: " + ui::formatLogMessage(m));
         mPendingLog.reset();
@@ -1328,7 +1531,8 @@ int Editor::run() {
         }
         GlfwWindow::waitEvents(settling                          ? settleWait
                                : scripted || framesToDraw > 0    ? 0.0
-                                                                 : std::min(settleWait, mPendingTrial ? 0.02 : 0.25));
+                                                                 : std::min(settleWait, !mPendingTrial ? 0.25
+                                                                                 : mWarm ? 0.002 : 0.02));
         if (gSignalled) break;
         if (mWindow.eventCount() != seenEvents) {
             seenEvents = mWindow.eventCount();
@@ -1342,6 +1546,7 @@ int Editor::run() {
             framesToDraw = std::max(framesToDraw, 1);
         }
         if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
+        prepareWarmTrial();
         pollStructures(framesToDraw);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
             openDropped(dropped);

@@ -45,11 +45,17 @@ struct EditorOptions {
     std::string toggleEffects;           // scripted: "NAME,..." toggled in the Variants panel once ready
     int randomEdits = 0;                 // load test: this many random edits once ready, then exit
     uint32_t randomEditSeed = 1;
-    // Hot reload tries a rebuilt program first (platform/frame_trial.h: `plab render` of the
-    // current view at the viewport's size in a child process): "a frame must finish within" this
-    // many seconds, or the last good program is kept and the failure is listed at the changed
-    // files. 0: no trial, the rebuilt program replaces the last good one at once.
+    // Hot reload tries a rebuilt program first in a child process (a draw cannot be interrupted on
+    // llvmpipe): "a frame must finish within" this many seconds, or the last good program is kept
+    // and the failure is listed at the changed files. 0: no trial, the rebuilt program replaces
+    // the last good one at once.
     double frameLimitSeconds = 2.0;
+    // How: Warm (platform/warm_trial.h, the default): one child kept for the session tries the
+    // frame the editor draws next (its reduced size), then the full one, while the editor compiles
+    // the same program; Spawn (platform/frame_trial.h): `plab render` of the full frame in a new
+    // process per save, the program built only once it passed (the old way, kept to compare).
+    enum class Trial { Warm, Spawn };
+    Trial trial = Trial::Warm;
     // While the camera, a control or the shaders change, the viewport renders at a reduced
     // resolution chosen to keep a frame within this many milliseconds (core/frame_budget.h).
     double frameBudgetMs = 33.0;

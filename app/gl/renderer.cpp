@@ -109,6 +109,8 @@ Renderer::Reload Renderer::rebuildProgram() {
         reload.messages = std::move(build.messages);
         reload.ok = build.program.valid();
         if (reload.ok) {
+            mReplaced.reset();
+            mCandidate.reset();
             mPrograms.clear();
             mProgramUse.clear();
             mProgram = &mPrograms.emplace(mVariant.key(), std::move(build.program)).first->second;
@@ -118,6 +120,61 @@ Renderer::Reload Renderer::rebuildProgram() {
         reload.messages.push_back({"", 0, "error", e.what()});
     }
     return reload;
+}
+
+Renderer::Reload Renderer::buildCandidate() {
+    Reload reload;
+    mCandidate.reset();
+    try {
+        ProgramBuild build = buildVariant(mVariant);
+        reload.messages = std::move(build.messages);
+        reload.ok = build.program.valid();
+        if (!reload.ok) return reload;
+        mCandidate = std::move(build.program);
+        mCandidateKey = mVariant.key();
+        const Program* good = mProgram;
+        mProgram = &*mCandidate;  // warmUp draws it, with no fragment run
+        try {
+            warmUp();
+        } catch (...) {
+            mProgram = good;
+            throw;
+        }
+        mProgram = good;
+    } catch (const ShaderSourceError& e) {
+        reload.messages.push_back({"", 0, "error", e.what()});
+    }
+    return reload;
+}
+
+bool Renderer::adoptCandidate() {
+    if (!mCandidate) return false;
+    if (mCandidateKey != mVariant.key()) {
+        mCandidate.reset();
+        return false;
+    }
+    mReplaced.reset();
+    for (auto& [key, program] : mPrograms)
+        if (&program == mProgram) {
+            mReplaced = std::move(program);
+            mReplacedKey = key;
+        }
+    mPrograms.clear();  // every other variant is rebuilt from the new sources on use
+    mProgramUse.clear();
+    mProgram = &mPrograms.emplace(mCandidateKey, std::move(*mCandidate)).first->second;
+    mProgramUse[mCandidateKey] = ++mProgramClock;
+    mCandidate.reset();
+    return true;
+}
+
+bool Renderer::revertProgram() {
+    if (!mReplaced || mReplacedKey != mVariant.key()) return false;
+    mPrograms.clear();
+    mProgramUse.clear();
+    mProgram = &mPrograms.emplace(mReplacedKey, std::move(*mReplaced)).first->second;
+    mProgramUse[mReplacedKey] = ++mProgramClock;
+    mReplaced.reset();
+    return true;
 }
 
 const Program& Renderer::programFor(const ShaderVariant& variant) {

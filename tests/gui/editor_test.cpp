@@ -325,7 +325,7 @@ TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) 
 
     writeAndRename(march, plab::test::endlessMarch(marchText));
     std::string timedOut;  // the first "trial ..." line after "trial started"
-    do timedOut = editor.waitFor("trial "); while (timedOut.find("trial started") != std::string::npos);
+    timedOut = editor.waitFor("trial timed out");
     std::smatch m;
     ASSERT_TRUE(std::regex_search(timedOut, m, std::regex(R"(trial timed out pid=(\d+))"))) << editor.log();
     const pid_t child = std::stoi(m[1]);
