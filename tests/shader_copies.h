@@ -30,6 +30,17 @@ inline std::string endlessMarch(std::string text) {
     return text.replace(at, std::char_traits<char>::length(kMarchLoop), kEndlessMarchLoop);
 }
 
+// `text` with the march's loop made endless only in the fragments right of window x = `x` (the
+// index stops advancing there and the cap no longer ends it): a frame narrower than `x` finishes,
+// a wider one never does. So a trial of a reduced frame alone cannot catch it.
+inline std::string endlessMarchRightOf(std::string text, int x) {
+    const size_t at = text.find(kMarchLoop);
+    if (at == std::string::npos) throw std::runtime_error("march.glsl changed: update tests/shader_copies.h");
+    const std::string right = "(gl_FragCoord.x > " + std::to_string(x) + ".0)";
+    const std::string loop = "for (int i = 0; i <= PLAB_MAX_STEPS_CAP || " + right + "; i += " + right + " ? 0 : 1) {";
+    return text.replace(at, std::char_traits<char>::length(kMarchLoop), loop);
+}
+
 // A fresh copy of the source tree's shaders/ at `dir` (replaced if there).
 inline std::filesystem::path copyShaders(const std::filesystem::path& dir) {
     std::filesystem::remove_all(dir);

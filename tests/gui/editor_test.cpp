@@ -344,6 +344,46 @@ TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) 
     EXPECT_EQ(editor.close(), 0) << editor.log();
 }
 
+// The warm trial (the default): one child for the session tries the frame the editor draws next,
+// then the full one. A save whose loop never ends only in the right part of the viewport finishes
+// the reduced frame (the editor may draw it there) and not the full one: it is refused at its file
+// with the full frame's size, the last good program (magenta) draws the settled frame, and the
+// child is the same one that tried the good save before (spawns=1). The fix is answered by a new
+// child (spawns=2) and drawn.
+TEST(Editor, ALoopInPartOfTheViewportIsRefusedByTheFullFrameOfTheWarmTrial) {
+    ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
+    const fs::path dir = scratch("partial");
+    const fs::path shaders = plab::test::copyShaders(dir / "shaders"), shot = dir / "shot.png";
+    const fs::path frag = shaders / "parallax.frag", march = shaders / "techniques" / "march.glsl";
+    const std::string original = readText(frag), marchText = readText(march);
+
+    LiveEditor editor(shaders, shot, "--frame-limit 2");
+    ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
+    writeAndRename(frag, solid(original, 1.0f, 0.0f, 1.0f));
+    ASSERT_NE(editor.waitFor("reload ok"), "") << editor.log();  // its screenshot line came before it
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+    const auto vp = viewportOf(editor.log());
+    ASSERT_TRUE(vp) << editor.log();
+
+    writeAndRename(march, plab::test::endlessMarchRightOf(marchText, vp->w * 3 / 5));
+    const std::string timedOut = editor.waitFor("trial timed out");
+    EXPECT_NE(timedOut.find("spawns=1"), std::string::npos) << editor.log();
+    const std::string error = editor.waitFor("reload error");
+    EXPECT_NE(error.find("techniques/march.glsl: the new program did not finish a " + std::to_string(vp->w) + "x" +
+                         std::to_string(vp->h) + " frame within 2 s; last good program kept"),
+              std::string::npos)
+        << error << editor.log();
+    EXPECT_TRUE(near(centreColour(shot, editor.log()), 1.0f, 0.0f, 1.0f)) << editor.log();
+
+    writeAndRename(march, marchText);  // fixed, and a new colour: both drawn by a new child
+    writeAndRename(frag, solid(original, 0.0f, 1.0f, 1.0f));
+    bool cyan = false;
+    while (!cyan && editor.waitFor("reload ok") != "") cyan = near(centreColour(shot, editor.log()), 0.0f, 1.0f, 1.0f);
+    EXPECT_TRUE(cyan) << editor.log();
+    EXPECT_NE(editor.waitFor("spawns=2"), "") << editor.log();
+    EXPECT_EQ(editor.close(), 0) << editor.log();
+}
+
 // The in-app shader editor: a line appended and saved through the panel is the file's new text
 // and hot-reloads; a clean buffer then follows a change on disk; a broken line is reported at
 // its file:line and marked on that line in the panel (a red marker in the screenshot).
