@@ -242,6 +242,9 @@ private:
         bool ok = false;
         Clock::time_point event, confirmed, compileStart, compiled;
         double trialMs = 0.0;  // the frame trial before the build (0: none)
+        // Of compileStart..compiled, llvmpipe's code generation (the warm trial's candidate is
+        // warmed up by an empty draw; without it the first frame generates the code).
+        double codegenMs = 0.0;
         bool trialBeside = false;  // the warm trial: tried while the build ran, not before it
         std::vector<ui::LogMessage> errors;
     };
@@ -651,6 +654,7 @@ void Editor::startWarmTrial(PendingTrial trial) {
     for (const std::string& f : mRenderer.shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
     const Renderer::Reload build = mRenderer.buildCandidate();  // the child compiles it too, meanwhile
     trial.timing.compiled = Clock::now();
+    trial.timing.codegenMs = build.codegenMs;
     if (!build.ok) {  // listed at its file:line now; the last good program keeps drawing
         mPendingTrial.reset();
         PendingReloadLog pending = trial.timing;
@@ -1363,10 +1367,10 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
         const PendingReloadLog& p = *mPendingLog;
         const Clock::time_point drawn = Clock::now();
         log(fmt::format("reload {} event_ns={} confirmed_ns={} compiled_ns={} drawn_ns={} detect_ms={:.2f} "
-                        "compile_ms={:.2f} total_ms={:.2f} trial_ms={:.0f}",
+                        "compile_ms={:.2f} codegen_ms={:.2f} total_ms={:.2f} trial_ms={:.0f}",
                         p.ok ? "ok" : "failed", nsOf(p.event), nsOf(p.confirmed), nsOf(p.compiled), nsOf(drawn),
                         msBetween(p.event, p.compileStart) - (p.trialBeside ? 0.0 : p.trialMs),
-                        msBetween(p.compileStart, p.compiled),
+                        msBetween(p.compileStart, p.compiled) - p.codegenMs, p.codegenMs,
                         msBetween(p.event, drawn), p.trialMs));
         for (const auto& m : p.errors) log("reload error: " + ui::formatLogMessage(m));
         mPendingLog.reset();

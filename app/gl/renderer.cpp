@@ -3,6 +3,7 @@
 #include "gl/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -134,6 +135,7 @@ Renderer::Reload Renderer::buildCandidate() {
         mCandidateKey = mVariant.key();
         const Program* good = mProgram;
         mProgram = &*mCandidate;  // warmUp draws it, with no fragment run
+        const auto start = std::chrono::steady_clock::now();
         try {
             warmUp();
         } catch (...) {
@@ -141,6 +143,7 @@ Renderer::Reload Renderer::buildCandidate() {
             throw;
         }
         mProgram = good;
+        reload.codegenMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     } catch (const ShaderSourceError& e) {
         reload.messages.push_back({"", 0, "error", e.what()});
     }

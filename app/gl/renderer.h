@@ -95,6 +95,7 @@ public:
     struct Reload {
         bool ok = false;
         std::vector<CompileMessage> messages;
+        double codegenMs = 0.0;  // buildCandidate: of its time, the code generation (warmUp's draw)
     };
     Reload rebuildProgram();
     // Hot reload with a trial (the editor, platform/warm_trial.h): the current variant rebuilt from
