@@ -26,6 +26,73 @@
 #include "io/plot.h"
 #include "measure/measure.h"
 
+// The bench JSON's conversions for the summary types (plab's), where nlohmann's argument-dependent
+// lookup finds them: in namespace plab, file-local (static).
+namespace plab {
+using BenchJson = nlohmann::ordered_json;
+static BenchJson statsJson(double p50, double p99, double max, bool any = true) {
+    return {{"p50", any ? BenchJson(p50) : BenchJson(nullptr)}, {"p99", any ? BenchJson(p99) : BenchJson(nullptr)},
+            {"max", any ? BenchJson(max) : BenchJson(nullptr)}};
+}
+
+static double numberAt(const BenchJson& j, const char* key, double fallback = 0.0) {
+    if (!j.is_object() || !j.contains(key)) return fallback;
+    const BenchJson& v = j[key];
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) throw std::invalid_argument(fmt::format("\"{}\" is not a number: {}", key, v.dump()));
+    return v.get<double>();
+}
+static long long countAt(const BenchJson& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number_integer() ? j[key].get<long long>() : 0;
+}
+static const BenchJson& objectAt(const BenchJson& j, const char* key) {
+    static const BenchJson kNone = BenchJson::object();
+    return j.is_object() && j.contains(key) && j[key].is_object() ? j[key] : kNone;
+}
+
+static void to_json(BenchJson& j, const PixelErrorSummary& e) {
+    j = statsJson(e.p50, e.p99, e.max, e.pixels > 0);
+    j["pixels"] = e.pixels;
+    j["undefined_pixels"] = e.undefinedPixels;
+}
+static void from_json(const BenchJson& j, PixelErrorSummary& e) {
+    e.pixels = countAt(j, "pixels");
+    e.undefinedPixels = countAt(j, "undefined_pixels");
+    // Null statistics: no pixel judged (pixels == 0); read as 0, as summarizePixelErrors leaves them.
+    const auto stat = [&](const char* k) { const double v = numberAt(j, k); return std::isfinite(v) ? v : 0.0; };
+    e.p50 = stat("p50");
+    e.p99 = stat("p99");
+    e.max = stat("max");
+}
+
+static void to_json(BenchJson& j, const CountSummary& c) { j = {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
+static void from_json(const BenchJson& j, CountSummary& c) {
+    c.counted = j.is_object();
+    c.mean = numberAt(j, "mean");
+    c.p99 = numberAt(j, "p99");
+    c.max = numberAt(j, "max");
+}
+
+static void to_json(BenchJson& j, const ElevationBand& b) {
+    j = {{"elevation_deg", {b.loDeg, b.hiDeg}},
+         {"pixels", b.errors.pixels},
+         {"error_texels", statsJson(b.errors.p50, b.errors.p99, b.errors.max)},
+         {"error_px", b.errorsPx}};
+}
+static void from_json(const BenchJson& j, ElevationBand& b) {
+    const BenchJson& deg = j.at("elevation_deg");
+    b.loDeg = deg.at(0).get<double>();
+    b.hiDeg = deg.at(1).get<double>();
+    b.errors.pixels = countAt(j, "pixels");
+    const BenchJson& e = objectAt(j, "error_texels");
+    b.errors.p50 = numberAt(e, "p50");
+    b.errors.p99 = numberAt(e, "p99");
+    b.errors.max = numberAt(e, "max");
+    if (j.contains("error_px")) b.errorsPx = j["error_px"].get<PixelErrorSummary>();
+}
+
+}  // namespace plab
+
 namespace plab::cli {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -48,6 +115,7 @@ struct Run {
     float elevationDeg = 0;
     FrameTiming timing;
     double msPerMpix = 0, timeRatio = 0;
+    double msPerMpixIqr = 0;  // the frames' IQR in the same unit
     double capFraction = 0;  // pixels whose steps reached the technique's cap (stepCap)
     ErrorSummary errors;
     PixelErrorSummary errorsPx;        // the same in screen pixels (core/screen_error.h)
@@ -273,26 +341,86 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
 }
 
 // null statistics where no pixel could be judged (every footprint singular), not a perfect 0.
-Json pixelErrorJson(const PixelErrorSummary& e) {
-    const bool any = e.pixels > 0;
-    return {{"p50", any ? Json(e.p50) : Json(nullptr)},
-            {"p99", any ? Json(e.p99) : Json(nullptr)},
-            {"max", any ? Json(e.max) : Json(nullptr)},
-            {"pixels", e.pixels},
-            {"undefined_pixels", e.undefinedPixels}};
+// [SECTION] the bench JSON's runs: one to_json / from_json pair -------------------------------------
+// What `--json` writes for each run and `--replot` reads back: spelt once here (nlohmann's
+// conversion functions, found by argument-dependent lookup), so the two cannot drift apart;
+// `--replot A --json B` rewrites A's runs unchanged (tests/cli/bench_test.cpp). Non-finite numbers
+// are written as null (JSON has no NaN) and read back as NaN; keys a file from before a key existed
+// lacks read as their defaults.
+void to_json(Json& j, const Run& r) {
+    j = {{"preset", r.preset},
+         {"technique", techniqueName(r.setting.kind)},
+         {"setting", settingJson(r.setting)},
+         {"elevation_deg", r.elevationDeg},
+         {"ms_per_mpix", r.msPerMpix},
+         {"ms_per_mpix_iqr", r.msPerMpixIqr},
+         {"time_ratio_to_flat", r.timeRatio},
+         {"error_texels", statsJson(r.errors.p50, r.errors.p99, r.errors.max)},
+         {"error_px", r.errorsPx},
+         {"swim", {{"texels_per_deg", {{"p50", r.swim.swimP50}, {"p99", r.swim.swimP99}}},
+                   {"px_per_deg", {{"p50", r.swim.swimPxP50}, {"p99", r.swim.swimPxP99}}},
+                   {"samples", r.swim.samples},
+                   {"samples_px", r.swim.samplesPx}}},
+         {"flattening", {{"texels_per_deg", {{"p50", r.swim.flatteningP50}, {"p99", r.swim.flatteningP99}}},
+                         {"px_per_deg", {{"p50", r.swim.flatteningPxP50}, {"p99", r.swim.flatteningPxP99}}}}},
+         {"miss_fraction", r.errors.missFraction},
+         {"overshoot_fraction", r.errors.overshootFraction},
+         {"undershoot_fraction", r.errors.undershootFraction},
+         {"pixels", r.errors.pixels},
+         {"undefined_pixels", r.errors.undefinedPixels},
+         {"cap_fraction", r.capFraction},
+         {"bands", r.bands},
+         {"samples", r.samples}};
+    // Only where the frame counted them (Renderer::setCountCost), as --replot reads them.
+    if (r.fetches.counted) j["fetches_per_pixel"] = r.fetches;
+    if (r.iterations.counted) j["iterations_per_pixel"] = r.iterations;
 }
 
-Json bandsJson(const std::vector<ElevationBand>& bands) {
-    Json out = Json::array();
-    for (const ElevationBand& b : bands)
-        out.push_back({{"elevation_deg", {b.loDeg, b.hiDeg}},
-                       {"pixels", b.errors.pixels},
-                       {"error_texels", {{"p50", b.errors.p50}, {"p99", b.errors.p99}, {"max", b.errors.max}}},
-                       {"error_px", pixelErrorJson(b.errorsPx)}});
-    return out;
+void from_json(const Json& j, Run& r) {
+    const std::string name = j.at("technique").get<std::string>();
+    const auto kind = techniqueFromName(name);
+    if (!kind) throw std::invalid_argument("unknown technique \"" + name + "\"");
+    r.setting = Setting{*kind, {}};
+    const Json& js = objectAt(j, "setting");
+    for (auto it = js.begin(); it != js.end(); ++it) {
+        const SettingInfo* info = findSetting(it.key());
+        if (!info || !it.value().is_number_integer())
+            throw std::invalid_argument(fmt::format("setting \"{}\": not a technique setting", it.key()));
+        r.setting.values.emplace_back(info, it.value().get<int>());
+    }
+    r.preset = j.at("preset").get<std::string>();
+    r.elevationDeg = float(numberAt(j, "elevation_deg"));
+    r.msPerMpix = numberAt(j, "ms_per_mpix");
+    r.msPerMpixIqr = numberAt(j, "ms_per_mpix_iqr");
+    r.timeRatio = numberAt(j, "time_ratio_to_flat");
+    const Json& e = objectAt(j, "error_texels");
+    r.errors.p50 = numberAt(e, "p50");
+    r.errors.p99 = numberAt(e, "p99");
+    r.errors.max = numberAt(e, "max");
+    r.errors.missFraction = numberAt(j, "miss_fraction");
+    r.errors.overshootFraction = numberAt(j, "overshoot_fraction");
+    r.errors.undershootFraction = numberAt(j, "undershoot_fraction");
+    r.errors.pixels = countAt(j, "pixels");
+    r.errors.undefinedPixels = countAt(j, "undefined_pixels");
+    if (j.contains("error_px")) r.errorsPx = j["error_px"].get<PixelErrorSummary>();
+    const Json& swim = objectAt(j, "swim");
+    const Json& flat = objectAt(j, "flattening");
+    r.swim.swimP50 = numberAt(objectAt(swim, "texels_per_deg"), "p50");
+    r.swim.swimP99 = numberAt(objectAt(swim, "texels_per_deg"), "p99");
+    r.swim.swimPxP50 = numberAt(objectAt(swim, "px_per_deg"), "p50");
+    r.swim.swimPxP99 = numberAt(objectAt(swim, "px_per_deg"), "p99");
+    r.swim.samples = countAt(swim, "samples");
+    r.swim.samplesPx = countAt(swim, "samples_px");
+    r.swim.flatteningP50 = numberAt(objectAt(flat, "texels_per_deg"), "p50");
+    r.swim.flatteningP99 = numberAt(objectAt(flat, "texels_per_deg"), "p99");
+    r.swim.flatteningPxP50 = numberAt(objectAt(flat, "px_per_deg"), "p50");
+    r.swim.flatteningPxP99 = numberAt(objectAt(flat, "px_per_deg"), "p99");
+    r.capFraction = numberAt(j, "cap_fraction");
+    r.bands = j.contains("bands") ? j["bands"].get<std::vector<ElevationBand>>() : std::vector<ElevationBand>{};
+    r.samples = j.contains("samples") ? j["samples"] : Json::array();
+    r.fetches = j.contains("fetches_per_pixel") ? j["fetches_per_pixel"].get<CountSummary>() : CountSummary{};
+    r.iterations = j.contains("iterations_per_pixel") ? j["iterations_per_pixel"].get<CountSummary>() : CountSummary{};
 }
-
-Json countJson(const CountSummary& c) { return {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
 
 void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& settings, const Json& machine, Cost cost,
                   ErrorMeasure measure, const std::string& jsonPath, const std::string& plotPath,
@@ -305,33 +433,7 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
         Json j;
         j["plab_bench"] = 1;
         j["machine"] = machine;
-        Json jr = Json::array();
-        for (const Run& r : runs)
-            jr.push_back({{"preset", r.preset},
-                          {"technique", techniqueName(r.setting.kind)},
-                          {"setting", settingJson(r.setting)},
-                          {"elevation_deg", r.elevationDeg},
-                          {"ms_per_mpix", r.msPerMpix},
-                          {"ms_per_mpix_iqr", r.timing.medianMs > 0 ? r.msPerMpix * r.timing.iqrMs / r.timing.medianMs : 0.0},
-                          {"time_ratio_to_flat", r.timeRatio},
-                          {"error_texels", {{"p50", r.errors.p50}, {"p99", r.errors.p99}, {"max", r.errors.max}}},
-                          {"error_px", pixelErrorJson(r.errorsPx)},
-                          {"swim", {{"texels_per_deg", {{"p50", r.swim.swimP50}, {"p99", r.swim.swimP99}}},
-                                    {"px_per_deg", {{"p50", r.swim.swimPxP50}, {"p99", r.swim.swimPxP99}}},
-                                    {"samples", r.swim.samples}, {"samples_px", r.swim.samplesPx}}},
-                          {"flattening", {{"texels_per_deg", {{"p50", r.swim.flatteningP50}, {"p99", r.swim.flatteningP99}}},
-                                          {"px_per_deg", {{"p50", r.swim.flatteningPxP50}, {"p99", r.swim.flatteningPxP99}}}}},
-                          {"miss_fraction", r.errors.missFraction},
-                          {"overshoot_fraction", r.errors.overshootFraction},
-                          {"undershoot_fraction", r.errors.undershootFraction},
-                          {"pixels", r.errors.pixels},
-                          {"undefined_pixels", r.errors.undefinedPixels},
-                          {"cap_fraction", r.capFraction},
-                          {"bands", bandsJson(r.bands)},
-                          {"fetches_per_pixel", countJson(r.fetches)},
-                          {"iterations_per_pixel", countJson(r.iterations)},
-                          {"samples", r.samples}});
-        j["runs"] = jr;
+        j["runs"] = runs;  // to_json(Run) above
         Json jf = Json::array();
         for (const auto& f : frontier) {
             const Candidate* c = findCandidate(cands, f);
@@ -376,7 +478,8 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
 struct BenchOptions {
     std::vector<std::string> presets;
     bool quick = false;
-    std::string json, plot, markdown, size;
+    std::string json, plot, markdown;
+    SizeOption size;
     std::string replot;  // a previous --json: rewrite --plot / --markdown from it, measuring nothing
     int frames = 0;
     Cost cost = Cost::Time;
@@ -387,6 +490,9 @@ struct BenchOptions {
 
 // Reads back what writeOutputs wrote (--replot).
 int replotBench(const BenchOptions& o) {
+    std::error_code ec;
+    if (!o.json.empty() && fs::equivalent(o.json, o.replot, ec))
+        throw UsageError(fmt::format("--json {}: the same file as --replot; name another", o.json));
     std::ifstream in(o.replot);
     if (!in) throw UsageError(fmt::format("--replot {}: cannot read", o.replot));
     Json j;
@@ -399,50 +505,27 @@ int replotBench(const BenchOptions& o) {
         throw UsageError(fmt::format("--replot {}: not a plab bench JSON file", o.replot));
     std::vector<Run> runs;
     std::vector<Setting> settings;
-    for (const Json& r : j["runs"]) {
-        const auto kind = techniqueFromName(r["technique"].get<std::string>());
-        if (!kind) throw UsageError(fmt::format("--replot {}: unknown technique {}", o.replot, r["technique"].dump()));
-        Setting s{*kind, {}};
-        const Json& js = r["setting"];
-        for (auto it = js.begin(); it != js.end(); ++it) {
-            const SettingInfo* info = findSetting(it.key());
-            if (info && it.value().is_number_integer()) s.values.emplace_back(info, it.value().get<int>());
-        }
+    const Json& jr = j["runs"];
+    if (!jr.is_array()) throw UsageError(fmt::format("--replot {}: /runs is not an array", o.replot));
+    for (size_t i = 0; i < jr.size(); ++i) {
         Run run;
-        run.preset = r["preset"];
-        run.setting = s;
-        run.elevationDeg = r["elevation_deg"];
-        run.msPerMpix = r["ms_per_mpix"];
-        run.timeRatio = r["time_ratio_to_flat"];
-        run.capFraction = r.value("cap_fraction", 0.0);
-        for (auto [key, count] : {std::pair{"fetches_per_pixel", &run.fetches}, {"iterations_per_pixel", &run.iterations}})
-            if (r.contains(key) && r[key].is_object()) {
-                count->counted = true;
-                count->mean = r[key].value("mean", 0.0);
-                count->p99 = r[key].value("p99", 0.0);
-                count->max = r[key].value("max", 0.0);
-            }
-        run.errors.p50 = r["error_texels"]["p50"];
-        run.errors.p99 = r["error_texels"]["p99"];
-        run.errors.max = r["error_texels"]["max"];
-        run.errors.pixels = r.value("pixels", 0LL);
-        run.errors.undefinedPixels = r.value("undefined_pixels", 0LL);
-        if (r.contains("error_px")) {  // written since issue 23; null statistics: no pixel judged
-            const Json& e = r["error_px"];
-            auto number = [&](const char* k) { return e.contains(k) && e[k].is_number() ? e[k].get<double>() : 0.0; };
-            run.errorsPx.p50 = number("p50");
-            run.errorsPx.p99 = number("p99");
-            run.errorsPx.max = number("max");
-            run.errorsPx.pixels = e.value("pixels", 0LL);
-            run.errorsPx.undefinedPixels = e.value("undefined_pixels", 0LL);
-        } else if (o.error == ErrorMeasure::Pixels) {
+        try {
+            run = jr[i].get<Run>();  // from_json(Run) above
+        } catch (const std::exception& e) {
+            throw UsageError(fmt::format("--replot {}: /runs/{}: {}", o.replot, i, e.what()));
+        }
+        if (o.error == ErrorMeasure::Pixels && !jr[i].contains("error_px"))
             throw UsageError(fmt::format("--replot {}: --error px needs a bench JSON with error_px (written since "
                                          "issue 23); this one has texels only", o.replot));
-        }
-        runs.push_back(run);
+        const Setting& s = run.setting;
         if (std::none_of(settings.begin(), settings.end(),
                          [&](const Setting& x) { return x.kind == s.kind && x.key() == s.key(); }))
             settings.push_back(s);
+        runs.push_back(std::move(run));
+    }
+    if (!o.json.empty()) {  // the runs written back as read, the frontiers drawn from them again
+        writeOutputs(runs, settings, j["machine"], o.cost, o.error, o.json, o.plot, o.markdown);
+        return kExitOk;
     }
     writeReport(runs, settings, j["machine"], o.cost, o.error, o.plot, o.markdown);
     return kExitOk;
@@ -464,8 +547,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
     const std::vector<std::string> paths = o.presets.empty() ? benchPresets() : o.presets;
     std::vector<LoadedScene> scenes;
     for (const auto& p : paths) scenes.push_back(loadScene(p));
-    const glm::ivec2 size = o.size.empty() ? (o.quick ? glm::ivec2(64, 64) : glm::ivec2(512, 512))
-                                           : parseSize(o.size, "--size");
+    const glm::ivec2 size = !given(o.size) ? (o.quick ? glm::ivec2(64, 64) : glm::ivec2(512, 512)) : sizeOf(o.size);
     const int frames = o.frames > 0 ? o.frames : (o.quick ? 3 : 9);
     const int warmup = o.quick ? 1 : 2;
     std::vector<Setting> settings = benchSweep(o.quick);
@@ -509,7 +591,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
             for (const Setting& s : settings) {
                 Preset view = presetView ? scene.preset : benchView(scene.preset, el, size);
                 if (presetView) {
-                    view.renderSize = o.size.empty() && !o.quick ? scene.preset.renderSize : size;
+                    view.renderSize = !given(o.size) && !o.quick ? scene.preset.renderSize : size;
                     view.effects = {};  // unlit, as the plane views: the bench times the technique
                 }
                 const float elevation = presetView ? scene.preset.camera.elevationDeg : el;
@@ -548,6 +630,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                 run.iterations = a.iterations;
                 const long long covered = a.coveredPixels;
                 run.msPerMpix = covered ? run.timing.medianMs / (double(covered) / 1e6) : 0.0;
+                run.msPerMpixIqr = run.timing.medianMs > 0 ? run.msPerMpix * run.timing.iqrMs / run.timing.medianMs : 0.0;
                 run.timeRatio = isFlat ? 1.0 : flatView ? run.timing.ratioToReference : 0.0;
                 runs.push_back(std::move(run));
                 progress.step(fmt::format("{} {} @{}deg", name, s.label(), el));
@@ -568,8 +651,8 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--json", opts->json, "Write the runs and frontier as JSON");
     sub->add_option("--plot", opts->plot, "Write the accuracy-versus-time plot as PNG");
     sub->add_option("--markdown", opts->markdown, "Write the frontier and settings tables as Markdown");
-    sub->add_option("--size", opts->size, "Resolution WIDTHxHEIGHT (default 512x512; --quick 64x64)");
-    sub->add_option("--replot", opts->replot, "Rewrite --plot/--markdown from a previous --json, measuring nothing");
+    addSizeOption(sub, "--size", opts->size, "Resolution (default 512x512; --quick 64x64)");
+    sub->add_option("--replot", opts->replot, "Rewrite --plot/--markdown (and --json, to another file) from a previous --json, measuring nothing");
     sub->add_option("--frames", opts->frames, "Timed frames per run (default 9; --quick 3)")->check(CLI::Range(1, 1000));
     sub->add_option("--cost", opts->cost,
                     "What the frontier, Markdown and plot rank by: time (ratio to flat, side by side) or fetches "

@@ -18,8 +18,8 @@ namespace {
 
 struct EditArgs {
     editor::EditorOptions editor;
-    std::string window = "1280x720";
-    std::string pinPixel;  // "X,Y"
+    SizeOption window{1280, 720};
+    std::vector<int> pinPixel;  // X,Y
 };
 
 std::string defaultPresetPath() {
@@ -27,21 +27,13 @@ std::string defaultPresetPath() {
     return std::string(PLAB_SOURCE_DIR) + "/presets/default.json";
 }
 
-glm::ivec2 parsePixel(const std::string& text) {
-    int x = -1, y = -1;
-    char tail = 0;
-    if (std::sscanf(text.c_str(), "%d,%d%c", &x, &y, &tail) != 2 || x < 0 || y < 0)
-        throw UsageError(fmt::format("--pin-pixel {}: expected X,Y (viewport pixel, 0,0 = top left)", text));
-    return {x, y};
-}
-
 int runEdit(const EditArgs& args, const GlobalOptions& global) {
     editor::EditorOptions o = args.editor;
     if (o.frames < 0) throw UsageError("--frames must be >= 0");
     if (o.idleTestSeconds < 0.0 || o.idleTestSeconds > 3600.0)
         throw UsageError("--idle-test must be in [0, 3600] seconds");
-    o.windowSize = parseSize(args.window, "--window");
-    if (!args.pinPixel.empty()) o.pinPixel = parsePixel(args.pinPixel);
+    o.windowSize = sizeOf(args.window);
+    if (!args.pinPixel.empty()) o.pinPixel = glm::ivec2(args.pinPixel[0], args.pinPixel[1]);
     if (o.preset.empty()) o.preset = defaultPresetPath();
     o.shaders = global.shaders;
     try {
@@ -61,13 +53,14 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--screenshot", opts->editor.screenshot,
                     "Save the last frame (whole window) to this PNG; without --frames, the first frame after each "
                     "shader reload");
-    sub->add_option("--window", opts->window, "Window size WIDTHxHEIGHT (default 1280x720)");
+    addSizeOption(sub, "--window", opts->window, "Window size (default 1280x720)");
     sub->add_option("--idle-test", opts->editor.idleTestSeconds,
                     "Stay idle for SECONDS after start-up, print `frames drawn: N` (frames drawn meanwhile), exit");
     sub->add_flag("--log-reloads", opts->editor.logReloads, "Print shader reload events (steady-clock ns) to stdout");
     sub->add_option("--save-as", opts->editor.saveAs, "With --frames: save the preset to this file after the last frame");
     sub->add_flag("--spin", opts->editor.spin, "Turn the camera 1 degree a frame (with --frames: frame timing)");
-    sub->add_option("--pin-pixel", opts->pinPixel, "X,Y: pin this viewport pixel for the math panels (0,0 = top left)");
+    addNumbersOption(sub, "--pin-pixel", opts->pinPixel, 2, "X,Y: pin this viewport pixel for the math panels (0,0 = top left)")
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--show", opts->editor.show,
                     "Open math panels (comma-separated): " + ui::panelNameList());
     sub->add_flag("--log-probe", opts->editor.logProbe, "Print the probed pixel's GPU and CPU answers, heat-map and accuracy "

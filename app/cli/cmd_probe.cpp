@@ -3,7 +3,6 @@
 // --pixel renders the preset (as `plab render` does) and takes To and E from the shader's float
 // targets at that pixel, so the probe runs on exactly what the GPU saw.
 #include <cmath>
-#include <regex>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -19,35 +18,15 @@ namespace plab::cli {
 namespace {
 struct ProbeOptions {
     std::string preset;
-    std::string pixel;
-    std::string footprint;
-    std::string uv;
-    std::string eye;
+    std::vector<int> pixel;         // X,Y
+    std::vector<double> footprint;  // DUDX,DVDX,DUDY,DVDY
+    std::vector<double> uv;         // U,V
+    std::vector<double> eye;        // X,Y,Z
     std::string technique;
-    std::string size;
+    SizeOption size;
     // --max-steps etc.: one per step setting of the technique table, by the setting's index there.
     std::vector<std::optional<int>> steps = std::vector<std::optional<int>>(techniqueSettings().size());
 };
-
-std::vector<double> parseNumbers(const std::string& text, size_t count, const char* option) {
-    std::vector<double> values;
-    static const std::regex sep(R"(\s*,\s*)");
-    for (std::sregex_token_iterator it(text.begin(), text.end(), sep, -1), end; it != end; ++it) {
-        try {
-            size_t used = 0;
-            const std::string token = it->str();
-            values.push_back(std::stod(token, &used));
-            if (used != token.size()) throw std::invalid_argument(token);
-        } catch (const std::exception&) {
-            throw UsageError(fmt::format("{} {}: expected {} comma-separated numbers", option, text, count));
-        }
-    }
-    if (values.size() != count)
-        throw UsageError(fmt::format("{} {}: expected {} comma-separated numbers", option, text, count));
-    for (double v : values)
-        if (!std::isfinite(v)) throw UsageError(fmt::format("{} {}: values must be finite", option, text));
-    return values;
-}
 
 nlohmann::json nullable(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
@@ -57,7 +36,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         throw UsageError("probe: give either --pixel X,Y or both --uv U,V and --eye X,Y,Z");
     if (!byPixel && (o.uv.empty() || o.eye.empty())) throw UsageError("probe: --uv and --eye go together");
     LoadedScene scene = loadScene(o.preset);
-    if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
+    if (given(o.size)) scene.preset.renderSize = sizeOf(o.size);
     for (size_t i = 0; i < o.steps.size(); ++i)
         if (o.steps[i]) techniqueSettings()[i].set(scene.preset.technique, *o.steps[i]);
 
@@ -78,24 +57,23 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     std::optional<glm::dmat2> footprint;
     if (!o.footprint.empty()) {
         if (byPixel) throw UsageError("--footprint: only with --uv/--eye (--pixel takes the pixel's own)");
-        const std::vector<double> f = parseNumbers(o.footprint, 4, "--footprint");
+        const std::vector<double>& f = o.footprint;
         footprint = glm::dmat2(f[0], f[1], f[2], f[3]);  // columns dTo/dx, dTo/dy
     }
     nlohmann::ordered_json out;
     out["plab_probe"] = 1;
     if (byPixel) {
-        const std::vector<double> p = parseNumbers(o.pixel, 2, "--pixel");
+        const std::vector<int>& p = o.pixel;
         const glm::ivec2 size = scene.preset.renderSize;
-        if (p[0] != std::floor(p[0]) || p[1] != std::floor(p[1]) || p[0] < 0 || p[1] < 0 || p[0] >= size.x ||
-            p[1] >= size.y)
-            throw UsageError(fmt::format("--pixel {}: must be integers inside the {}x{} image", o.pixel, size.x, size.y));
+        if (p[0] < 0 || p[1] < 0 || p[0] >= size.x || p[1] >= size.y)
+            throw UsageError(fmt::format("--pixel {},{}: must be inside the {}x{} image", p[0], p[1], size.x, size.y));
         Headless gl(global);
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
         gl.renderer.render();
         const RenderTargets t = gl.renderer.readback(true);
         const int x = int(p[0]), y = int(p[1]);
         if (!t.covered(x, y))
-            throw UsageError(fmt::format("--pixel {}: the background, no surface there", o.pixel));
+            throw UsageError(fmt::format("--pixel {},{}: the background, no surface there", x, y));
         To = {t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3)};
         E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};
         out["pixel"] = {x, y};
@@ -104,8 +82,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
                       {"uv", {t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1)}},
                       {"steps", int(t.eyeSteps.at(x, y, 3))}};
     } else {
-        const std::vector<double> uv = parseNumbers(o.uv, 2, "--uv");
-        const std::vector<double> eye = parseNumbers(o.eye, 3, "--eye");
+        const std::vector<double>& uv = o.uv;
+        const std::vector<double>& eye = o.eye;
         To = {float(uv[0]), float(uv[1])};
         E = {float(eye[0]), float(eye[1]), float(eye[2])};
     }
@@ -166,12 +144,12 @@ void registerProbe(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     auto opts = std::make_shared<ProbeOptions>();
     CLI::App* sub = app.add_subcommand("probe", "One fragment as JSON: the exact hit and each technique's answer");
     sub->add_option("preset", opts->preset, "Preset JSON file")->required();
-    sub->add_option("--pixel", opts->pixel, "X,Y: a pixel of the image `plab render` writes, (0,0) top left");
-    sub->add_option("--uv", opts->uv, "U,V: the fragment's To");
-    sub->add_option("--eye", opts->eye, "X,Y,Z: E in texture space (normalised inside)");
+    addNumbersOption(sub, "--pixel", opts->pixel, 2, "X,Y: a pixel of the image `plab render` writes, (0,0) top left");
+    addNumbersOption(sub, "--uv", opts->uv, 2, "U,V: the fragment's To");
+    addNumbersOption(sub, "--eye", opts->eye, 3, "X,Y,Z: E in texture space (normalised inside)");
     sub->add_option("--technique", opts->technique, "Only this technique (default: all)");
-    sub->add_option("--size", opts->size, "Render size for --pixel (default: the preset's)");
-    sub->add_option("--footprint", opts->footprint,
+    addSizeOption(sub, "--size", opts->size, "Render size for --pixel (default: the preset's)");
+    addNumbersOption(sub, "--footprint", opts->footprint, 4,
                     "DUDX,DVDX,DUDY,DVDY: with --uv/--eye, the pixel's footprint J = dTo/d(x, y) in uv per pixel, "
                     "for error_px (--pixel takes its own from the render)");
     // The step counts of the technique table: --min-steps, --max-steps, ..., --maxmip-steps.

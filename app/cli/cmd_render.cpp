@@ -12,13 +12,13 @@ namespace {
 struct RenderOptions {
     std::string preset;
     std::string output;
-    std::string size;
+    SizeOption size;
     double timeLimit = kDefaultFrameTimeLimitSeconds;
 };
 
 int runRender(const RenderOptions& o, const GlobalOptions& global) {
     LoadedScene scene = loadScene(o.preset);
-    if (!o.size.empty()) scene.preset.renderSize = parseSize(o.size, "--size");
+    if (given(o.size)) scene.preset.renderSize = sizeOf(o.size);
     Headless gl(global);
     gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
     Image color;
@@ -40,7 +40,7 @@ void registerRender(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     CLI::App* sub = app.add_subcommand("render", "Render a preset headlessly (OSMesa) to an 8-bit sRGB PNG");
     sub->add_option("preset", opts->preset, "Preset JSON file")->required();
     sub->add_option("-o,--output", opts->output, "PNG file to write")->required();
-    sub->add_option("--size", opts->size, "Render size WIDTHxHEIGHT (default: the preset's)");
+    addSizeOption(sub, "--size", opts->size, "Render size (default: the preset's)");
     addTimeLimitOption(sub, opts->timeLimit, kDefaultFrameTimeLimitSeconds);
     sub->callback([opts, &global, &exitCode] { exitCode = runRender(*opts, global); });
 }

@@ -17,7 +17,8 @@ namespace plab::cli {
 namespace {
 
 struct TuneOptions {
-    std::string preset, out, size;
+    std::string preset, out;
+    SizeOption size;
     std::optional<double> maxErrorTexels;  // --max-error
     std::optional<double> maxErrorPx;      // --max-error-px (the default: kDefaultPixelBudget)
     float band = 15.0f;
@@ -43,7 +44,7 @@ int runTune(const TuneOptions& o, const GlobalOptions& global) {
                                      errorUnitName(budget.unit)));
     const char* unit = errorUnitName(budget.unit);
     LoadedScene scene = loadScene(o.preset);
-    const glm::ivec2 size = o.size.empty() ? defaultTuneSize(scene.preset.renderSize) : parseSize(o.size, "--size");
+    const glm::ivec2 size = !given(o.size) ? defaultTuneSize(scene.preset.renderSize) : sizeOf(o.size);
     const std::vector<float> elevations = tuneElevations(scene.preset.camera.elevationDeg, o.band);
     Headless gl(global);
     const TuneResult r = tunePreset(gl.renderer, scene.preset, scene.heightMap, scene.albedo, budget, elevations, size,
@@ -94,7 +95,7 @@ void registerTune(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("-o,--output", opts->out, "Write the preset with the chosen technique and setting here");
     sub->add_option("--band", opts->band,
                     "Also the preset's camera this many degrees lower and higher (default 15; 0: its view alone)");
-    sub->add_option("--size", opts->size, "Resolution of each view (default: the preset's, long side at most 320)");
+    addSizeOption(sub, "--size", opts->size, "Resolution of each view (default: the preset's, long side at most 320)");
     sub->callback([opts, &global, &exitCode] { exitCode = runTune(*opts, global); });
 }
 

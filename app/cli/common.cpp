@@ -1,7 +1,6 @@
 // Scene loading and small helpers shared by the commands.
 #include "cli/common.h"
 
-#include <regex>
 
 #include <fmt/format.h>
 
@@ -15,16 +14,13 @@ namespace plab::cli {
 
 Headless::Headless(const GlobalOptions& global) : renderer(findShaderDir(global.shaders)) {}
 
-glm::ivec2 parseSize(const std::string& text, const char* option) {
-    static const std::regex re(R"(^\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, re))
-        throw UsageError(fmt::format("{} {}: expected WIDTHxHEIGHT, e.g. 512x512", option, text));
-    const int w = std::stoi(m[1].str()), h = std::stoi(m[2].str());
-    if (!kRenderSizeRange.contains(w) || !kRenderSizeRange.contains(h))
-        throw UsageError(fmt::format("{} {}: each side must be in [{}, {}]", option, text, kRenderSizeRange.min,
-                                     kRenderSizeRange.max));
-    return {w, h};
+CLI::Option* addSizeOption(CLI::App* command, const std::string& name, SizeOption& size, const std::string& help) {
+    return command->add_option(name, size, help + " (WIDTHxHEIGHT, each side in [" +
+                                               std::to_string(int(kRenderSizeRange.min)) + ", " +
+                                               std::to_string(int(kRenderSizeRange.max)) + "])")
+        ->delimiter('x')
+        ->check(CLI::Range(int(kRenderSizeRange.min), int(kRenderSizeRange.max)).description(""))
+        ->type_name("WIDTHxHEIGHT");
 }
 
 Image rgbOf(const Image& rgba) {

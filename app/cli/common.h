@@ -4,10 +4,14 @@
 
 #include "core/error.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -41,8 +45,30 @@ struct Headless {
     explicit Headless(const GlobalOptions& global);
 };
 
-// "512x384" -> (512, 384) within kRenderSizeRange; throws UsageError naming the option.
-glm::ivec2 parseSize(const std::string& text, const char* option);
+// WIDTHxHEIGHT options (--size, --window) as CLI11 types: two integers CLI11 splits at the 'x'
+// into a std::pair, each in kRenderSizeRange (CLI11 names the option in its one-line error).
+// {0, 0}: not given.
+using SizeOption = std::pair<int, int>;
+CLI::Option* addSizeOption(CLI::App* command, const std::string& name, SizeOption& size, const std::string& help);
+inline glm::ivec2 sizeOf(const SizeOption& s) { return {s.first, s.second}; }
+inline bool given(const SizeOption& s) { return s.first > 0; }
+// "X,Y,..." options of `count` numbers (--uv, --eye, --pixel, --footprint, --pin-pixel): a vector
+// CLI11 splits at the commas, exactly `count` values, each finite.
+template <class T>
+CLI::Option* addNumbersOption(CLI::App* command, const std::string& name, std::vector<T>& values, int count,
+                              const std::string& help) {
+    static const CLI::Validator finite(
+        [](std::string& text) -> std::string {
+            const double v = std::strtod(text.c_str(), nullptr);
+            return std::isfinite(v) ? std::string() : "values must be finite, got " + text;
+        },
+        "FINITE");
+    return command->add_option(name, values, help)
+        ->delimiter(',')
+        ->expected(count)
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw)
+        ->check(finite);
+}
 // RGB of a colour target (drops alpha).
 Image rgbOf(const Image& rgba);
 

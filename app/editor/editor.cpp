@@ -105,6 +105,9 @@ struct ImGuiSession {
     ImGuiSession& operator=(const ImGuiSession&) = delete;
 };
 
+// The warm trial's first frame of a new program: at most this linear scale of the viewport.
+constexpr float kFirstShaderFrameScale = 0.25f;
+
 // [SECTION] the Editor class ---------------------------------------------------------------------
 class Editor {
 public:
@@ -629,7 +632,9 @@ void Editor::startWarmTrial(PendingTrial trial) {
     }
     const Preset view = drawableView(false);
     trial.size = view.renderSize;
-    trial.scale = mGovernor.interactiveScale();
+    // The first frame of a new program is drawn twice before it shows (the child's, then this
+    // editor's): at most kFirstShaderFrameScale of the governor's, the full frame once it settles.
+    trial.scale = std::min(mGovernor.interactiveScale(), kFirstShaderFrameScale);
     const glm::ivec2 first = scaledSize(view.renderSize, trial.scale);
     trial.sizes = {first};
     if (first != view.renderSize) trial.sizes.push_back(view.renderSize);

@@ -19,7 +19,7 @@ namespace plab {
 using SteadyTime = std::chrono::steady_clock::time_point;
 
 struct FileWatcherOptions {
-    std::chrono::milliseconds debounce{30};   // quiet time after the last event of a burst
+    std::chrono::milliseconds debounce{10};   // quiet time after the last event of a burst
     std::chrono::milliseconds maxWait{250};   // a burst that never goes quiet is reported this late
     std::chrono::milliseconds pollInterval{100};
     bool forcePolling = false;                // skip inotify (tests; file systems without it)

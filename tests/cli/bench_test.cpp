@@ -126,6 +126,24 @@ std::string joined(const nlohmann::json& values) {
 // same To and E (probeFragment, what `plab probe` prints) agrees within the twin tolerance (1e-3
 // texels, tests/gl/twin_test.cpp) and on the counts exactly. In process for all of them (every run's three),
 // and through `plab probe` itself for one pixel of each technique below 30 degrees.
+// --replot reads the runs with the same conversion the run wrote them with (cmd_bench.cpp's one
+// to_json / from_json pair): written back, every run, the machine and the frontiers drawn from
+// them are what the run wrote.
+TEST(Bench, ReplotWritesTheRunsBackAsRead) {
+    const auto& j = quickRun();
+    const fs::path d = outDir();
+    const Output r = plab("bench --replot " + (d / "quick.json").string() + " --json " + (d / "replot.json").string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::ifstream in(d / "replot.json");
+    const nlohmann::json back = nlohmann::json::parse(in);
+    ASSERT_EQ(back["runs"].size(), j["runs"].size());
+    for (size_t i = 0; i < j["runs"].size(); ++i) EXPECT_EQ(back["runs"][i], j["runs"][i]) << "run " << i;
+    for (const char* key : {"plab_bench", "machine", "frontier", "frontier_by_fetches", "frontier_px"})
+        EXPECT_EQ(back[key], j[key]) << key;
+    const Output same = plab("bench --replot " + (d / "quick.json").string() + " --json " + (d / "quick.json").string());
+    EXPECT_EQ(same.status, 2) << same.out;
+}
+
 TEST(Bench, PerPixelErrorsAgreeWithProbe) {
     const auto& j = quickRun();
     const std::string presetPath = std::string(PLAB_SOURCE_DIR) + "/presets/bench/smooth.json";

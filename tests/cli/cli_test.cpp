@@ -116,9 +116,9 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(BadInput{"missing_preset", "render /nonexistent/x.json -o /tmp/x.png", "/nonexistent/x.json"},
                     BadInput{"render_without_output", "render " + presetsDir() + "/default.json", "--output"},
                     BadInput{"bad_size", "render " + presetsDir() + "/default.json -o /tmp/x.png --size 12by4",
-                             "--size 12by4"},
+                             "--size: 2 required WIDTHxHEIGHT missing"},
                     BadInput{"zero_size", "render " + presetsDir() + "/default.json -o /tmp/x.png --size 0x4",
-                             "--size 0x4"},
+                             "--size: Value 0 not in range 1 to 8192"},
                     BadInput{"unknown_command_option", "replay --frobnicate", "frobnicate"},
                     BadInput{"bad_shader_dir", "--shaders /nonexistent render " + presetsDir() +
                                                    "/default.json -o /tmp/x.png",
