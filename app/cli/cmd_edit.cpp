@@ -99,6 +99,9 @@ void registerEdit(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "every target for non-finite values, print memory, exit (3 on a non-finite value)")
         ->check(CLI::Range(0, 1000000));
     sub->add_option("--seed", opts->editor.randomEditSeed, "Seed of --random-edits (default 1)");
+    sub->add_flag("--undo-all", opts->editor.undoAll,
+                  "With --random-edits: then undo every step and check the document is the opened one (not "
+                  "dirty), redo every step and check it is the edited one; exit 3 if not");
     sub->add_flag("--watch-polling", opts->editor.watchPolling, "Watch shaders by polling mtime+size instead of inotify");
     sub->callback([opts, &global, &exitCode] { exitCode = runEdit(*opts, global); });
 }

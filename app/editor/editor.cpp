@@ -283,7 +283,8 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
       mImGui(mWindow.handle()),
       mRenderer(findShaderDir(options.shaders)) {
     ui::Worker::setThreadStart([] { lowerThisThreadPriority(); });  // workers yield to the frames
-    mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q, GLFW_KEY_Z};
+    mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q, GLFW_KEY_Z,
+             GLFW_KEY_Y};
     mState.presetPath = scene.preset.path;
     adoptScene(std::move(scene));
     FileWatcherOptions watch;
@@ -366,6 +367,7 @@ void Editor::adoptScene(LoadedScene scene) {
     mState.homeCamera = scene.preset.camera;
     mState.savedJson = presetToJson(scene.preset, mState.presetPath);
     mState.dirty = false;
+    mState.history.reset(mState.preset);  // a new document: nothing to undo
     mHeightMap = std::move(scene.heightMap);
     mMapHash = mHeightMap.contentHash();
     mLastDrawable.reset();
@@ -1316,6 +1318,8 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
         changes.view = true;
     }
     applyChanges(changes);
+    // A slider, a text field or a viewport drag held is one step, committed when it is let go.
+    mState.history.observe(mState.preset, ImGui::IsAnyItemActive() || mPanels.dragButton >= 0);
     const TechniqueSettings technique = mState.preset.technique.sanitized();
     if (changes.maps || changes.scene || technique != mStatsTechnique) {
         mPanels.math.frames.reset();  // a parameter changed: new stats
@@ -1331,10 +1335,8 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     updateSweeps();
     // A sweep's frame says nothing about the scene's cost: the governor does not learn from it.
     const bool sweep = mSweepFrame;
-    if (std::exchange(mPanels.math.undoRequested, false) && ui::undoLast(mState)) {
+    if (ui::Changes undone; std::exchange(mPanels.math.undoRequested, false) && ui::undoLast(mState, &undone)) {
         mState.statusLine = "undone";
-        ui::Changes undone;
-        undone.view = true;
         applyChanges(undone);
     }
     ui::drawMathPanels(mState, mPanels);
@@ -1489,6 +1491,7 @@ int Editor::runRandomEdits() {
             applyChanges(random.apply(mState));
         GlfwWindow::waitEvents(0.0);
         drawFrame(std::string());
+        if (mOptions.undoAll) drawFrame(std::string());  // a frame with no change: the batch is a step
         ++frames;
         const long long bad = nonFiniteValues(mRenderer.readback(true));
         if (bad > 0 && firstBad.empty())
@@ -1502,7 +1505,32 @@ int Editor::runRandomEdits() {
     fmt::print("random edits {} frames {} non_finite {}{} rss_kb first {} middle {} last {}\n", mOptions.randomEdits,
                frames, nonFinite, firstBad, rssFirst, rssMiddle, rssLast);
     std::fflush(stdout);
-    return nonFinite > 0 ? kEditorFailure : 0;
+    bool undoOk = true;
+    if (mOptions.undoAll) {
+        // Every step back (as Ctrl+Z does: ui::undoLast, then what it changed through the
+        // renderer and a frame), then every step forward again.
+        const std::string edited = presetToJson(mState.preset, mState.presetPath);
+        const auto walk = [&](bool undo) {
+            int steps = 0;
+            for (ui::Changes c; undo ? ui::undoLast(mState, &c) : ui::redoLast(mState, &c); c = {}) {
+                applyChanges(c);
+                drawFrame(std::string());
+                nonFinite += nonFiniteValues(mRenderer.readback(true));
+                ++steps;
+            }
+            return steps;
+        };
+        const int undone = walk(true);
+        const bool opened = presetToJson(mState.preset, mState.presetPath) == mState.savedJson;
+        const bool clean = !mState.dirty;
+        const int redone = walk(false);
+        const bool back = presetToJson(mState.preset, mState.presetPath) == edited;
+        undoOk = opened && clean && back && undone == redone && undone > 0;
+        fmt::print("undo all: undone {} opened {} dirty {} redone {} edited {} non_finite {}\n", undone, int(opened),
+                   int(!clean), redone, int(back), nonFinite);
+        std::fflush(stdout);
+    }
+    return nonFinite > 0 || !undoOk ? kEditorFailure : 0;
 }
 
 int Editor::run() {

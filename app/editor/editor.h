@@ -45,6 +45,10 @@ struct EditorOptions {
     std::string toggleEffects;           // scripted: "NAME,..." toggled in the Variants panel once ready
     int randomEdits = 0;                 // load test: this many random edits once ready, then exit
     uint32_t randomEditSeed = 1;
+    // Load test: the edits in steps (each batch settles into one step of the document's history),
+    // then every step undone (the document must be the opened one again, not dirty) and redone
+    // (the edited one again), each through the renderer as Ctrl+Z / Ctrl+Shift+Z would.
+    bool undoAll = false;
     // Hot reload tries a rebuilt program first in a child process (a draw cannot be interrupted on
     // llvmpipe): "a frame must finish within" this many seconds, or the last good program is kept
     // and the failure is listed at the changed files. 0: no trial, the rebuilt program replaces

@@ -64,17 +64,22 @@ void zoomCamera(Camera& camera, float wheelNotches) {
 }
 
 void applyTechniqueUndoably(EditorState& state, const TechniqueSettings& technique, std::string what) {
-    state.undo.push_back({std::move(what), state.preset.technique});
-    if (state.undo.size() > kUndoEntries) state.undo.erase(state.undo.begin());
+    state.history.observe(state.preset, false);
     state.preset.technique = technique;
+    state.history.commit(state.preset, std::move(what));
 }
 
-bool undoLast(EditorState& state) {
-    if (state.undo.empty()) return false;
-    state.preset.technique = state.undo.back().before;
-    state.undo.pop_back();
+namespace {
+bool restore(EditorState& state, const std::optional<Preset>& doc, Changes* changes) {
+    if (!doc) return false;
+    if (changes) *changes |= changesBetween(state.preset, *doc);
+    state.preset = *doc;
     return true;
 }
+}  // namespace
+
+bool undoLast(EditorState& state, Changes* changes) { return restore(state, state.history.undo(state.preset), changes); }
+bool redoLast(EditorState& state, Changes* changes) { return restore(state, state.history.redo(state.preset), changes); }
 
 Preset viewPreset(const EditorState& state) {
     Preset p = state.preset;

@@ -11,6 +11,7 @@
 #include <glm/vec2.hpp>
 
 #include "core/preset.h"
+#include "ui/document_history.h"
 
 namespace plab::ui {
 
@@ -59,13 +60,6 @@ struct Requests {
     std::optional<std::string> textureSet;  // a folder, an image of the set or a base name to find
 };
 
-// One undoable action on the document's technique block (the accuracy panel's "cheapest" button):
-// what it did, and the technique as it was before.
-struct UndoEntry {
-    std::string what;  // "cheapest meeting 0.5 texels: pom max_steps=8,min_steps=4"
-    TechniqueSettings before;
-};
-inline constexpr size_t kUndoEntries = 32;
 
 struct EditorState {
     Preset preset;           // the document
@@ -84,7 +78,7 @@ struct EditorState {
     glm::ivec2 viewportSize{1, 1};
     bool showQuitDialog = false;
     uint32_t rendererVariantKey = 0;  // ShaderVariant::key() of the program the renderer draws (host)
-    std::vector<UndoEntry> undo;      // oldest first, kUndoEntries at most
+    DocumentHistory history;          // undo / redo of every change to `preset` (ui/document_history.h)
 };
 
 std::string windowTitle(const EditorState& state);  // "plab - name.json*"
@@ -100,10 +94,13 @@ void panCamera(Camera& camera, glm::vec2 deltaPx, glm::ivec2 viewport);
 // One wheel notch scales the distance (perspective) or visible height (orthographic) by 1.1.
 void zoomCamera(Camera& camera, float wheelNotches);
 
-// Replaces the document's technique, remembering the old one under `what` for undoLast.
+// Replaces the document's technique as one step of the history named `what` (the accuracy
+// panel's "cheapest" button), whatever was pending committed first.
 void applyTechniqueUndoably(EditorState& state, const TechniqueSettings& technique, std::string what);
-// Restores the technique before the last undoable action; false (and nothing changes) when none.
-bool undoLast(EditorState& state);
+// Ctrl+Z / Ctrl+Shift+Z: the document before (after) the last step; false (and nothing changes)
+// when there is none. `changes` says what the renderer must redo (changesBetween).
+bool undoLast(EditorState& state, Changes* changes = nullptr);
+bool redoLast(EditorState& state, Changes* changes = nullptr);
 
 // The preset the renderer draws: the document at the viewport's size.
 Preset viewPreset(const EditorState& state);

@@ -377,10 +377,10 @@ void accuracyPanel(MathView& view, const EditorState& state) {
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Every setting of the bench's sweep over this view, unlit: the fewest texture fetches per "
                           "pixel whose p99 error is within the budget, applied (Ctrl+Z undoes)");
-    if (!state.undo.empty()) {
+    if (state.history.canUndo(state.preset)) {
         ImGui::SameLine();
         if (ImGui::Button("Undo")) view.undoRequested = true;
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Undo %s", state.undo.back().what.c_str());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Undo %s", state.history.undoLabel(state.preset).c_str());
     }
     if (!view.cheapestNote.empty()) ImGui::TextWrapped("%s", view.cheapestNote.c_str());
     if (!view.accuracy) {

@@ -586,10 +586,12 @@ Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKey
     if (pressed(keys.screenshot)) state.requests.screenshot = true;
     if (ctrl(keys.save) && !panels.shaderEditor.focused) state.requests.save = true;  // else the shader's
     if (ctrl(keys.quit)) state.requests.quit = true;
-    if (ctrl(keys.undo) && !panels.shaderEditor.focused && undoLast(state)) {
-        state.statusLine = "undone";
-        c.view = true;
+    // Ctrl+Z undoes, Ctrl+Shift+Z (or Ctrl+Y) redoes: every change to the document, while a text
+    // field or the shader editor does not have the keys (they have their own).
+    if (ctrl(keys.undo) && !panels.shaderEditor.focused) {
+        if (io.KeyShift ? redoLast(state, &c) : undoLast(state, &c)) state.statusLine = io.KeyShift ? "redone" : "undone";
     }
+    if (ctrl(keys.redo) && !panels.shaderEditor.focused && redoLast(state, &c)) state.statusLine = "redone";
     if (ctrl(keys.open)) {
         panels.browser.open = true;
         copyPath(panels.browser.path, state.presetPath);

@@ -42,7 +42,8 @@ struct ShortcutKeys {
     int save = -1;        // Ctrl + S
     int open = -1;        // Ctrl + O
     int quit = -1;        // Ctrl + Q
-    int undo = -1;        // Ctrl + Z: undoLast (the accuracy panel's "cheapest" button)
+    int undo = -1;        // Ctrl + Z: undo (the whole document, ui/document_history.h); with Shift: redo
+    int redo = -1;        // Ctrl + Y: redo
 };
 // Turns this frame's key presses into requests (call between NewFrame and Render). Letter
 // shortcuts need Ctrl and are ignored while a text field has the keyboard.

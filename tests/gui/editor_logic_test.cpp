@@ -14,6 +14,7 @@
 
 #include "core/limits.h"
 #include "platform/file_watcher.h"
+#include "io/preset_io.h"
 #include "ui/editor_state.h"
 #include "ui/structure_job.h"
 #include "test_paths.h"
@@ -205,39 +206,152 @@ TEST(EditorState, ViewPresetRendersAtTheViewportSize) {
 
 }  // namespace
 
-// The accuracy panel's "cheapest" button changes the technique undoably: undo restores exactly the
-// technique before each action, newest first, leaves the rest of the document alone, and is
-// bounded (kUndoEntries).
-TEST(EditorState, UndoRestoresTheTechniqueBeforeEachAction) {
+// Undo for the whole document (ui/document_history.h). Each observe() is a frame; a change becomes
+// a step once nothing is held and the document is the same as at the frame before.
+namespace {
+void frames(plab::ui::DocumentHistory& h, const plab::Preset& doc, bool held, int n = 2) {
+    for (int i = 0; i < n; ++i) h.observe(doc, held);
+}
+}  // namespace
+
+TEST(DocumentHistory, EveryChangeIsAStepUndoneNewestFirstAndRedone) {
+    plab::ui::DocumentHistory h;
+    plab::Preset doc;
+    const plab::Preset original = doc;
+    h.reset(doc);
+    EXPECT_FALSE(h.undo(doc)) << "nothing to undo";
+    doc.technique.kind = plab::TechniqueKind::Relief;  // the technique control
+    frames(h, doc, false);
+    doc.light->intensity = 2.5f;  // the light
+    frames(h, doc, false);
+    doc.effects = {"lighting", "self_shadow"};  // the effects
+    frames(h, doc, false);
+    doc.heightMap.generator.width = 128;  // the height map
+    frames(h, doc, false);
+    EXPECT_EQ(h.undoSteps(), 4u);
+
+    auto back = h.undo(doc);
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->heightMap.generator.width, original.heightMap.generator.width);
+    EXPECT_EQ(back->effects, (std::vector<std::string>{"lighting", "self_shadow"}));
+    doc = *back;
+    for (int k = 0; k < 3; ++k) doc = *h.undo(doc);
+    EXPECT_EQ(plab::presetToJson(doc, ""), plab::presetToJson(original, ""));
+    EXPECT_FALSE(h.undo(doc));
+    for (int k = 0; k < 4; ++k) doc = *h.redo(doc);
+    EXPECT_EQ(doc.technique.kind, plab::TechniqueKind::Relief);
+    EXPECT_FLOAT_EQ(doc.light->intensity, 2.5f);
+    EXPECT_FALSE(h.redo(doc));
+    // A new edit after an undo drops what could be redone.
+    doc = *h.undo(doc);
+    doc.camera.azimuthDeg = 12.0f;
+    frames(h, doc, false);
+    EXPECT_FALSE(h.canRedo());
+}
+
+TEST(DocumentHistory, ASliderDragOrAnOrbitHeldOverManyFramesIsOneStep) {
+    plab::ui::DocumentHistory h;
+    plab::Preset doc;
+    const float before = doc.camera.azimuthDeg;
+    h.reset(doc);
+    for (int i = 1; i <= 30; ++i) {  // an orbit: the camera moves every frame while the button is down
+        doc.camera.azimuthDeg = before + float(i);
+        h.observe(doc, true);
+    }
+    EXPECT_EQ(h.undoSteps(), 0u) << "nothing is a step while the drag is held";
+    frames(h, doc, false);
+    EXPECT_EQ(h.undoSteps(), 1u);
+    // A wheel zoom changes the document on consecutive frames with nothing held: one step too,
+    // committed once it stops changing.
+    for (int i = 1; i <= 5; ++i) {
+        doc.camera.distance += 0.1f;
+        h.observe(doc, false);
+    }
+    h.observe(doc, false);
+    EXPECT_EQ(h.undoSteps(), 2u);
+    doc = *h.undo(doc);
+    doc = *h.undo(doc);
+    EXPECT_FLOAT_EQ(doc.camera.azimuthDeg, before);
+}
+
+TEST(DocumentHistory, AChangeStillHeldIsUndoneAsAStepOfItsOwn) {
+    plab::ui::DocumentHistory h;
+    plab::Preset doc;
+    h.reset(doc);
+    doc.technique.heightScale = 0.2f;
+    h.observe(doc, true);  // Ctrl+Z while the slider is still held
+    const auto back = h.undo(doc);
+    ASSERT_TRUE(back);
+    EXPECT_FLOAT_EQ(back->technique.heightScale, plab::Preset().technique.heightScale);
+    const auto again = h.redo(*back);
+    ASSERT_TRUE(again);
+    EXPECT_FLOAT_EQ(again->technique.heightScale, 0.2f);
+}
+
+TEST(DocumentHistory, IsBounded) {
+    plab::ui::DocumentHistory h;
+    plab::Preset doc;
+    h.reset(doc);
+    for (size_t k = 0; k < plab::ui::kUndoSteps + 20; ++k) {
+        doc.camera.azimuthDeg = float(k % 300);
+        frames(h, doc, false);
+    }
+    EXPECT_EQ(h.undoSteps(), plab::ui::kUndoSteps);
+}
+
+// Undoing back to the saved document makes it the saved text again: the host's dirty mark (the
+// preset's JSON against the saved JSON) clears.
+TEST(DocumentHistory, UndoingBackToTheSavedStateClearsTheDirtyMark) {
+    plab::ui::EditorState s;
+    s.savedJson = plab::presetToJson(s.preset, s.presetPath);
+    s.history.reset(s.preset);
+    s.preset.mesh.kind = plab::MeshKind::Sphere;
+    frames(s.history, s.preset, false);
+    EXPECT_NE(plab::presetToJson(s.preset, s.presetPath), s.savedJson);
+    plab::ui::Changes c;
+    ASSERT_TRUE(plab::ui::undoLast(s, &c));
+    EXPECT_TRUE(c.scene) << "a mesh change is a scene change for the renderer";
+    EXPECT_FALSE(c.maps);
+    EXPECT_EQ(plab::presetToJson(s.preset, s.presetPath), s.savedJson);
+}
+
+TEST(DocumentHistory, ChangesBetweenSaysWhatTheRendererRedoes) {
+    plab::Preset a;
+    plab::Preset b = a;
+    b.technique.maxSteps = 7;
+    b.camera.elevationDeg = 20.0f;
+    auto c = plab::ui::changesBetween(a, b);
+    EXPECT_TRUE(c.view);
+    EXPECT_FALSE(c.scene);
+    EXPECT_FALSE(c.maps);
+    b = a;
+    b.heightMap.generator.width = 64;
+    c = plab::ui::changesBetween(a, b);
+    EXPECT_TRUE(c.maps);
+    b = a;
+    b.wrap = plab::Wrap::Clamp;
+    c = plab::ui::changesBetween(a, b);
+    EXPECT_TRUE(c.scene);
+    EXPECT_FALSE(c.maps);
+}
+
+// The accuracy panel's "cheapest" button is one named step: undo restores the technique before it.
+TEST(EditorState, TheCheapestButtonIsOneNamedStepOfTheHistory) {
     plab::ui::EditorState s;
     s.preset.technique.kind = plab::TechniqueKind::Pom;
-    s.preset.technique.maxSteps = 32;
+    s.history.reset(s.preset);
     const plab::TechniqueSettings original = s.preset.technique;
-    EXPECT_FALSE(plab::ui::undoLast(s));  // nothing to undo: nothing changes
-    EXPECT_EQ(s.preset.technique, original);
-
+    EXPECT_FALSE(plab::ui::undoLast(s));
     plab::TechniqueSettings maxmip = original;
     maxmip.kind = plab::TechniqueKind::Maxmip;
     maxmip.maxmipSteps = 64;
     plab::ui::applyTechniqueUndoably(s, maxmip, "cheapest: maxmip");
-    plab::TechniqueSettings secant = original;
-    secant.kind = plab::TechniqueKind::Secant;
-    secant.refineSteps = 2;
-    plab::ui::applyTechniqueUndoably(s, secant, "cheapest: secant");
-    s.preset.camera.azimuthDeg = 77.0f;  // not part of the action
-    ASSERT_EQ(s.undo.size(), 2u);
-    EXPECT_EQ(s.undo.back().what, "cheapest: secant");
-    EXPECT_EQ(s.preset.technique, secant);
-
-    EXPECT_TRUE(plab::ui::undoLast(s));
+    EXPECT_EQ(s.history.undoLabel(s.preset), "cheapest: maxmip");
     EXPECT_EQ(s.preset.technique, maxmip);
     EXPECT_TRUE(plab::ui::undoLast(s));
     EXPECT_EQ(s.preset.technique, original);
-    EXPECT_FALSE(plab::ui::undoLast(s));
-    EXPECT_EQ(s.preset.camera.azimuthDeg, 77.0f);
-
-    for (size_t k = 0; k < plab::ui::kUndoEntries + 5; ++k) plab::ui::applyTechniqueUndoably(s, maxmip, "again");
-    EXPECT_EQ(s.undo.size(), plab::ui::kUndoEntries);
+    EXPECT_TRUE(plab::ui::redoLast(s));
+    EXPECT_EQ(s.preset.technique, maxmip);
 }
 
 // The editor's structure worker (ui/structure_job.h): it completes and then reports the key built,

@@ -32,3 +32,27 @@ TEST(EditorLoad, TenThousandRandomEditsKeepEveryTargetFiniteAndMemoryFlat) {
 }
 
 }  // namespace
+
+// Undo for the whole document, end to end: 1200 random edits in 60 batches, each settling into one
+// step of the history (ui/document_history.h) through the editor's own frame; then every step
+// undone as Ctrl+Z does (ui::undoLast, the changes through the renderer, a frame each): the
+// document is the opened preset's text again and not dirty; then every step redone: the edited
+// document again; every frame's targets finite throughout.
+namespace {
+TEST(EditorLoad, UndoingEveryStepOfRandomEditsReturnsToTheOpenedDocumentAndRedoToTheEdited) {
+    const plab::test::CommandOutput r = plab::test::runCommand(
+        std::string(plab::test::kXvfbRun) + PLAB_EXE + " edit " + plab::test::presetPath("default.json") +
+        " --window 480x320 --random-edits 1200 --seed 7 --undo-all");
+    ASSERT_EQ(r.status, 0) << r.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        r.out, m, std::regex(R"(undo all: undone (\d+) opened (\d) dirty (\d) redone (\d+) edited (\d) non_finite (\d+))")))
+        << r.out;
+    EXPECT_EQ(std::stoi(m[1]), 60) << "one step per batch of 20 edits: " << r.out;
+    EXPECT_EQ(m[2], "1") << r.out;
+    EXPECT_EQ(m[3], "0") << r.out;
+    EXPECT_EQ(std::stoi(m[4]), 60) << r.out;
+    EXPECT_EQ(m[5], "1") << r.out;
+    EXPECT_EQ(std::stoll(m[6]), 0) << r.out;
+}
+}  // namespace
