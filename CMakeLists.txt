@@ -28,6 +28,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(pugixml REQUIRED)  # replay --junit: plab (cli) only
 find_package(Threads REQUIRED)
 find_package(assimp 5 REQUIRED)  # mesh files (glTF 2.0, OBJ, FBX): plab_io only
 add_subdirectory(third_party)

@@ -30,7 +30,7 @@ plab_test_tier(gl plab_measure plab_gl plab_platform plab_io plab_core)
 plab_test_tier(cli plab_measure plab_platform plab_io plab_core)  # platform: frame trials run the binary; measure: the sweep
 if(TARGET plab_cli_tests)
   add_dependencies(plab_cli_tests plab)
-  target_link_libraries(plab_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_link_libraries(plab_cli_tests PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml)
   target_compile_definitions(plab_cli_tests PRIVATE PLAB_EXE="$<TARGET_FILE:plab>")
 endif()
 plab_test_tier(gui plab_ui plab_platform plab_io plab_core)

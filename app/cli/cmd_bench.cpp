@@ -347,6 +347,23 @@ void writeReport(const std::vector<Run>& runs, const std::vector<Setting>& setti
 // `--replot A --json B` rewrites A's runs unchanged (tests/cli/bench_test.cpp). Non-finite numbers
 // are written as null (JSON has no NaN) and read back as NaN; keys a file from before a key existed
 // lacks read as their defaults.
+// The JSON's format version ("plab_bench"): --merge refuses files of another.
+constexpr int kBenchVersion = 1;
+
+Setting settingFromJson(const std::string& technique, const Json& js) {
+    const auto kind = techniqueFromName(technique);
+    if (!kind) throw std::invalid_argument("unknown technique \"" + technique + "\"");
+    Setting s{*kind, {}};
+    if (!js.is_object()) throw std::invalid_argument("setting: not an object");
+    for (auto it = js.begin(); it != js.end(); ++it) {
+        const SettingInfo* info = findSetting(it.key());
+        if (!info || !it.value().is_number_integer())
+            throw std::invalid_argument(fmt::format("setting \"{}\": not a technique setting", it.key()));
+        s.values.emplace_back(info, it.value().get<int>());
+    }
+    return s;
+}
+
 void to_json(Json& j, const Run& r) {
     j = {{"preset", r.preset},
          {"technique", techniqueName(r.setting.kind)},
@@ -377,17 +394,7 @@ void to_json(Json& j, const Run& r) {
 }
 
 void from_json(const Json& j, Run& r) {
-    const std::string name = j.at("technique").get<std::string>();
-    const auto kind = techniqueFromName(name);
-    if (!kind) throw std::invalid_argument("unknown technique \"" + name + "\"");
-    r.setting = Setting{*kind, {}};
-    const Json& js = objectAt(j, "setting");
-    for (auto it = js.begin(); it != js.end(); ++it) {
-        const SettingInfo* info = findSetting(it.key());
-        if (!info || !it.value().is_number_integer())
-            throw std::invalid_argument(fmt::format("setting \"{}\": not a technique setting", it.key()));
-        r.setting.values.emplace_back(info, it.value().get<int>());
-    }
+    r.setting = settingFromJson(j.at("technique").get<std::string>(), objectAt(j, "setting"));
     r.preset = j.at("preset").get<std::string>();
     r.elevationDeg = float(numberAt(j, "elevation_deg"));
     r.msPerMpix = numberAt(j, "ms_per_mpix");
@@ -431,8 +438,13 @@ void writeOutputs(const std::vector<Run>& runs, const std::vector<Setting>& sett
 
     if (!jsonPath.empty()) {
         Json j;
-        j["plab_bench"] = 1;
+        j["plab_bench"] = kBenchVersion;
         j["machine"] = machine;
+        // The sweep itself (what --merge compares), also for a shard that got no preset.
+        Json js = Json::array();
+        for (const Setting& s : settings)
+            js.push_back({{"technique", techniqueName(s.kind)}, {"setting", settingJson(s)}});
+        j["settings"] = js;
         j["runs"] = runs;  // to_json(Run) above
         Json jf = Json::array();
         for (const auto& f : frontier) {
@@ -486,7 +498,81 @@ struct BenchOptions {
     ErrorMeasure error = ErrorMeasure::Texels;
     std::string view = "plane";  // --view plane|preset
     std::vector<std::string> techniques;  // --techniques: only these (flat always runs: the time reference)
+    ShardOption shard{0, 0};               // --shard I/N: only these presets (cli/common.h inShard)
+    std::vector<std::string> merge;        // --merge A.json B.json ...: the shards' files, merged
 };
+
+Json readBenchJson(const std::string& path, const char* option) {
+    std::ifstream in(path);
+    if (!in) throw UsageError(fmt::format("{} {}: cannot read", option, path));
+    Json j;
+    try {
+        j = Json::parse(in);
+    } catch (const std::exception& e) {
+        throw UsageError(fmt::format("{} {}: {}", option, path, e.what()));
+    }
+    if (!j.is_object() || !j.contains("plab_bench") || !j.contains("runs") || !j.contains("machine"))
+        throw UsageError(fmt::format("{} {}: not a plab bench JSON file", option, path));
+    return j;
+}
+
+// --merge: the runs of several shards (--shard I/N of one sweep, perhaps on several machines) as
+// one run's outputs. Errors and fetch counts are the shards' own, so they equal an unsharded run's;
+// each time ratio was measured against flat on its shard's machine, and "machine"."shards" says
+// which machine measured which presets. Files of another bench version, size, view, elevations or
+// sweep are refused, naming the file and what differs.
+int mergeBench(const BenchOptions& o) {
+    if (o.json.empty() && o.plot.empty() && o.markdown.empty())
+        throw UsageError("--merge: nothing to write (give --json, --plot or --markdown)");
+    if (!o.presets.empty() || !o.replot.empty() || o.shard.second > 0)
+        throw UsageError("--merge: takes no presets, --replot or --shard (it measures nothing)");
+    std::vector<Run> runs;
+    std::vector<Setting> settings;
+    Json first, shards = Json::array();
+    for (const std::string& path : o.merge) {
+        if (!o.json.empty()) {
+            std::error_code ec;
+            if (fs::equivalent(o.json, path, ec))
+                throw UsageError(fmt::format("--json {}: the same file as a --merge input; name another", o.json));
+        }
+        const Json j = readBenchJson(path, "--merge");
+        if (first.is_null()) {
+            first = j;
+            try {
+                for (const Json& s : j.value("settings", Json::array()))
+                    settings.push_back(settingFromJson(s.at("technique").get<std::string>(), s.at("setting")));
+            } catch (const std::exception& e) {
+                throw UsageError(fmt::format("--merge {}: /settings: {}", path, e.what()));
+            }
+        } else {
+            const auto same = [&](const Json& a, const Json& b, const std::string& what) {
+                if (a != b)
+                    throw UsageError(fmt::format("--merge {}: {} {} differs from {}'s {}", path, what, b.dump(),
+                                                 o.merge.front(), a.dump()));
+            };
+            same(first["plab_bench"], j["plab_bench"], "bench version");
+            for (const char* key : {"resolution", "view", "elevations_deg", "azimuth_deg", "frames"})
+                same(first["machine"].value(key, Json()), j["machine"].value(key, Json()), key);
+            same(first.value("settings", Json()), j.value("settings", Json()), "sweep (settings)");
+        }
+        Json presets = Json::array();
+        const Json& jr = j["runs"];
+        for (size_t i = 0; i < jr.size(); ++i) {
+            try {
+                runs.push_back(jr[i].get<Run>());
+            } catch (const std::exception& e) {
+                throw UsageError(fmt::format("--merge {}: /runs/{}: {}", path, i, e.what()));
+            }
+            if (std::find(presets.begin(), presets.end(), Json(runs.back().preset)) == presets.end())
+                presets.push_back(runs.back().preset);
+        }
+        shards.push_back({{"file", path}, {"machine", j["machine"]}, {"presets", presets}});
+    }
+    Json machine = first["machine"];
+    machine["shards"] = shards;
+    writeOutputs(runs, settings, machine, o.cost, o.error, o.json, o.plot, o.markdown);
+    return kExitOk;
+}
 
 // Reads back what writeOutputs wrote (--replot).
 int replotBench(const BenchOptions& o) {
@@ -543,8 +629,12 @@ std::vector<std::string> benchPresets() {
 }
 
 int runBench(const BenchOptions& o, const GlobalOptions& global) {
+    if (!o.merge.empty()) return mergeBench(o);
     if (!o.replot.empty()) return replotBench(o);
-    const std::vector<std::string> paths = o.presets.empty() ? benchPresets() : o.presets;
+    checkShard(o.shard);
+    std::vector<std::string> paths;
+    for (const std::string& p : o.presets.empty() ? benchPresets() : o.presets)
+        if (inShard(p, o.shard)) paths.push_back(p);
     std::vector<LoadedScene> scenes;
     for (const auto& p : paths) scenes.push_back(loadScene(p));
     const glm::ivec2 size = !given(o.size) ? (o.quick ? glm::ivec2(64, 64) : glm::ivec2(512, 512)) : sizeOf(o.size);
@@ -671,6 +761,11 @@ void registerBench(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--techniques", opts->techniques,
                     "Sweep only these techniques, comma-separated (flat always runs: it is the time reference)")
         ->delimiter(',');
+    addShardOption(sub, opts->shard);
+    sub->add_option("--merge", opts->merge,
+                    "Merge the --json files of a sharded sweep (--shard I/N) into one run's --json/--plot/--markdown, "
+                    "measuring nothing")
+        ->expected(1, 1000);
     sub->callback([opts, &global, &exitCode] { exitCode = runBench(*opts, global); });
 }
 

@@ -4,13 +4,19 @@
 // On a mismatch writes <out>/<name>.actual.png and .diff.png and prints their paths; exit 1.
 // With no preset named, every *.json under presets/ (recursively). `--update` (re)writes the references and records the renderer string in each preset.
 // Each preset's frame has --time-limit seconds; one that does not finish stops replay (exit 3).
+// `--junit FILE`: JUnit XML, one test case per preset (what GitLab, Jenkins and GitHub's test
+// reporters read); `--shard I/N`: only the presets of shard I (cli/common.h inShard).
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <sstream>
 
 #include <fmt/format.h>
+#include <pugixml.hpp>
 
 #include "cli/common.h"
 #include "cli/frame_deadline.h"
+#include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/preset_io.h"
 
@@ -23,7 +29,49 @@ struct ReplayOptions {
     std::string out;
     bool update = false;
     double timeLimit = kDefaultFrameTimeLimitSeconds;
+    std::string junit;
+    ShardOption shard{0, 0};
 };
+
+// One preset's outcome, for --junit.
+struct CaseResult {
+    std::string name, preset, failure, details;  // failure empty: passed
+    double seconds = 0.0;
+};
+
+// JUnit XML (the de facto schema the CI servers read: testsuites > testsuite > testcase, a
+// <failure message=...> child for each failed case), written atomically.
+void writeJunit(const std::string& path, const std::vector<CaseResult>& cases, double seconds) {
+    pugi::xml_document doc;
+    pugi::xml_node suites = doc.append_child("testsuites");
+    pugi::xml_node suite = suites.append_child("testsuite");
+    size_t failures = 0;
+    for (const CaseResult& c : cases) failures += c.failure.empty() ? 0 : 1;
+    for (pugi::xml_node n : {suites, suite}) {
+        n.append_attribute("tests") = std::to_string(cases.size()).c_str();
+        n.append_attribute("failures") = std::to_string(failures).c_str();
+        n.append_attribute("errors") = "0";
+        n.append_attribute("time") = fmt::format("{:.3f}", seconds).c_str();
+    }
+    suites.append_attribute("name") = "plab replay";
+    suite.prepend_attribute("name") = "plab replay";
+    for (const CaseResult& c : cases) {
+        pugi::xml_node t = suite.append_child("testcase");
+        t.append_attribute("classname") = "plab.replay";
+        t.append_attribute("name") = c.name.c_str();
+        t.append_attribute("file") = c.preset.c_str();
+        t.append_attribute("time") = fmt::format("{:.3f}", c.seconds).c_str();
+        if (!c.failure.empty()) {
+            pugi::xml_node f = t.append_child("failure");
+            f.append_attribute("message") = c.failure.c_str();
+            f.append_attribute("type") = "mismatch";
+            f.text() = c.details.c_str();
+        }
+    }
+    std::ostringstream out;
+    doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+    writeFileAtomically(path, out.str());
+}
 
 fs::path defaultPresetDir() {
     return fs::is_directory("presets") ? fs::path("presets") : fs::path(PLAB_SOURCE_DIR) / "presets";
@@ -46,7 +94,12 @@ std::vector<std::string> defaultPresets() {
 constexpr double kSameRendererMaxError = 1.5 / 255.0;
 
 int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
-    const std::vector<std::string> presets = o.presets.empty() ? defaultPresets() : o.presets;
+    checkShard(o.shard);
+    std::vector<std::string> presets;
+    for (const std::string& p : o.presets.empty() ? defaultPresets() : o.presets)
+        if (inShard(p, o.shard)) presets.push_back(p);
+    const auto started = std::chrono::steady_clock::now();
+    std::vector<CaseResult> cases;
     // Load every preset first: a bad one is an input error (exit 2) before any rendering.
     std::vector<LoadedScene> scenes;
     for (const auto& path : presets) scenes.push_back(loadScene(path));
@@ -63,6 +116,14 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
             name = fs::relative(fs::path(presets[k]).replace_extension(), defaultPresetDir()).string();
             std::replace(name.begin(), name.end(), '/', '-');
         }
+        const auto caseStart = std::chrono::steady_clock::now();
+        CaseResult result{name, presets[k], "", "", 0.0};
+        const auto record = [&](std::string failure, std::string details) {
+            result.failure = std::move(failure);
+            result.details = std::move(details);
+            result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
+            cases.push_back(result);
+        };
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
         Image color;
         gl.renderer.warmUp();  // the compile is not the frame's: the limit starts after it
@@ -88,6 +149,7 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
         }
         if (!scene.preset.check) {
             fmt::print("FAIL {:<22} has no check block (run `plab replay --update {}`)\n", name, presets[k]);
+            record(fmt::format("{}: no check block (run `plab replay --update {}`)", presets[k], presets[k]), "");
             ++mismatches;
             continue;
         }
@@ -96,6 +158,7 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
         if (!fs::is_regular_file(check.reference, ec)) {
             fmt::print("FAIL {:<22} reference {} is missing (run `plab replay --update {}`)\n", name,
                        check.reference, presets[k]);
+            record(fmt::format("{}: reference {} is missing", presets[k], check.reference), "");
             ++mismatches;
             continue;
         }
@@ -129,10 +192,20 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
             writePng8(diffImage(actual, reference), diffPath.string());
             fmt::print("     actual: {}\n     diff:   {}\n     expected: {}\n", actualPath.string(),
                        diffPath.string(), check.reference);
+            record(fmt::format("{}: {} pixels differ ({}); diff image {}", presets[k], c.failCount, numbers,
+                               diffPath.string()),
+                   fmt::format("actual: {}\ndiff: {}\nexpected: {}\n", actualPath.string(), diffPath.string(),
+                               check.reference));
+        } else {
+            record("", "");
         }
     }
     if (!o.update)
         fmt::print("{} of {} presets match their references\n", scenes.size() - size_t(mismatches), scenes.size());
+    if (!o.junit.empty() && !o.update) {
+        writeJunit(o.junit, cases, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+        fmt::print("wrote {}\n", o.junit);
+    }
     return mismatches ? kExitMismatch : kExitOk;
 }
 }  // namespace
@@ -144,6 +217,8 @@ void registerReplay(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--out", opts->out, "Where actual and diff images go on a mismatch (default: build/replay)");
     sub->add_flag("--update", opts->update, "Rewrite the reference images (and record the renderer)");
     addTimeLimitOption(sub, opts->timeLimit, kDefaultFrameTimeLimitSeconds);
+    sub->add_option("--junit", opts->junit, "Also write the results as JUnit XML (one test case per preset)");
+    addShardOption(sub, opts->shard);
     sub->callback([opts, &global, &exitCode] { exitCode = runReplay(*opts, global); });
 }
 

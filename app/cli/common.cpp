@@ -23,6 +23,29 @@ CLI::Option* addSizeOption(CLI::App* command, const std::string& name, SizeOptio
         ->type_name("WIDTHxHEIGHT");
 }
 
+CLI::Option* addShardOption(CLI::App* command, ShardOption& shard) {
+    return command
+        ->add_option("--shard", shard,
+                     "I/N: only the presets in shard I of N (1 <= I <= N), split by a hash of each preset's path as "
+                     "given, so that adding a preset moves no other")
+        ->delimiter('/')
+        ->type_name("I/N")
+        ->check(CLI::PositiveNumber.description(""));
+}
+
+void checkShard(const ShardOption& shard) {
+    if (shard.first == 0 && shard.second == 0) return;
+    if (!(shard.first >= 1 && shard.first <= shard.second))
+        throw UsageError(fmt::format("--shard {}/{}: I must be in [1, N]", shard.first, shard.second));
+}
+
+bool inShard(const std::string& path, const ShardOption& shard) {
+    if (shard.second <= 0) return true;
+    uint64_t h = 1469598103934665603ull;  // FNV-1a 64
+    for (const unsigned char c : path) h = (h ^ c) * 1099511628211ull;
+    return int(h % uint64_t(shard.second)) == shard.first - 1;
+}
+
 Image rgbOf(const Image& rgba) {
     Image rgb(rgba.width, rgba.height, 3);
     for (int y = 0; y < rgba.height; ++y)

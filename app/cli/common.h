@@ -52,6 +52,14 @@ using SizeOption = std::pair<int, int>;
 CLI::Option* addSizeOption(CLI::App* command, const std::string& name, SizeOption& size, const std::string& help);
 inline glm::ivec2 sizeOf(const SizeOption& s) { return {s.first, s.second}; }
 inline bool given(const SizeOption& s) { return s.first > 0; }
+// --shard I/N (replay, bench): CLI11 splits at the '/'; {0, 0}: not given. checkShard throws
+// UsageError unless 1 <= I <= N. inShard: whether a preset, by its path as given, is in shard I of
+// N: FNV-1a 64 of the path modulo N is I - 1, so adding or removing a preset moves no other.
+using ShardOption = std::pair<int, int>;
+CLI::Option* addShardOption(CLI::App* command, ShardOption& shard);
+void checkShard(const ShardOption& shard);
+bool inShard(const std::string& path, const ShardOption& shard);
+
 // "X,Y,..." options of `count` numbers (--uv, --eye, --pixel, --footprint, --pin-pixel): a vector
 // CLI11 splits at the commas, exactly `count` values, each finite.
 template <class T>
