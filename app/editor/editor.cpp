@@ -29,6 +29,7 @@
 
 #include "editor/editor.h"
 
+#include "editor/shader_reload.h"
 #include "editor/sweeps.h"
 
 #include "gl/renderer.h"
@@ -50,8 +51,6 @@
 #include "io/preset_io.h"
 #include "io/texture_set.h"
 #include "platform/file_watcher.h"
-#include "platform/frame_trial.h"
-#include "platform/warm_trial.h"
 #include "platform/glfw_window.h"
 #include "platform/thread_priority.h"
 #include "ui/editor_state.h"
@@ -68,9 +67,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-int64_t nsOf(Clock::time_point t) {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
-}
 double msBetween(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -105,11 +101,8 @@ struct ImGuiSession {
     ImGuiSession& operator=(const ImGuiSession&) = delete;
 };
 
-// The warm trial's first frame of a new program: at most this linear scale of the viewport.
-constexpr float kFirstShaderFrameScale = 0.25f;
-
 // [SECTION] the Editor class ---------------------------------------------------------------------
-class Editor {
+class Editor : public ReloadHost {
 public:
     Editor(const EditorOptions& options, LoadedScene scene);
     int run();
@@ -123,16 +116,18 @@ private:
     bool save(const std::string& path);
     void updateDirty();
     void applyChanges(const ui::Changes& changes);
-    void reloadShaders(const std::vector<FileChange>& changes);
-    struct PendingReloadLog;
-    struct PendingTrial;
-    void startTrial(PendingTrial trial);
-    void startWarmTrial(PendingTrial trial);
-    bool pollTrial();
-    bool pollWarmTrial();
-    void prepareWarmTrial();
-    void refuseProgram(const PendingTrial& trial, const std::string& why);
-    void rebuildProgram(PendingReloadLog pending);
+    // ReloadHost (editor/shader_reload.h): what hot reload reads and shows.
+    Renderer& renderer() override { return mRenderer; }
+    Preset drawnView() override { return drawableView(false); }
+    Preset documentView() override { return ui::viewPreset(mState); }
+    float interactiveScale() const override { return mGovernor.interactiveScale(); }
+    uint64_t sceneGeneration() const override { return mSceneGeneration; }
+    bool sceneDrawn() const override { return mRenderGeneration > 0; }
+    void logLine(const std::string& line) override { log(line); }
+    void statusLine(const std::string& text) override { mState.statusLine = text; }
+    void showShaderStatus(bool ok, const std::vector<ui::LogMessage>& messages, const std::string& status) override;
+    void newProgram() override { mPanels.math.frames.reset(); }
+    void watchedFilesChanged(const std::vector<std::string>& files) override { mPanels.shaderEditor.files = files; }
     void noteBuildFailure(const std::exception& e);
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath, bool fullResolution = false);
@@ -180,8 +175,6 @@ private:
     GlfwWindow mWindow;
     ImGuiSession mImGui;
     Renderer mRenderer;
-    std::unique_ptr<FileWatcher> mWatcher;
-    std::vector<std::string> mWatchedFiles;
 
     ui::EditorState mState;
     ui::PanelState mPanels;
@@ -241,39 +234,8 @@ private:
     int mFramesWhileBuilding = 0;
     std::optional<TechniqueKind> mLoggedFallback;  // the technique whose fallback was last logged
 
-    struct PendingReloadLog {
-        bool ok = false;
-        Clock::time_point event, confirmed, compileStart, compiled;
-        double trialMs = 0.0;  // the frame trial before the build (0: none)
-        // Of compileStart..compiled, llvmpipe's code generation (the warm trial's candidate is
-        // warmed up by an empty draw; without it the first frame generates the code).
-        double codegenMs = 0.0;
-        bool trialBeside = false;  // the warm trial: tried while the build ran, not before it
-        std::vector<ui::LogMessage> errors;
-    };
-    std::optional<PendingReloadLog> mPendingLog;  // printed once a frame with the result is drawn
-
-    // Hot reload's frame trial (platform/frame_trial.h): the rebuilt program draws one frame of
-    // the current view in a child process before it may replace the last good one, so a shader
-    // loop that does not end cannot hold the editor. The last good program draws meanwhile.
-    struct PendingTrial {
-        PendingReloadLog timing;         // the file events tried (a superseded trial's included)
-        std::vector<std::string> files;  // the changed files as named in messages
-        std::vector<std::pair<std::string, std::optional<uint64_t>>> sources;  // content as tried
-        glm::ivec2 size{0};
-        // The warm trial: the sizes tried (the frame the editor draws next, then the full one),
-        // that scale, and whether the candidate (built here meanwhile) already draws.
-        std::vector<glm::ivec2> sizes;
-        float scale = 1.0f;
-        bool adopted = false;
-    };
-    std::unique_ptr<FrameTrial> mTrial;
-    std::unique_ptr<WarmTrial> mWarm;
-    std::optional<PendingTrial> mPendingTrial;
     uint64_t mSceneGeneration = 0;  // bumped with every new scene: the warm trial loads it again
-    std::optional<uint64_t> mWarmScene;  // the generation the warm trial was last sent
-    // While the warm trial tries the full frame, the adopted program draws only the size it passed.
-    std::optional<std::pair<glm::ivec2, float>> mTrialPin;
+    std::unique_ptr<ShaderReload> mReload;  // hot reload (editor/shader_reload.h)
 };
 
 // [SECTION] editor: document ---------------------------------------------------------------------
@@ -287,10 +249,13 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
              GLFW_KEY_Y};
     mState.presetPath = scene.preset.path;
     adoptScene(std::move(scene));
-    FileWatcherOptions watch;
-    watch.forcePolling = options.watchPolling;
-    mWatchedFiles = mRenderer.shaderFiles();
-    mWatcher = std::make_unique<FileWatcher>(mWatchedFiles, [] { GlfwWindow::postEmptyEvent(); }, watch);
+    ReloadOptions reload;
+    reload.frameLimitSeconds = options.frameLimitSeconds;
+    reload.warm = options.trial == EditorOptions::Trial::Warm;
+    reload.watchPolling = options.watchPolling;
+    reload.wake = [] { GlfwWindow::postEmptyEvent(); };
+    mReload = std::make_unique<ShaderReload>(*this, std::move(reload));
+    const std::vector<std::string>& watched = mReload->watchedFiles();
     if (options.pinPixel) mPanels.math.pinned = *options.pinPixel;
     const std::vector<std::string> unknown = ui::applyShowList(mPanels.math, options.show);
     if (!unknown.empty())
@@ -301,14 +266,14 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
     mPanels.math.frameBudgetMs = float(kFrameBudgetRange.clamp(options.frameBudgetMs, kDefaultFrameBudgetMs));
 
     ui::ShaderEditor& shader = mPanels.shaderEditor;
-    shader.files = mWatchedFiles;
+    shader.files = watched;
     shader.shaderDir = mRenderer.shaderDir();
     shader.saveKey = GLFW_KEY_S;
     if (!options.editShader.empty()) {
-        const std::string file = ui::matchShaderFile(options.editShader, mWatchedFiles, shader.shaderDir);
+        const std::string file = ui::matchShaderFile(options.editShader, watched, shader.shaderDir);
         if (file.empty()) {
             std::string known;
-            for (const auto& f : mWatchedFiles) known += (known.empty() ? "" : ", ") + ui::shaderLabel(f, shader.shaderDir);
+            for (const auto& f : watched) known += (known.empty() ? "" : ", ") + ui::shaderLabel(f, shader.shaderDir);
             throw OptionError(fmt::format("--edit-shader {}: not a file of the current shader variant ({})",
                                          options.editShader, known));
         }
@@ -580,336 +545,14 @@ void Editor::noteBuildFailure(const std::exception& e) {
     mPanels.shaderEditor.setMessages(mState.shaders.messages);
 }
 
-// A changed shader file as messages name it: relative to the working directory when it is under
-// it (shaders/techniques/march.glsl), else absolute.
-std::string changedFileName(const std::string& path) {
-    std::error_code ec;
-    const std::filesystem::path abs = std::filesystem::absolute(path, ec).lexically_normal();
-    const std::filesystem::path rel = abs.lexically_relative(std::filesystem::current_path(ec));
-    if (!ec && !rel.empty() && *rel.begin() != "..") return rel.string();
-    return abs.string();
-}
-
-// Shader files changed (or F5): the rebuilt program is tried first when a frame limit is set, else
-// built at once. A change while a trial runs supersedes it; the trial then covers both changes.
-void Editor::reloadShaders(const std::vector<FileChange>& changes) {
-    PendingTrial trial;
-    PendingReloadLog& pending = trial.timing;
-    pending.event = pending.confirmed = Clock::now();  // on demand: no file event
-    if (mPendingTrial) {
-        pending.event = mPendingTrial->timing.event;
-        pending.confirmed = mPendingTrial->timing.confirmed;
-        trial.files = mPendingTrial->files;
-    }
-    for (const auto& c : changes) {
-        pending.event = std::min(pending.event, c.firstEvent);
-        pending.confirmed = std::min(pending.confirmed, c.confirmed);
-        const std::string name = changedFileName(c.path);
-        if (std::find(trial.files.begin(), trial.files.end(), name) == trial.files.end()) trial.files.push_back(name);
-    }
-    if (!(mOptions.frameLimitSeconds > 0.0)) {
-        rebuildProgram(pending);
-        return;
-    }
-    if (mOptions.trial == EditorOptions::Trial::Warm)
-        startWarmTrial(std::move(trial));
-    else
-        startTrial(std::move(trial));
-}
-
-// The warm trial (platform/warm_trial.h): the child is asked for the frame this editor draws next
-// (the governor's reduced size: a changed program is drawn as a change is) and then the full one,
-// and meanwhile the same program is compiled here as a candidate that does not draw yet. Once the
-// child has passed the first frame the candidate draws, at that size only, until the full frame
-// has passed too (then it settles as usual) or has not (then the last good program draws again).
-// A build that fails here is listed at once, as without a trial; the child's answer is not awaited.
-void Editor::startWarmTrial(PendingTrial trial) {
-    trial.timing.compileStart = Clock::now();
-    trial.timing.trialBeside = true;
-    trial.sources.clear();
-    trial.adopted = false;
-    if (mTrialPin) {  // a newer save while the full frame of the last one was tried: back to good
-        mRenderer.revertProgram();
-        mTrialPin.reset();
-    }
-    const Preset view = drawableView(false);
-    trial.size = view.renderSize;
-    // The first frame of a new program is drawn twice before it shows (the child's, then this
-    // editor's): at most kFirstShaderFrameScale of the governor's, the full frame once it settles.
-    trial.scale = std::min(mGovernor.interactiveScale(), kFirstShaderFrameScale);
-    const glm::ivec2 first = scaledSize(view.renderSize, trial.scale);
-    trial.sizes = {first};
-    if (first != view.renderSize) trial.sizes.push_back(view.renderSize);
-    try {
-        if (!mWarm) mWarm = std::make_unique<WarmTrial>(mRenderer.shaderDir());
-        writeFileAtomically(mWarm->presetPath(), presetToJson(view, mWarm->presetPath()));
-        WarmTrialRequest request;
-        request.scene = mSceneGeneration;
-        for (const glm::ivec2& s : trial.sizes) request.sizes.emplace_back(s.x, s.y);
-        request.timeLimitSeconds = mOptions.frameLimitSeconds;
-        mWarm->start(request);
-        mWarmScene = mSceneGeneration;
-    } catch (const std::exception& e) {  // no trial possible (no temporary directory): build as before
-        log(fmt::format("trial unavailable: {}", e.what()));
-        mPendingTrial.reset();
-        rebuildProgram(trial.timing);
-        return;
-    }
-    log(fmt::format("trial started pid={} size {}x{} then {}x{} limit_s={:g} scene={} spawns={}", mWarm->pid(),
-                    trial.sizes.front().x, trial.sizes.front().y, trial.sizes.back().x, trial.sizes.back().y,
-                    mOptions.frameLimitSeconds, mSceneGeneration, mWarm->spawnCount()));
-    for (const std::string& f : mRenderer.shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
-    const Renderer::Reload build = mRenderer.buildCandidate();  // the child compiles it too, meanwhile
-    trial.timing.compiled = Clock::now();
-    trial.timing.codegenMs = build.codegenMs;
-    if (!build.ok) {  // listed at its file:line now; the last good program keeps drawing
-        mPendingTrial.reset();
-        PendingReloadLog pending = trial.timing;
-        pending.ok = false;
-        mState.shaders.ok = false;
-        mState.shaders.messages = toLog(build.messages);
-        ++mState.shaders.failures;
-        mPanels.shaderEditor.setMessages(mState.shaders.messages);
-        for (const auto& m : mState.shaders.messages)
-            if (m.severity == "error") pending.errors.push_back(m);
-        mPendingLog = pending;
-        mSceneStale = true;
-        mState.statusLine = "shader build failed: last good program kept";
-        return;
-    }
-    mState.statusLine = fmt::format("trying the new shaders: a {}x{} frame must finish within {:g} s",
-                                    trial.sizes.front().x, trial.sizes.front().y, mOptions.frameLimitSeconds);
-    mPendingTrial = std::move(trial);
-}
-
-// Before the first save and after a new scene, with no trial in flight: the warm trial's child is
-// started (or told the new scene) and loads the maps and structures while nothing waits for it.
-void Editor::prepareWarmTrial() {
-    // After the first scene frame, so the viewport's size (the frame tried) is known.
-    if (mOptions.trial != EditorOptions::Trial::Warm || !(mOptions.frameLimitSeconds > 0.0) || mPendingTrial ||
-        mWarmScene == mSceneGeneration || mRenderGeneration == 0)
-        return;
-    try {
-        if (!mWarm) mWarm = std::make_unique<WarmTrial>(mRenderer.shaderDir());
-        const Preset view = drawableView(false);
-        writeFileAtomically(mWarm->presetPath(), presetToJson(view, mWarm->presetPath()));
-        WarmTrialRequest request;
-        request.scene = mSceneGeneration;
-        // One full frame of the program the editor draws now: the child's targets are allocated
-        // and llvmpipe's draw path started before the first save needs them.
-        request.sizes = {{view.renderSize.x, view.renderSize.y}};
-        request.timeLimitSeconds = mOptions.frameLimitSeconds;
-        mWarm->start(request);
-        log(fmt::format("trial prepared pid={} size {}x{} scene={} spawns={}", mWarm->pid(), view.renderSize.x,
-                        view.renderSize.y, mSceneGeneration, mWarm->spawnCount()));
-    } catch (const std::exception& e) {
-        log(fmt::format("trial unavailable: {}", e.what()));
-    }
-    mWarmScene = mSceneGeneration;
-}
-
-// Once a frame: true when something changed that must be drawn (the candidate adopted, or the
-// last good program back).
-bool Editor::pollWarmTrial() {
-    if (!mPendingTrial) {
-        if (mWarm) mWarm->poll();  // a preparation's answers: read, nothing to do
-        return false;
-    }
-    PendingTrial& trial = *mPendingTrial;
-    const WarmTrial::State state = mWarm->poll();
-    const bool firstPassed = mWarm->passedFrames() >= 1 || state == WarmTrial::State::Passed;
-    if (!trial.adopted && firstPassed) {
-        for (const auto& [file, hash] : trial.sources)
-            if (hashFile(file) != hash) {  // changed while tried: what is on disk now is tried
-                mRenderer.dropCandidate();
-                PendingTrial again = std::move(trial);
-                mPendingTrial.reset();
-                startWarmTrial(std::move(again));
-                return false;
-            }
-        trial.timing.trialMs = mWarm->elapsedSeconds() * 1000.0;
-        log(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f}", trial.sizes.front().x, trial.sizes.front().y,
-                        mWarm->pid(), trial.timing.trialMs));
-        if (!mRenderer.adoptCandidate()) {  // the variant changed since: built from disk as before
-            rebuildProgram(trial.timing);
-            mPendingTrial.reset();
-            return true;
-        }
-        trial.adopted = true;
-        PendingReloadLog pending = trial.timing;
-        pending.ok = true;
-        mPanels.math.frames.reset();
-        mState.shaders.ok = true;
-        mState.shaders.messages.clear();
-        ++mState.shaders.reloads;
-        mPanels.shaderEditor.setMessages(mState.shaders.messages);
-        mPendingLog = pending;
-        mSceneStale = true;
-        mState.statusLine = "shaders reloaded";
-        if (mRenderer.shaderFiles() != mWatchedFiles) {  // an #include was added or removed
-            mWatchedFiles = mRenderer.shaderFiles();
-            mWatcher->setFiles(mWatchedFiles);
-            mPanels.shaderEditor.files = mWatchedFiles;
-        }
-        if (state != WarmTrial::State::Passed) {
-            mTrialPin = std::make_pair(trial.sizes.front(), trial.scale);
-            return true;
-        }
-    }
-    if (state == WarmTrial::State::Running) return trial.adopted && mSceneStale;
-    PendingTrial done = std::move(trial);
-    mPendingTrial.reset();
-    mTrialPin.reset();
-    switch (state) {
-        case WarmTrial::State::Passed:
-            log(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f} spawns={}", done.sizes.back().x,
-                            done.sizes.back().y, mWarm->pid(), mWarm->elapsedSeconds() * 1000.0,
-                            mWarm->spawnCount()));
-            return true;  // the full resolution may follow now
-        case WarmTrial::State::Failed:
-            log(fmt::format("trial failed pid={}: {}", mWarm->pid(), mWarm->message()));
-            if (mWarm->signal() == 0 && !done.adopted) {
-                // The child could not build or load what this editor built: the candidate draws
-                // (as a build without a trial would), the reason logged.
-                if (mRenderer.adoptCandidate()) {
-                    PendingReloadLog pending = done.timing;
-                    pending.ok = true;
-                    mPendingLog = pending;
-                    ++mState.shaders.reloads;
-                    mState.shaders.ok = true;
-                    mSceneStale = true;
-                } else {
-                    rebuildProgram(done.timing);
-                }
-                return true;
-            }
-            if (done.adopted) mRenderer.revertProgram(); else mRenderer.dropCandidate();
-            refuseProgram(done, mWarm->signal() != 0
-                                    ? fmt::format("the new program crashed the frame trial ({})", mWarm->message())
-                                    : mWarm->message());
-            return true;
-        case WarmTrial::State::TimedOut: {
-            log(fmt::format("trial timed out pid={} trial_ms={:.0f} spawns={}", mWarm->pid(),
-                            mWarm->elapsedSeconds() * 1000.0, mWarm->spawnCount()));
-            const glm::ivec2 size = done.sizes[size_t(std::min<int>(mWarm->passedFrames(), int(done.sizes.size()) - 1))];
-            if (done.adopted) mRenderer.revertProgram(); else mRenderer.dropCandidate();
-            refuseProgram(done, fmt::format("the new program did not finish a {}x{} frame within {:g} s", size.x,
-                                            size.y, mOptions.frameLimitSeconds));
-            return true;
-        }
-        default: return false;
-    }
-}
-
-void Editor::startTrial(PendingTrial trial) {
-    trial.timing.compileStart = Clock::now();
-    trial.sources.clear();
-    for (const std::string& f : mRenderer.shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
-    const Preset view = ui::viewPreset(mState);
-    trial.size = view.renderSize;
-    try {
-        if (!mTrial) mTrial = std::make_unique<FrameTrial>();
-        writeFileAtomically(mTrial->presetPath(), presetToJson(view, mTrial->presetPath()));
-        FrameTrialRequest request;
-        request.presetFile = mTrial->presetPath();
-        request.shaderDir = mRenderer.shaderDir();
-        request.width = view.renderSize.x;
-        request.height = view.renderSize.y;
-        request.timeLimitSeconds = mOptions.frameLimitSeconds;
-        mTrial->start(request);
-    } catch (const std::exception& e) {  // no trial possible (no temporary directory): build as before
-        log(fmt::format("trial unavailable: {}", e.what()));
-        mPendingTrial.reset();
-        rebuildProgram(trial.timing);
-        return;
-    }
-    log(fmt::format("trial started pid={} size {}x{} limit_s={:g}", mTrial->pid(), trial.size.x, trial.size.y,
-                    mOptions.frameLimitSeconds));
-    mState.statusLine = fmt::format("trying the new shaders: a {}x{} frame must finish within {:g} s", trial.size.x,
-                                    trial.size.y, mOptions.frameLimitSeconds);
-    mPendingTrial = std::move(trial);
-}
-
-// Once a frame: true when the trial ended (something to draw). Passed: the program is rebuilt as
-// before (unless the files changed meanwhile: then what is on disk now is tried). Failed with an
-// exit status: rebuilt too, so compile errors are listed at their file:line exactly as without a
-// trial (the build fails and keeps the last good program). Timed out or crashed: refused.
-bool Editor::pollTrial() {
-    if (mOptions.trial == EditorOptions::Trial::Warm) return pollWarmTrial();
-    if (!mPendingTrial || mTrial->poll() == FrameTrial::State::Running) return false;
-    PendingTrial trial = std::move(*mPendingTrial);
-    mPendingTrial.reset();
-    trial.timing.trialMs = mTrial->elapsedSeconds() * 1000.0;
-    log(fmt::format("trial {} pid={} trial_ms={:.0f}", frameTrialStateName(mTrial->state()), mTrial->pid(),
-                    trial.timing.trialMs));
-    switch (mTrial->state()) {
-        case FrameTrial::State::Passed:
-            for (const auto& [file, hash] : trial.sources)
-                if (hashFile(file) != hash) {
-                    startTrial(std::move(trial));
-                    return false;
-                }
-            rebuildProgram(trial.timing);
-            break;
-        case FrameTrial::State::Failed:
-            if (mTrial->signal() != 0) {
-                refuseProgram(trial, fmt::format("the new program crashed the {}x{} frame trial ({})", trial.size.x,
-                                                 trial.size.y, mTrial->message()));
-            } else {
-                rebuildProgram(trial.timing);
-                if (mState.shaders.ok)  // built here though the trial failed: say why it did
-                    log("trial failed: " + mTrial->message());
-            }
-            break;
-        case FrameTrial::State::TimedOut:
-            refuseProgram(trial, fmt::format("the new program did not finish a {}x{} frame within {:g} s",
-                                             trial.size.x, trial.size.y, mOptions.frameLimitSeconds));
-            break;
-        default: break;
-    }
-    return true;
-}
-
-// The last good program keeps drawing; the failure is listed as a build failure is.
-void Editor::refuseProgram(const PendingTrial& trial, const std::string& why) {
-    std::string files;
-    for (const std::string& f : trial.files) files += (files.empty() ? "" : ", ") + f;
-    if (files.empty()) files = "the shaders";
-    const ui::LogMessage message{"", 0, "error", fmt::format("{}: {}; last good program kept", files, why)};
-    PendingReloadLog pending = trial.timing;
-    pending.compileStart = pending.compiled = Clock::now();  // nothing built
-    pending.ok = false;
-    pending.errors = {message};
-    mState.shaders.ok = false;
-    mState.shaders.messages = {message};
-    ++mState.shaders.failures;
+// [SECTION] editor: hot reload's host ------------------------------------------------------------
+void Editor::showShaderStatus(bool ok, const std::vector<ui::LogMessage>& messages, const std::string& status) {
+    mState.shaders.ok = ok;
+    mState.shaders.messages = messages;
+    ok ? ++mState.shaders.reloads : ++mState.shaders.failures;
     mPanels.shaderEditor.setMessages(mState.shaders.messages);
-    mPendingLog = pending;
     mSceneStale = true;
-    mState.statusLine = message.text;
-}
-
-// Rebuilds the current variant; the renderer keeps the last good program on failure.
-void Editor::rebuildProgram(PendingReloadLog pending) {
-    pending.compileStart = Clock::now();
-    const Renderer::Reload reload = mRenderer.rebuildProgram();
-    mPanels.math.frames.reset();  // a new program: new stats
-    pending.compiled = Clock::now();
-    pending.ok = reload.ok;
-    mState.shaders.ok = reload.ok;
-    mState.shaders.messages = toLog(reload.messages);
-    reload.ok ? ++mState.shaders.reloads : ++mState.shaders.failures;
-    mPanels.shaderEditor.setMessages(mState.shaders.messages);
-    for (const auto& m : mState.shaders.messages)
-        if (m.severity == "error") pending.errors.push_back(m);
-    mPendingLog = pending;
-    mSceneStale = true;
-    mState.statusLine = reload.ok ? "shaders reloaded" : "shader build failed: last good program kept";
-    if (mRenderer.shaderFiles() != mWatchedFiles) {  // an #include was added or removed
-        mWatchedFiles = mRenderer.shaderFiles();
-        mWatcher->setFiles(mWatchedFiles);
-        mPanels.shaderEditor.files = mWatchedFiles;
-    }
+    mState.statusLine = status;
 }
 
 // [SECTION] editor: seeing the math --------------------------------------------------------------
@@ -1276,12 +919,13 @@ void Editor::renderScene(bool fullResolution) {
     if (mSceneStale) {
         mLastChange = now;
         if (!fullResolution) scale = mGovernor.interactiveScale();
-    } else if (mTrialPin || !(reducedOnScreen() && (fullResolution || settled(now)))) {
+    } else if (mReload->pin() || !(reducedOnScreen() && (fullResolution || settled(now)))) {
         return;
     }
     const glm::ivec2 full = ui::viewPreset(mState).renderSize;
-    if (mTrialPin) scale = mTrialPin->second;  // the full frame is still being tried
-    mRenderer.setRenderSize(mTrialPin ? mTrialPin->first : scaledSize(full, scale));
+    const auto& pin = mReload->pin();
+    if (pin) scale = pin->second;  // the full frame is still being tried
+    mRenderer.setRenderSize(pin ? pin->first : scaledSize(full, scale));
     const Clock::time_point start = Clock::now();
     mRenderer.render(true);
     mSceneMs = msBetween(start, Clock::now());
@@ -1302,7 +946,7 @@ void Editor::renderScene(bool fullResolution) {
 void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     const Clock::time_point frameStart = Clock::now();
     if (mStructures.running()) ++mFramesWhileBuilding;
-    const bool reloadShot = mPendingLog && mOptions.frames == 0 && !mOptions.screenshot.empty();
+    const bool reloadShot = mReload->resultPending() && mOptions.frames == 0 && !mOptions.screenshot.empty();
     fullResolution = fullResolution || !capturePath.empty() || reloadShot;  // screenshots are settled frames
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -1369,18 +1013,9 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     if (mSceneRendered && !sweep) mGovernor.noteFrame(mDrawnScale, mSceneMs, frameMs);
     if (mPanels.math.showStats) mPanels.math.frames.add(frameMs);
 
-    if (mPendingLog) {
+    if (mReload->resultPending()) {
         glFinish();  // "drawn" = the frame with the new program has been executed
-        const PendingReloadLog& p = *mPendingLog;
-        const Clock::time_point drawn = Clock::now();
-        log(fmt::format("reload {} event_ns={} confirmed_ns={} compiled_ns={} drawn_ns={} detect_ms={:.2f} "
-                        "compile_ms={:.2f} codegen_ms={:.2f} total_ms={:.2f} trial_ms={:.0f}",
-                        p.ok ? "ok" : "failed", nsOf(p.event), nsOf(p.confirmed), nsOf(p.compiled), nsOf(drawn),
-                        msBetween(p.event, p.compileStart) - (p.trialBeside ? 0.0 : p.trialMs),
-                        msBetween(p.compileStart, p.compiled) - p.codegenMs, p.codegenMs,
-                        msBetween(p.event, drawn), p.trialMs));
-        for (const auto& m : p.errors) log("reload error: " + ui::formatLogMessage(m));
-        mPendingLog.reset();
+        for (const std::string& line : mReload->finishResult(Clock::now())) log(line);
     }
 }
 
@@ -1412,7 +1047,7 @@ void Editor::writeScreenshot(const std::string& path) {
 void Editor::handleRequests(bool& quit) {
     ui::Requests r = std::exchange(mState.requests, {});
     const bool scripted = mOptions.frames > 0 || mOptions.idleTestSeconds > 0.0;
-    if (r.reload) reloadShaders({});
+    if (r.reload) mReload->reload({});
     if (r.open) tryOpen(*r.open);
     if (r.textureSet) openTextureSet(*r.textureSet);
     if (r.saveAs) save(*r.saveAs);
@@ -1568,22 +1203,22 @@ int Editor::run() {
         }
         GlfwWindow::waitEvents(settling                          ? settleWait
                                : scripted || framesToDraw > 0    ? 0.0
-                                                                 : std::min(settleWait, !mPendingTrial ? 0.25
-                                                                                 : mWarm ? 0.002 : 0.02));
+                                                                 : std::min(settleWait, !mReload->trialPending() ? 0.25
+                                                                                 : mReload->warmTrial() ? 0.002 : 0.02));
         if (gSignalled) break;
         if (mWindow.eventCount() != seenEvents) {
             seenEvents = mWindow.eventCount();
             framesToDraw = kFramesAfterEvent;
         }
-        if (auto changes = mWatcher->takeChanges(); !changes.empty()) {
+        if (auto changes = mReload->takeChanges(); !changes.empty()) {
             // The editor's buffer first: it follows the disk, or keeps unsaved edits and asks.
             for (const FileChange& c : changes)
                 if (c.path == mPanels.shaderEditor.doc.path()) mPanels.shaderEditor.onDiskChanged();
-            reloadShaders(changes);
+            mReload->reload(changes);
             framesToDraw = std::max(framesToDraw, 1);
         }
-        if (pollTrial()) framesToDraw = std::max(framesToDraw, 1);
-        prepareWarmTrial();
+        if (mReload->poll()) framesToDraw = std::max(framesToDraw, 1);
+        mReload->prepare();
         pollStructures(framesToDraw);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
             openDropped(dropped);
@@ -1619,8 +1254,8 @@ int Editor::run() {
             frameStart = Clock::now();
             if (!ready) {
                 ready = true;
-                log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mWatchedFiles.size(),
-                                mWatcher->polling() ? "polling" : "inotify"));
+                log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mReload->watchedFiles().size(),
+                                mReload->watcherPolling() ? "polling" : "inotify"));
                 runShaderScript();
                 if (mOptions.randomEdits > 0) return runRandomEdits();
                 framesToDraw = std::max(framesToDraw, 1);
