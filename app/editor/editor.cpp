@@ -29,6 +29,7 @@
 
 #include "editor/editor.h"
 
+#include "editor/harness.h"
 #include "editor/shader_reload.h"
 #include "editor/sweeps.h"
 
@@ -56,7 +57,6 @@
 #include "ui/editor_state.h"
 #include "ui/heat_map_job.h"
 #include "ui/panels.h"
-#include "ui/random_edits.h"
 #include "ui/structure_job.h"
 #include "ui/variants_panel.h"
 
@@ -102,7 +102,7 @@ struct ImGuiSession {
 };
 
 // [SECTION] the Editor class ---------------------------------------------------------------------
-class Editor : public ReloadHost {
+class Editor : public ReloadHost, public HarnessHost {
 public:
     Editor(const EditorOptions& options, LoadedScene scene);
     int run();
@@ -115,7 +115,7 @@ private:
     void openMeshFile(const std::string& path);
     bool save(const std::string& path);
     void updateDirty();
-    void applyChanges(const ui::Changes& changes);
+    void applyChanges(const ui::Changes& changes) override;
     // ReloadHost (editor/shader_reload.h): what hot reload reads and shows.
     Renderer& renderer() override { return mRenderer; }
     Preset drawnView() override { return drawableView(false); }
@@ -128,6 +128,12 @@ private:
     void showShaderStatus(bool ok, const std::vector<ui::LogMessage>& messages, const std::string& status) override;
     void newProgram() override { mPanels.math.frames.reset(); }
     void watchedFilesChanged(const std::vector<std::string>& files) override { mPanels.shaderEditor.files = files; }
+    // HarnessHost (editor/harness.h): what the scripted harness drives.
+    ui::EditorState& state() override { return mState; }
+    ui::ShaderEditor& shaderEditor() override { return mPanels.shaderEditor; }
+    void drawOneFrame() override { drawFrame(std::string()); }
+    bool stopRequested() const override { return gSignalled != 0; }
+    void pollEvents() override { GlfwWindow::waitEvents(0.0); }
     void noteBuildFailure(const std::exception& e);
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath, bool fullResolution = false);
@@ -156,9 +162,7 @@ private:
     void pollStructures(int& framesToDraw);
     void sceneChanged();
     void log(const std::string& line) const;
-    void logShaderEditorEvents();
-    void runShaderScript();
-    int runRandomEdits();
+    void logShaderEditorEvents() override;
     void noteVariant();
     float medianScale() const {
         if (mInteractiveScales.empty()) return 1.0f;
@@ -288,27 +292,6 @@ void Editor::logShaderEditorEvents() {
     for (const std::string& e : mPanels.shaderEditor.takeEvents()) {
         log("shader editor: " + e);
         mState.statusLine = "shader editor: " + e;
-    }
-}
-
-// Scripted edit (tests): append a line to the buffer and save it through the panel's save path.
-void Editor::runShaderScript() {
-    ui::ShaderEditor& shader = mPanels.shaderEditor;
-    if (!mOptions.appendShaderLine.empty()) {
-        const int line = shader.doc.appendLine(mOptions.appendShaderLine);
-        log(fmt::format("shader editor: appended line {} to {} ({})", line,
-                        ui::shaderLabel(shader.doc.path(), shader.shaderDir), shader.doc.dirty() ? "unsaved" : "saved"));
-    }
-    if (mOptions.saveShader) shader.save();
-    logShaderEditorEvents();
-    if (!mOptions.toggleEffects.empty()) {  // as the Variants panel's checkboxes do
-        std::stringstream names(mOptions.toggleEffects);
-        for (std::string name; std::getline(names, name, ',');)
-            if (!ui::setEffectRequested(mState.preset, name, !ui::effectRequested(mState.preset, name)))
-                throw OptionError(fmt::format("--toggle-effect {}: not an effect or debug view", name));
-        ui::Changes changes;
-        changes.view = true;
-        applyChanges(changes);
     }
 }
 
@@ -1074,100 +1057,6 @@ void Editor::handleRequests(bool& quit) {
     }
 }
 
-namespace {
-
-// Values out of place in any target: colour not finite or outside [0, 1] anywhere; depth not
-// finite or outside [0, 1] anywhere; on covered pixels (uvTo.x not NaN) a uv, To, E or steps that
-// is not finite, a negative step count, and (when the cost is counted) fetches or iterations that
-// are not finite or negative.
-long long nonFiniteValues(const RenderTargets& t) {
-    long long bad = 0;
-    for (float v : t.color.pixels) bad += !(v >= 0.0f && v <= 1.0f);
-    for (float v : t.depth.pixels) bad += !(v >= 0.0f && v <= 1.0f);
-    const bool counted = t.cost.width == t.uvTo.width && t.cost.height == t.uvTo.height && t.cost.channels >= 2;
-    for (int y = 0; y < t.uvTo.height; ++y)
-        for (int x = 0; x < t.uvTo.width; ++x) {
-            if (!t.covered(x, y)) continue;  // background
-            for (int c = 0; c < 4; ++c)
-                bad += !std::isfinite(t.uvTo.at(x, y, c)) + !std::isfinite(t.eyeSteps.at(x, y, c));
-            bad += !(t.eyeSteps.at(x, y, 3) >= 0.0f);
-            if (counted)
-                for (int c = 0; c < 2; ++c) bad += !(t.cost.at(x, y, c) >= 0.0f && std::isfinite(t.cost.at(x, y, c)));
-        }
-    return bad;
-}
-
-long residentKb() {
-    std::ifstream status("/proc/self/status");
-    for (std::string line; std::getline(status, line);)
-        if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
-    return 0;
-}
-
-}  // namespace
-
-// The load test (`--random-edits N`): N edits as the controls make them (ui::RandomEditor), each
-// through applyChanges, the editor's own change path, and a frame after every kRandomEditBatch
-// (so one edited state in kRandomEditBatch is drawn and read back), with the technique cost
-// counted; every target of that frame (colour, uv and To, E and steps, cost, depth) must hold
-// finite values in range (nonFiniteValues). One summary line with the resident memory after the
-// first, the middle and the last batch; exit kEditorFailure on any bad value.
-int Editor::runRandomEdits() {
-    constexpr int kRandomEditBatch = 20;
-    mRenderer.setCountCost(true);
-    ui::RandomEditor random(mOptions.randomEditSeed);
-    long long nonFinite = 0;
-    int frames = 0;
-    long rssFirst = 0, rssMiddle = 0, rssLast = 0;
-    std::string firstBad;
-    const int batches = (mOptions.randomEdits + kRandomEditBatch - 1) / kRandomEditBatch;
-    for (int done = 0; done < mOptions.randomEdits && !gSignalled;) {
-        for (int k = 0; k < kRandomEditBatch && done < mOptions.randomEdits; ++k, ++done)
-            applyChanges(random.apply(mState));
-        GlfwWindow::waitEvents(0.0);
-        drawFrame(std::string());
-        if (mOptions.undoAll) drawFrame(std::string());  // a frame with no change: the batch is a step
-        ++frames;
-        const long long bad = nonFiniteValues(mRenderer.readback(true));
-        if (bad > 0 && firstBad.empty())
-            firstBad = fmt::format(" first after edit {} ({})", done, random.lastEdit());
-        nonFinite += bad;
-        const long rss = residentKb();
-        if (frames == 1) rssFirst = rss;
-        if (frames == (batches + 1) / 2) rssMiddle = rss;
-        rssLast = rss;
-    }
-    fmt::print("random edits {} frames {} non_finite {}{} rss_kb first {} middle {} last {}\n", mOptions.randomEdits,
-               frames, nonFinite, firstBad, rssFirst, rssMiddle, rssLast);
-    std::fflush(stdout);
-    bool undoOk = true;
-    if (mOptions.undoAll) {
-        // Every step back (as Ctrl+Z does: ui::undoLast, then what it changed through the
-        // renderer and a frame), then every step forward again.
-        const std::string edited = presetToJson(mState.preset, mState.presetPath);
-        const auto walk = [&](bool undo) {
-            int steps = 0;
-            for (ui::Changes c; undo ? ui::undoLast(mState, &c) : ui::redoLast(mState, &c); c = {}) {
-                applyChanges(c);
-                drawFrame(std::string());
-                nonFinite += nonFiniteValues(mRenderer.readback(true));
-                ++steps;
-            }
-            return steps;
-        };
-        const int undone = walk(true);
-        const bool opened = presetToJson(mState.preset, mState.presetPath) == mState.savedJson;
-        const bool clean = !mState.dirty;
-        const int redone = walk(false);
-        const bool back = presetToJson(mState.preset, mState.presetPath) == edited;
-        undoOk = opened && clean && back && undone == redone && undone > 0;
-        fmt::print("undo all: undone {} opened {} dirty {} redone {} edited {} non_finite {}\n", undone, int(opened),
-                   int(!clean), redone, int(back), nonFinite);
-        std::fflush(stdout);
-    }
-    return nonFinite > 0 || !undoOk ? kEditorFailure : 0;
-}
-
 int Editor::run() {
     constexpr int kFramesAfterEvent = 3;  // ImGui settles hover and popups within a few frames
     int framesToDraw = kFramesAfterEvent;
@@ -1177,8 +1066,7 @@ int Editor::run() {
     bool ready = false;
     std::optional<Clock::time_point> idleStart;
     int idleFrames = 0;
-    std::vector<double> frameMs;  // scripted runs: wall time per frame (swap to swap)
-    std::vector<double> drawMs;   // scripted runs: every frame's own work (drawFrame), the settling ones too
+    FrameStatistics stats;  // scripted runs: wall time per frame and each frame's own work (editor/harness.h)
     Clock::time_point frameStart = Clock::now();
     while (!quit) {
         const bool scripted = mOptions.frames > 0;
@@ -1237,7 +1125,7 @@ int Editor::run() {
                         !jobsActive();
             const Clock::time_point drawStart = Clock::now();
             drawFrame(last ? mOptions.screenshot : std::string());
-            if (scripted) drawMs.push_back(msBetween(drawStart, Clock::now()));
+            if (scripted) stats.addDraw(msBetween(drawStart, Clock::now()));
             last = last && !reducedOnScreen();
             ++framesDrawn;
             if (idleStart) ++idleFrames;
@@ -1250,14 +1138,14 @@ int Editor::run() {
                     return kEditorFailure;
                 }
             }
-            if (scripted && framesDrawn <= mOptions.frames) frameMs.push_back(msBetween(frameStart, Clock::now()));
+            if (scripted && framesDrawn <= mOptions.frames) stats.addFrame(msBetween(frameStart, Clock::now()));
             frameStart = Clock::now();
             if (!ready) {
                 ready = true;
                 log(fmt::format("editor ready: pid={} watching {} files ({})", ::getpid(), mReload->watchedFiles().size(),
                                 mReload->watcherPolling() ? "polling" : "inotify"));
-                runShaderScript();
-                if (mOptions.randomEdits > 0) return runRandomEdits();
+                runShaderScript(*this, mOptions);
+                if (mOptions.randomEdits > 0) return runRandomEdits(*this, mOptions);
                 framesToDraw = std::max(framesToDraw, 1);
             }
         }
@@ -1269,19 +1157,9 @@ int Editor::run() {
             }
         }
     }
-    if (frameMs.size() > 2) {
-        frameMs.erase(frameMs.begin(), frameMs.begin() + 2);  // start-up: first scene, first upload
-        std::sort(frameMs.begin(), frameMs.end());
-        // draw_max_ms: the longest frame's own work over every frame after those two, the ones
-        // drawn while the view settles and the work in flight ends included.
-        drawMs.erase(drawMs.begin(), drawMs.begin() + std::min<ptrdiff_t>(2, ptrdiff_t(drawMs.size())));
-        const double drawMax = drawMs.empty() ? 0.0 : *std::max_element(drawMs.begin(), drawMs.end());
-        log(fmt::format("frames {} median_ms={:.2f} p90_ms={:.2f} max_ms={:.2f} viewport {}x{} budget_ms={:g} "
-                        "reduced_frames={} min_scale={:.2f} drawn={} median_scale={:.2f} draw_max_ms={:.2f}",
-                        frameMs.size(), frameMs[frameMs.size() / 2], frameMs[frameMs.size() * 9 / 10], frameMs.back(),
-                        mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(), mReducedFrames, mMinScale,
-                        framesDrawn, medianScale(), drawMax));
-    }
+    const std::string summary = stats.summary({mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(),
+                                               mReducedFrames, mMinScale, framesDrawn, medianScale()});
+    if (!summary.empty()) log(summary);
     return 0;
 }
 
