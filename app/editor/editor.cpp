@@ -31,6 +31,7 @@
 
 #include "editor/analysis.h"
 #include "editor/harness.h"
+#include "editor/scene_frames.h"
 #include "editor/shader_reload.h"
 #include "editor/sweeps.h"
 
@@ -121,7 +122,7 @@ private:
     Renderer& renderer() override { return mRenderer; }
     Preset drawnView() override { return drawableView(false); }
     Preset documentView() override { return ui::viewPreset(mState); }
-    float interactiveScale() const override { return mGovernor.interactiveScale(); }
+    float interactiveScale() const override { return mFrames.governor().interactiveScale(); }
     uint64_t sceneGeneration() const override { return mSceneGeneration; }
     bool sceneDrawn() const override { return mRenderGeneration > 0; }
     void logLine(const std::string& line) override { log(line); }
@@ -147,8 +148,7 @@ private:
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath, bool fullResolution = false);
     void renderScene(bool fullResolution);
-    bool settled(Clock::time_point now) const { return msBetween(mLastChange, now) >= kDefaultSettleMs; }
-    bool reducedOnScreen() const override { return mDrawnScale < 1.0f; }
+    bool reducedOnScreen() const override { return mFrames.reducedOnScreen(); }
     void writeScreenshot(const std::string& path);
     bool jobsActive() const { return mStructures.running() || mAnalysis.active(); }
     // GL work for the next frame: a sweep's unit, or the heat map's next band of targets to read
@@ -160,12 +160,6 @@ private:
     void log(const std::string& line) const;
     void logShaderEditorEvents() override;
     void noteVariant();
-    float medianScale() const {
-        if (mInteractiveScales.empty()) return 1.0f;
-        std::vector<float> s = mInteractiveScales;
-        std::nth_element(s.begin(), s.begin() + std::ptrdiff_t(s.size() / 2), s.end());
-        return s[s.size() / 2];
-    }
     glm::ivec2 framebufferSize() const {
         const GlfwWindow::Size s = mWindow.framebufferSize();
         return {s.width, s.height};
@@ -192,15 +186,8 @@ private:
     // Reduced-resolution frames while interacting (core/frame_budget.h): a frame that changes the
     // view, scene or program renders at the governor's scale, upscaled into the viewport; once
     // nothing changed for kDefaultSettleMs the full-resolution frame (plab render's picture) follows.
-    ResolutionGovernor mGovernor;
-    float mDrawnScale = 1.0f;           // the scene frame on screen
-    Clock::time_point mLastChange;      // the last scene frame drawn for a change
-    bool mSceneRendered = false;        // this frame rendered the scene (mSceneMs is its time)
-    double mSceneMs = 0.0;
+    SceneFrames mFrames;  // the scene at the governor's scale, then full resolution (editor/scene_frames.h)
     bool mSpinning = false;             // --spin: this frame turns the camera
-    int mReducedFrames = 0;             // scene frames drawn below full resolution
-    float mMinScale = 1.0f;             // the lowest scale drawn
-    std::vector<float> mInteractiveScales;  // the scale of every frame drawn because something changed
     std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
 
     Analysis mAnalysis{*this};  // seeing the math (editor/analysis.h)
@@ -520,7 +507,7 @@ void Editor::sceneChanged() {
     ++mDocumentVersion;
     mAnalysis.sceneChanged();
     mPanels.math.frames.reset();
-    mGovernor.reset();  // a new scene's cost is learnt from its own frames
+    mFrames.governor().reset();  // a new scene's cost is learnt from its own frames
 }
 
 // [SECTION] editor: frame ------------------------------------------------------------------------
@@ -528,32 +515,14 @@ void Editor::sceneChanged() {
 // screenshot) or once nothing changed for the settle time after a reduced frame; else the frame on
 // screen stays. Timed with glFinish and a steady clock (llvmpipe has no meaningful timer queries).
 void Editor::renderScene(bool fullResolution) {
-    mSceneRendered = false;
-    const Clock::time_point now = Clock::now();
-    float scale = 1.0f;
-    if (mSceneStale) {
-        mLastChange = now;
-        if (!fullResolution) scale = mGovernor.interactiveScale();
-    } else if (mReload->pin() || !(reducedOnScreen() && (fullResolution || settled(now)))) {
-        return;
-    }
-    const glm::ivec2 full = ui::viewPreset(mState).renderSize;
-    const auto& pin = mReload->pin();
-    if (pin) scale = pin->second;  // the full frame is still being tried
-    mRenderer.setRenderSize(pin ? pin->first : scaledSize(full, scale));
-    const Clock::time_point start = Clock::now();
-    mRenderer.render(true);
-    mSceneMs = msBetween(start, Clock::now());
-    mSceneRendered = true;
-    if (mSceneStale && !fullResolution) mInteractiveScales.push_back(scale);
-    if (scale < 1.0f) {
-        ++mReducedFrames;
-        mMinScale = std::min(mMinScale, scale);
-    } else if (reducedOnScreen()) {
-        log(fmt::format("settled: full resolution {}x{} after {} reduced frames (lowest scale {:.2f})", full.x,
-                        full.y, mReducedFrames, mMinScale));
-    }
-    mDrawnScale = scale;
+    SceneFrames::Request request;
+    request.stale = mSceneStale;
+    request.fullResolution = fullResolution;
+    request.fullSize = ui::viewPreset(mState).renderSize;
+    request.pin = mReload->pin();
+    std::string settledLine;
+    if (!mFrames.render(mRenderer, request, &settledLine)) return;
+    if (!settledLine.empty()) log(settledLine);
     mSceneStale = false;
     ++mRenderGeneration;
 }
@@ -571,7 +540,7 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     ui::Changes changes = ui::drawEditor(mState, mPanels);
     changes |= ui::applyShortcuts(mState, mPanels, mKeys);
     if (mState.viewportSize != oldViewport) changes.view = true;
-    mGovernor.setBudgetMs(mPanels.math.frameBudgetMs);
+    mFrames.governor().setBudgetMs(mPanels.math.frameBudgetMs);
     if (mSpinning) {
         ui::orbitCamera(mState.preset.camera, {-float(mState.viewportSize.x) / 360.0f, 0.0f}, mState.viewportSize);
         changes.view = true;
@@ -587,7 +556,7 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
 
     // The scene is drawn before the math panels, which read its targets at the probed pixel.
     renderScene(fullResolution);
-    mPanels.math.resolutionScale = mDrawnScale;
+    mPanels.math.resolutionScale = mFrames.drawnScale();
     mPanels.math.renderSize = mRenderer.framebufferSize();
     mAnalysis.updatePixelProbe();
     mAnalysis.updateHeatMap();
@@ -625,7 +594,7 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     mWindow.swapBuffers();
     glFinish();  // the frame's GPU work counts (llvmpipe: no meaningful timer queries)
     const double frameMs = msBetween(frameStart, Clock::now());
-    if (mSceneRendered && !sweep) mGovernor.noteFrame(mDrawnScale, mSceneMs, frameMs);
+    mFrames.noteFrame(frameMs, sweep);
     if (mPanels.math.showStats) mPanels.math.frames.add(frameMs);
 
     if (mReload->resultPending()) {
@@ -706,8 +675,8 @@ int Editor::run() {
         mSpinning = mOptions.spin && (!scripted || framesDrawn < mOptions.frames);
         // A reduced frame on screen: wake when the view has settled, for the full-resolution one.
         double settleWait = 1e9;
-        if (reducedOnScreen()) {
-            settleWait = std::max(0.0, kDefaultSettleMs - msBetween(mLastChange, Clock::now())) / 1000.0;
+        if (const auto wait = mFrames.settleWait(Clock::now())) {
+            settleWait = *wait;
             if (settleWait == 0.0) framesToDraw = std::max(framesToDraw, 1);
         }
         // A trial in flight is polled often; the last good program keeps drawing meanwhile.
@@ -789,8 +758,9 @@ int Editor::run() {
             }
         }
     }
-    const std::string summary = stats.summary({mState.viewportSize.x, mState.viewportSize.y, mGovernor.budgetMs(),
-                                               mReducedFrames, mMinScale, framesDrawn, medianScale()});
+    const std::string summary =
+        stats.summary({mState.viewportSize.x, mState.viewportSize.y, mFrames.governor().budgetMs(),
+                       mFrames.reducedFrames(), mFrames.minScale(), framesDrawn, mFrames.medianScale()});
     if (!summary.empty()) log(summary);
     return 0;
 }
