@@ -310,14 +310,14 @@ TEST(Editor, HotReloadsKeepsTheLastGoodProgramAndReportsTheErrorLine) {
 // process and refused at its file when that frame misses the limit: the editor keeps drawing the
 // last good program (magenta) and answers the next save, which replaces it as before. The trial's
 // child is gone afterwards.
-TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) {
+void refusesAShaderThatNeverFinishes(const std::string& trial) {
     ASSERT_TRUE(haveXvfb()) << "xvfb-run is missing: run scripts/deps.sh";
-    const fs::path dir = scratch("endless");
+    const fs::path dir = scratch("endless_" + trial);
     const fs::path shaders = plab::test::copyShaders(dir / "shaders"), shot = dir / "shot.png";
     const fs::path frag = shaders / "parallax.frag", march = shaders / "techniques" / "march.glsl";
     const std::string original = readText(frag), marchText = readText(march);
 
-    LiveEditor editor(shaders, shot, "--frame-limit 2");
+    LiveEditor editor(shaders, shot, "--frame-limit 2 --trial " + trial);
     ASSERT_NE(editor.waitFor("editor ready"), "") << editor.log();
     writeAndRename(frag, solid(original, 1.0f, 0.0f, 1.0f));
     ASSERT_NE(editor.waitFor("reload ok"), "") << editor.log();
@@ -343,6 +343,10 @@ TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) 
     EXPECT_TRUE(cyan) << editor.log();
     EXPECT_EQ(editor.close(), 0) << editor.log();
 }
+
+TEST(Editor, AShaderThatNeverFinishesAFrameIsRefusedAndTheLastGoodProgramDraws) { refusesAShaderThatNeverFinishes("warm"); }
+// The same with a `plab render` process per save (--trial spawn, kept to compare with).
+TEST(Editor, TheSpawnTrialRefusesItToo) { refusesAShaderThatNeverFinishes("spawn"); }
 
 // The warm trial (the default): one child for the session tries the frame the editor draws next,
 // then the full one. A save whose loop never ends only in the right part of the viewport finishes
