@@ -28,6 +28,23 @@ TEST(BenchStats, ErrorClassesUseTheDocumentedThresholds) {
     EXPECT_DOUBLE_EQ(s.max, 2.0);
 }
 
+// The summaries' p50 and p99 are those percentiles of the pixels' errors, max the largest: over
+// 101 errors 0, 1, ..., 100 (shuffled) exactly 50, 99 and 100, in texels and in pixels alike.
+TEST(BenchStats, SummariesReportTheFiftiethAndNinetyNinthPercentiles) {
+    std::vector<double> errors, signedErrors;
+    for (int k = 0; k <= 100; ++k) errors.push_back(double((k * 37) % 101));
+    signedErrors.assign(errors.size(), 0.0);
+    const ErrorSummary s = summarizeErrors(errors, signedErrors, 0);
+    EXPECT_DOUBLE_EQ(s.p50, 50.0);
+    EXPECT_DOUBLE_EQ(s.p99, 99.0);
+    EXPECT_DOUBLE_EQ(s.max, 100.0);
+    const PixelErrorSummary px = summarizePixelErrors(errors, 2);
+    EXPECT_DOUBLE_EQ(px.p50, 50.0);
+    EXPECT_DOUBLE_EQ(px.p99, 99.0);
+    EXPECT_DOUBLE_EQ(px.max, 100.0);
+    EXPECT_EQ(px.undefinedPixels, 2);
+}
+
 struct FrontierCase {
     const char* name;
     std::vector<FrontierCandidate> input;
