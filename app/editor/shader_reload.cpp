@@ -168,10 +168,18 @@ void ShaderReload::startWarmTrial(PendingTrial trial) {
 // Before the first save and after a new scene, with no trial in flight: the warm trial's child is
 // started (or told the new scene) and loads the maps and structures while nothing waits for it.
 void ShaderReload::prepare() {
-    // After the first scene frame, so the viewport's size (the frame tried) is known.
+    // After the first scene frame, so the viewport's size (the frame tried) is known, and once the
+    // scene has stayed the same for kPrepareQuietSeconds (a generator slider dragged makes a new
+    // scene a frame: the child loads the last one, not each).
     if (!mOptions.warm || !(mOptions.frameLimitSeconds > 0.0) || mPendingTrial ||
         mWarmScene == mHost.sceneGeneration() || !mHost.sceneDrawn())
         return;
+    const Clock::time_point now = Clock::now();
+    if (mSeenScene != mHost.sceneGeneration()) {
+        mSeenScene = mHost.sceneGeneration();
+        mSeenSceneAt = now;
+    }
+    if (std::chrono::duration<double>(now - mSeenSceneAt).count() < kPrepareQuietSeconds) return;
     try {
         if (!mWarm) mWarm = std::make_unique<WarmTrial>(mHost.renderer().shaderDir());
         const Preset view = mHost.drawnView();
@@ -179,8 +187,10 @@ void ShaderReload::prepare() {
         WarmTrialRequest request;
         request.scene = mHost.sceneGeneration();
         // One full frame of the program the editor draws now: the child's targets are allocated
-        // and llvmpipe's draw path started before the first save needs them.
-        request.sizes = {{view.renderSize.x, view.renderSize.y}};
+        // and llvmpipe's draw path started before the first save needs them. After a frame that
+        // missed its limit the files on disk may still loop: the new child only loads the scene
+        // and builds the program (no fragment runs), so the next save finds it warm.
+        if (!mLastTimedOut) request.sizes = {{view.renderSize.x, view.renderSize.y}};
         request.timeLimitSeconds = mOptions.frameLimitSeconds;
         mWarm->start(request);
         mHost.logLine(fmt::format("trial prepared pid={} size {}x{} scene={} spawns={}", mWarm->pid(), view.renderSize.x,
@@ -236,6 +246,7 @@ bool ShaderReload::pollWarmTrial() {
     mTrialPin.reset();
     switch (state) {
         case WarmTrial::State::Passed:
+            mLastTimedOut = false;
             mHost.logLine(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f} spawns={}", done.sizes.back().x,
                             done.sizes.back().y, mWarm->pid(), mWarm->elapsedSeconds() * 1000.0,
                             mWarm->spawnCount()));
@@ -263,6 +274,8 @@ bool ShaderReload::pollWarmTrial() {
                                     : mWarm->message());
             return true;
         case WarmTrial::State::TimedOut: {
+            mLastTimedOut = true;
+            mWarmScene.reset();  // prepare() starts the next child now, not at the next save
             mHost.logLine(fmt::format("trial timed out pid={} trial_ms={:.0f} spawns={}", mWarm->pid(),
                             mWarm->elapsedSeconds() * 1000.0, mWarm->spawnCount()));
             const glm::ivec2 size = done.sizes[size_t(std::min<int>(mWarm->passedFrames(), int(done.sizes.size()) - 1))];
@@ -350,7 +363,10 @@ void ShaderReload::refuseProgram(const PendingTrial& trial, const std::string& w
     if (files.empty()) files = "the shaders";
     const ui::LogMessage message{"", 0, "error", fmt::format("{}: {}; last good program kept", files, why)};
     PendingReloadLog pending = trial.timing;
-    pending.compileStart = pending.compiled = Clock::now();  // nothing built
+    if (!(pending.compiled > pending.compileStart)) {  // nothing built here (the spawn trial's refusal)
+        pending.compileStart = pending.compiled = Clock::now();
+        pending.codegenMs = 0.0;
+    }
     pending.ok = false;
     pending.errors = {message};
     mPendingLog = pending;

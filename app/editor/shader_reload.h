@@ -29,6 +29,8 @@ namespace plab::editor {
 
 // The warm trial's first frame of a new program: at most this linear scale of the viewport.
 inline constexpr float kFirstShaderFrameScale = 0.25f;
+// The warm trial's child loads a new scene once it has stayed the same this long.
+inline constexpr double kPrepareQuietSeconds = 0.5;
 
 // What hot reload needs of the editor.
 class ReloadHost {
@@ -130,6 +132,9 @@ private:
     std::unique_ptr<WarmTrial> mWarm;
     std::optional<PendingTrial> mPendingTrial;
     std::optional<uint64_t> mWarmScene;  // the scene generation the warm trial was last sent
+    std::optional<uint64_t> mSeenScene;  // the generation prepare() last saw, and since when
+    Clock::time_point mSeenSceneAt;
+    bool mLastTimedOut = false;  // the warm trial's last request missed its limit
     std::optional<std::pair<glm::ivec2, float>> mTrialPin;
     bool mLastBuildOk = true;
 };
