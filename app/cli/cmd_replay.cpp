@@ -100,6 +100,10 @@ int runReplay(const ReplayOptions& o, const GlobalOptions& global) {
         if (inShard(p, o.shard)) presets.push_back(p);
     const auto started = std::chrono::steady_clock::now();
     std::vector<CaseResult> cases;
+    if (!o.junit.empty() && !o.update) {  // a run that ends early (a frame past its limit) leaves no old report
+        std::error_code ec;
+        fs::remove(o.junit, ec);
+    }
     // Load every preset first: a bad one is an input error (exit 2) before any rendering.
     std::vector<LoadedScene> scenes;
     for (const auto& path : presets) scenes.push_back(loadScene(path));

@@ -40,6 +40,9 @@
 namespace plab::cli {
 
 namespace {
+// The empty draws' limit beyond the frame's: code generation (~0.1-0.2 s here) plus margin.
+constexpr double kWarmUpAllowanceSeconds = 10.0;
+
 struct TrialServerOptions {
     std::string preset;
     std::string dir;
@@ -132,11 +135,17 @@ int runTrialServer(const TrialServerOptions& o, const GlobalOptions& global) {
                 reply(fmt::format("failed {}", r.id));
                 continue;
             }
-            gl.renderer.warmUp();  // llvmpipe's code generation is not the frame's time
+            {  // code generation; the vertex stage runs here (a zero scissor stops only fragments)
+                const FrameDeadline deadline(r.limitSeconds + kWarmUpAllowanceSeconds, fmt::format("trial {}", r.id));
+                gl.renderer.warmUp();
+            }
             reply(fmt::format("built {}", r.id));
             for (size_t i = 0; i < r.sizes.size(); ++i) {
                 gl.renderer.setRenderSize(r.sizes[i]);
-                gl.renderer.warmUp();  // a new size may need new targets: allocated outside the limit
+                {  // a new size may need new targets: allocated outside the frame's limit
+                    const FrameDeadline deadline(r.limitSeconds + kWarmUpAllowanceSeconds, fmt::format("trial {}", r.id));
+                    gl.renderer.warmUp();
+                }
                 const Clock::time_point start = Clock::now();
                 {
                     const FrameDeadline deadline(r.limitSeconds, fmt::format("trial {}", r.id));

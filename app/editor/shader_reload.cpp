@@ -83,7 +83,7 @@ void ShaderReload::reload(const std::vector<FileChange>& changes) {
     PendingTrial trial;
     PendingReloadLog& pending = trial.timing;
     pending.event = pending.confirmed = Clock::now();  // on demand: no file event
-    if (mPendingTrial) {
+    if (mPendingTrial && !mPendingTrial->adopted) {  // superseded before it showed: it counts from its save
         pending.event = mPendingTrial->timing.event;
         pending.confirmed = mPendingTrial->timing.confirmed;
         trial.files = mPendingTrial->files;
@@ -146,7 +146,15 @@ void ShaderReload::startWarmTrial(PendingTrial trial) {
                     trial.sizes.front().x, trial.sizes.front().y, trial.sizes.back().x, trial.sizes.back().y,
                     mOptions.frameLimitSeconds, mHost.sceneGeneration(), mWarm->spawnCount()));
     for (const std::string& f : mHost.renderer().shaderFiles()) trial.sources.emplace_back(f, hashFile(f));
-    const Renderer::Reload build = mHost.renderer().buildCandidate();  // the child compiles it too, meanwhile
+    // The child compiles the same program meanwhile. The candidate's code is generated at once
+    // (an empty draw, beside the child's) unless a vertex-stage file changed: an empty draw still
+    // runs the vertex stage, so that waits until the child has drawn it ("built").
+    bool vertexChanged = trial.files.empty();  // F5: anything may have changed
+    for (const std::string& f : mHost.renderer().vertexShaderFiles())
+        if (std::find(trial.files.begin(), trial.files.end(), changedFileName(f)) != trial.files.end())
+            vertexChanged = true;
+    trial.warmDeferred = vertexChanged;
+    const Renderer::Reload build = mHost.renderer().buildCandidate(!vertexChanged);
     trial.timing.compiled = Clock::now();
     trial.timing.codegenMs = build.codegenMs;
     if (!build.ok) {  // listed at its file:line now; the last good program keeps drawing
@@ -210,8 +218,14 @@ bool ShaderReload::pollWarmTrial() {
     }
     PendingTrial& trial = *mPendingTrial;
     const WarmTrial::State state = mWarm->poll();
+    if (trial.warmDeferred && mWarm->built()) {  // the child ran the vertex stage: warm ours now
+        trial.warmDeferred = false;
+        trial.timing.codegenMs += mHost.renderer().warmCandidate();
+    }
     const bool firstPassed = mWarm->passedFrames() >= 1 || state == WarmTrial::State::Passed;
-    if (!trial.adopted && firstPassed) {
+    // Adopted only while the trial stands: a full frame that failed in the same poll refuses it.
+    const bool stands = state == WarmTrial::State::Running || state == WarmTrial::State::Passed;
+    if (!trial.adopted && firstPassed && stands && !trial.warmDeferred) {
         for (const auto& [file, hash] : trial.sources)
             if (hashFile(file) != hash) {  // changed while tried: what is on disk now is tried
                 mHost.renderer().dropCandidate();
@@ -223,10 +237,11 @@ bool ShaderReload::pollWarmTrial() {
         trial.timing.trialMs = mWarm->elapsedSeconds() * 1000.0;
         mHost.logLine(fmt::format("trial passed {}x{} pid={} trial_ms={:.0f}", trial.sizes.front().x, trial.sizes.front().y,
                         mWarm->pid(), trial.timing.trialMs));
-        if (!mHost.renderer().adoptCandidate()) {  // the variant changed since: built from disk as before
-            rebuildProgram(trial.timing);
+        if (!mHost.renderer().adoptCandidate()) {  // the variant changed since: that one is tried
+            PendingTrial again = std::move(trial);
             mPendingTrial.reset();
-            return true;
+            startWarmTrial(std::move(again));
+            return false;
         }
         trial.adopted = true;
         PendingReloadLog pending = trial.timing;

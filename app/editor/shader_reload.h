@@ -114,6 +114,7 @@ private:
         std::vector<glm::ivec2> sizes;
         float scale = 1.0f;
         bool adopted = false;
+        bool warmDeferred = false;  // the candidate's code waits for the child's vertex stage
     };
     void startTrial(PendingTrial trial);
     void startWarmTrial(PendingTrial trial);

@@ -96,6 +96,8 @@ ProgramBuild Renderer::buildVariant(const ShaderVariant& variant) {
     const ExpandedSource vs = expandShader(mShaderDir, "parallax.vert", variant.defines());
     const ExpandedSource fs = expandShader(mShaderDir, "parallax.frag", variant.defines());
     mShaderFiles = vs.paths;
+    mVertexFiles = vs.paths;
+    mVertexFiles.erase(std::remove(mVertexFiles.begin(), mVertexFiles.end(), std::string()), mVertexFiles.end());
     for (const auto& path : fs.paths)
         if (!path.empty() && std::find(mShaderFiles.begin(), mShaderFiles.end(), path) == mShaderFiles.end())
             mShaderFiles.push_back(path);
@@ -123,7 +125,7 @@ Renderer::Reload Renderer::rebuildProgram() {
     return reload;
 }
 
-Renderer::Reload Renderer::buildCandidate() {
+Renderer::Reload Renderer::buildCandidate(bool warm) {
     Reload reload;
     mCandidate.reset();
     try {
@@ -133,21 +135,26 @@ Renderer::Reload Renderer::buildCandidate() {
         if (!reload.ok) return reload;
         mCandidate = std::move(build.program);
         mCandidateKey = mVariant.key();
-        const Program* good = mProgram;
-        mProgram = &*mCandidate;  // warmUp draws it, with no fragment run
-        const auto start = std::chrono::steady_clock::now();
-        try {
-            warmUp();
-        } catch (...) {
-            mProgram = good;
-            throw;
-        }
-        mProgram = good;
-        reload.codegenMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        if (warm) reload.codegenMs = warmCandidate();
     } catch (const ShaderSourceError& e) {
         reload.messages.push_back({"", 0, "error", e.what()});
     }
     return reload;
+}
+
+double Renderer::warmCandidate() {
+    if (!mCandidate) return 0.0;
+    const Program* good = mProgram;
+    mProgram = &*mCandidate;  // warmUp draws it, with no fragment run
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        warmUp();
+    } catch (...) {
+        mProgram = good;
+        throw;
+    }
+    mProgram = good;
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool Renderer::adoptCandidate() {

@@ -104,7 +104,11 @@ public:
     // makes it the program, keeping the one it replaces for revertProgram() (the trial refused a
     // frame the candidate had not been tried on yet); false when there is none or the variant has
     // changed since it was built (the caller rebuilds). dropCandidate() forgets it.
-    Reload buildCandidate();
+    // `warm` false: built only; warmCandidate() generates its code later (returns its ms).
+    Reload buildCandidate(bool warm = true);
+    double warmCandidate();
+    // The files the current variant's vertex stage was built from (a subset of shaderFiles()).
+    const std::vector<std::string>& vertexShaderFiles() const { return mVertexFiles; }
     bool hasCandidate() const { return mCandidate.has_value(); }
     bool adoptCandidate();
     void dropCandidate() { mCandidate.reset(); }
@@ -164,6 +168,7 @@ private:
     std::optional<Program> mCandidate, mReplaced;  // buildCandidate's, and what adoptCandidate replaced
     uint32_t mCandidateKey = 0, mReplacedKey = 0;
     std::vector<std::string> mShaderFiles;
+    std::vector<std::string> mVertexFiles;
 
     GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0, mNormalTex = 0;
     // Structures for cone / distance / maxmip, uploaded only when the technique needs them.

@@ -33,8 +33,8 @@ std::string readTrimmed(const std::string& path) {
     std::stringstream s;
     s << in.rdbuf();
     std::string text = s.str();
-    constexpr size_t kMaxText = 64 * 1024;  // a compiler may be chatty; the start names the error
-    if (text.size() > kMaxText) text.resize(kMaxText);
+    constexpr size_t kMaxText = 64 * 1024;  // the end: the child's log holds its whole life
+    if (text.size() > kMaxText) text.erase(0, text.size() - kMaxText);
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
     return text;
 }
@@ -224,7 +224,11 @@ void WarmTrial::childEnded(int status) {
     mSocket = -1;
     mInput.clear();
     if (mState != State::Running) return;
-    if (mExecuting != mId) {
+    // The child died working on an older, superseded request (its frame missed the limit): the
+    // current one goes to a new child, once. A child that died before it began any request (it
+    // could not start: no context, bad arguments) or on the current one ends the request.
+    if (mExecuting != 0 && mExecuting != mId && mRespawnedFor != mId) {
+        mRespawnedFor = mId;
         if (spawn()) send();
         return;
     }
@@ -261,6 +265,8 @@ WarmTrial::State WarmTrial::poll() {
             childEnded(status);
         } else if (r < 0) {
             mAlive = false;
+            if (mSocket >= 0) ::close(mSocket);
+            mSocket = -1;
             finish(State::Failed, std::string("frame trial: waitpid: ") + std::strerror(errno));
         }
     }

@@ -95,6 +95,7 @@ private:
     int mPassed = 0;
     int mSignal = 0;
     int mSpawns = 0;
+    unsigned long long mRespawnedFor = 0;  // the request a new child was started for after a death
     std::chrono::steady_clock::time_point mStart, mPhaseStart, mEnd;
 };
 

@@ -54,6 +54,7 @@ std::string DocumentHistory::undoLabel(const Preset& current) const {
 std::optional<Preset> DocumentHistory::undo(const Preset& current) {
     Entry now = entryOf(current);
     if (now.json != mCommitted.json) {  // a change still pending: back to the committed state
+        mRedo.clear();  // that change left whatever could be redone behind
         mRedo.push_back(std::move(now));
         mLastSeen = mCommitted.json;
         return mCommitted.doc;

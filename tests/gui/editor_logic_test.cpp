@@ -288,6 +288,24 @@ TEST(DocumentHistory, AChangeStillHeldIsUndoneAsAStepOfItsOwn) {
     EXPECT_FLOAT_EQ(again->technique.heightScale, 0.2f);
 }
 
+// An edit after an undo abandons what could be redone, also when Ctrl+Z comes while it is still
+// held: redo then gives that edit back, and nothing from the abandoned branch.
+TEST(DocumentHistory, AnEditHeldAfterAnUndoDropsTheAbandonedRedo) {
+    plab::ui::DocumentHistory h;
+    plab::Preset doc;
+    h.reset(doc);
+    doc.camera.azimuthDeg = 10.0f;  // B
+    frames(h, doc, false);
+    doc = *h.undo(doc);  // back to A; B could be redone
+    doc.camera.elevationDeg = 33.0f;  // C, still held
+    h.observe(doc, true);
+    doc = *h.undo(doc);  // back to A; only C can be redone
+    doc = *h.redo(doc);
+    EXPECT_FLOAT_EQ(doc.camera.elevationDeg, 33.0f);
+    EXPECT_FLOAT_EQ(doc.camera.azimuthDeg, plab::Preset().camera.azimuthDeg);
+    EXPECT_FALSE(h.redo(doc)) << "B was abandoned by C";
+}
+
 TEST(DocumentHistory, IsBounded) {
     plab::ui::DocumentHistory h;
     plab::Preset doc;
