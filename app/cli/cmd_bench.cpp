@@ -568,7 +568,30 @@ int mergeBench(const BenchOptions& o) {
         }
         shards.push_back({{"file", path}, {"machine", j["machine"]}, {"presets", presets}});
     }
+    // Shards of one sweep (--shard I/N) merge only as the whole set: the same N, each I once.
+    std::map<int, std::string> shardFiles;
+    int shardCount = 0;
+    for (const Json& s : shards) {
+        const Json& m = s["machine"];
+        const std::string file = s["file"].get<std::string>();
+        if (!m.contains("shard")) {
+            if (shards.size() > 1)
+                throw UsageError(fmt::format("--merge {}: not a shard (bench --shard I/N); only shards merge", file));
+            continue;
+        }
+        const int i = m["shard"].at(0).get<int>(), n = m["shard"].at(1).get<int>();
+        if (shardCount == 0) shardCount = n;
+        if (n != shardCount)
+            throw UsageError(fmt::format("--merge {}: shard {}/{} is of another split than {}'s (of {})", file, i, n,
+                                         o.merge.front(), shardCount));
+        if (!shardFiles.emplace(i, file).second)
+            throw UsageError(fmt::format("--merge {}: shard {}/{} is also {}", file, i, n, shardFiles[i]));
+    }
+    for (int i = 1; shardCount > 0 && i <= shardCount; ++i)
+        if (!shardFiles.count(i))
+            throw UsageError(fmt::format("--merge: shard {}/{} is missing", i, shardCount));
     Json machine = first["machine"];
+    machine.erase("shard");
     machine["shards"] = shards;
     writeOutputs(runs, settings, machine, o.cost, o.error, o.json, o.plot, o.markdown);
     return kExitOk;
@@ -666,6 +689,7 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                     {"elevations_deg", presetView ? Json::array() : Json(elevs)},
                     {"azimuth_deg", kBenchAzimuthDeg},
                     {"view", presetView ? "preset" : "plane"}};
+    if (o.shard.second > 0) machine["shard"] = {o.shard.first, o.shard.second};  // --merge checks the set
     if (presetView) machine["elevation_bands_deg"] = Json::array({{60, 40}, {40, 20}, {20, 10}, {10, 3}});
     Progress progress(scenes.size() * elevs.size() * settings.size());
     std::vector<Run> runs;

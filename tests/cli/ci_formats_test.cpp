@@ -148,6 +148,16 @@ TEST(CiFormats, AShardedQuickSweepMergedHasTheUnshardedErrorsAndFetchesBitForBit
     EXPECT_EQ(named, (std::multiset<std::string>{"discontinuous", "smooth", "spiky"}));
     EXPECT_EQ(b["settings"], a["settings"]);
 
+    // Only the whole set merges: a shard twice, or one missing, is refused.
+    const std::string first = (dir / "shard1.json").string();
+    const CommandOutput twice = run("bench --merge" + merge + " " + first + " --json " + (dir / "x.json").string());
+    EXPECT_EQ(twice.status, 2) << twice.out;
+    EXPECT_NE(twice.out.find("--merge " + first + ": shard 1/3 is also " + first), std::string::npos) << twice.out;
+    const CommandOutput missing = run("bench --merge " + first + " " + (dir / "shard2.json").string() + " --json " +
+                                      (dir / "x.json").string());
+    EXPECT_EQ(missing.status, 2) << missing.out;
+    EXPECT_NE(missing.out.find("--merge: shard 3/3 is missing"), std::string::npos) << missing.out;
+
     // Another resolution: refused, naming the file and what differs.
     const fs::path other = dir / "other.json";
     ASSERT_EQ(run("bench --quick --size 32x32 " + bench + "smooth.json --json " + other.string()).status, 0);
