@@ -78,11 +78,6 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
 volatile std::sig_atomic_t gSignalled = 0;
 extern "C" void onQuitSignal(int) { gSignalled = 1; }
 
-std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages) {
-    std::vector<ui::LogMessage> out;
-    for (const auto& m : messages) out.push_back({m.file, m.line, m.severity, m.text});
-    return out;
-}
 
 // ImGui context and backends for one window; torn down before the window goes.
 struct ImGuiSession {

@@ -25,11 +25,6 @@ int64_t nsOf(Clock::time_point t) {
 double msBetween(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
-std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages) {
-    std::vector<ui::LogMessage> out;
-    for (const auto& m : messages) out.push_back({m.file, m.line, m.severity, m.text});
-    return out;
-}
 // A changed shader file as messages name it: relative to the working directory when it is under
 // it (shaders/techniques/march.glsl), else absolute.
 std::string changedFileName(const std::string& path) {
@@ -41,6 +36,12 @@ std::string changedFileName(const std::string& path) {
 }
 
 }  // namespace
+
+std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages) {
+    std::vector<ui::LogMessage> out;
+    for (const auto& m : messages) out.push_back({m.file, m.line, m.severity, m.text});
+    return out;
+}
 
 ShaderReload::ShaderReload(ReloadHost& host, ReloadOptions options) : mHost(host), mOptions(std::move(options)) {
     FileWatcherOptions watch;
@@ -54,6 +55,14 @@ ShaderReload::~ShaderReload() = default;
 std::vector<FileChange> ShaderReload::takeChanges() { return mWatcher->takeChanges(); }
 
 bool ShaderReload::poll() { return mOptions.warm ? pollWarmTrial() : pollSpawnTrial(); }
+
+void ShaderReload::showAdopted(PendingReloadLog timing) {
+    timing.ok = true;
+    mPendingLog = timing;
+    mHost.newProgram();
+    mHost.showShaderStatus(true, {}, "shaders reloaded");
+    followIncludes();
+}
 
 void ShaderReload::followIncludes() {
     if (mHost.renderer().shaderFiles() == mWatchedFiles) return;
@@ -244,12 +253,7 @@ bool ShaderReload::pollWarmTrial() {
             return false;
         }
         trial.adopted = true;
-        PendingReloadLog pending = trial.timing;
-        pending.ok = true;
-        mPendingLog = pending;
-        mHost.newProgram();
-        mHost.showShaderStatus(true, {}, "shaders reloaded");
-        followIncludes();
+        showAdopted(trial.timing);
         if (state != WarmTrial::State::Passed) {
             mTrialPin = std::make_pair(trial.sizes.front(), trial.scale);
             return true;
@@ -272,12 +276,7 @@ bool ShaderReload::pollWarmTrial() {
                 // The child could not build or load what this editor built: the candidate draws
                 // (as a build without a trial would), the reason logged.
                 if (mHost.renderer().adoptCandidate()) {
-                    PendingReloadLog pending = done.timing;
-                    pending.ok = true;
-                    mPendingLog = pending;
-                    mHost.newProgram();
-                    mHost.showShaderStatus(true, {}, "shaders reloaded");
-                    followIncludes();
+                    showAdopted(done.timing);
                 } else {
                     rebuildProgram(done.timing);
                 }

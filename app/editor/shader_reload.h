@@ -17,7 +17,8 @@
 
 #include "core/preset.h"
 #include "platform/file_watcher.h"
-#include "ui/editor_state.h"  // ui::LogMessage
+#include "gl/shader_source.h"  // CompileMessage
+#include "ui/editor_state.h"    // ui::LogMessage
 
 namespace plab {
 class Renderer;
@@ -26,6 +27,9 @@ class WarmTrial;
 }  // namespace plab
 
 namespace plab::editor {
+
+// The compiler's messages as the log panel and the shader editor show them.
+std::vector<ui::LogMessage> toLog(const std::vector<CompileMessage>& messages);
 
 // The warm trial's first frame of a new program: at most this linear scale of the viewport.
 inline constexpr float kFirstShaderFrameScale = 0.25f;
@@ -123,6 +127,7 @@ private:
     void refuseProgram(const PendingTrial& trial, const std::string& why);
     void rebuildProgram(PendingReloadLog pending);
     void followIncludes();  // an #include added or removed: the watcher follows the renderer's files
+    void showAdopted(PendingReloadLog timing);  // the candidate draws now: shown, logged at its frame
 
     ReloadHost& mHost;
     ReloadOptions mOptions;

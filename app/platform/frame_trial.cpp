@@ -2,6 +2,8 @@
 // a private temporary directory), reaped with waitpid(WNOHANG), killed when superseded or dropped.
 #include "platform/frame_trial.h"
 
+#include "platform/trial_child.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -18,26 +20,12 @@
 #include <stdexcept>
 #include <vector>
 
-extern char** environ;
-
 namespace plab {
 namespace fs = std::filesystem;
 
 namespace {
 using Clock = std::chrono::steady_clock;
-
-std::string trimmed(std::string s) {
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
-    size_t start = 0;
-    while (start < s.size() && (s[start] == '\n' || s[start] == ' ')) ++start;
-    return s.substr(start);
-}
-
-std::string formatSeconds(double s) {
-    std::ostringstream out;
-    out << s;
-    return out.str();
-}
+using trial::formatSeconds;
 }  // namespace
 
 const char* frameTrialStateName(FrameTrial::State state) {
@@ -51,15 +39,7 @@ const char* frameTrialStateName(FrameTrial::State state) {
     return "?";
 }
 
-FrameTrial::FrameTrial() {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/plab-trial-XXXXXX";
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    if (!::mkdtemp(buf.data()))
-        throw std::runtime_error(pattern + ": cannot make the frame trial's directory: " + std::strerror(errno));
-    mDir = buf.data();
-}
+FrameTrial::FrameTrial() : mDir(trial::makePrivateDir()) {}
 
 FrameTrial::~FrameTrial() {
     killChild();
@@ -69,10 +49,7 @@ FrameTrial::~FrameTrial() {
 
 void FrameTrial::killChild() {
     if (!mChildAlive) return;
-    ::kill(mPid, SIGKILL);
-    int status = 0;
-    while (::waitpid(mPid, &status, 0) < 0 && errno == EINTR) {
-    }
+    trial::killAndReap(mPid);
     mChildAlive = false;
 }
 
@@ -92,13 +69,7 @@ void FrameTrial::finish(State state, std::string message) {
 }
 
 std::string FrameTrial::readLog() const {
-    std::ifstream in(mDir + "/trial.log", std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string text = s.str();
-    constexpr size_t kMaxLog = 64 * 1024;  // a compiler may be chatty; the start names the error
-    if (text.size() > kMaxLog) text.resize(kMaxLog);
-    return trimmed(text);
+    return trial::readTrimmed(mDir + "/trial.log", false);  // a compiler may be chatty; the start names the error
 }
 
 double FrameTrial::elapsedSeconds() const {
@@ -122,30 +93,13 @@ void FrameTrial::start(const FrameTrialRequest& request) {
     std::vector<std::string> args{"plab",  "--shaders",    request.shaderDir, "render", request.presetFile,
                                   "-o",    out,            "--size",          size,     "--time-limit",
                                   limit};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    // Its own process group (a Ctrl+C in the terminal is the editor's, not the trial's), no blocked
-    // signals and the default action for those the editor handles.
-    sigset_t none, defaults;
-    sigemptyset(&none);
-    sigemptyset(&defaults);
-    for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGCHLD}) sigaddset(&defaults, s);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setpgroup(&attr, 0);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, request.executable.c_str(), &actions, &attr, argv.data(), environ);
-    posix_spawnattr_destroy(&attr);
+    const int rc = trial::spawn(request.executable, std::move(args), actions, pid);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) {
         mPid = 0;
@@ -180,12 +134,8 @@ FrameTrial::State FrameTrial::poll() {
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         finish(State::Passed, text);
     } else if (WIFEXITED(status)) {
-        const size_t at = text.find(kFrameDeadlineMarker);
-        if (at != std::string::npos) {
-            const size_t newline = text.rfind('\n', at);
-            const size_t begin = newline == std::string::npos ? 0 : newline + 1;
-            const size_t end = std::min(text.find('\n', at), text.size());
-            finish(State::TimedOut, text.substr(begin, end - begin));
+        if (std::string line = trial::deadlineLine(text); !line.empty()) {
+            finish(State::TimedOut, std::move(line));
         } else {
             finish(State::Failed, text.empty() ? "the frame trial exited with status " +
                                                      std::to_string(WEXITSTATUS(status))

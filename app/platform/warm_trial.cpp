@@ -18,55 +18,18 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "platform/frame_trial.h"  // kFrameDeadlineMarker
-
-extern char** environ;
+#include "platform/trial_child.h"
 
 namespace plab {
 namespace fs = std::filesystem;
 
 namespace {
 using Clock = std::chrono::steady_clock;
-
-std::string readTrimmed(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string text = s.str();
-    constexpr size_t kMaxText = 64 * 1024;  // the end: the child's log holds its whole life
-    if (text.size() > kMaxText) text.erase(0, text.size() - kMaxText);
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-    return text;
-}
-
-std::string formatSeconds(double s) {
-    std::ostringstream out;
-    out << s;
-    return out.str();
-}
+using trial::formatSeconds;
 }  // namespace
 
-const char* warmTrialStateName(WarmTrial::State state) {
-    switch (state) {
-        case WarmTrial::State::Idle: return "idle";
-        case WarmTrial::State::Running: return "running";
-        case WarmTrial::State::Passed: return "passed";
-        case WarmTrial::State::Failed: return "failed";
-        case WarmTrial::State::TimedOut: return "timed out";
-    }
-    return "?";
-}
-
 WarmTrial::WarmTrial(std::string shaderDir, std::string executable)
-    : mShaderDir(std::move(shaderDir)), mExecutable(std::move(executable)) {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/plab-trial-XXXXXX";
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    if (!::mkdtemp(buf.data()))
-        throw std::runtime_error(pattern + ": cannot make the frame trial's directory: " + std::strerror(errno));
-    mDir = buf.data();
-}
+    : mShaderDir(std::move(shaderDir)), mExecutable(std::move(executable)), mDir(trial::makePrivateDir()) {}
 
 WarmTrial::~WarmTrial() {
     killChild();
@@ -79,10 +42,7 @@ void WarmTrial::killChild() {
     mSocket = -1;
     mInput.clear();
     if (!mAlive) return;
-    ::kill(mPid, SIGKILL);
-    int status = 0;
-    while (::waitpid(mPid, &status, 0) < 0 && errno == EINTR) {
-    }
+    trial::killAndReap(mPid);
     mAlive = false;
 }
 
@@ -94,29 +54,13 @@ bool WarmTrial::spawn() {
     }
     const std::string log = mDir + "/server.log";
     std::vector<std::string> args{"plab", "--shaders", mShaderDir, "trial-server", presetPath(), mDir};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDIN_FILENO);  // dup2 clears CLOEXEC
     posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    // Its own process group (a Ctrl+C in the terminal is the editor's), no blocked signals, the
-    // default action for those the editor handles.
-    sigset_t none, defaults;
-    sigemptyset(&none);
-    sigemptyset(&defaults);
-    for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGCHLD}) sigaddset(&defaults, s);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setpgroup(&attr, 0);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     pid_t pid = 0;
-    const int rc = posix_spawn(&pid, mExecutable.c_str(), &actions, &attr, argv.data(), environ);
-    posix_spawnattr_destroy(&attr);
+    const int rc = trial::spawn(mExecutable, std::move(args), actions, pid);
     posix_spawn_file_actions_destroy(&actions);
     ::close(fds[1]);
     if (rc != 0) {
@@ -192,7 +136,7 @@ void WarmTrial::handleLine(const std::string& line) {
     } else if (verb == "done") {
         finish(State::Passed, "");
     } else if (verb == "failed") {
-        std::string why = readTrimmed(mDir + "/failed.txt");
+        std::string why = trial::readTrimmed(mDir + "/failed.txt", false);
         finish(State::Failed, why.empty() ? "the frame trial failed" : why);
     }
 }
@@ -232,7 +176,7 @@ void WarmTrial::childEnded(int status) {
         if (spawn()) send();
         return;
     }
-    const std::string text = readTrimmed(mDir + "/server.log");
+    const std::string text = trial::readTrimmed(mDir + "/server.log", true);
     if (WIFSIGNALED(status)) {
         mSignal = WTERMSIG(status);
         std::string what = "the frame trial died of signal " + std::to_string(mSignal) + " (" +
@@ -240,12 +184,8 @@ void WarmTrial::childEnded(int status) {
         finish(State::Failed, text.empty() ? what : what + ": " + text);
         return;
     }
-    const size_t at = text.find(kFrameDeadlineMarker);
-    if (at != std::string::npos) {
-        const size_t newline = text.rfind('\n', at);
-        const size_t begin = newline == std::string::npos ? 0 : newline + 1;
-        const size_t end = std::min(text.find('\n', at), text.size());
-        finish(State::TimedOut, text.substr(begin, end - begin));
+    if (std::string line = trial::deadlineLine(text); !line.empty()) {
+        finish(State::TimedOut, std::move(line));
         return;
     }
     finish(State::Failed, text.empty() ? "the frame trial exited with status " +

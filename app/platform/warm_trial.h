@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "platform/frame_trial.h"
+
 namespace plab {
 
 struct WarmTrialRequest {
@@ -36,7 +38,7 @@ struct WarmTrialRequest {
 
 class WarmTrial {
 public:
-    enum class State { Idle, Running, Passed, Failed, TimedOut };
+    using State = FrameTrial::State;  // the same states as the spawn trial's (frameTrialStateName)
 
     // Makes a private temporary directory (mkdtemp under $TMPDIR or /tmp); the child starts with
     // the first request. Throws std::runtime_error when the directory cannot be made.
@@ -99,6 +101,5 @@ private:
     std::chrono::steady_clock::time_point mStart, mPhaseStart, mEnd;
 };
 
-const char* warmTrialStateName(WarmTrial::State state);
 
 }  // namespace plab
