@@ -1,6 +1,7 @@
 // Mesh fragment stage: forms the texture-space eye vector, runs the variant's technique (the same
 // source the CPU twin runs), applies the kept effects, and writes the targets the tests and probe read:
 //   0: colour, sRGB-encoded RGBA8    1: (uv.x, uv.y, To.x, To.y) RGBA32F    2: (E, steps) RGBA32F
+//   3: (fetches, iterations) and 4: the footprint (dFdx(To), dFdy(To)), RGBA32F, while counted
 // Variant defines (app/core/variant.h variantDefines): PLAB_TECHNIQUE, PLAB_EFFECT_* (0/1),
 // PLAB_DEBUG_VIEW (0-3), PLAB_NORMAL_MAP (0/1), PLAB_DEPTH_LAYOUT. Only kept effects' code survives the preprocessor.
 // Texture units: 0 height, 1 albedo, 2 height gradient, 3 max pyramid, 4 cone map, 5 distance volume,
@@ -39,6 +40,7 @@ layout(location = 0) out vec4 oColor;
 layout(location = 1) out vec4 oUvTo;
 layout(location = 2) out vec4 oEyeSteps;
 layout(location = 3) out vec4 oCost;  // fetches, iterations of the technique (attached when counted)
+layout(location = 4) out vec4 oFootprint;  // the footprint the technique read (attached when counted)
 
 vec3 plabLinearToSrgb(vec3 c) {
     c = clamp(c, 0.0f, 1.0f);
@@ -49,7 +51,9 @@ void main() {
     // Derivatives first, in uniform control flow (a later discard or lod_fade branch breaks it).
     // Albedo uses the gradients of the interpolated uv: the parallax offset is smooth almost
     // everywhere, and differentiating the marched uv would blur at every silhouette of the relief.
+    // The same derivatives are the technique's footprint (dispatch.glsl), which its footprint limits read.
     vec2 uvDx = dFdx(vUv), uvDy = dFdy(vUv);
+    vec4 footprint = vec4(uvDx, uvDy);
     vec3 toEye = uOrthographic ? uViewToEye : normalize(uEyePosition - vWorldPos);
     vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, toEye);
     int steps = 0;
@@ -57,10 +61,10 @@ void main() {
 #if PLAB_EFFECT_LOD_FADE
     float fade = plabLodFade(vUv, uParams);
     vec2 uv = vUv;
-    if (fade < 1.0f) uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps, capReached);
+    if (fade < 1.0f) uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, footprint, uParams, steps, capReached);
     uv = mix(uv, vUv, fade);
 #else
-    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, uParams, steps, capReached);
+    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vUv, E, footprint, uParams, steps, capReached);
 #endif
     // The technique's own cost, before any effect reads the map again.
     int techniqueFetches = plabFetchCount;
@@ -90,4 +94,5 @@ void main() {
     oUvTo = vec4(uv, vUv);
     oEyeSteps = vec4(E, float(steps));
     oCost = vec4(float(techniqueFetches), float(techniqueIterations), 0.0f, 0.0f);
+    oFootprint = footprint;
 }

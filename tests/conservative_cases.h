@@ -86,11 +86,17 @@ inline std::vector<ConservativeMap> conservativeMaps() {
     };
 }
 
-// Each conservative technique at its default settings and at larger ones.
+// Each conservative technique at its default settings and at larger ones, and with its footprint
+// limit where it has one (maxmip_lod_px: the answer is a node's top, still short of B).
 struct ConservativeSetting {
     std::string name;
     TechniqueSettings settings;
 };
+// The footprint the twin-only test gives its random rays: a pixel 2 texels wide each way, so a
+// 2-pixel limit stops at level 2 (nodes of 4 x 4 texels).
+inline glm::vec4 conservativeFootprint(int width, int height) {
+    return glm::vec4(2.0f / float(width), 0.0f, 0.0f, 2.0f / float(height));
+}
 
 inline std::vector<ConservativeSetting> conservativeSettings(float heightScale, float referencePlane) {
     std::vector<ConservativeSetting> out;
@@ -107,6 +113,11 @@ inline std::vector<ConservativeSetting> conservativeSettings(float heightScale, 
         more.distanceLayers = 32;
         more.maxmipSteps = 1024;
         out.push_back({std::string(info.name) + "_larger", more});
+        if (info.reads(*findSetting(kMaxmipLodPxRange.key))) {
+            TechniqueSettings lod = base;
+            lod.maxmipLodPx = 2;
+            out.push_back({std::string(info.name) + "_lod_2px", lod});
+        }
     }
     return out;
 }

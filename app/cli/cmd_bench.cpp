@@ -162,6 +162,7 @@ double p99Of(const Run& r, ErrorMeasure m) {
 struct Candidate {
     Setting setting;
     double worstP99 = 0, meanRatio = 0;
+    double worstBandP99 = -1;  // --view preset: the worst p99 over its runs' elevation bands (-1: none)
     double meanFetches = 0, meanIterations = 0;  // means over elevations of the per-pixel means
     double cost(Cost c) const { return c == Cost::Time ? meanRatio : meanFetches; }
 };
@@ -177,6 +178,12 @@ std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vecto
         for (const Run& r : runs)
             if (r.setting.key() == s.key() && r.setting.kind == s.kind && (preset.empty() || r.preset == preset)) {
                 c.worstP99 = std::max(c.worstP99, p99Of(r, measure));
+                for (const ElevationBand& b : r.bands) {
+                    const long long judged = measure == ErrorMeasure::Texels ? b.errors.pixels : b.errorsPx.pixels;
+                    if (judged > 0)
+                        c.worstBandP99 = std::max(c.worstBandP99, measure == ErrorMeasure::Texels ? b.errors.p99
+                                                                                                   : b.errorsPx.p99);
+                }
                 c.meanRatio += r.timeRatio;
                 c.meanFetches += r.fetches.mean;
                 c.meanIterations += r.iterations.mean;
@@ -232,21 +239,33 @@ std::string frontierTable(const std::vector<Candidate>& cands, Cost cost, ErrorM
     return md;
 }
 
-// The matched-accuracy summary of issue 6: at p99 <= 0.5 texel over every elevation, the cheapest
-// setting against the cheapest POM that gets there, and exact maxmip against POM with 32 steps.
+// The matched-accuracy summary (issues 6 and 23): at p99 <= 0.5 (texel or px) over every elevation,
+// the cheapest setting against the cheapest plain POM that gets there (no footprint limit), both
+// as cost ratios and as relief work, the cost beyond flat's, (T - T_flat) / (T_POM - T_flat) (flat
+// is 1 in time and 0 in fetches); exact maxmip against plain POM with 32 layers; and the cheapest
+// footprint-limited maxmip (maxmip_lod_px > 0) within the target in every elevation band too.
 std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, ErrorMeasure measure) {
     const double kTarget = kDefaultErrorBudget.value;  // in the measure's unit: 0.5 texel or 0.5 px
     const Candidate* cheapest = nullptr;
     const Candidate* pom = nullptr;
+    const Candidate* pomCap = nullptr;  // plain POM's largest setting, where none meets the target
     const Candidate* pom32 = nullptr;
     const Candidate* maxmip = nullptr;
+    const Candidate* maxmipLod = nullptr;
+    auto cheaper = [&](const Candidate* best, const Candidate& c) { return !best || c.cost(cost) < best->cost(cost); };
     for (const Candidate& c : cands) {
-        const bool pomKind = c.setting.kind == TechniqueKind::Pom;
-        if (c.worstP99 <= kTarget && (!cheapest || c.cost(cost) < cheapest->cost(cost))) cheapest = &c;
-        if (pomKind && c.worstP99 <= kTarget && (!pom || c.cost(cost) < pom->cost(cost))) pom = &c;
-        if (pomKind && c.setting.value("max_steps") == 32) pom32 = &c;
-        if (c.setting.kind == TechniqueKind::Maxmip && c.worstP99 <= kTarget && (!maxmip || c.cost(cost) < maxmip->cost(cost)))
-            maxmip = &c;
+        const bool plainPom = c.setting.kind == TechniqueKind::Pom && c.setting.value("layer_px") <= 0;
+        const bool within = c.worstP99 <= kTarget;
+        if (within && cheaper(cheapest, c)) cheapest = &c;
+        if (plainPom && within && cheaper(pom, c)) pom = &c;
+        if (plainPom && (!pomCap || c.setting.value("max_steps") > pomCap->setting.value("max_steps"))) pomCap = &c;
+        if (plainPom && c.setting.value("max_steps") == 32) pom32 = &c;
+        if (c.setting.kind != TechniqueKind::Maxmip || !within) continue;
+        if (c.setting.value("maxmip_lod_px") <= 0) {
+            if (cheaper(maxmip, c)) maxmip = &c;
+        } else if (c.worstBandP99 <= kTarget && cheaper(maxmipLod, c)) {
+            maxmipLod = &c;
+        }
     }
     auto name = [](const Candidate* c) {
         return c ? fmt::format("{} {} ({:.2f}x flat, {:.1f} fetches/px, p99 {:.3g})", techniqueName(c->setting.kind),
@@ -254,13 +273,26 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, Erro
                  : std::string("none within its cap");
     };
     const char* unit = cost == Cost::Time ? "time" : "fetches";
+    const double flatCost = cost == Cost::Time ? 1.0 : 0.0;
     std::string md = fmt::format("- cheapest at p99 <= {} {} (by {}): {}\n- cheapest POM at p99 <= {} {}: {}\n", kTarget,
                                  unitOf(measure), unit, name(cheapest), kTarget, unitOf(measure), name(pom));
     if (cheapest && pom)
         md += fmt::format("- cheapest / tuned POM ({}): {:.2f}x\n", unit, cheapest->cost(cost) / pom->cost(cost));
+    const Candidate* pomRef = pom ? pom : pomCap;
+    if (cheapest && pomRef && pomRef->cost(cost) > flatCost)
+        md += fmt::format("- relief work, cheapest / {} ({}): {:.2f}x\n",
+                          pom ? "tuned POM" : fmt::format("POM at its cap ({}, p99 {:.3g})", pomRef->setting.key(),
+                                                          pomRef->worstP99),
+                          unit, (cheapest->cost(cost) - flatCost) / (pomRef->cost(cost) - flatCost));
     if (maxmip && pom32)
         md += fmt::format("- maxmip ({}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n", maxmip->setting.key(),
                           maxmip->meanRatio / pom32->meanRatio, maxmip->meanFetches / pom32->meanFetches);
+    if (pom32)
+        md += maxmipLod ? fmt::format("- footprint-limited maxmip ({}, worst band p99 {:.3g}) / POM with 32 steps: "
+                                      "time {:.2f}x, fetches {:.2f}x\n",
+                                      maxmipLod->setting.key(), maxmipLod->worstBandP99,
+                                      maxmipLod->meanRatio / pom32->meanRatio, maxmipLod->meanFetches / pom32->meanFetches)
+                        : std::string("- footprint-limited maxmip: none within the target everywhere\n");
     return md;
 }
 
@@ -731,6 +763,8 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
                     sample["error_px"] = e.errorPx ? Json(*e.errorPx) : Json(nullptr);  // null: singular footprint
                     sample["fetches"] = e.fetches;
                     sample["iterations"] = e.iterations;
+                    // What the footprint limits read (dFdx(To), dFdy(To)): `plab probe --footprint`.
+                    sample["footprint"] = {e.footprint.x, e.footprint.y, e.footprint.z, e.footprint.w};
                     run.samples.push_back(std::move(sample));
                 }
                 run.errors = a.errors;

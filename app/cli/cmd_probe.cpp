@@ -55,6 +55,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     // The pixel's footprint J = dTo/d(x, y) (core/screen_error.h): from the targets for --pixel,
     // from --footprint for --uv/--eye, else none (error_px null).
     std::optional<glm::dmat2> footprint;
+    glm::vec4 techniqueFootprint(0.0f);  // the footprint limits' input (core/technique.h)
     if (!o.footprint.empty()) {
         if (byPixel) throw UsageError("--footprint: only with --uv/--eye (--pixel takes the pixel's own)");
         const std::vector<double>& f = o.footprint;
@@ -69,6 +70,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
             throw UsageError(fmt::format("--pixel {},{}: must be inside the {}x{} image", p[0], p[1], size.x, size.y));
         Headless gl(global);
         gl.renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
+        gl.renderer.setCountCost(true);  // the footprint target: what the technique read there
         gl.renderer.render();
         const RenderTargets t = gl.renderer.readback(true);
         const int x = int(p[0]), y = int(p[1]);
@@ -78,6 +80,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};
         out["pixel"] = {x, y};
         footprint = footprintAt(t.uvTo, x, y);
+        techniqueFootprint = {t.footprint.at(x, y, 0), t.footprint.at(x, y, 1), t.footprint.at(x, y, 2),
+                              t.footprint.at(x, y, 3)};
         out["gpu"] = {{"technique", techniqueName(scene.preset.technique.kind)},
                       {"uv", {t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1)}},
                       {"steps", int(t.eyeSteps.at(x, y, 3))}};
@@ -89,7 +93,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
     }
 
     const ExactHitSolver solver(scene.heightMap, scene.preset.wrap);
-    const ProbeResult r = probeFragment(scene.preset.technique, solver, To, E, kinds);
+    if (footprint && !byPixel) techniqueFootprint = footprintOf(*footprint);
+    const ProbeResult r = probeFragment(scene.preset.technique, solver, To, E, kinds, techniqueFootprint);
     out["to"] = {r.To.x, r.To.y};
     out["eye"] = {r.eyeTS.x, r.eyeTS.y, r.eyeTS.z};
     out["height_map"] = {scene.heightMap.width(), scene.heightMap.height()};
@@ -110,7 +115,8 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         settings.kind = p.kind;
         // Empty for a technique that reads no structure; cached for the others.
         const TechniqueResources res = techniqueResources(settings, scene.heightMap, scene.preset.wrap);
-        const std::optional<ViewMotion> motion = viewMotion(settings, scene.heightMap, scene.preset.wrap, res, solver, To, E);
+        const std::optional<ViewMotion> motion =
+            viewMotion(settings, scene.heightMap, scene.preset.wrap, res, solver, To, E, 0.5, techniqueFootprint);
         nlohmann::ordered_json swim = nullptr;
         if (motion) {
             const SwimSplit st = swimTexels(*motion, scene.heightMap.width(), scene.heightMap.height());

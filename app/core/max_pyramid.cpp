@@ -1,4 +1,4 @@
-// Max-height pyramid build (see max_pyramid.h) and its in-memory cache.
+// Max- and min-height pyramid build (see max_pyramid.h) and its in-memory cache.
 #include "core/max_pyramid.h"
 
 #include <algorithm>
@@ -19,6 +19,7 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& contr
     finest.width = repeat ? W : W + 1;
     finest.height = repeat ? H : H + 1;
     finest.maxHeight.resize(size_t(finest.width) * size_t(finest.height));
+    finest.minHeight.resize(finest.maxHeight.size());
     auto corners = [wrap](int c, int n, int& i0, int& i1) {
         int64_t a, b;
         cellCorners(c, n, wrap, a, b);
@@ -33,10 +34,12 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& contr
         for (int cx = 0; cx < finest.width; ++cx) {
             int i0, i1;
             corners(cx, W, i0, i1);
-            // A bilinear patch never exceeds its corners (it is a convex combination of them).
-            finest.maxHeight[size_t(cy) * size_t(finest.width) + size_t(cx)] =
-                std::max(std::max(t[size_t(j0) * size_t(W) + size_t(i0)], t[size_t(j0) * size_t(W) + size_t(i1)]),
-                         std::max(t[size_t(j1) * size_t(W) + size_t(i0)], t[size_t(j1) * size_t(W) + size_t(i1)]));
+            // A bilinear patch lies between its corners' min and max (a convex combination of them).
+            const float a = t[size_t(j0) * size_t(W) + size_t(i0)], b = t[size_t(j0) * size_t(W) + size_t(i1)];
+            const float c = t[size_t(j1) * size_t(W) + size_t(i0)], d = t[size_t(j1) * size_t(W) + size_t(i1)];
+            const size_t i = size_t(cy) * size_t(finest.width) + size_t(cx);
+            finest.maxHeight[i] = std::max(std::max(a, b), std::max(c, d));
+            finest.minHeight[i] = std::min(std::min(a, b), std::min(c, d));
         }
     }
     mLevels.push_back(std::move(finest));
@@ -47,10 +50,12 @@ MaxPyramid::MaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& contr
         coarse.height = (fine.height + 1) / 2;
         coarse.first = fine.first + int64_t(fine.maxHeight.size());
         coarse.maxHeight.assign(size_t(coarse.width) * size_t(coarse.height), 0.0f);
+        coarse.minHeight.assign(coarse.maxHeight.size(), 1.0f);
         for (int y = 0; y < fine.height; ++y)
             for (int x = 0; x < fine.width; ++x) {
-                float& m = coarse.maxHeight[size_t(y / 2) * size_t(coarse.width) + size_t(x / 2)];
-                m = std::max(m, fine.at(x, y));
+                const size_t i = size_t(y / 2) * size_t(coarse.width) + size_t(x / 2);
+                coarse.maxHeight[i] = std::max(coarse.maxHeight[i], fine.at(x, y));
+                coarse.minHeight[i] = std::min(coarse.minHeight[i], fine.minAt(x, y));
             }
         mLevels.push_back(std::move(coarse));
     }
@@ -64,7 +69,7 @@ int64_t MaxPyramid::texelCount() const {
 
 size_t MaxPyramid::bytes() const {
     size_t n = 0;
-    for (const Level& l : mLevels) n += l.maxHeight.size() * sizeof(float);
+    for (const Level& l : mLevels) n += (l.maxHeight.size() + l.minHeight.size()) * sizeof(float);
     return n;
 }
 

@@ -1,6 +1,8 @@
 // The max-height pyramid the `maxmip` technique traverses (Tevs, Ihrke & Seidel, I3D 2008) and the
 // cone-map builder bounds its search with. Level 0 holds one cell per bilinear patch (the max of its
 // four corner texels); level k+1 is the 2x2 max of level k, odd sizes rounded up, down to 1x1.
+// Each node also holds the min, built the same way: maxmip's footprint limit (maxmip_lod_px) stops
+// at a node only where the ray reaches the node's min before it leaves it.
 // Pure data, GLM + std; built once per (map content, wrap) and cached in memory.
 #pragma once
 
@@ -23,7 +25,9 @@ public:
         // from the level sizes, which are ceil(cells / 2^k) a side).
         int64_t first = 0;
         std::vector<float> maxHeight;  // row-major
+        std::vector<float> minHeight;  // the same layout
         float at(int x, int y) const { return maxHeight[size_t(y) * size_t(width) + size_t(x)]; }
+        float minAt(int x, int y) const { return minHeight[size_t(y) * size_t(width) + size_t(x)]; }
     };
 
     // Cells of level 0 (the same layout as ExactHitSolver's pyramid, core/exact_hit.h):

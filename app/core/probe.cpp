@@ -20,7 +20,7 @@ double signedErrorTexels(glm::dvec2 uv, glm::dvec2 exactUv, glm::dvec3 eyeTS, in
 }
 
 ProbeResult probeFragment(const TechniqueSettings& settings, const ExactHitSolver& solver, glm::vec2 To,
-                          glm::vec3 eyeTS, const std::vector<TechniqueKind>& kinds) {
+                          glm::vec3 eyeTS, const std::vector<TechniqueKind>& kinds, glm::vec4 footprint) {
     ProbeResult out;
     out.To = To;
     const float len = glm::length(eyeTS);
@@ -33,7 +33,9 @@ ProbeResult probeFragment(const TechniqueSettings& settings, const ExactHitSolve
         t.kind = kind;
         ProbedTechnique p;
         p.kind = kind;
-        p.result = runTechnique(t, map, solver.wrap(), To, out.eyeTS, true);
+        const TechniqueResources resources =
+            needsResources(kind) ? techniqueResources(t, map, solver.wrap()) : TechniqueResources{};
+        p.result = runTechnique(t, map, solver.wrap(), To, out.eyeTS, resources, footprint, true);
         if (out.exact.found()) {
             p.errorTexels = errorTexels(glm::dvec2(p.result.uv), out.exact.uv, map.width(), map.height());
             p.signedErrorTexels = signedErrorTexels(glm::dvec2(p.result.uv), out.exact.uv, glm::dvec3(out.eyeTS),

@@ -35,8 +35,10 @@ struct ProbeResult {
 };
 
 // Runs each technique in `kinds` with `settings` (its kind replaced) at (To, E). E is normalised
-// here; a zero or non-finite E is passed on as is (every technique then returns To).
+// here; a zero or non-finite E is passed on as is (every technique then returns To). `footprint`:
+// the pixel's, for the footprint limits (core/technique.h runTechnique); zero: none.
 ProbeResult probeFragment(const TechniqueSettings& settings, const ExactHitSolver& solver, glm::vec2 To,
-                          glm::vec3 eyeTS, const std::vector<TechniqueKind>& kinds);
+                          glm::vec3 eyeTS, const std::vector<TechniqueKind>& kinds,
+                          glm::vec4 footprint = glm::vec4(0.0f));
 
 }  // namespace plab

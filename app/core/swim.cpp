@@ -12,7 +12,7 @@ namespace plab {
 
 std::optional<ViewMotion> viewMotion(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
                                      const TechniqueResources& resources, const ExactHitSolver& solver, glm::vec2 To,
-                                     glm::vec3 E, double halfStepDeg) {
+                                     glm::vec3 E, double halfStepDeg, glm::vec4 footprint) {
     const glm::dvec3 e = glm::normalize(glm::dvec3(E));
     if (!std::isfinite(e.x) || !std::isfinite(e.y) || !std::isfinite(e.z)) return std::nullopt;
     const double theta = std::asin(std::clamp(e.z, -1.0, 1.0)), phi = std::atan2(e.y, e.x);
@@ -25,8 +25,8 @@ std::optional<ViewMotion> viewMotion(const TechniqueSettings& settings, const He
     const double s = settings.heightScale, r = settings.referencePlane;
     const ExactHit bLo = solver.intersect(glm::dvec2(To), eLo, s, r), bHi = solver.intersect(glm::dvec2(To), eHi, s, r);
     if (!bLo.found() || !bHi.found()) return std::nullopt;
-    const TechniqueResult tLo = runTechnique(settings, map, wrap, To, glm::vec3(eLo), resources);
-    const TechniqueResult tHi = runTechnique(settings, map, wrap, To, glm::vec3(eHi), resources);
+    const TechniqueResult tLo = runTechnique(settings, map, wrap, To, glm::vec3(eLo), resources, footprint);
+    const TechniqueResult tHi = runTechnique(settings, map, wrap, To, glm::vec3(eHi), resources, footprint);
     const double perDeg = 1.0 / (2.0 * halfStepDeg);
     ViewMotion m;
     m.technique = (glm::dvec2(tHi.uv) - glm::dvec2(tLo.uv)) * perDeg;

@@ -29,10 +29,11 @@ struct ViewMotion {
 // mT and mB at (To, E): E's elevation moved by +-halfStepDeg with its azimuth held, the technique
 // (its CPU twin, `resources` for its structures) and B at both. nullopt where B is undefined at
 // either, or E cannot be tilted (not front-facing, or within halfStepDeg of the horizon or the zenith
-// pole, where the azimuth is undefined).
+// pole, where the azimuth is undefined). `footprint`: the pixel's, for the technique's footprint
+// limits (core/technique.h runTechnique), held through the tilt; zero: none.
 std::optional<ViewMotion> viewMotion(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap,
                                      const TechniqueResources& resources, const ExactHitSolver& solver, glm::vec2 To,
-                                     glm::vec3 E, double halfStepDeg = 0.5);
+                                     glm::vec3 E, double halfStepDeg = 0.5, glm::vec4 footprint = glm::vec4(0.0f));
 
 struct SwimSplit {
     double swim = 0.0, flattening = 0.0;  // per degree, in the metric the motions were given in

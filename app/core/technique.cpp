@@ -54,13 +54,13 @@ struct Twin {
     // GLSL: texelFetch of the flat buffer at `index`; the level is the one the shader means to
     // read, so an index outside that level's texels (a layout slip) reads its nearest texel and
     // shows as a disagreement with the GPU rather than as another level's value.
-    float maxAt(int level, int index) const {
+    vec2 maxMinAt(int level, int index) const {
         ++plabFetchCount;
-        if (!resources || !resources->pyramid) return 1.0f;
+        if (!resources || !resources->pyramid) return vec2(1.0f, 0.0f);
         const MaxPyramid& p = *resources->pyramid;
         const MaxPyramid::Level& l = p.level(std::clamp(level, 0, p.levelCount() - 1));
         const int64_t local = std::clamp<int64_t>(int64_t(index) - l.first, 0, int64_t(l.maxHeight.size()) - 1);
-        return l.maxHeight[size_t(local)];
+        return vec2(l.maxHeight[size_t(local)], l.minHeight[size_t(local)]);
     }
     float coneAt(ivec2 cell) const {
         ++plabFetchCount;
@@ -144,6 +144,10 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     p.coneSteps = s.coneSteps;
     p.distanceSteps = s.distanceSteps;
     p.maxmipSteps = s.maxmipSteps;
+    // Only for the techniques that read them (the table), so a stray key cannot change another.
+    const TechniqueInfo* info = findTechnique(s.kind);
+    p.layerPx = info && info->reads(*findSetting(kLayerPxRange.key)) ? s.layerPx : 0;
+    p.maxmipLodPx = info && info->reads(*findSetting(kMaxmipLodPxRange.key)) ? s.maxmipLodPx : 0;
     p.stepCap = stepCap(s);
     p.mapWidth = map.width();
     p.mapHeight = map.height();
@@ -194,11 +198,17 @@ float sampleDistanceF(const DistanceVolume& volume, glm::vec3 uvw) {
 
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
                              glm::vec3 eyeTS, const TechniqueResources& resources, bool recordSamples) {
+    return runTechnique(settings, map, wrap, To, eyeTS, resources, glm::vec4(0.0f), recordSamples);
+}
+
+TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
+                             glm::vec3 eyeTS, const TechniqueResources& resources, glm::vec4 footprint,
+                             bool recordSamples) {
     const TechniqueSettings s = settings.sanitized();
     TechniqueResult result;
     Twin twin{&map, wrap, recordSamples ? &result.samples : nullptr, &resources};
     const TechniqueParams p = techniqueParams(s, map, wrap, resources);
-    result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, p, result.steps, result.capReached);
+    result.uv = twin.plabRunTechnique(int(s.kind), To, eyeTS, footprint, p, result.steps, result.capReached);
     result.fetches = twin.plabFetchCount;
     result.iterations = twin.plabIterationCount;
     return result;

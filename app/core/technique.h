@@ -9,8 +9,10 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/mat2x2.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "core/cone_map.h"
 #include "core/distance_volume.h"
@@ -44,6 +46,10 @@ struct TechniqueSettings {
     int distanceSteps = 32;                   // distance: fetches of the trace (sphere and march steps)
     int distanceLayers = 16;                  // distance: height layers of the distance volume (xy: the map's)
     int maxmipSteps = 512;                    // maxmip: node visits + patch tests (kMaxmipCap)
+    // Steps spent where a pixel can show them (docs/design.md), read through the pixel's footprint;
+    // 0 = off, and off wherever the footprint is unknown (a twin run without one) or singular.
+    int layerPx = 0;                          // steep/pom/relief/secant: most screen px of ray a layer
+    int maxmipLodPx = 0;                      // maxmip: stop at nodes of at most this many screen px
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.
     TechniqueSettings sanitized() const;
@@ -91,6 +97,16 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
                              glm::vec3 eyeTS, bool recordSamples = false);
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
                              glm::vec3 eyeTS, const TechniqueResources& resources, bool recordSamples = false);
+// With the pixel's footprint, what the footprint limits (layer_px, maxmip_lod_px) read: (dFdx(To),
+// dFdy(To)) in uv per pixel, as the GPU's fragment stage passes it (RenderTargets::footprint).
+// Without one (the overloads above: zero) the limits are off, as they are where it is singular.
+TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
+                             glm::vec3 eyeTS, const TechniqueResources& resources, glm::vec4 footprint,
+                             bool recordSamples = false);
+// The footprint input from a J (core/screen_error.h footprintAt: columns dTo/dx, dTo/dy).
+inline glm::vec4 footprintOf(const glm::dmat2& J) {
+    return glm::vec4(float(J[0].x), float(J[0].y), float(J[1].x), float(J[1].y));
+}
 
 // Trilinear fetch of the distance volume at (u, v, height level w) as GL does it (float, repeat or
 // clamp in u, v as the volume's wrap, clamp in w): what the twin's distanceAt() uses.

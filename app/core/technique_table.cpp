@@ -16,7 +16,7 @@ using S = TechniqueSettings;
 
 // [SECTION] settings, in preset order ------------------------------------------------------------
 enum SettingIndex { kHeightScale, kReferencePlane, kMinSteps, kMaxSteps, kRefineSteps, kConeSteps, kDistanceSteps,
-                    kDistanceLayers, kMaxmipSteps, kSettingCount };
+                    kDistanceLayers, kMaxmipSteps, kLayerPx, kMaxmipLodPx, kSettingCount };
 
 const std::array<SettingInfo, kSettingCount>& settingTable() {
     static const std::array<SettingInfo, kSettingCount> table = {{
@@ -46,6 +46,14 @@ const std::array<SettingInfo, kSettingCount>& settingTable() {
         {kMaxmipStepsRange.key, "Maxmip steps",
          "maxmip: most pyramid nodes + patch tests per pixel (its cap); below it the answer is the exact hit",
          kMaxmipStepsRange, SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::maxmipSteps},
+        {kLayerPxRange.key, "Layer px",
+         "steep, pom, relief, secant: layers from the pixel's footprint, at most this many screen pixels of ray "
+         "each (the angle's count, max_steps, stays the most); 0 = off",
+         kLayerPxRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::layerPx, true},
+        {kMaxmipLodPxRange.key, "Maxmip LOD px",
+         "maxmip: stop the descent at a pyramid node at most this many screen pixels wide and answer where the ray "
+         "meets its top (short of B, within the node); 0 = exact",
+         kMaxmipLodPxRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::maxmipLodPx, true},
     }};
     return table;
 }
@@ -62,6 +70,9 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
         const SettingUse s{setting(kHeightScale), {}, {}};
         const SettingUse r{setting(kReferencePlane), {}, {}};
         const SettingUse refine6{setting(kRefineSteps), {6}, {6}};
+        // The footprint limits: off first, so a sweep's first points are the angle-only ones.
+        const SettingUse layerPx{setting(kLayerPx), {0, 2}, {0}};
+        const SettingUse pomLayerPx{setting(kLayerPx), {0, 1, 2, 4}, {0, 2}};
         return std::array<TechniqueInfo, kTechniqueCount>{{
             {K::Flat, "flat", "no offset (uv = To)", {}, [](const S&) { return 0; }, kNoStructure},
             {K::Parallax, "parallax", "one fetch: Tn = To + s (h(To) - r) E.xy / E.z (Kaneko et al. 2001)", {s, r},
@@ -69,17 +80,18 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
             {K::OffsetLimited, "offset_limited", "parallax without the 1 / E.z (Welsh 2004)", {s, r},
              [](const S&) { return 1; }, kNoStructure},
             {K::Steep, "steep", "linear layers, the first sample below (McGuire & McGuire 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}, layerPx},
              [](const S& t) { return t.maxSteps + 1; }, kNoStructure},
             {K::Pom, "pom",
              "view-dependent layer count, the last segment intersected linearly (Tatarchuk 2006)",
-             {s, r, {setting(kMaxSteps), {8, 16, 32, 64, 128, 256}, {8, 32}}, {setting(kMinSteps), {}, {}, pomBenchMinSteps}},
+             {s, r, {setting(kMaxSteps), {8, 16, 32, 64, 128, 256}, {8, 32}}, {setting(kMinSteps), {}, {}, pomBenchMinSteps},
+              pomLayerPx},
              [](const S& t) { return std::max(t.minSteps, t.maxSteps) + 1; }, kNoStructure},
             {K::Relief, "relief", "linear search, then binary search (Policarpo, Oliveira & Comba 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}, layerPx},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Secant, "secant", "linear search, then bracketing secant steps (Risser, Shah & Pattanaik 2007)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}, layerPx},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Cone, "cone", "relaxed cone stepping over a cone map, then binary search (Policarpo & Oliveira 2007)",
              {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},
@@ -90,7 +102,8 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
              [](const S& t) { return t.distanceSteps + t.refineSteps; }, kNeedsDistanceVolume, true},
             {K::Maxmip, "maxmip",
              "max-pyramid traversal with the exact patch test: B up to float rounding (Tevs, Ihrke & Seidel 2008)",
-             {s, r, {setting(kMaxmipSteps), {64, 256, 1024}, {1024}}}, [](const S& t) { return t.maxmipSteps; },
+             {s, r, {setting(kMaxmipSteps), {64, 256, 1024}, {1024}}, {setting(kMaxmipLodPx), {0, 1, 2}, {0, 1}}},
+             [](const S& t) { return t.maxmipSteps; },
              kNeedsMaxPyramid, true},
         }};
     }();
@@ -155,6 +168,7 @@ SettingValues stepSettings(const TechniqueSettings& s) {
 std::string settingsKey(const SettingValues& values) {
     std::string key;
     for (const auto& [info, value] : values) {
+        if (info->offAtZero && value == 0) continue;
         if (!key.empty()) key += ',';
         key.append(info->key).append("=").append(std::to_string(value));
     }

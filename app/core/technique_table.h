@@ -42,6 +42,9 @@ struct SettingInfo {
     const char* format;   // UI number format (Float)
     float TechniqueSettings::*floatField = nullptr;  // the member holding it, by type
     int TechniqueSettings::*intField = nullptr;
+    // A limit that 0 switches off (the footprint limits): settingsKey names it only when on, so the
+    // settings without it keep their names.
+    bool offAtZero = false;
 
     bool integer() const { return type != SettingType::Float; }
     double get(const TechniqueSettings& s) const;
@@ -100,7 +103,8 @@ const TechniqueInfo* findTechnique(TechniqueKind kind);
 // and what the editor's accuracy rows and the bench's tables name a setting by.
 using SettingValues = std::vector<std::pair<const SettingInfo*, int>>;
 SettingValues stepSettings(const TechniqueSettings& s);
-// "max_steps=128,min_steps=32"; "" for none.
+// "max_steps=128,min_steps=32"; "" for none; a setting that is off at 0 is named only when on
+// ("max_steps=128,min_steps=32,layer_px=2").
 std::string settingsKey(const SettingValues& values);
 
 }  // namespace plab

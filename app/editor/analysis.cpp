@@ -11,6 +11,7 @@
 #include "core/cross_section.h"
 #include "core/heat_map.h"
 #include "core/probe.h"
+#include "core/screen_error.h"
 #include "core/technique_table.h"
 #include "editor/sweeps.h"
 #include "gl/renderer.h"
@@ -70,7 +71,18 @@ void Analysis::updatePixelProbe() {
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     const int glRow = size.y - 1 - pixel->y;  // GL rows count from the bottom
     glNamedFramebufferReadBuffer(mHost.renderer().framebuffer(), GL_COLOR_ATTACHMENT1);
-    glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, uvTo);
+    // The pixel and its neighbours inside the frame: their To gives the footprint (core/screen_error.h)
+    // that the twins' footprint limits read.
+    const int x0 = std::max(pixel->x - 1, 0), x1 = std::min(pixel->x + 1, size.x - 1);
+    const int r0 = std::max(glRow - 1, 0), r1 = std::min(glRow + 1, size.y - 1);
+    const int w = x1 - x0 + 1, h = r1 - r0 + 1;
+    std::vector<float> rows(size_t(w) * size_t(h) * 4);
+    glReadPixels(x0, r0, w, h, GL_RGBA, GL_FLOAT, rows.data());
+    Image around(w, h, 4);
+    for (int y = 0; y < h; ++y)  // GL's rows bottom-up, the image's top-down
+        std::copy_n(&rows[size_t(h - 1 - y) * size_t(w) * 4], size_t(w) * 4, &around.at(0, y, 0));
+    const glm::ivec2 at(pixel->x - x0, (r1 - glRow));
+    for (int c = 0; c < 4; ++c) uvTo[c] = around.at(at.x, at.y, c);
     glNamedFramebufferReadBuffer(mHost.renderer().framebuffer(), GL_COLOR_ATTACHMENT2);
     glReadPixels(pixel->x, glRow, 1, 1, GL_RGBA, GL_FLOAT, eyeSteps);
     glNamedFramebufferReadBuffer(mHost.renderer().framebuffer(), GL_COLOR_ATTACHMENT0);
@@ -95,7 +107,9 @@ void Analysis::updatePixelProbe() {
         p.frame = ui::fragmentFrame(mMesh, camera, size, *pixel, light);
         std::vector<TechniqueKind> kinds;
         for (int k = 0; k < kTechniqueCount; ++k) kinds.push_back(TechniqueKind(k));
-        p.probe = probeFragment(mHost.state().preset.technique, mExact->solver, p.To, p.eyeTS, kinds);
+        const std::optional<glm::dmat2> J = footprintAt(around, at.x, at.y);
+        p.probe = probeFragment(mHost.state().preset.technique, mExact->solver, p.To, p.eyeTS, kinds,
+                                J ? footprintOf(*J) : glm::vec4(0.0f));
         p.section = buildCrossSection(p.probe, mHost.state().preset.technique, mHost.heightMap(), mHost.state().preset.wrap);
     }
     if (mHost.logProbe()) {

@@ -82,6 +82,7 @@ Renderer::~Renderer() {
     deleteTexture(mUvToTex);
     deleteTexture(mEyeStepsTex);
     deleteTexture(mCostTex);
+    deleteTexture(mFootprintTex);
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     if (mParamsUbo) glDeleteBuffers(1, &mParamsUbo);
@@ -274,7 +275,8 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
     setView(preset);
 }
 
-// Uploads what `technique` reads and is not up yet: the max pyramid as one R32F buffer texture,
+// Uploads what `technique` reads and is not up yet: the max pyramid as one RG32F buffer texture
+// (each node's max and min),
 // every level row-major one after another, with a uniform block of each level's first texel and
 // width (common/structures.glsl: a fetch at a fixed level 0 costs llvmpipe about half of a 2D
 // texelFetch whose mip level varies lane by lane, measured side by side), the cone map as
@@ -287,20 +289,24 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        std::vector<float> texels;
+        std::vector<float> texels;  // (max, min) per node
+        texels.reserve(size_t(p.texelCount()) * 2);
         for (int k = 0; k < p.levelCount(); ++k) {
             const MaxPyramid::Level& l = p.level(k);
-            texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
+            for (size_t i = 0; i < l.maxHeight.size(); ++i) {
+                texels.push_back(l.maxHeight[i]);
+                texels.push_back(l.minHeight[i]);
+            }
         }
         GLint maxTexels = 0;
         glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
-        if (texels.size() > size_t(maxTexels))
+        if (texels.size() / 2 > size_t(maxTexels))
             throw std::runtime_error(fmt::format("max pyramid of {} cells: the GL's texture buffers hold {}",
-                                                 texels.size(), maxTexels));
+                                                 texels.size() / 2, maxTexels));
         glCreateBuffers(1, &mPyramidBuf);
         glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
         glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
-        glTextureBuffer(mPyramidTex, GL_R32F, mPyramidBuf);
+        glTextureBuffer(mPyramidTex, GL_RG32F, mPyramidBuf);
         checkGl("max pyramid upload");
     }
     if (t.kind == TechniqueKind::Cone && !mConeTex) {
@@ -355,6 +361,7 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
     deleteTexture(mUvToTex);
     deleteTexture(mEyeStepsTex);
     deleteTexture(mCostTex);
+    deleteTexture(mFootprintTex);
     deleteTexture(mDepthTex);
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     auto target = [&](GLenum format) {
@@ -367,12 +374,14 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
     mUvToTex = target(GL_RGBA32F);
     mEyeStepsTex = target(GL_RGBA32F);
     mCostTex = target(GL_RGBA32F);
+    mFootprintTex = target(GL_RGBA32F);
     mDepthTex = target(GL_DEPTH_COMPONENT32F);
     glCreateFramebuffers(1, &mFbo);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT0, mColorTex, 0);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT1, mUvToTex, 0);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT2, mEyeStepsTex, 0);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT3, mCostTex, 0);
+    glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT4, mFootprintTex, 0);
     glNamedFramebufferTexture(mFbo, GL_DEPTH_ATTACHMENT, mDepthTex, 0);
     applyDrawBuffers();
     if (glCheckNamedFramebufferStatus(mFbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
@@ -429,7 +438,10 @@ void Renderer::drawScene(bool fragments) {
         glClearNamedFramebufferfv(mFbo, GL_COLOR, 0, glm::value_ptr(bg));
         glClearNamedFramebufferfv(mFbo, GL_COLOR, 1, glm::value_ptr(none));
         glClearNamedFramebufferfv(mFbo, GL_COLOR, 2, glm::value_ptr(none));
-        if (mCountCost) glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
+        if (mCountCost) {
+            glClearNamedFramebufferfv(mFbo, GL_COLOR, 3, glm::value_ptr(none));
+            glClearNamedFramebufferfv(mFbo, GL_COLOR, 4, glm::value_ptr(none));
+        }
         const float one = 1.0f;
         glClearNamedFramebufferfv(mFbo, GL_DEPTH, 0, &one);
         glDisable(GL_SCISSOR_TEST);
@@ -470,8 +482,9 @@ void Renderer::drawScene(bool fragments) {
 
 void Renderer::applyDrawBuffers() const {
     const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                              GLenum(mCountCost ? GL_COLOR_ATTACHMENT3 : GL_NONE)};
-    glNamedFramebufferDrawBuffers(mFbo, 4, buffers);
+                              GLenum(mCountCost ? GL_COLOR_ATTACHMENT3 : GL_NONE),
+                              GLenum(mCountCost ? GL_COLOR_ATTACHMENT4 : GL_NONE)};
+    glNamedFramebufferDrawBuffers(mFbo, 5, buffers);
 }
 
 void Renderer::setCountCost(bool on) {
@@ -485,7 +498,10 @@ RenderTargets Renderer::readback(bool debugTargets) const {
     if (debugTargets) {
         out.uvTo = readTexture(mFbo, GL_COLOR_ATTACHMENT1, mFbSize, GL_RGBA, 4);
         out.eyeSteps = readTexture(mFbo, GL_COLOR_ATTACHMENT2, mFbSize, GL_RGBA, 4);
-        if (mCountCost) out.cost = readTexture(mFbo, GL_COLOR_ATTACHMENT3, mFbSize, GL_RGBA, 4);
+        if (mCountCost) {
+            out.cost = readTexture(mFbo, GL_COLOR_ATTACHMENT3, mFbSize, GL_RGBA, 4);
+            out.footprint = readTexture(mFbo, GL_COLOR_ATTACHMENT4, mFbSize, GL_RGBA, 4);
+        }
         out.depth = readTexture(mFbo, GL_DEPTH_ATTACHMENT, mFbSize, GL_DEPTH_COMPONENT, 1);
     }
     return out;

@@ -31,6 +31,7 @@ struct RenderTargets {
     Image eyeSteps;   // texture-space E (x, y, z), steps (w); background pixels hold NaN
     Image depth;      // window-space depth (1 channel); 1 = background
     Image cost;       // fetches (x), iterations (y) of the technique; background NaN; only while counted
+    Image footprint;  // the technique's footprint input (dFdx(To), dFdy(To)); background NaN; only while counted
 
     // Whether a surface covers pixel (x, y) (row 0 = top) or pixel index i (row-major): the one
     // test, the technique's uv in attachment 1 is NaN on the background.
@@ -132,7 +133,9 @@ public:
         int steps = 0;
         int fetches = 0;  // every texture read the technique made
     };
-    std::vector<CaseResult> evaluateCases(const std::vector<glm::vec2>& To, const std::vector<glm::vec3>& eyeTS);
+    // `footprints`: each case's footprint input (dFdx(To), dFdy(To)); empty: none (zero) for every case.
+    std::vector<CaseResult> evaluateCases(const std::vector<glm::vec2>& To, const std::vector<glm::vec3>& eyeTS,
+                                          const std::vector<glm::vec4>& footprints = {});
 
     std::string rendererName() const;  // GL_RENDERER
     const ShaderVariant& variant() const { return mVariant; }
@@ -180,7 +183,7 @@ private:
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;
-    GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mCostTex = 0, mDepthTex = 0;
+    GLuint mFbo = 0, mColorTex = 0, mUvToTex = 0, mEyeStepsTex = 0, mCostTex = 0, mFootprintTex = 0, mDepthTex = 0;
     bool mCountCost = false;
     void applyDrawBuffers() const;
     void drawScene(bool fragments);  // render (fragments) or warmUp (an empty scissor box)

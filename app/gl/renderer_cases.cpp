@@ -9,9 +9,11 @@
 namespace plab {
 
 std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm::vec2>& To,
-                                                          const std::vector<glm::vec3>& eyeTS) {
+                                                          const std::vector<glm::vec3>& eyeTS,
+                                                          const std::vector<glm::vec4>& footprints) {
     if (!mHeightTex) throw std::logic_error("Renderer::evaluateCases before setScene");
-    if (To.size() != eyeTS.size()) throw std::invalid_argument("evaluateCases: To and E differ in length");
+    if (To.size() != eyeTS.size() || (!footprints.empty() && footprints.size() != To.size()))
+        throw std::invalid_argument("evaluateCases: To, E and the footprints differ in length");
     std::vector<CaseResult> results(To.size());
     if (To.empty()) return results;
     GLint maxSize = 0;
@@ -32,7 +34,7 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
     const Program& program = it->second;
 
     const auto n = GLsizei(To.size());
-    std::vector<float> cases(size_t(n) * 2 * 4, 0.0f);
+    std::vector<float> cases(size_t(n) * 3 * 4, 0.0f);
     for (size_t k = 0; k < To.size(); ++k) {
         cases[k * 4 + 0] = To[k].x;
         cases[k * 4 + 1] = To[k].y;
@@ -40,11 +42,14 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
         cases[e + 0] = eyeTS[k].x;
         cases[e + 1] = eyeTS[k].y;
         cases[e + 2] = eyeTS[k].z;
+        if (footprints.empty()) continue;
+        const size_t f = (2 * size_t(n) + k) * 4;  // row 2
+        for (int c = 0; c < 4; ++c) cases[f + size_t(c)] = footprints[k][c];
     }
     GLuint caseTex = 0, outTex = 0, fbo = 0, vao = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &caseTex);
-    glTextureStorage2D(caseTex, 1, GL_RGBA32F, n, 2);
-    glTextureSubImage2D(caseTex, 0, 0, 0, n, 2, GL_RGBA, GL_FLOAT, cases.data());
+    glTextureStorage2D(caseTex, 1, GL_RGBA32F, n, 3);
+    glTextureSubImage2D(caseTex, 0, 0, 0, n, 3, GL_RGBA, GL_FLOAT, cases.data());
     glCreateTextures(GL_TEXTURE_2D, 1, &outTex);
     glTextureStorage2D(outTex, 1, GL_RGBA32F, n, 1);
     glCreateFramebuffers(1, &fbo);

@@ -72,8 +72,8 @@ std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
             {"distanceScale", floatLiteral(p.distanceScale)},
             {"pyramidMax", floatLiteral(p.pyramidMax)},
             {"stepCap", std::to_string(p.stepCap)},
-            {"reserved1", floatLiteral(p.reserved1)},
-            {"reserved2", floatLiteral(p.reserved2)}};
+            {"layerPx", std::to_string(p.layerPx)},
+            {"maxmipLodPx", std::to_string(p.maxmipLodPx)}};
 }
 
 // The default of every plain uniform the fragment sources may declare: what Renderer::render sets

@@ -782,6 +782,7 @@ Json toJsonTree(const Preset& p, const std::string& path) {
     const TechniqueInfo* technique = findTechnique(p.technique.kind);
     for (const SettingInfo& s : techniqueSettings()) {
         if (!s.alwaysWritten && !(technique && technique->reads(s)) && s.isDefault(p.technique)) continue;
+        if (s.offAtZero && s.isDefault(p.technique)) continue;  // a footprint limit, written only when on
         switch (s.type) {
             case SettingType::Float: t[s.key] = num(p.technique.*s.floatField); break;
             case SettingType::Int: t[s.key] = p.technique.*s.intField; break;

@@ -100,6 +100,7 @@ struct PixelError {  // one pixel spelled out, for `plab probe` to reproduce
     double errorTexels = 0;
     std::optional<double> errorPx;      // core/screen_error.h; null where the footprint is singular
     int fetches = -1, iterations = -1;  // the technique's counts there (-1: not counted)
+    glm::vec4 footprint{0.0f};          // the technique's footprint input there (zero: not counted)
 };
 
 // A per-pixel count (fetches or iterations, docs/design.md "Steps, fetches and iterations") over the

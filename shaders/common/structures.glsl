@@ -1,6 +1,6 @@
 // The structures of cone, distance and maxmip (app/gl/renderer.cpp binds them only for those
 // techniques; an unused sampler reads nothing). All fetched with an explicit LOD.
-// The max pyramid (core/max_pyramid.h): one R32F buffer texture holding every level row-major, one
+// The max pyramid (core/max_pyramid.h): one RG32F buffer texture (each node's max and min) holding every level row-major, one
 // after another, finest first; techniques/maxmip.glsl computes each level's first texel from the
 // level sizes (no table to gather lane by lane). A buffer fetch does not pick a mip level lane by
 // lane, which costs llvmpipe about twice as much as a fixed-level one.
@@ -18,9 +18,9 @@ vec4 patchCornersAt(ivec2 cell, bool repeat) {
     vec2 at = (vec2(cell) + (repeat ? 1.0f : 0.0f)) / size;
     return textureGather(uHeightMap, at, 0);
 }
-float maxAt(int level, int index) {
+vec2 maxMinAt(int level, int index) {
     plabFetchCount += 1;
-    return texelFetch(uMaxPyramid, index).r;
+    return texelFetch(uMaxPyramid, index).rg;
 }
 float coneAt(ivec2 cell) {
     plabFetchCount += 1;

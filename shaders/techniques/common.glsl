@@ -7,7 +7,7 @@
 // common/params_block.glsl, its std140 uniform block; C++ through app/core/technique_params.h).
 // The structure-based techniques also need, from the includer (GLSL: samplers in parallax.frag; C++: the core
 // structures in technique.cpp's Twin): `vec4 patchCornersAt(ivec2 cell, bool repeat)` (the four
-// corner heights of a level-0 patch cell, one textureGather), `float maxAt(int level, int index)` (max pyramid, core/max_pyramid.h, levels one after another in one flat array; its root is TechniqueParams::pyramidMax),
+// corner heights of a level-0 patch cell, one textureGather), `vec2 maxMinAt(int level, int index)` (a node's max and min, core/max_pyramid.h, levels one after another in one flat array; its root's max is TechniqueParams::pyramidMax),
 // `float coneAt(ivec2 cell)` (cone ratio of a patch cell, core/cone_map.h) and
 // `float distanceAt(vec3 uvw)` (distance volume at uv and height level w, core/distance_volume.h).
 // Conventions: docs/design.md "Units and spaces" (E toward the eye, relief z = s*(h - r)).
@@ -53,6 +53,24 @@ bool plabEyeUsable(vec3 E) {
 }
 
 int plabClampSteps(int n, int cap) { return min(max(n, 1), cap); }
+
+// The pixel's footprint, the techniques' `footprint` input: (dFdx(To), dFdy(To)) in uv per screen
+// pixel, the columns of J = dTo/d(x, y) (core/screen_error.h); all zero where it is unknown.
+// The screen length, in pixels, of the uv vector d: |J^-1 d|; -1 where J is unknown, singular
+// (|det J| <= 1e-4 |J|^2, kSingularFootprint: a silhouette pixel) or not finite.
+float plabScreenLength(vec4 footprint, vec2 d) {
+    float a = footprint.x;  // J = [a b; c e]: column dx = (a, c), column dy = (b, e)
+    float c = footprint.y;
+    float b = footprint.z;
+    float e = footprint.w;
+    float det = a * e - b * c;
+    float frob = a * a + b * b + c * c + e * e;
+    if (!(abs(det) > 1e-4f * frob) || !(frob < 1e30f)) return -1.0f;
+    float qx = (e * d.x - b * d.y) / det;
+    float qy = (a * d.y - c * d.x) / det;
+    float len = sqrt(qx * qx + qy * qy);
+    return len == len ? len : -1.0f;
+}
 
 // The entry point's view of E: unit length when finite and non-zero, else (0, 0, 0) (unusable).
 // Scaled by its largest component first, so neither 1e-30 nor 1e30 over- or underflows. Every

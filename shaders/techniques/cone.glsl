@@ -23,7 +23,7 @@ vec2 plabCone(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     int n = plabClampSteps(p.coneSteps, PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz) || p.mapWidth < 1 || p.mapHeight < 1) return To;
+    if (!plabMarchSetup(E, vec4(0.0f), p, n, dir, zTop, dz) || p.mapWidth < 1 || p.mapHeight < 1) return To;
     float s = p.heightScale;
     bool repeat = p.wrapRepeat != 0;
     float k = length(dir);

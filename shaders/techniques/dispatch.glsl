@@ -2,7 +2,9 @@
 // (plabNormalizeEye) before any technique sees it. In GLSL `technique` is the variant's
 // compile-time constant (PLAB_TECHNIQUE), so the branches fold away; the C++ twin passes it at
 // run time. `capReached`: maxmip ran out of its work cap before the hit (uv: the last point
-// known to lie above the relief); false for every other technique.
+// known to lie above the relief); false for every other technique. `footprint`: the pixel's
+// (dFdx(To), dFdy(To)), uv per pixel (techniques/common.glsl plabScreenLength), which only the
+// footprint limits read (TechniqueParams::layerPx, maxmipLodPx); zero where it is unknown.
 #include "techniques/common.glsl"
 #include "techniques/parallax.glsl"
 #include "techniques/march.glsl"
@@ -11,7 +13,7 @@
 #include "techniques/distance.glsl"
 #include "techniques/maxmip.glsl"
 
-vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_OUT(int) steps,
+vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, vec4 footprint, TechniqueParams p, PLAB_OUT(int) steps,
                       PLAB_OUT(bool) capReached) {
     steps = 0;
     capReached = false;
@@ -20,12 +22,12 @@ vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, TechniqueParams p, PLAB_
     vec3 E = plabNormalizeEye(eye);
     if (technique == PLAB_TECH_PARALLAX) return plabParallax(To, E, p, steps);
     if (technique == PLAB_TECH_OFFSET_LIMITED) return plabOffsetLimited(To, E, p, steps);
-    if (technique == PLAB_TECH_STEEP) return plabSteep(To, E, p, steps);
-    if (technique == PLAB_TECH_POM) return plabPom(To, E, p, steps);
-    if (technique == PLAB_TECH_RELIEF) return plabRelief(To, E, p, steps);
-    if (technique == PLAB_TECH_SECANT) return plabSecant(To, E, p, steps);
+    if (technique == PLAB_TECH_STEEP) return plabSteep(To, E, footprint, p, steps);
+    if (technique == PLAB_TECH_POM) return plabPom(To, E, footprint, p, steps);
+    if (technique == PLAB_TECH_RELIEF) return plabRelief(To, E, footprint, p, steps);
+    if (technique == PLAB_TECH_SECANT) return plabSecant(To, E, footprint, p, steps);
     if (technique == PLAB_TECH_CONE) return plabCone(To, E, p, steps);
     if (technique == PLAB_TECH_DISTANCE) return plabDistance(To, E, p, steps);
-    if (technique == PLAB_TECH_MAXMIP) return plabMaxmipTrace(To, E, p, steps, capReached);
+    if (technique == PLAB_TECH_MAXMIP) return plabMaxmipTrace(To, E, footprint, p, steps, capReached);
     return plabFlat(To);
 }

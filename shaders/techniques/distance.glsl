@@ -52,7 +52,7 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     int n = plabClampSteps(p.distanceSteps, PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz) || !(p.distanceScale > 0.0f)) return To;
+    if (!plabMarchSetup(E, vec4(0.0f), p, n, dir, zTop, dz) || !(p.distanceScale > 0.0f)) return To;
     float s = p.heightScale;
     float r = p.referencePlane;
     float scale = min(1.0f, s / p.distanceScale);

@@ -10,6 +10,9 @@
 //          I3D 2005: linear search, then binary search in the bracketing layer.
 //   secant Risser, Shah & Pattanaik, Faster Relief Mapping Using the Secant Method, JGT 2007
 //          (interval mapping): linear search, then secant steps that keep the root bracketed.
+// With TechniqueParams::layerPx > 0 the layer count also comes from the pixel's footprint: the
+// ray's screen length through the slab over layerPx (plabFootprintLayers), never more than the
+// angle's count, so the distant and head-on pixels whose ray crosses few pixels take few layers.
 // Every loop runs at most PLAB_MAX_STEPS_CAP (+ PLAB_MAX_REFINE_CAP) times.
 
 // Signed distance of ray sample at height z above the relief, fetching one height.
@@ -50,32 +53,45 @@ bool plabLinearSearch(vec2 To, vec2 dir, float zTop, float dz, int n, TechniqueP
     return false;
 }
 
-// Common set-up: direction, slab top and layer size. Returns false (uv = To) for a ray that cannot
-// be marched or a flat slab (s == 0, where B = To).
-bool plabMarchSetup(vec3 E, TechniqueParams p, int n, PLAB_OUT(vec2) dir,
+// The layers the footprint asks for: the screen length, in pixels, of the ray's path over the
+// texture from the slab's top to its bottom (s * dir through J^-1), over layerPx, rounded up; at
+// least 1 and at most n (the angle's count). n where the limit is off or the footprint unknown.
+int plabFootprintLayers(int n, vec2 dir, vec4 footprint, TechniqueParams p) {
+    if (p.layerPx <= 0) return n;
+    float len = plabScreenLength(footprint, dir * p.heightScale);
+    if (!(len >= 0.0f)) return n;
+    float want = ceil(len / float(p.layerPx));
+    return want >= float(n) ? n : max(int(want), 1);
+}
+
+// Common set-up: direction, slab top and layer size, for n layers (the angle's count, which the
+// footprint limit may lower). Returns false (uv = To) for a ray that cannot be marched or a flat
+// slab (s == 0, where B = To).
+bool plabMarchSetup(vec3 E, vec4 footprint, TechniqueParams p, PLAB_INOUT(int) n, PLAB_OUT(vec2) dir,
                     PLAB_OUT(float) zTop, PLAB_OUT(float) dz) {
     dir = vec2(0.0f);
     zTop = 0.0f;
     dz = 0.0f;
     if (!plabEyeUsable(E) || !(p.heightScale > 0.0f)) return false;
     dir = vec2(E.x, E.y) / E.z;
+    n = plabFootprintLayers(n, dir, footprint, p);
     zTop = p.heightScale * (1.0f - p.referencePlane);
     dz = p.heightScale / float(n);
     return true;
 }
 
-vec2 plabSteep(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+vec2 plabSteep(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
     int n = plabClampSteps(p.maxSteps, PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz)) return To;
+    if (!plabMarchSetup(E, footprint, p, n, dir, zTop, dz)) return To;
     float zA, dA, zB, dB;
     plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB);
     return To + dir * zB;
 }
 
-vec2 plabPom(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+vec2 plabPom(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
     int lo = plabClampSteps(p.minSteps, PLAB_MAX_STEPS_CAP);
     int hi = plabClampSteps(p.maxSteps, PLAB_MAX_STEPS_CAP);
@@ -84,7 +100,7 @@ vec2 plabPom(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
                            PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz)) return To;
+    if (!plabMarchSetup(E, footprint, p, n, dir, zTop, dz)) return To;
     float zA, dA, zB, dB;
     if (!plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB) || !(dA > dB))
         return To + dir * zB;
@@ -113,12 +129,12 @@ void plabBisect(vec2 To, vec2 dir, int refine, TechniqueParams p, PLAB_INOUT(int
     }
 }
 
-vec2 plabRelief(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+vec2 plabRelief(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
     int n = plabClampSteps(p.maxSteps, PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz)) return To;
+    if (!plabMarchSetup(E, footprint, p, n, dir, zTop, dz)) return To;
     float zA, dA, zB, dB;
     if (!plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB) || !(dA > dB))
         return To + dir * zB;
@@ -128,12 +144,12 @@ vec2 plabRelief(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     return To + dir * (0.5f * (zA + zB));
 }
 
-vec2 plabSecant(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
+vec2 plabSecant(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int) steps) {
     steps = 0;
     int n = plabClampSteps(p.maxSteps, PLAB_MAX_STEPS_CAP);
     vec2 dir;
     float zTop, dz;
-    if (!plabMarchSetup(E, p, n, dir, zTop, dz)) return To;
+    if (!plabMarchSetup(E, footprint, p, n, dir, zTop, dz)) return To;
     float zA, dA, zB, dB;
     if (!plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB) || !(dA > dB))
         return To + dir * zB;

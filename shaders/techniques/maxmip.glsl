@@ -2,7 +2,7 @@
 // mipmaps for fast, accurate, and scalable dynamic height field rendering", I3D 2008; quadtree
 // displacement mapping, Drobot, GPU Pro 2009), with the exact bilinear-patch test at level 0, so
 // the answer is the exact hit B (docs/design.md) up to float rounding wherever the cap is not reached.
-// Includer supplies: float maxAt(int level, int index) (pyramid, core/max_pyramid.h, every level in
+// Includer supplies: vec2 maxMinAt(int level, int index) (a node's max and min, core/max_pyramid.h, every level in
 // one flat array; the walk computes the index) and
 // vec4 patchCornersAt(ivec2 cell, bool repeat) (the cell's four corner heights, GL gather order).
 // Everything is computed in texel space x = u*W - 1/2 relative to the tile To lies in (repeat) or
@@ -11,6 +11,13 @@
 // one, so the walk always makes progress. One step = one fetch (one pyramid node, or the four
 // corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP). The root (the
 // map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch.
+// With TechniqueParams::maxmipLodPx > 0 (the footprint limit, off by default) the descent stops at
+// the coarsest level whose nodes are at most that many screen pixels wide (through the pixel's
+// footprint) and answers where the ray meets that node's top, wherever the ray comes down to the
+// node's min before it leaves the node: B then lies between the two, in the node, so the answer is
+// short of B by less than the node's screen extent. Where the ray leaves first (it may pass over a
+// groove the node holds), the walk goes on as without the limit. Drobot's quadtree displacement
+// mapping (GPU Pro, 2009) stops at a LOD for the same reason.
 
 // A cap on the levels below the walk's start (the loop that finds where that level begins): the
 // start is half the log2 of a footprint under PLAB_MAXMIP_MAX_PATCHES patches, so at most 11.
@@ -81,7 +88,22 @@ int plabMaxmipLevelTexels(int cellsX, int cellsY, int level) {
 
 // The traversal. capReached is true when the loop ran out (or the ray is too long for float patch
 // indices); the uv is then the ray's deepest point known to lie above the relief.
-vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PLAB_OUT(bool) capReached) {
+// The footprint limit's level: the largest L with 2^L texels at most maxmipLodPx screen pixels
+// along both texel axes (their screen lengths through J^-1), at most `top`; -1 where the limit is
+// off, the footprint unknown or a texel already wider than the limit.
+int plabMaxmipLodLevel(vec4 footprint, int W, int H, int top, TechniqueParams p) {
+    if (p.maxmipLodPx <= 0) return -1;
+    float ax = plabScreenLength(footprint, vec2(1.0f / float(W), 0.0f));
+    float ay = plabScreenLength(footprint, vec2(0.0f, 1.0f / float(H)));
+    if (!(ax >= 0.0f) || !(ay >= 0.0f)) return -1;
+    float texelPx = max(ax, ay);
+    if (!(texelPx > 0.0f)) return top;
+    float l = floor(log2(float(p.maxmipLodPx) / texelPx));
+    return l < 0.0f ? -1 : (l >= float(top) ? top : int(l));
+}
+
+vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PLAB_OUT(int) steps,
+                     PLAB_OUT(bool) capReached) {
     steps = 0;
     capReached = false;
     if (!plabEyeUsable(E) || !(p.heightScale > 0.0f) || p.pyramidLevels < 1) return To;
@@ -127,6 +149,9 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
     int cx = plabMaxmipCell(px, W, repeat);
     int cy = plabMaxmipCell(py, H, repeat);
     int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))) / 2);
+    // Under the footprint limit no node finer than lodLevel is visited: start there at the least.
+    int lodLevel = plabMaxmipLodLevel(pixelFootprint, W, H, top, p);
+    level = max(level, lodLevel);
     int base = 0;
     for (int k = 0; k < PLAB_MAXMIP_MAX_LEVELS; ++k) {
         if (k >= level) break;
@@ -153,9 +178,15 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps, PL
             tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
-            float maxH = maxAt(level, base + (cy >> level) * plabMaxmipSide(cellsX, level) + (cx >> level));
+            vec2 node = maxMinAt(level, base + (cy >> level) * plabMaxmipSide(cellsX, level) + (cx >> level));
+            float maxH = node.x;
             // tExit >= s: the node holds the slab bottom, never above the relief.
             bool above = tExit < s && z0 - tExit > s * (maxH - r);
+            // The footprint limit: a node no wider than the pixel allows, which the ray leaves no
+            // higher than its min, holds B; the answer is where the ray comes down to its top (or
+            // t, already below it).
+            if (!above && level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)
+                return To + dir * (z0 - min(max(t, s * (1.0f - maxH)), s));
             if (!above && level == 0) {
                 candidate = true;
                 break;

@@ -3,8 +3,8 @@
 // (app/core/technique_params.h), fills it with plab::techniqueParams and uploads it as it is.
 // Member order makes the std140 layout and the C++ layout the same without padding: twelve 4-byte
 // scalars (offsets 0..44), the vec3 at 48 (std140 aligns a vec3 to 16 bytes), the float after it
-// in the vec3's fourth slot (60), four more scalars (64..76; two reserved, because std140 rounds
-// the block up to 16 bytes and the C++ struct must be as long); 80 bytes. technique_params.h static_asserts the C++ offsets and
+// in the vec3's fourth slot (60), four more scalars (64..76); 80 bytes (std140 rounds a block up to
+// 16 bytes, and the C++ struct must be as long). technique_params.h static_asserts the C++ offsets and
 // tests/gl/params_block_test.cpp compares them with the driver's. Common subset of GLSL and C++:
 // no #define here, so none reaches the C++ header.
 struct TechniqueParams {
@@ -26,6 +26,8 @@ struct TechniqueParams {
     float pyramidMax;      // the max pyramid's root, the map's highest patch corner (maxmip; else 1)
     int stepCap;           // the table's step cap for these settings (core stepCap()): the debug-steps
                            // view's ramp ends there, as the editor's steps heat map does
-    float reserved1;       // 0: pad the block to a multiple of 16 bytes
-    float reserved2;
+    // Footprint limits (0 = off; docs/design.md "Steps spent where a pixel can show them"), both
+    // read through the pixel's footprint, the technique's `footprint` input:
+    int layerPx;           // steep/pom/relief/secant: at most this many screen px of ray per layer
+    int maxmipLodPx;       // maxmip: stop at a node whose screen extent is at most this many px
 };

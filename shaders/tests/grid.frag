@@ -7,7 +7,7 @@
 #include "common/structures.glsl"
 #include "techniques/dispatch.glsl"
 
-layout(binding = 6) uniform sampler2D uCases;  // (To.x, To.y) in .xy of row 0, E in row 1
+layout(binding = 6) uniform sampler2D uCases;  // (To.x, To.y) in .xy of row 0, E in row 1, the footprint in row 2
 
 layout(location = 0) out vec4 oResult;
 
@@ -15,8 +15,9 @@ void main() {
     int k = int(gl_FragCoord.x);
     vec4 to = texelFetch(uCases, ivec2(k, 0), 0);
     vec4 eye = texelFetch(uCases, ivec2(k, 1), 0);
+    vec4 footprint = texelFetch(uCases, ivec2(k, 2), 0);
     int steps = 0;
     bool capReached = false;
-    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vec2(to.x, to.y), vec3(eye.x, eye.y, eye.z), uParams, steps, capReached);
+    vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, vec2(to.x, to.y), vec3(eye.x, eye.y, eye.z), footprint, uParams, steps, capReached);
     oResult = vec4(uv, float(steps), float(plabFetchCount));
 }

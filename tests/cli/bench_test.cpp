@@ -99,7 +99,7 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
             EXPECT_EQ(swim, 0.0);
             EXPECT_GT(flat, 0.0);
         }
-        if (r["technique"] == "maxmip") {
+        if (r["technique"] == "maxmip" && r["setting"].value("maxmip_lod_px", 0) == 0) {
             EXPECT_LT(swim, 1e-3);
             EXPECT_LT(r["flattening"]["texels_per_deg"]["p99"].get<double>(), 1e-3);
         }
@@ -168,7 +168,9 @@ TEST(Bench, PerPixelErrorsAgreeWithProbe) {
         for (const auto& s : r["samples"]) {
             const glm::vec2 To(s["to"][0].get<float>(), s["to"][1].get<float>());
             const glm::vec3 E(s["eye"][0].get<float>(), s["eye"][1].get<float>(), s["eye"][2].get<float>());
-            const plab::ProbeResult p = plab::probeFragment(settings, solver, To, E, {*kind});
+            const auto& f = s["footprint"];
+            const glm::vec4 footprint(f[0].get<float>(), f[1].get<float>(), f[2].get<float>(), f[3].get<float>());
+            const plab::ProbeResult p = plab::probeFragment(settings, solver, To, E, {*kind}, footprint);
             const plab::ProbedTechnique& t = p.techniques.at(0);
             const std::string where = technique + options + " at " + s.dump();
             ASSERT_TRUE(t.errorTexels) << where;
@@ -178,7 +180,8 @@ TEST(Bench, PerPixelErrorsAgreeWithProbe) {
             ++checked;
             if (r["elevation_deg"].get<double>() > 30 || !probedByCli.insert(technique).second) continue;
             const std::string args =
-                "probe " + presetPath + " --technique " + technique + " --uv " + joined(s["to"]) + " --eye " + joined(s["eye"]) + options;
+                "probe " + presetPath + " --technique " + technique + " --uv " + joined(s["to"]) + " --eye " + joined(s["eye"]) +
+                " --footprint " + joined(s["footprint"]) + options;
             const Output cli = plab(args);
             ASSERT_EQ(cli.status, 0) << args << "\n" << cli.out;
             const nlohmann::json probed = nlohmann::json::parse(cli.out);

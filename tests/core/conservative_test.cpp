@@ -63,7 +63,8 @@ TEST_P(Conservative, NoAnswerPassesTheFirstHit) {
                 const ExactHit b = exact.intersect(glm::dvec2(To), E, kScale, c.referencePlane);
                 ASSERT_TRUE(b.found());
                 const TechniqueResult got =
-                    runTechnique(setting.settings, map, wrap, To, glm::vec3(E), resources);
+                    runTechnique(setting.settings, map, wrap, To, glm::vec3(E), resources,
+                                 conservativeFootprint(map.width(), map.height()));
                 double e = signedErrorTexels(glm::dvec2(got.uv), b.uv, E, map.width(), map.height());
                 // A graze (kGrazeDepth) counts as at B.
                 if (e > kConservativeTolTexels &&

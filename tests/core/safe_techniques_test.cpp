@@ -49,7 +49,7 @@ double above(const HeightMap& map, Wrap wrap, glm::vec2 To, glm::vec3 E, double 
 double descent(glm::vec3 sample, double s, double r) { return s * (1.0 - r) - double(sample.z); }
 
 // ---- max pyramid -------------------------------------------------------------------------------
-TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatch) {
+TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatchAboveAndBelow) {
     for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp})
         for (auto [w, h] : {std::pair{24, 10}, std::pair{1, 1}, std::pair{16, 16}, std::pair{7, 3}, std::pair{257, 5}, std::pair{1, 40}}) {
             const HeightMap map = makeMap("noise", w, h);
@@ -93,6 +93,24 @@ TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatch) {
                     cy = std::clamp(cy, -1, h - 1) + 1;
                 }
                 EXPECT_LE(map.sample(u, v, wrap), double(p.level(0).at(cx, cy)) + 1e-7);
+                // and never goes below its min
+                EXPECT_GE(map.sample(u, v, wrap), double(p.level(0).minAt(cx, cy)) - 1e-7);
+            }
+            // Each coarser node is the max and the min of its (up to) four children.
+            for (int k = 1; k < p.levelCount(); ++k) {
+                const MaxPyramid::Level &fine = p.level(k - 1), &coarse = p.level(k);
+                for (int y = 0; y < coarse.height; ++y)
+                    for (int x = 0; x < coarse.width; ++x) {
+                        float hi = 0.0f, lo = 1.0f;
+                        for (int dy = 0; dy < 2; ++dy)
+                            for (int dx = 0; dx < 2; ++dx)
+                                if (2 * x + dx < fine.width && 2 * y + dy < fine.height) {
+                                    hi = std::max(hi, fine.at(2 * x + dx, 2 * y + dy));
+                                    lo = std::min(lo, fine.minAt(2 * x + dx, 2 * y + dy));
+                                }
+                        ASSERT_EQ(coarse.at(x, y), hi) << "level " << k << " node " << x << "," << y;
+                        ASSERT_EQ(coarse.minAt(x, y), lo) << "level " << k << " node " << x << "," << y;
+                    }
             }
         }
 }

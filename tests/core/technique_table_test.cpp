@@ -68,7 +68,7 @@ TEST(TechniqueTable, DefaultsAndPresetOrder) {
     const std::vector<std::pair<std::string, double>> expected = {
         {"height_scale", double(0.05f)}, {"reference_plane", 1.0}, {"min_steps", 8},        {"max_steps", 32},
         {"refine_steps", 6},             {"cone_steps", 32},       {"distance_steps", 32}, {"distance_layers", 16},
-        {"maxmip_steps", 512}};
+        {"maxmip_steps", 512},           {"layer_px", 0},          {"maxmip_lod_px", 0}};
     ASSERT_EQ(techniqueSettings().size(), expected.size());
     for (size_t i = 0; i < expected.size(); ++i) {
         EXPECT_EQ(techniqueSettings()[i].key, expected[i].first);
@@ -154,6 +154,8 @@ TEST(TechniqueTable, EachTechniqueReadsExactlyTheSettingsItLists) {
         rays.push_back({{0.13f + 0.037f * float(i), 0.71f - 0.029f * float(i)},
                         {float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)), float(std::sin(el))}});
     }
+    // Every ray with a footprint of 2 texels a pixel, which the footprint limits read.
+    const glm::vec4 footprint(2.0f / 64.0f, 0.0f, 0.0f, 2.0f / 64.0f);
     // Another valid value for each setting, far enough from the default to change an answer.
     auto changed = [](const SettingInfo& s, TechniqueSettings t) {
         const std::string key = s.key;
@@ -174,8 +176,10 @@ TEST(TechniqueTable, EachTechniqueReadsExactlyTheSettingsItLists) {
             int differing = 0;
             for (const HeightMap& map : maps)
                 for (const auto& [To, E] : rays) {
-                    const TechniqueResult a = runTechnique(base, map, Wrap::Repeat, To, E);
-                    const TechniqueResult b = runTechnique(other, map, Wrap::Repeat, To, E);
+                    const TechniqueResources ra = techniqueResources(base, map, Wrap::Repeat);
+                    const TechniqueResources rb = techniqueResources(other, map, Wrap::Repeat);
+                    const TechniqueResult a = runTechnique(base, map, Wrap::Repeat, To, E, ra, footprint);
+                    const TechniqueResult b = runTechnique(other, map, Wrap::Repeat, To, E, rb, footprint);
                     differing += a.uv != b.uv || a.steps != b.steps;
                 }
             if (info.reads(s)) EXPECT_GT(differing, 0) << info.name << " lists " << s.key << " but ignores it";

@@ -228,5 +228,96 @@ TEST(Techniques, ReliefMidpointBeatsLastBelow) {
     }
 }
 
+
+// The footprint limits (docs/design.md "Steps spent where a pixel can show them"). layer_px: the
+// layers come from the ray's screen length through the slab over layer_px, rounded up, at most the
+// angle's count. At 45 degrees along u, s = 0.05 on a 64-texel map seen one texel a pixel, the ray
+// crosses s * |E.xy| / E.z = 0.05 uv = 3.2 texels = 3.2 px: 4 layers at 1 px, 2 at 2 px, 1 at 4 px,
+// each ending at the slab's bottom on a map at 0 (r = 1), so n + 1 fetches.
+TEST(Techniques, LayerPxTakesTheLayersFromTheFootprint) {
+    const HeightMap map = constantMap(0.0, 64);
+    const glm::vec3 E(std::sqrt(0.5f), 0.0f, std::sqrt(0.5f));
+    const glm::vec4 oneTexel(1.0f / 64.0f, 0.0f, 0.0f, 1.0f / 64.0f);
+    TechniqueSettings t;
+    t.heightScale = 0.05f;
+    t.referencePlane = 1.0f;
+    t.minSteps = 8;
+    t.maxSteps = 32;
+    for (TechniqueKind kind : {TechniqueKind::Steep, TechniqueKind::Pom, TechniqueKind::Relief, TechniqueKind::Secant}) {
+        SCOPED_TRACE(techniqueName(kind));
+        t.kind = kind;
+        t.layerPx = 0;
+        const int angle = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel).steps;
+        EXPECT_GT(angle, 8);
+        for (const auto& [px, layers] : std::vector<std::pair<int, int>>{{1, 4}, {2, 2}, {4, 1}, {64, 1}}) {
+            t.layerPx = px;
+            const TechniqueResult r = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel);
+            // Relief and secant refine the last layer after (at most refine_steps fetches more).
+            const bool refines = kind == TechniqueKind::Relief || kind == TechniqueKind::Secant;
+            if (refines) EXPECT_LE(r.steps, layers + 1 + t.refineSteps) << px << " px";
+            else EXPECT_EQ(r.steps, layers + 1) << px << " px";
+            // B: the slab's bottom, s along -u (relief: its last bracket's midpoint, within a layer).
+            EXPECT_NEAR(r.uv.x, 0.45f, refines ? 0.05f / float(layers) : 1e-6f) << px << " px";
+        }
+        t.layerPx = 1;
+        // A footprint 100 times finer asks for 320 layers: the angle's count stays the most.
+        EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel / 100.0f).steps, angle);
+        // No footprint, a singular one (dx = dy) or a non-finite one: the limit is off.
+        for (const glm::vec4 f : {glm::vec4(0.0f), glm::vec4(0.01f, 0.01f, 0.01f, 0.01f),
+                                  glm::vec4(NAN, 0.0f, 0.0f, 0.01f), glm::vec4(INFINITY, 0.0f, 0.0f, 0.01f)})
+            EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, f).steps, angle);
+    }
+    // Cone and distance do not read it, even when set.
+    t.kind = TechniqueKind::Cone;
+    t.layerPx = 0;
+    const TechniqueResources cone = techniqueResources(t, map, Wrap::Repeat);
+    const int coneSteps = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, cone, oneTexel).steps;
+    t.layerPx = 1;
+    EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, cone, oneTexel).steps, coneSteps);
+}
+
+// maxmip_lod_px: the descent stops at nodes at most that many pixels wide and answers where the
+// ray meets the node's top. On random rays over noise, with a pixel two texels wide: never past B
+// (conservative), within the stop level's node of B on most rays, fewer fetches than the exact
+// descent, and 0 is the exact technique.
+TEST(Techniques, MaxmipLodPxStopsAtTheFootprintsLevelShortOfB) {
+    GeneratorSpec spec;
+    spec.name = "noise";
+    spec.width = spec.height = 128;
+    const HeightMap map = generateHeightMap(spec);
+    const ExactHitSolver solver(map, Wrap::Repeat);
+    const glm::vec4 twoTexels(2.0f / 128.0f, 0.0f, 0.0f, 2.0f / 128.0f);
+    TechniqueSettings t;
+    t.kind = TechniqueKind::Maxmip;
+    t.heightScale = 0.06f;
+    t.referencePlane = 1.0f;
+    t.maxmipSteps = 1024;
+    const TechniqueResources res = techniqueResources(t, map, Wrap::Repeat);
+    long long exactFetches = 0, lodFetches = 0;
+    int rays = 0, withinNode = 0;
+    for (int i = 0; i < 300; ++i) {
+        const double az = 0.37 * i, el = glm::radians(10.0 + 70.0 * ((i * 7919) % 300) / 300.0);
+        const glm::vec3 E(float(std::cos(el) * std::cos(az)), float(std::cos(el) * std::sin(az)), float(std::sin(el)));
+        const glm::vec2 To(float((i * 37 % 300) / 300.0), float((i * 101 % 300) / 300.0));
+        const ExactHit b = solver.intersect(glm::dvec2(To), glm::dvec3(E), t.heightScale, t.referencePlane);
+        ASSERT_TRUE(b.found());
+        t.maxmipLodPx = 0;
+        const TechniqueResult exact = runTechnique(t, map, Wrap::Repeat, To, E, res, twoTexels);
+        EXPECT_LT(errorTexels(glm::dvec2(exact.uv), b.uv, 128, 128), 1e-3);
+        t.maxmipLodPx = 2;  // 2 px = 4 texels: level 2
+        const TechniqueResult lod = runTechnique(t, map, Wrap::Repeat, To, E, res, twoTexels);
+        EXPECT_FALSE(lod.capReached);
+        EXPECT_LE(signedErrorTexels(glm::dvec2(lod.uv), b.uv, glm::dvec3(E), 128, 128), 2e-3) << "ray " << i;
+        withinNode += errorTexels(glm::dvec2(lod.uv), b.uv, 128, 128) <= 4.0 * std::sqrt(2.0);
+        exactFetches += exact.fetches;
+        lodFetches += lod.fetches;
+        ++rays;
+    }
+    EXPECT_GE(withinNode, rays * 9 / 10);
+    EXPECT_LT(lodFetches, exactFetches);
+    std::printf("[maxmip lod] %d rays: %d within a level-2 node of B; fetches %lld exact, %lld at 2 px\n", rays,
+                withinNode, exactFetches, lodFetches);
+}
+
 }  // namespace
 }  // namespace plab

@@ -104,8 +104,10 @@ TEST(ConservativeGpu, NoPixelPassesTheFirstHitOnGpuOrTwin) {
                     p.technique.referencePlane = plane;
                     p.camera.elevationDeg = elevation;
                     r.setScene(p, scene.map, scene.albedo, scene.normalMap);
+                    r.setCountCost(true);  // the footprint target: what the footprint limits read
                     r.render();
                     const RenderTargets t = r.readback(true);
+                    r.setCountCost(false);
                     image += t.uvTo.width * t.uvTo.height;
                     for (int y = 0; y < t.uvTo.height; ++y)
                         for (int x = 0; x < t.uvTo.width; ++x) {
@@ -123,7 +125,9 @@ TEST(ConservativeGpu, NoPixelPassesTheFirstHitOnGpuOrTwin) {
                                 1.0)
                                 ++travelled;
                             const TechniqueResult cpu =
-                                runTechnique(p.technique, scene.map, p.wrap, To, E, resources);
+                                runTechnique(p.technique, scene.map, p.wrap, To, E, resources,
+                                             glm::vec4(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1),
+                                                       t.footprint.at(x, y, 2), t.footprint.at(x, y, 3)));
                             const double s = p.technique.heightScale, rp = p.technique.referencePlane;
                             // Past B by more than rounding, through relief deeper than a graze
                             // (kGrazeDepth)? A graze counts as at B.

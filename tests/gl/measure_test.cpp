@@ -28,17 +28,26 @@ std::vector<std::string> labels(const std::vector<BenchSetting>& sweep) {
 }
 
 TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
+    // The footprint limits vary fastest (the last axis), off first; a limit that is off is not named.
     std::vector<std::string> full = {"flat ", "parallax ", "offset_limited "};
-    for (int n : {4, 8, 16, 32, 64, 128, 256}) full.push_back("steep max_steps=" + std::to_string(n));
+    for (int n : {4, 8, 16, 32, 64, 128, 256})
+        for (const char* l : {"", ",layer_px=2"}) full.push_back("steep max_steps=" + std::to_string(n) + l);
     for (int n : {8, 16, 32, 64, 128, 256})
-        full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)));
+        for (const char* l : {"", ",layer_px=1", ",layer_px=2", ",layer_px=4"})
+            full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)) + l);
     for (int n : {4, 8, 16, 32, 64})
-        for (int r : {3, 6}) full.push_back("relief max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r));
+        for (int r : {3, 6})
+            for (const char* l : {"", ",layer_px=2"})
+                full.push_back("relief max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r) + l);
     for (int n : {4, 8, 16, 32, 64})
-        for (int r : {2, 4}) full.push_back("secant max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r));
+        for (int r : {2, 4})
+            for (const char* l : {"", ",layer_px=2"})
+                full.push_back("secant max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r) + l);
     for (int n : {8, 16, 32, 64, 128}) full.push_back("cone cone_steps=" + std::to_string(n) + ",refine_steps=6");
     for (int n : {8, 16, 32, 64, 128}) full.push_back("distance distance_steps=" + std::to_string(n) + ",refine_steps=6");
-    for (int n : {64, 256, 1024}) full.push_back("maxmip maxmip_steps=" + std::to_string(n));
+    for (int n : {64, 256, 1024})
+        for (const char* l : {"", ",maxmip_lod_px=1", ",maxmip_lod_px=2"})
+            full.push_back("maxmip maxmip_steps=" + std::to_string(n) + l);
     EXPECT_EQ(labels(benchSweep(false)), full);
     const std::vector<std::string> quick = {"flat ",
                                             "parallax ",
@@ -46,12 +55,15 @@ TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
                                             "steep max_steps=8",
                                             "steep max_steps=32",
                                             "pom max_steps=8,min_steps=4",
+                                            "pom max_steps=8,min_steps=4,layer_px=2",
                                             "pom max_steps=32,min_steps=8",
+                                            "pom max_steps=32,min_steps=8,layer_px=2",
                                             "relief max_steps=8,refine_steps=4",
                                             "secant max_steps=8,refine_steps=2",
                                             "cone cone_steps=16,refine_steps=6",
                                             "distance distance_steps=16,refine_steps=6",
-                                            "maxmip maxmip_steps=1024"};
+                                            "maxmip maxmip_steps=1024",
+                                            "maxmip maxmip_steps=1024,maxmip_lod_px=1"};
     EXPECT_EQ(labels(benchSweep(true)), quick);
     // apply() sets exactly the listed values and leaves the rest at the preset's.
     TechniqueSettings base;

@@ -36,6 +36,9 @@ struct TwinCase {
     // in width and height only on a map that is not square, and its clamp cells only under clamp.
     glm::ivec2 mapSize{0, 0};
     Wrap wrap = Wrap::Repeat;
+    // The footprint limits (0: off); the twin is given the GPU's footprint input at each pixel.
+    int layerPx = 0;
+    int maxmipLodPx = 0;
 };
 
 std::string caseName(const testing::TestParamInfo<TwinCase>& info) { return info.param.name; }
@@ -50,6 +53,8 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
         preset.heightMap.generator.height = c.mapSize.y;
     }
     preset.wrap = c.wrap;
+    preset.technique.layerPx = c.layerPx;
+    preset.technique.maxmipLodPx = c.maxmipLodPx;
     const HeightMap map = generateHeightMap(preset.heightMap.generator);
     Renderer& r = glRenderer();
     r.setScene(preset, map, deriveAlbedo(map));
@@ -72,7 +77,9 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             const int gpuSteps = int(t.eyeSteps.at(x, y, 3));
             const int gpuFetches = int(t.cost.at(x, y, 0)), gpuIterations = int(t.cost.at(x, y, 1));
-            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E, resources);
+            const glm::vec4 footprint(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1), t.footprint.at(x, y, 2),
+                                      t.footprint.at(x, y, 3));
+            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E, resources, footprint);
             const double e = texelDistance(double(cpu.uv.x) - gpuUv.x, double(cpu.uv.y) - gpuUv.y, map.width(),
                                            map.height());
             ASSERT_TRUE(std::isfinite(e)) << "pixel " << x << "," << y;
@@ -120,6 +127,15 @@ const TwinCase kCases[] = {
     {"maxmip_noise_plane_wide_repeat", TechniqueKind::Maxmip, "noise", MeshKind::Plane, 25, 1, {72, 20}},
     {"maxmip_bricks_plane_tall_clamp", TechniqueKind::Maxmip, "bricks", MeshKind::Plane, 25, 0.5f, {20, 72},
      Wrap::Clamp},
+    // The footprint limits, where the footprint varies (a sphere; a plane seen in perspective).
+    {"pom_layer_px_noise_sphere", TechniqueKind::Pom, "noise", MeshKind::Sphere, 30, 1, {0, 0}, Wrap::Repeat, 1},
+    {"steep_layer_px_bricks_plane", TechniqueKind::Steep, "bricks", MeshKind::Plane, 20, 1, {0, 0}, Wrap::Repeat, 2},
+    {"relief_layer_px_bumps_sphere", TechniqueKind::Relief, "bumps", MeshKind::Sphere, 25, 0.5f, {0, 0}, Wrap::Repeat, 2},
+    {"secant_layer_px_pyramids_plane", TechniqueKind::Secant, "pyramids", MeshKind::Plane, 25, 1, {0, 0}, Wrap::Repeat, 4},
+    {"maxmip_lod_px_noise_sphere", TechniqueKind::Maxmip, "noise", MeshKind::Sphere, 30, 0.5f, {256, 256}, Wrap::Repeat,
+     0, 1},
+    {"maxmip_lod_px_pillars_plane_clamp", TechniqueKind::Maxmip, "pillars", MeshKind::Plane, 20, 1, {200, 120},
+     Wrap::Clamp, 0, 2},
 };
 INSTANTIATE_TEST_SUITE_P(Techniques, TwinAgreement, testing::ValuesIn(kCases), caseName);
 
