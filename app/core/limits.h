@@ -36,7 +36,7 @@ inline constexpr ParamRange kConeStepsRange{"cone_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kDistanceStepsRange{"distance_steps", 1, kMaxStepsCap};
 inline constexpr ParamRange kMaxmipStepsRange{"maxmip_steps", 1, kMaxmipCap};
 // Footprint limits, screen pixels (0 = off).
-inline constexpr ParamRange kLayerPxRange{"layer_px", 0, 64};
+inline constexpr ParamRange kLayersPerPxRange{"layers_per_px", 0, 64};
 inline constexpr ParamRange kMaxmipLodPxRange{"maxmip_lod_px", 0, 64};
 // Height layers of the distance volume (its u, v resolution is the map's; core/distance_volume.h
 // caps its bytes).

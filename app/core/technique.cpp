@@ -146,7 +146,7 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     p.maxmipSteps = s.maxmipSteps;
     // Only for the techniques that read them (the table), so a stray key cannot change another.
     const TechniqueInfo* info = findTechnique(s.kind);
-    p.layerPx = info && info->reads(*findSetting(kLayerPxRange.key)) ? s.layerPx : 0;
+    p.layersPerPx = info && info->reads(*findSetting(kLayersPerPxRange.key)) ? s.layersPerPx : 0;
     p.maxmipLodPx = info && info->reads(*findSetting(kMaxmipLodPxRange.key)) ? s.maxmipLodPx : 0;
     p.stepCap = stepCap(s);
     p.mapWidth = map.width();

@@ -48,7 +48,7 @@ struct TechniqueSettings {
     int maxmipSteps = 512;                    // maxmip: node visits + patch tests (kMaxmipCap)
     // Steps spent where a pixel can show them (docs/design.md), read through the pixel's footprint;
     // 0 = off, and off wherever the footprint is unknown (a twin run without one) or singular.
-    int layerPx = 0;                          // steep/pom/relief/secant: most screen px of ray a layer
+    int layersPerPx = 0;                      // steep/pom/relief/secant: layers per screen px of ray
     int maxmipLodPx = 0;                      // maxmip: stop at nodes of at most this many screen px
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.
@@ -97,7 +97,7 @@ TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap&
                              glm::vec3 eyeTS, bool recordSamples = false);
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,
                              glm::vec3 eyeTS, const TechniqueResources& resources, bool recordSamples = false);
-// With the pixel's footprint, what the footprint limits (layer_px, maxmip_lod_px) read: (dFdx(To),
+// With the pixel's footprint, what the footprint limits (layers_per_px, maxmip_lod_px) read: (dFdx(To),
 // dFdy(To)) in uv per pixel, as the GPU's fragment stage passes it (RenderTargets::footprint).
 // Without one (the overloads above: zero) the limits are off, as they are where it is singular.
 TechniqueResult runTechnique(const TechniqueSettings& settings, const HeightMap& map, Wrap wrap, glm::vec2 To,

@@ -16,7 +16,7 @@ using S = TechniqueSettings;
 
 // [SECTION] settings, in preset order ------------------------------------------------------------
 enum SettingIndex { kHeightScale, kReferencePlane, kMinSteps, kMaxSteps, kRefineSteps, kConeSteps, kDistanceSteps,
-                    kDistanceLayers, kMaxmipSteps, kLayerPx, kMaxmipLodPx, kSettingCount };
+                    kDistanceLayers, kMaxmipSteps, kLayersPerPx, kMaxmipLodPx, kSettingCount };
 
 const std::array<SettingInfo, kSettingCount>& settingTable() {
     static const std::array<SettingInfo, kSettingCount> table = {{
@@ -46,10 +46,10 @@ const std::array<SettingInfo, kSettingCount>& settingTable() {
         {kMaxmipStepsRange.key, "Maxmip steps",
          "maxmip: most pyramid nodes + patch tests per pixel (its cap); below it the answer is the exact hit",
          kMaxmipStepsRange, SettingType::Int, SettingRole::Steps, false, true, nullptr, nullptr, &S::maxmipSteps},
-        {kLayerPxRange.key, "Layer px",
-         "steep, pom, relief, secant: layers from the pixel's footprint, at most this many screen pixels of ray "
-         "each (the angle's count, max_steps, stays the most); 0 = off",
-         kLayerPxRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::layerPx, true},
+        {kLayersPerPxRange.key, "Layers per px",
+         "steep, pom, relief, secant: layers from the pixel's footprint, this many per screen pixel the ray "
+         "crosses in the slab (the angle's count, max_steps, stays the most); 0 = off",
+         kLayersPerPxRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::layersPerPx, true},
         {kMaxmipLodPxRange.key, "Maxmip LOD px",
          "maxmip: stop the descent at a pyramid node at most this many screen pixels wide and answer where the ray "
          "meets its top (short of B, within the node); 0 = exact",
@@ -71,8 +71,8 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
         const SettingUse r{setting(kReferencePlane), {}, {}};
         const SettingUse refine6{setting(kRefineSteps), {6}, {6}};
         // The footprint limits: off first, so a sweep's first points are the angle-only ones.
-        const SettingUse layerPx{setting(kLayerPx), {0, 2}, {0}};
-        const SettingUse pomLayerPx{setting(kLayerPx), {0, 1, 2, 4}, {0, 2}};
+        const SettingUse layersPerPx{setting(kLayersPerPx), {0, 4}, {0}};
+        const SettingUse pomLayersPerPx{setting(kLayersPerPx), {0, 2, 4, 8}, {0, 4}};
         return std::array<TechniqueInfo, kTechniqueCount>{{
             {K::Flat, "flat", "no offset (uv = To)", {}, [](const S&) { return 0; }, kNoStructure},
             {K::Parallax, "parallax", "one fetch: Tn = To + s (h(To) - r) E.xy / E.z (Kaneko et al. 2001)", {s, r},
@@ -80,18 +80,18 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
             {K::OffsetLimited, "offset_limited", "parallax without the 1 / E.z (Welsh 2004)", {s, r},
              [](const S&) { return 1; }, kNoStructure},
             {K::Steep, "steep", "linear layers, the first sample below (McGuire & McGuire 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}, layerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}, layersPerPx},
              [](const S& t) { return t.maxSteps + 1; }, kNoStructure},
             {K::Pom, "pom",
              "view-dependent layer count, the last segment intersected linearly (Tatarchuk 2006)",
              {s, r, {setting(kMaxSteps), {8, 16, 32, 64, 128, 256}, {8, 32}}, {setting(kMinSteps), {}, {}, pomBenchMinSteps},
-              pomLayerPx},
+              pomLayersPerPx},
              [](const S& t) { return std::max(t.minSteps, t.maxSteps) + 1; }, kNoStructure},
             {K::Relief, "relief", "linear search, then binary search (Policarpo, Oliveira & Comba 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}, layerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}, layersPerPx},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Secant, "secant", "linear search, then bracketing secant steps (Risser, Shah & Pattanaik 2007)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}, layerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}, layersPerPx},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Cone, "cone", "relaxed cone stepping over a cone map, then binary search (Policarpo & Oliveira 2007)",
              {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},

@@ -104,7 +104,7 @@ const TechniqueInfo* findTechnique(TechniqueKind kind);
 using SettingValues = std::vector<std::pair<const SettingInfo*, int>>;
 SettingValues stepSettings(const TechniqueSettings& s);
 // "max_steps=128,min_steps=32"; "" for none; a setting that is off at 0 is named only when on
-// ("max_steps=128,min_steps=32,layer_px=2").
+// ("max_steps=128,min_steps=32,layers_per_px=2").
 std::string settingsKey(const SettingValues& values);
 
 }  // namespace plab

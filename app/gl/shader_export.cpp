@@ -72,7 +72,7 @@ std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
             {"distanceScale", floatLiteral(p.distanceScale)},
             {"pyramidMax", floatLiteral(p.pyramidMax)},
             {"stepCap", std::to_string(p.stepCap)},
-            {"layerPx", std::to_string(p.layerPx)},
+            {"layersPerPx", std::to_string(p.layersPerPx)},
             {"maxmipLodPx", std::to_string(p.maxmipLodPx)}};
 }
 

@@ -4,7 +4,7 @@
 // run time. `capReached`: maxmip ran out of its work cap before the hit (uv: the last point
 // known to lie above the relief); false for every other technique. `footprint`: the pixel's
 // (dFdx(To), dFdy(To)), uv per pixel (techniques/common.glsl plabScreenLength), which only the
-// footprint limits read (TechniqueParams::layerPx, maxmipLodPx); zero where it is unknown.
+// footprint limits read (TechniqueParams::layersPerPx, maxmipLodPx); zero where it is unknown.
 #include "techniques/common.glsl"
 #include "techniques/parallax.glsl"
 #include "techniques/march.glsl"

@@ -10,8 +10,8 @@
 //          I3D 2005: linear search, then binary search in the bracketing layer.
 //   secant Risser, Shah & Pattanaik, Faster Relief Mapping Using the Secant Method, JGT 2007
 //          (interval mapping): linear search, then secant steps that keep the root bracketed.
-// With TechniqueParams::layerPx > 0 the layer count also comes from the pixel's footprint: the
-// ray's screen length through the slab over layerPx (plabFootprintLayers), never more than the
+// With TechniqueParams::layersPerPx > 0 the layer count also comes from the pixel's footprint: the
+// ray's screen length through the slab times layersPerPx (plabFootprintLayers), never more than the
 // angle's count, so the distant and head-on pixels whose ray crosses few pixels take few layers.
 // Every loop runs at most PLAB_MAX_STEPS_CAP (+ PLAB_MAX_REFINE_CAP) times.
 
@@ -54,13 +54,13 @@ bool plabLinearSearch(vec2 To, vec2 dir, float zTop, float dz, int n, TechniqueP
 }
 
 // The layers the footprint asks for: the screen length, in pixels, of the ray's path over the
-// texture from the slab's top to its bottom (s * dir through J^-1), over layerPx, rounded up; at
+// texture from the slab's top to its bottom (s * dir through J^-1), times layersPerPx, rounded up; at
 // least 1 and at most n (the angle's count). n where the limit is off or the footprint unknown.
 int plabFootprintLayers(int n, vec2 dir, vec4 footprint, TechniqueParams p) {
-    if (p.layerPx <= 0) return n;
+    if (p.layersPerPx <= 0) return n;
     float len = plabScreenLength(footprint, dir * p.heightScale);
     if (!(len >= 0.0f)) return n;
-    float want = ceil(len / float(p.layerPx));
+    float want = ceil(len * float(p.layersPerPx));
     return want >= float(n) ? n : max(int(want), 1);
 }
 

@@ -28,6 +28,6 @@ struct TechniqueParams {
                            // view's ramp ends there, as the editor's steps heat map does
     // Footprint limits (0 = off; docs/design.md "Steps spent where a pixel can show them"), both
     // read through the pixel's footprint, the technique's `footprint` input:
-    int layerPx;           // steep/pom/relief/secant: at most this many screen px of ray per layer
+    int layersPerPx;       // steep/pom/relief/secant: layers per screen pixel the ray crosses
     int maxmipLodPx;       // maxmip: stop at a node whose screen extent is at most this many px
 };

@@ -229,12 +229,12 @@ TEST(Techniques, ReliefMidpointBeatsLastBelow) {
 }
 
 
-// The footprint limits (docs/design.md "Steps spent where a pixel can show them"). layer_px: the
-// layers come from the ray's screen length through the slab over layer_px, rounded up, at most the
-// angle's count. At 45 degrees along u, s = 0.05 on a 64-texel map seen one texel a pixel, the ray
-// crosses s * |E.xy| / E.z = 0.05 uv = 3.2 texels = 3.2 px: 4 layers at 1 px, 2 at 2 px, 1 at 4 px,
+// The footprint limits (docs/design.md "Steps spent where a pixel can show them"). layers_per_px: the
+// layers come from the ray's screen length through the slab times layers_per_px, rounded up, at most
+// the angle's count. At 45 degrees along u, s = 0.05 on a 64-texel map seen one texel a pixel, the
+// ray crosses s * |E.xy| / E.z = 0.05 uv = 3.2 texels = 3.2 px: 4 layers at 1 a px, 7 at 2, 13 at 4,
 // each ending at the slab's bottom on a map at 0 (r = 1), so n + 1 fetches.
-TEST(Techniques, LayerPxTakesTheLayersFromTheFootprint) {
+TEST(Techniques, LayersPerPxTakesTheLayersFromTheFootprint) {
     const HeightMap map = constantMap(0.0, 64);
     const glm::vec3 E(std::sqrt(0.5f), 0.0f, std::sqrt(0.5f));
     const glm::vec4 oneTexel(1.0f / 64.0f, 0.0f, 0.0f, 1.0f / 64.0f);
@@ -246,11 +246,11 @@ TEST(Techniques, LayerPxTakesTheLayersFromTheFootprint) {
     for (TechniqueKind kind : {TechniqueKind::Steep, TechniqueKind::Pom, TechniqueKind::Relief, TechniqueKind::Secant}) {
         SCOPED_TRACE(techniqueName(kind));
         t.kind = kind;
-        t.layerPx = 0;
+        t.layersPerPx = 0;
         const int angle = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel).steps;
         EXPECT_GT(angle, 8);
-        for (const auto& [px, layers] : std::vector<std::pair<int, int>>{{1, 4}, {2, 2}, {4, 1}, {64, 1}}) {
-            t.layerPx = px;
+        for (const auto& [px, layers] : std::vector<std::pair<int, int>>{{1, 4}, {2, 7}, {4, 13}}) {
+            t.layersPerPx = px;
             const TechniqueResult r = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel);
             // Relief and secant refine the last layer after (at most refine_steps fetches more).
             const bool refines = kind == TechniqueKind::Relief || kind == TechniqueKind::Secant;
@@ -259,8 +259,11 @@ TEST(Techniques, LayerPxTakesTheLayersFromTheFootprint) {
             // B: the slab's bottom, s along -u (relief: its last bracket's midpoint, within a layer).
             EXPECT_NEAR(r.uv.x, 0.45f, refines ? 0.05f / float(layers) : 1e-6f) << px << " px";
         }
-        t.layerPx = 1;
-        // A footprint 100 times finer asks for 320 layers: the angle's count stays the most.
+        // 64 a pixel, or a footprint 100 times finer, ask for more layers than the angle's: its count
+        // stays the most.
+        t.layersPerPx = 64;
+        EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel).steps, angle);
+        t.layersPerPx = 1;
         EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, {}, oneTexel / 100.0f).steps, angle);
         // No footprint, a singular one (dx = dy) or a non-finite one: the limit is off.
         for (const glm::vec4 f : {glm::vec4(0.0f), glm::vec4(0.01f, 0.01f, 0.01f, 0.01f),
@@ -269,10 +272,10 @@ TEST(Techniques, LayerPxTakesTheLayersFromTheFootprint) {
     }
     // Cone and distance do not read it, even when set.
     t.kind = TechniqueKind::Cone;
-    t.layerPx = 0;
+    t.layersPerPx = 0;
     const TechniqueResources cone = techniqueResources(t, map, Wrap::Repeat);
     const int coneSteps = runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, cone, oneTexel).steps;
-    t.layerPx = 1;
+    t.layersPerPx = 1;
     EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, E, cone, oneTexel).steps, coneSteps);
 }
 

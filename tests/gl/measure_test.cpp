@@ -31,17 +31,17 @@ TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
     // The footprint limits vary fastest (the last axis), off first; a limit that is off is not named.
     std::vector<std::string> full = {"flat ", "parallax ", "offset_limited "};
     for (int n : {4, 8, 16, 32, 64, 128, 256})
-        for (const char* l : {"", ",layer_px=2"}) full.push_back("steep max_steps=" + std::to_string(n) + l);
+        for (const char* l : {"", ",layers_per_px=4"}) full.push_back("steep max_steps=" + std::to_string(n) + l);
     for (int n : {8, 16, 32, 64, 128, 256})
-        for (const char* l : {"", ",layer_px=1", ",layer_px=2", ",layer_px=4"})
+        for (const char* l : {"", ",layers_per_px=2", ",layers_per_px=4", ",layers_per_px=8"})
             full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)) + l);
     for (int n : {4, 8, 16, 32, 64})
         for (int r : {3, 6})
-            for (const char* l : {"", ",layer_px=2"})
+            for (const char* l : {"", ",layers_per_px=4"})
                 full.push_back("relief max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r) + l);
     for (int n : {4, 8, 16, 32, 64})
         for (int r : {2, 4})
-            for (const char* l : {"", ",layer_px=2"})
+            for (const char* l : {"", ",layers_per_px=4"})
                 full.push_back("secant max_steps=" + std::to_string(n) + ",refine_steps=" + std::to_string(r) + l);
     for (int n : {8, 16, 32, 64, 128}) full.push_back("cone cone_steps=" + std::to_string(n) + ",refine_steps=6");
     for (int n : {8, 16, 32, 64, 128}) full.push_back("distance distance_steps=" + std::to_string(n) + ",refine_steps=6");
@@ -55,9 +55,9 @@ TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
                                             "steep max_steps=8",
                                             "steep max_steps=32",
                                             "pom max_steps=8,min_steps=4",
-                                            "pom max_steps=8,min_steps=4,layer_px=2",
+                                            "pom max_steps=8,min_steps=4,layers_per_px=4",
                                             "pom max_steps=32,min_steps=8",
-                                            "pom max_steps=32,min_steps=8,layer_px=2",
+                                            "pom max_steps=32,min_steps=8,layers_per_px=4",
                                             "relief max_steps=8,refine_steps=4",
                                             "secant max_steps=8,refine_steps=2",
                                             "cone cone_steps=16,refine_steps=6",

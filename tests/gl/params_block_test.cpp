@@ -25,7 +25,7 @@ const Member kMembers[] = {
     PLAB_MEMBER(refineSteps), PLAB_MEMBER(coneSteps),      PLAB_MEMBER(distanceSteps), PLAB_MEMBER(maxmipSteps),
     PLAB_MEMBER(mapWidth),    PLAB_MEMBER(mapHeight),      PLAB_MEMBER(wrapRepeat),    PLAB_MEMBER(pyramidLevels),
     PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale), PLAB_MEMBER(pyramidMax),  PLAB_MEMBER(stepCap),
-    PLAB_MEMBER(layerPx),     PLAB_MEMBER(maxmipLodPx)};
+    PLAB_MEMBER(layersPerPx),     PLAB_MEMBER(maxmipLodPx)};
 #undef PLAB_MEMBER
 
 TEST(ParamsBlock, DriverOffsetsAreTheCppStructs) {
@@ -95,7 +95,7 @@ TEST(ParamsBlock, UploadedBlockIsTheTwinsParameters) {
         EXPECT_EQ(gpu.pyramidMax, cpu.pyramidMax);
         EXPECT_EQ(gpu.stepCap, cpu.stepCap);
         EXPECT_EQ(gpu.stepCap, stepCap(p.technique));  // the debug-steps ramp ends at the table's cap
-        EXPECT_EQ(gpu.layerPx, cpu.layerPx);
+        EXPECT_EQ(gpu.layersPerPx, cpu.layersPerPx);
         EXPECT_EQ(gpu.maxmipLodPx, cpu.maxmipLodPx);
         EXPECT_EQ(kind == TechniqueKind::Maxmip, gpu.pyramidLevels > 0);
         EXPECT_EQ(kind == TechniqueKind::Distance, gpu.distanceScale > 0.0f);

@@ -37,7 +37,7 @@ struct TwinCase {
     glm::ivec2 mapSize{0, 0};
     Wrap wrap = Wrap::Repeat;
     // The footprint limits (0: off); the twin is given the GPU's footprint input at each pixel.
-    int layerPx = 0;
+    int layersPerPx = 0;
     int maxmipLodPx = 0;
 };
 
@@ -53,7 +53,7 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
         preset.heightMap.generator.height = c.mapSize.y;
     }
     preset.wrap = c.wrap;
-    preset.technique.layerPx = c.layerPx;
+    preset.technique.layersPerPx = c.layersPerPx;
     preset.technique.maxmipLodPx = c.maxmipLodPx;
     const HeightMap map = generateHeightMap(preset.heightMap.generator);
     Renderer& r = glRenderer();
@@ -128,10 +128,10 @@ const TwinCase kCases[] = {
     {"maxmip_bricks_plane_tall_clamp", TechniqueKind::Maxmip, "bricks", MeshKind::Plane, 25, 0.5f, {20, 72},
      Wrap::Clamp},
     // The footprint limits, where the footprint varies (a sphere; a plane seen in perspective).
-    {"pom_layer_px_noise_sphere", TechniqueKind::Pom, "noise", MeshKind::Sphere, 30, 1, {0, 0}, Wrap::Repeat, 1},
-    {"steep_layer_px_bricks_plane", TechniqueKind::Steep, "bricks", MeshKind::Plane, 20, 1, {0, 0}, Wrap::Repeat, 2},
-    {"relief_layer_px_bumps_sphere", TechniqueKind::Relief, "bumps", MeshKind::Sphere, 25, 0.5f, {0, 0}, Wrap::Repeat, 2},
-    {"secant_layer_px_pyramids_plane", TechniqueKind::Secant, "pyramids", MeshKind::Plane, 25, 1, {0, 0}, Wrap::Repeat, 4},
+    {"pom_layers_per_px_noise_sphere", TechniqueKind::Pom, "noise", MeshKind::Sphere, 30, 1, {0, 0}, Wrap::Repeat, 1},
+    {"steep_layers_per_px_bricks_plane", TechniqueKind::Steep, "bricks", MeshKind::Plane, 20, 1, {0, 0}, Wrap::Repeat, 2},
+    {"relief_layers_per_px_bumps_sphere", TechniqueKind::Relief, "bumps", MeshKind::Sphere, 25, 0.5f, {0, 0}, Wrap::Repeat, 2},
+    {"secant_layers_per_px_pyramids_plane", TechniqueKind::Secant, "pyramids", MeshKind::Plane, 25, 1, {0, 0}, Wrap::Repeat, 4},
     {"maxmip_lod_px_noise_sphere", TechniqueKind::Maxmip, "noise", MeshKind::Sphere, 30, 0.5f, {256, 256}, Wrap::Repeat,
      0, 1},
     {"maxmip_lod_px_pillars_plane_clamp", TechniqueKind::Maxmip, "pillars", MeshKind::Plane, 20, 1, {200, 120},
