@@ -1,16 +1,15 @@
-// The live editor (editor/editor.h). Wires the GLFW window,
-// the renderer (scene into its framebuffer, blitted into the viewport), Dear ImGui's backends, the
-// ui panels and the shader file watcher. Panels change a core state; GL work happens only here.
-// [SECTION] helpers   [SECTION] the Editor class   [SECTION] editor: document   [SECTION] editor: hot reload
+// The live editor (editor/editor.h): the GLFW window, Dear ImGui's backends, the renderer's frame
+// blitted into the viewport, and the main loop that wires the parts: the document
+// (editor/document.h), hot reload (shader_reload.h), seeing the math (analysis.h), the scene's
+// frames (scene_frames.h) and the scripted harness (harness.h). GL work happens only here.
+// [SECTION] helpers   [SECTION] the Editor class   [SECTION] editor: set-up   [SECTION] editor: hot reload
 // [SECTION] editor: seeing the math   [SECTION] editor: frame   [SECTION] editor: loop
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -30,6 +29,7 @@
 #include "editor/editor.h"
 
 #include "editor/analysis.h"
+#include "editor/document.h"
 #include "editor/harness.h"
 #include "editor/scene_frames.h"
 #include "editor/shader_reload.h"
@@ -50,16 +50,13 @@
 #include "gl/shader_source.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
-#include "io/mesh_io.h"
 #include "io/preset_io.h"
-#include "io/texture_set.h"
 #include "platform/file_watcher.h"
 #include "platform/glfw_window.h"
 #include "platform/thread_priority.h"
 #include "ui/editor_state.h"
 #include "ui/heat_map_job.h"
 #include "ui/panels.h"
-#include "ui/structure_job.h"
 #include "ui/variants_panel.h"
 
 namespace plab::editor {
@@ -99,26 +96,30 @@ struct ImGuiSession {
 };
 
 // [SECTION] the Editor class ---------------------------------------------------------------------
-class Editor : public ReloadHost, public HarnessHost, public AnalysisHost {
+class Editor : public DocumentHost, public ReloadHost, public HarnessHost, public AnalysisHost {
 public:
     Editor(const EditorOptions& options, LoadedScene scene);
     int run();
 
 private:
-    void adoptScene(LoadedScene scene);
-    bool tryOpen(const std::string& path);
-    void openTextureSet(const std::string& where);
-    void openDropped(const std::vector<std::string>& paths);
-    void openMeshFile(const std::string& path);
-    bool save(const std::string& path);
-    void updateDirty();
-    void applyChanges(const ui::Changes& changes) override;
+    // DocumentHost (editor/document.h): the renderer's side of the document.
+    void uploadScene(const Preset& view, const HeightMap& heightMap, const Image& albedo,
+                     const Image& normalMap) override {
+        mRenderer.setScene(view, heightMap, albedo, normalMap);
+    }
+    void uploadView(const Preset& view) override { mRenderer.setView(view); }
+    TechniqueKind drawnTechnique() const override { return mRenderer.variant().technique; }
+    void sceneChanged() override;
+    void buildFailed(const std::exception& e) override { noteBuildFailure(e); }
+    void redraw() override { mSceneStale = true; }
+    void titleChanged(const std::string& title) override { mWindow.setTitle(title); }
+    void applyChanges(const ui::Changes& changes) override { mDocument.applyChanges(changes); }
     // ReloadHost (editor/shader_reload.h): what hot reload reads and shows.
     Renderer& renderer() override { return mRenderer; }
-    Preset drawnView() override { return drawableView(false); }
+    Preset drawnView() override { return mDocument.drawableView(false); }
     Preset documentView() override { return ui::viewPreset(mState); }
     float interactiveScale() const override { return mFrames.governor().interactiveScale(); }
-    uint64_t sceneGeneration() const override { return mSceneGeneration; }
+    uint64_t sceneGeneration() const override { return mDocument.sceneGeneration(); }
     bool sceneDrawn() const override { return mRenderGeneration > 0; }
     void logLine(const std::string& line) override { log(line); }
     void statusLine(const std::string& text) override { mState.statusLine = text; }
@@ -133,25 +134,22 @@ private:
     void pollEvents() override { GlfwWindow::waitEvents(0.0); }
     // AnalysisHost (editor/analysis.h): what seeing the math reads.
     ui::MathView& math() override { return mPanels.math; }
-    const HeightMap& heightMap() const override { return mHeightMap; }
-    const Image& albedo() const override { return mAlbedo; }
+    const HeightMap& heightMap() const override { return mDocument.heightMap(); }
+    const Image& albedo() const override { return mDocument.albedo(); }
     bool logProbe() const override { return mOptions.logProbe; }
-    bool structuresRunning() const override { return mStructures.running(); }
+    bool structuresRunning() const override { return mDocument.structuresRunning(); }
     uint64_t renderGeneration() const override { return mRenderGeneration; }
-    uint64_t documentVersion() const override { return mDocumentVersion; }
+    uint64_t documentVersion() const override { return mDocument.version(); }
     void noteBuildFailure(const std::exception& e);
     void handleRequests(bool& quit);
     void drawFrame(const std::string& capturePath, bool fullResolution = false);
     void renderScene(bool fullResolution);
     bool reducedOnScreen() const override { return mFrames.reducedOnScreen(); }
     void writeScreenshot(const std::string& path);
-    bool jobsActive() const { return mStructures.running() || mAnalysis.active(); }
+    bool jobsActive() const { return mDocument.structuresRunning() || mAnalysis.active(); }
     // GL work for the next frame: a sweep's unit, or the heat map's next band of targets to read
     // back (else the work in flight waits for its worker, or there is none).
     bool workWantsFrame() const { return mAnalysis.wantsFrame(); }
-    Preset drawableView(bool exactScale);
-    void pollStructures(int& framesToDraw);
-    void sceneChanged();
     void log(const std::string& line) const;
     void logShaderEditorEvents() override;
     void noteVariant();
@@ -168,14 +166,9 @@ private:
     ui::EditorState mState;
     ui::PanelState mPanels;
     ui::ShortcutKeys mKeys;
-    HeightMap mHeightMap;
-    Image mAlbedo;
-    Image mNormalMap;  // decoded; empty when the preset names none
-    Preset mUploaded;  // the preset whose maps are on the GPU: restored when new maps fail to load
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
 
     uint64_t mRenderGeneration = 0;  // bumped by every render of the scene
-    uint64_t mDocumentVersion = 0;  // bumped by every change to the view, scene or maps
     TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
 
     // Reduced-resolution frames while interacting (core/frame_budget.h): a frame that changes the
@@ -186,20 +179,12 @@ private:
     std::optional<uint32_t> mLoggedVariant;  // the variant key last logged
 
     Analysis mAnalysis{*this};  // seeing the math (editor/analysis.h)
-
-    // Structures (cone map, distance volume, pyramid) are built by a worker (ui/structure_job.h);
-    // meanwhile the renderer draws a fallback technique (drawableView) and the status line says so.
-    uint64_t mMapHash = 0;  // mHeightMap.contentHash(), once per map
-    ui::StructureJob mStructures{[] { GlfwWindow::postEmptyEvent(); }};
-    std::optional<TechniqueSettings> mLastDrawable;  // the last technique drawn with its structures (this map)
-    int mFramesWhileBuilding = 0;
-    std::optional<TechniqueKind> mLoggedFallback;  // the technique whose fallback was last logged
-
-    uint64_t mSceneGeneration = 0;  // bumped with every new scene: the warm trial loads it again
+    // The preset and its maps, open and save, structures, history (editor/document.h).
+    Document mDocument{*this, [] { GlfwWindow::postEmptyEvent(); }};
     std::unique_ptr<ShaderReload> mReload;  // hot reload (editor/shader_reload.h)
 };
 
-// [SECTION] editor: document ---------------------------------------------------------------------
+// [SECTION] editor: set-up -----------------------------------------------------------------------
 Editor::Editor(const EditorOptions& options, LoadedScene scene)
     : mOptions(options),
       mWindow("plab", options.windowSize.x, options.windowSize.y),
@@ -209,7 +194,7 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
     mKeys = {GLFW_KEY_F5, GLFW_KEY_R, GLFW_KEY_F12, GLFW_KEY_HOME, GLFW_KEY_S, GLFW_KEY_O, GLFW_KEY_Q, GLFW_KEY_Z,
              GLFW_KEY_Y};
     mState.presetPath = scene.preset.path;
-    adoptScene(std::move(scene));
+    mDocument.adopt(std::move(scene));
     ReloadOptions reload;
     reload.frameLimitSeconds = options.frameLimitSeconds;
     reload.warm = options.trial == EditorOptions::Trial::Warm;
@@ -266,215 +251,6 @@ void Editor::log(const std::string& line) const {
     std::fflush(stdout);
 }
 
-// Makes a loaded scene the document. Shader build failures leave the last good program drawing.
-void Editor::adoptScene(LoadedScene scene) {
-    mState.preset = scene.preset;
-    mState.homeCamera = scene.preset.camera;
-    mState.savedJson = presetToJson(scene.preset, mState.presetPath);
-    mState.dirty = false;
-    mState.history.reset(mState.preset);  // a new document: nothing to undo
-    mHeightMap = std::move(scene.heightMap);
-    mMapHash = mHeightMap.contentHash();
-    mLastDrawable.reset();
-    mAlbedo = std::move(scene.albedo);
-    mNormalMap = std::move(scene.normalMap);
-    mUploaded = mState.preset;
-    sceneChanged();
-    if (!mState.presetPath.empty()) ui::pushRecent(mState.recent, mState.presetPath);
-    try {
-        mRenderer.setScene(drawableView(true), mHeightMap, mAlbedo, mNormalMap);
-    } catch (const std::runtime_error& e) {
-        noteBuildFailure(e);
-    }
-    mSceneStale = true;
-    mWindow.setTitle(ui::windowTitle(mState));
-}
-
-bool Editor::tryOpen(const std::string& path) {
-    try {
-        LoadedScene scene = loadScene(path);
-        mState.presetPath = path;
-        adoptScene(std::move(scene));
-        mState.statusLine = "opened " + path;
-        return true;
-    } catch (const std::exception& e) {
-        mState.statusLine = fmt::format("cannot open: {}", e.what());
-        return false;
-    }
-}
-
-// A folder or an image of a texture set (or a base name picked in the controls): its maps replace
-// the document's (io/texture_set.h applyTextureSet), and the status line says what was found.
-void Editor::openTextureSet(const std::string& where) {
-    try {
-        const TextureSet set = findTextureSet(where);
-        applyTextureSet(set, mState.preset);
-        mState.statusLine = "texture set " + set.summary();
-        log(mState.statusLine);
-        ui::Changes maps;
-        maps.maps = true;
-        applyChanges(maps);  // a map that does not load: "maps: ..." and the previous maps kept
-    } catch (const TextureSetError& e) {
-        mState.statusLine = e.what();
-        log(mState.statusLine);
-    }
-}
-
-// A mesh file dropped on the window replaces the mesh (framed like a preset without a camera
-// position, as the mesh panel's Open does); one that does not load leaves the scene as it was.
-void Editor::openMeshFile(const std::string& path) {
-    try {
-        auto mesh = std::make_shared<const Mesh>(loadMeshFile(path));
-        mState.preset.mesh.file = path;
-        mState.preset.mesh.fileMesh = mesh;
-        const MeshBounds b = meshBounds(*mesh);
-        frameBounds(mState.preset.camera, b.lo, b.hi);
-        mState.statusLine = "mesh file " + path;
-        log(mState.statusLine);
-        ui::Changes scene;
-        scene.scene = true;
-        applyChanges(scene);
-    } catch (const MeshFileError& e) {
-        mState.statusLine = e.what();
-        log(mState.statusLine);
-    }
-}
-
-// Whatever was dropped on the window, by what it is: a folder or an image opens a texture set, a
-// mesh file (.gltf .glb .obj .fbx) replaces the mesh, anything else (a preset) is opened as a
-// document. The last path dropped wins.
-void Editor::openDropped(const std::vector<std::string>& paths) {
-    const std::string& path = paths.back();
-    std::error_code ec;
-    std::string ext = std::filesystem::path(path).extension().string();
-    if (!ext.empty()) ext.erase(0, 1);
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    const bool image = std::find(kTextureExtensions.begin(), kTextureExtensions.end(), ext) != kTextureExtensions.end();
-    const bool mesh = ext == "gltf" || ext == "glb" || ext == "obj" || ext == "fbx";
-    if (std::filesystem::is_directory(path, ec) || image)
-        openTextureSet(path);
-    else if (mesh)
-        openMeshFile(path);
-    else
-        tryOpen(path);
-}
-
-bool Editor::save(const std::string& path) {
-    try {
-        savePreset(mState.preset, path);  // temporary file + rename; refuses what would not load
-        mState.presetPath = path;
-        mState.savedJson = presetToJson(mState.preset, path);
-        ui::pushRecent(mState.recent, path);
-        mState.statusLine = "saved " + path;
-        updateDirty();
-        log("saved " + path);
-        return true;
-    } catch (const std::exception& e) {
-        mState.statusLine = fmt::format("not saved: {}", e.what());
-        return false;
-    }
-}
-
-void Editor::updateDirty() {
-    mState.dirty = presetToJson(mState.preset, mState.presetPath) != mState.savedJson;
-    mWindow.setTitle(ui::windowTitle(mState));
-}
-
-void Editor::applyChanges(const ui::Changes& changes) {
-    if (!changes.any()) return;
-    ++mDocumentVersion;
-    try {
-        if (changes.maps) {
-            try {
-                HeightMap heightMap = loadHeightMap(mState.preset.heightMap);
-                Image albedo = loadAlbedo(mState.preset.albedo, heightMap);
-                Image normalMap = mState.preset.normalMap ? loadNormalMap(*mState.preset.normalMap) : Image();
-                mHeightMap = std::move(heightMap);
-                mMapHash = mHeightMap.contentHash();
-                mLastDrawable.reset();
-                mAlbedo = std::move(albedo);
-                mNormalMap = std::move(normalMap);
-            } catch (const std::exception& e) {
-                mState.statusLine = fmt::format("maps: {}", e.what());
-                mState.preset.heightMap = mUploaded.heightMap;
-                mState.preset.albedo = mUploaded.albedo;
-                mState.preset.normalMap = mUploaded.normalMap;
-                return;
-            }
-        }
-        if (changes.maps || changes.scene) {
-            mRenderer.setScene(drawableView(true), mHeightMap, mAlbedo, mNormalMap);
-            sceneChanged();
-        }
-        else
-            mRenderer.setView(drawableView(false));
-        mUploaded = mState.preset;
-    } catch (const std::runtime_error& e) {
-        noteBuildFailure(e);
-    }
-    mSceneStale = true;
-    updateDirty();
-}
-
-// The view the renderer may draw now: the document's when its technique's structures are built;
-// else (the worker starts or goes on building them) the last technique drawn with its structures
-// on this map, or pom, with the document's relief and camera. `exactScale`: a new scene uploads the
-// distance volume for the current height scale (a view change keeps and rescales the uploaded one).
-Preset Editor::drawableView(bool exactScale) {
-    Preset v = ui::viewPreset(mState);
-    const ui::StructureKey key = ui::structureKey(v.technique, mHeightMap, mMapHash, v.wrap, exactScale);
-    if (mStructures.ready(key, v.technique, mHeightMap, v.wrap)) {
-        mLastDrawable = v.technique;
-        return v;
-    }
-    TechniqueSettings fallback;
-    fallback.kind = TechniqueKind::Pom;
-    if (mLastDrawable &&
-        mStructures.built(ui::structureKey(*mLastDrawable, mHeightMap, mMapHash, v.wrap, exactScale)))
-        fallback = *mLastDrawable;
-    fallback.heightScale = v.technique.heightScale;
-    fallback.referencePlane = v.technique.referencePlane;
-    if (mLoggedFallback != v.technique.kind) {
-        log(fmt::format("structure building: {} for {}; drawing {} meanwhile", mStructures.buildingName(),
-                        techniqueName(v.technique.kind), techniqueName(fallback.kind)));
-        mLoggedFallback = v.technique.kind;
-    }
-    v.technique = fallback;
-    return v;
-}
-
-// Once a loop: a finished structure is uploaded (Renderer::setView finds it in the core's cache) and
-// the document's technique drawn; the status line says what is on its way meanwhile.
-void Editor::pollStructures(int& framesToDraw) {
-    switch (mStructures.poll()) {
-        case ui::StructureJob::Poll::Finished:
-            log(fmt::format("structure ready: {} frames drawn meanwhile", mFramesWhileBuilding));
-            mFramesWhileBuilding = 0;
-            mLoggedFallback.reset();
-            try {
-                mRenderer.setView(drawableView(false));
-            } catch (const std::runtime_error& e) {
-                noteBuildFailure(e);
-            }
-            mSceneStale = true;
-            mState.statusLine = "structures ready";
-            framesToDraw = std::max(framesToDraw, 1);
-            break;
-        case ui::StructureJob::Poll::Failed:
-            mState.statusLine = "cannot build: " + mStructures.error();
-            log(mState.statusLine);
-            framesToDraw = std::max(framesToDraw, 1);
-            break;
-        case ui::StructureJob::Poll::Running:
-            mState.statusLine = fmt::format("{} for {} on its way ({:.0f}%, {:.1f} s): drawing {} meanwhile",
-                                            mStructures.buildingName(), techniqueName(mState.preset.technique.kind),
-                                            100.0f * mStructures.progress(), mStructures.elapsedSeconds(),
-                                            techniqueName(mRenderer.variant().technique));
-            break;
-        default: break;
-    }
-}
-
 // [SECTION] editor: hot reload -------------------------------------------------------------------
 void Editor::noteBuildFailure(const std::exception& e) {
     mState.shaders.ok = false;
@@ -498,8 +274,6 @@ void Editor::showShaderStatus(bool ok, const std::vector<ui::LogMessage>& messag
 // [SECTION] editor: seeing the math --------------------------------------------------------------
 // The exact-hit solver and the mesh follow the document's height map, wrap and mesh.
 void Editor::sceneChanged() {
-    ++mSceneGeneration;
-    ++mDocumentVersion;
     mAnalysis.sceneChanged();
     mPanels.math.frames.reset();
     mFrames.governor().reset();  // a new scene's cost is learnt from its own frames
@@ -524,7 +298,7 @@ void Editor::renderScene(bool fullResolution) {
 
 void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     const Clock::time_point frameStart = Clock::now();
-    if (mStructures.running()) ++mFramesWhileBuilding;
+    mDocument.noteFrame();
     const bool reloadShot = mReload->resultPending() && mOptions.frames == 0 && !mOptions.screenshot.empty();
     fullResolution = fullResolution || !capturePath.empty() || reloadShot;  // screenshots are settled frames
     ImGui_ImplOpenGL3_NewFrame();
@@ -542,7 +316,7 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     }
     applyChanges(changes);
     // A slider, a text field or a viewport drag held is one step, committed when it is let go.
-    mState.history.observe(mState.preset, ImGui::IsAnyItemActive() || mPanels.dragButton >= 0);
+    mDocument.observe(ImGui::IsAnyItemActive() || mPanels.dragButton >= 0);
     const TechniqueSettings technique = mState.preset.technique.sanitized();
     if (changes.maps || changes.scene || technique != mStatsTechnique) {
         mPanels.math.frames.reset();  // a parameter changed: new stats
@@ -558,10 +332,7 @@ void Editor::drawFrame(const std::string& capturePath, bool fullResolution) {
     mAnalysis.updateSweeps();
     // A sweep's frame says nothing about the scene's cost: the governor does not learn from it.
     const bool sweep = mAnalysis.sweepFrame();
-    if (ui::Changes undone; std::exchange(mPanels.math.undoRequested, false) && ui::undoLast(mState, &undone)) {
-        mState.statusLine = "undone";
-        applyChanges(undone);
-    }
+    if (std::exchange(mPanels.math.undoRequested, false)) mDocument.undo();
     ui::drawMathPanels(mState, mPanels);
     logShaderEditorEvents();
     noteVariant();
@@ -616,6 +387,7 @@ void Editor::writeScreenshot(const std::string& path) {
         mState.statusLine = "screenshot " + path;
         log(fmt::format("screenshot {} {}x{} viewport {},{} {}x{}", path, fb.x, fb.y, mState.viewportPos.x,
                         mState.viewportPos.y, mState.viewportSize.x, mState.viewportSize.y));
+
     } catch (const std::exception& e) {
         mState.statusLine = fmt::format("screenshot failed: {}", e.what());
         fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
@@ -627,14 +399,14 @@ void Editor::handleRequests(bool& quit) {
     ui::Requests r = std::exchange(mState.requests, {});
     const bool scripted = mOptions.frames > 0 || mOptions.idleTestSeconds > 0.0;
     if (r.reload) mReload->reload({});
-    if (r.open) tryOpen(*r.open);
-    if (r.textureSet) openTextureSet(*r.textureSet);
-    if (r.saveAs) save(*r.saveAs);
+    if (r.open) mDocument.open(*r.open);
+    if (r.textureSet) mDocument.openTextureSet(*r.textureSet);
+    if (r.saveAs) mDocument.save(*r.saveAs);
     if (r.save) {
         if (mState.presetPath.empty()) {
             mPanels.saveAsOpen = true;
             r.quitNow = false;  // nothing saved yet: stay
-        } else if (!save(mState.presetPath)) {
+        } else if (!mDocument.save(mState.presetPath)) {
             r.quitNow = false;
         }
     }
@@ -703,9 +475,9 @@ int Editor::run() {
         }
         if (mReload->poll()) framesToDraw = std::max(framesToDraw, 1);
         mReload->prepare();
-        pollStructures(framesToDraw);
+        if (mDocument.pollStructures()) framesToDraw = std::max(framesToDraw, 1);
         if (auto dropped = mWindow.takeDroppedPaths(); !dropped.empty()) {
-            openDropped(dropped);
+            mDocument.openDropped(dropped);
             framesToDraw = kFramesAfterEvent;
         }
         if (mWindow.closeRequested()) {
@@ -729,7 +501,7 @@ int Editor::run() {
             handleRequests(quit);
             if (last) {
                 quit = true;
-                if (!mOptions.saveAs.empty() && !save(mOptions.saveAs)) {
+                if (!mOptions.saveAs.empty() && !mDocument.save(mOptions.saveAs)) {
                     fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
                     return kEditorFailure;
                 }
