@@ -15,11 +15,13 @@ function(plab_test_tier tier)
   target_compile_definitions(plab_${tier}_tests PRIVATE
     PLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PLAB_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
   target_include_directories(plab_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${tier})
-  # One CTest test per GoogleTest suite (tests/discover_suites.cmake says why), listed after each link.
+  # One CTest test per GoogleTest suite (tests/discover_suites.cmake says why), listed after each link;
+  # each runs with XDG_CONFIG_HOME in the build, never the user's configuration (the editor's layout).
   set(suites ${CMAKE_CURRENT_BINARY_DIR}/plab_${tier}_suites.cmake)
   add_custom_command(TARGET plab_${tier}_tests POST_BUILD
     COMMAND ${CMAKE_COMMAND} -D TEST_EXE=$<TARGET_FILE:plab_${tier}_tests> -D TIER=${tier} -D OUT=${suites}
-            -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_suites.cmake
+            -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR} -D ENVIRONMENT=XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-output/config/ctest
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_suites.cmake
     VERBATIM)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${suites})
 endfunction()

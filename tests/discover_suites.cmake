@@ -2,7 +2,7 @@
 # links): `TIER.Suite` runs `EXE --gtest_filter=Suite.*`. One process per suite rather than per test
 # (gtest_discover_tests): each process of the io, gl, cli and gui tiers spends about half a second
 # loading OpenImageIO's 270 shared libraries, and with one per test that was half the suite's time.
-# Inputs: TEST_EXE, TIER, OUT (the file CTest includes), WORKDIR.
+# Inputs: TEST_EXE, TIER, OUT (the file CTest includes), WORKDIR, ENVIRONMENT (NAME=VALUE for each test).
 execute_process(COMMAND "${TEST_EXE}" --gtest_list_tests OUTPUT_VARIABLE listing RESULT_VARIABLE status
                 WORKING_DIRECTORY "${WORKDIR}" TIMEOUT 60)
 if(NOT status EQUAL 0)
@@ -16,7 +16,8 @@ foreach(line IN LISTS lines)
     set(suite "${CMAKE_MATCH_1}")
     string(APPEND content
       "add_test([=[${TIER}.${suite}]=] [==[${TEST_EXE}]==] [==[--gtest_filter=${suite}.*]==])\n"
-      "set_tests_properties([=[${TIER}.${suite}]=] PROPERTIES LABELS ${TIER} WORKING_DIRECTORY [==[${WORKDIR}]==])\n")
+      "set_tests_properties([=[${TIER}.${suite}]=] PROPERTIES LABELS ${TIER} WORKING_DIRECTORY [==[${WORKDIR}]==]"
+      " ENVIRONMENT [==[${ENVIRONMENT}]==])\n")
   endif()
 endforeach()
 file(WRITE "${OUT}" "${content}")

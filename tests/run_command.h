@@ -10,8 +10,13 @@
 
 namespace plab::test {
 
-// Prefix that runs a command on a fresh virtual X display (the gui tier's editor runs).
-inline constexpr const char* kXvfbRun = "xvfb-run -a -s \"-screen 0 1280x800x24\" ";
+// Prefix that runs a command on a fresh virtual X display (the gui tier's editor runs), with a
+// configuration folder of its own (XDG_CONFIG_HOME: a new, empty folder under the build's test
+// output), so that no run reads or writes the user's configuration (the editor's layout,
+// ui/layout.h) or another run's. A test that needs two runs to share one sets it again after this.
+inline constexpr const char* kXvfbRun =
+    "env XDG_CONFIG_HOME=\"$(mkdir -p " PLAB_TEST_OUTPUT_DIR "/config && mktemp -d " PLAB_TEST_OUTPUT_DIR
+    "/config/run.XXXXXX)\" xvfb-run -a -s \"-screen 0 1280x800x24\" ";
 
 struct CommandOutput {
     int status = -1;  // exit status; -1 when it did not exit normally

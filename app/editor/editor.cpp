@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -99,9 +100,12 @@ struct ImGuiSession {
 class Editor : public DocumentHost, public ReloadHost, public HarnessHost, public AnalysisHost {
 public:
     Editor(const EditorOptions& options, LoadedScene scene);
-    int run();
+    int run();  // the loop, then the layout saved when it changed
 
 private:
+    int loop();
+    void loadLayout();
+    void saveLayout();
     // DocumentHost (editor/document.h): the renderer's side of the document.
     void uploadScene(const Preset& view, const HeightMap& heightMap, const Image& albedo,
                      const Image& normalMap) override {
@@ -169,6 +173,11 @@ private:
     bool mSceneStale = true;  // the renderer's framebuffer must be drawn again
 
     uint64_t mRenderGeneration = 0;  // bumped by every render of the scene
+    // The panes' layout file (ui/layout.h): where, its text as read (or the defaults'), and whether
+    // it may be written (not when it was there but could not be read).
+    std::optional<std::string> mLayoutPath;
+    std::string mLayoutJson;
+    bool mLayoutWritable = true;
     TechniqueSettings mStatsTechnique;  // frame stats reset when it changes
 
     // Reduced-resolution frames while interacting (core/frame_budget.h): a frame that changes the
@@ -202,6 +211,7 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
     reload.wake = [] { GlfwWindow::postEmptyEvent(); };
     mReload = std::make_unique<ShaderReload>(*this, std::move(reload));
     const std::vector<std::string>& watched = mReload->watchedFiles();
+    loadLayout();  // before --show, which opens panes on top of the remembered ones
     if (options.pinPixel) mPanels.math.pinned = *options.pinPixel;
     const std::vector<std::string> unknown = ui::applyShowList(mPanels.math, options.show);
     if (!unknown.empty())
@@ -227,6 +237,40 @@ Editor::Editor(const EditorOptions& options, LoadedScene scene)
         mPanels.math.showShaderEditor = true;
     } else if (!options.appendShaderLine.empty() || options.saveShader) {
         throw OptionError("--append-shader-line and --save-shader need --edit-shader FILE");
+    }
+}
+
+// The panes as they were left. A file that cannot be read is named in one line and left as it is:
+// this run keeps the default layout and does not save over it.
+void Editor::loadLayout() {
+    mLayoutPath = ui::layoutFilePath();
+    std::error_code ec;
+    if (mLayoutPath && std::filesystem::exists(*mLayoutPath, ec)) {
+        try {
+            std::ifstream in(*mLayoutPath, std::ios::binary);
+            std::ostringstream text;
+            text << in.rdbuf();
+            if (!in) throw ui::LayoutError(*mLayoutPath + ": cannot read it");
+            ui::layoutFromJson(text.str(), *mLayoutPath, mPanels.layout, mPanels.math);
+            log("layout read " + *mLayoutPath);
+        } catch (const ui::LayoutError& e) {
+            mLayoutWritable = false;
+            fmt::print(stderr, "plab edit: {} (the default layout is used; the file is left as it is)\n", e.what());
+        }
+    }
+    mLayoutJson = ui::layoutToJson(mPanels.layout, mPanels.math);
+}
+
+// Written (atomically, io/atomic_file.h) only when the layout differs from the one read.
+void Editor::saveLayout() {
+    const std::string json = ui::layoutToJson(mPanels.layout, mPanels.math);
+    if (!mLayoutPath || !mLayoutWritable || json == mLayoutJson) return;
+    try {
+        writeFileAtomically(*mLayoutPath, json, AtomicWriteOptions{.createParents = true});
+        mLayoutJson = json;
+        log("layout saved " + *mLayoutPath);
+    } catch (const WriteError& e) {
+        fmt::print(stderr, "plab edit: {} (the layout is not saved)\n", e.what());
     }
 }
 
@@ -387,7 +431,11 @@ void Editor::writeScreenshot(const std::string& path) {
         mState.statusLine = "screenshot " + path;
         log(fmt::format("screenshot {} {}x{} viewport {},{} {}x{}", path, fb.x, fb.y, mState.viewportPos.x,
                         mState.viewportPos.y, mState.viewportSize.x, mState.viewportSize.y));
-
+        const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+        for (const ui::PaneInfo& p : ui::kPaneTable)
+            if (const auto& b = mPanels.boxes.panes[size_t(p.pane)])
+                log(fmt::format("pane {} {},{} {}x{}", p.name, std::lround(b->x * scale.x), std::lround(b->y * scale.y),
+                                std::lround(b->w * scale.x), std::lround(b->h * scale.y)));
     } catch (const std::exception& e) {
         mState.statusLine = fmt::format("screenshot failed: {}", e.what());
         fmt::print(stderr, "plab edit: {}\n", mState.statusLine);
@@ -426,6 +474,12 @@ void Editor::handleRequests(bool& quit) {
 }
 
 int Editor::run() {
+    const int status = loop();
+    saveLayout();
+    return status;
+}
+
+int Editor::loop() {
     constexpr int kFramesAfterEvent = 3;  // ImGui settles hover and popups within a few frames
     int framesToDraw = kFramesAfterEvent;
     int framesDrawn = 0;

@@ -438,7 +438,8 @@ void mathViewMenu(MathView& view) {
     if (view.pinned && ImGui::MenuItem("Unpin pixel")) view.pinned.reset();
 }
 
-void drawMathView(MathView& view, const EditorState& state, glm::vec2 viewPos, glm::vec2 viewSize) {
+void drawMathView(MathView& view, const EditorState& state, glm::vec2 viewPos, glm::vec2 viewSize,
+                  const PaneBoxes& panes) {
     const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
     if (view.heatMap != HeatMapView::Off && view.heatTexture != 0) {
         ImGui::GetBackgroundDrawList()->AddImage(ImTextureID(uintptr_t(view.heatTexture)), ImVec2(viewPos.x, viewPos.y),
@@ -455,35 +456,28 @@ void drawMathView(MathView& view, const EditorState& state, glm::vec2 viewPos, g
         fg->AddLine(ImVec2(c.x, c.y - 15), ImVec2(c.x, c.y - 5), IM_COL32(255, 60, 220, 255), 2.0f);
         fg->AddLine(ImVec2(c.x, c.y + 5), ImVec2(c.x, c.y + 15), IM_COL32(255, 60, 220, 255), 2.0f);
     }
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoCollapse;
-    if (view.showEye) {
-        ImGui::SetNextWindowPos(ImVec2(viewPos.x + viewSize.x - 530.0f, viewPos.y + 8.0f), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(522.0f, 250.0f), ImGuiCond_FirstUseEver);
-        if (ImGui::Begin("Eye vector", &view.showEye, flags)) {
+    // Each open panel in its pane (laid out by drawEditor this frame; one opened since waits a frame).
+    const auto pane = [&](Pane p) -> const std::optional<Box>& { return panes.panes[size_t(p)]; };
+    if (view.showEye && pane(Pane::Eye)) {
+        if (beginPaneWindow("Eye vector", &view.showEye, *pane(Pane::Eye))) {
             if (view.pixel) eyePanel(view, *view.pixel);
             else ImGui::TextDisabled("Hover over the viewport, or click to pin a pixel.");
         }
         ImGui::End();
     }
-    if (view.showSection) {
-        ImGui::SetNextWindowPos(ImVec2(viewPos.x + 8.0f, viewPos.y + viewSize.y - 318.0f), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(viewSize.x - 16.0f, 310.0f), ImGuiCond_FirstUseEver);
-        if (ImGui::Begin("Cross-section (Figure 7)", &view.showSection, flags)) {
+    if (view.showSection && pane(Pane::Section)) {
+        if (beginPaneWindow("Cross-section (Figure 7)", &view.showSection, *pane(Pane::Section))) {
             if (view.pixel) sectionPanel(view, *view.pixel);
             else ImGui::TextDisabled("Hover over the viewport, or click to pin a pixel.");
         }
         ImGui::End();
     }
-    if (view.showStats) {
-        ImGui::SetNextWindowPos(ImVec2(viewPos.x + 8.0f, viewPos.y + 8.0f), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(400.0f, 150.0f), ImGuiCond_FirstUseEver);
-        if (ImGui::Begin("Stats and heat maps", &view.showStats, flags)) statsPanel(view, view.pixel, state);
+    if (view.showStats && pane(Pane::Stats)) {
+        if (beginPaneWindow("Stats and heat maps", &view.showStats, *pane(Pane::Stats))) statsPanel(view, view.pixel, state);
         ImGui::End();
     }
-    if (view.showAccuracy) {
-        ImGui::SetNextWindowPos(ImVec2(viewPos.x + 8.0f, viewPos.y + 170.0f), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(520.0f, 330.0f), ImGuiCond_FirstUseEver);
-        if (ImGui::Begin("Accuracy", &view.showAccuracy, flags)) accuracyPanel(view, state);
+    if (view.showAccuracy && pane(Pane::Accuracy)) {
+        if (beginPaneWindow("Accuracy", &view.showAccuracy, *pane(Pane::Accuracy))) accuracyPanel(view, state);
         ImGui::End();
     }
 }

@@ -18,6 +18,7 @@
 #include "core/heat_map.h"
 #include "ui/editor_state.h"
 #include "ui/fragment_frame.h"
+#include "ui/layout.h"
 
 namespace plab::ui {
 
@@ -113,9 +114,10 @@ std::string panelNameList();
 // Parses "--show" names (comma-separated) into `view`; returns the unknown ones.
 std::vector<std::string> applyShowList(MathView& view, const std::string& list);
 
-// Panels and overlays (between NewFrame and Render). The viewport rectangle in ImGui coordinates.
-// Returns changes the panels made to the preset (none yet; toggles live in `view`).
-void drawMathView(MathView& view, const EditorState& state, glm::vec2 viewPos, glm::vec2 viewSize);
+// Panels and overlays (between NewFrame and Render). The viewport rectangle in ImGui coordinates
+// (the overlays: heat map, its legend, the pin); the panels in their panes (ui/layout.h).
+void drawMathView(MathView& view, const EditorState& state, glm::vec2 viewPos, glm::vec2 viewSize,
+                  const PaneBoxes& panes);
 // The View menu's items (inside an open BeginMenu).
 void mathViewMenu(MathView& view);
 

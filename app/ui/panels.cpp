@@ -476,10 +476,8 @@ void menuBar(EditorState& state, PanelState& panels) {
     ImGui::EndMainMenuBar();
 }
 
-void shaderLog(const EditorState& state, ImVec2 pos, ImVec2 size) {
-    ImGui::SetNextWindowPos(pos);
-    ImGui::SetNextWindowSize(size);
-    ImGui::Begin("Shader log", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+void shaderLog(const EditorState& state, const Box& pane) {
+    beginPaneWindow("Shader log", nullptr, pane);
     for (const LogMessage& m : state.shaders.messages) {
         const ImVec4 colour = m.severity == "error" ? ImVec4(1.0f, 0.45f, 0.45f, 1.0f) : ImVec4(1.0f, 0.85f, 0.4f, 1.0f);
         ImGui::PushStyleColor(ImGuiCol_Text, colour);
@@ -490,6 +488,38 @@ void shaderLog(const EditorState& state, ImVec2 pos, ImVec2 size) {
 }
 
 // [SECTION] layout, viewport mouse -----------------------------------------------------------------
+// A splitter: an invisible button over the gap between two panes; dragging it sets `size` to what
+// is on screen (`shown`) plus the drag (`sign` -1 where dragging right or down shrinks the pane).
+void splitter(const char* id, const std::optional<Box>& box, bool acrossX, float shown, float sign, float& size) {
+    if (!box) return;
+    ImGui::SetNextWindowPos(ImVec2(box->x, box->y));
+    ImGui::SetNextWindowSize(ImVec2(box->w, box->h));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0.0f, 0.0f));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowMinSize, ImVec2(1.0f, 1.0f));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 0.0f);
+    ImGui::Begin(id, nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
+                     ImGuiWindowFlags_NoBringToFrontOnFocus);
+    ImGui::InvisibleButton("##drag", ImVec2(box->w, box->h));
+    const bool active = ImGui::IsItemActive(), hovered = ImGui::IsItemHovered();
+    if (active || hovered) ImGui::SetMouseCursor(acrossX ? ImGuiMouseCursor_ResizeEW : ImGuiMouseCursor_ResizeNS);
+    const ImU32 colour = ImGui::GetColorU32(active    ? ImGuiCol_SeparatorActive
+                                            : hovered ? ImGuiCol_SeparatorHovered
+                                                      : ImGuiCol_Separator);
+    const float mid = acrossX ? box->x + box->w * 0.5f : box->y + box->h * 0.5f;
+    ImGui::GetWindowDrawList()->AddRectFilled(acrossX ? ImVec2(mid - 1.0f, box->y) : ImVec2(box->x, mid - 1.0f),
+                                              acrossX ? ImVec2(mid + 1.0f, box->y + box->h) : ImVec2(box->x + box->w, mid + 1.0f),
+                                              colour);
+    if (active) {
+        const ImVec2 d = ImGui::GetIO().MouseDelta;
+        const float delta = acrossX ? d.x : d.y;
+        if (delta != 0.0f) size = std::clamp(shown + sign * delta, kPaneSizeMin, kPaneSizeMax);
+    }
+    ImGui::End();
+    ImGui::PopStyleVar(3);
+}
+
 Changes viewportMouse(EditorState& state, PanelState& panels, ImVec2 pos, ImVec2 size) {
     ImGuiIO& io = ImGui::GetIO();
     int& dragButton = panels.dragButton;
@@ -534,21 +564,22 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
     menuBar(state, panels);
     const float top = ImGui::GetFrameHeight();  // the main menu bar
     const ImVec2 display = io.DisplaySize;
-    const float sidebar = std::min(panels.sidebarWidth, display.x * 0.5f);
+    const bool log = !state.shaders.messages.empty();
+    panels.boxes = layOut(panels.layout, openPanes(panels.math, log), display.x, display.y, top);
+    const PaneBoxes& b = panels.boxes;
 
-    ImGui::SetNextWindowPos(ImVec2(0, top));
-    ImGui::SetNextWindowSize(ImVec2(sidebar, display.y - top));
-    ImGui::Begin("Controls", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    beginPaneWindow("Controls", nullptr, b.controls);
     ImGui::PushItemWidth(-120.0f);
     Changes c = drawControls(state);
     ImGui::PopItemWidth();
     ImGui::End();
+    splitter("##controls_splitter", b.controlsSplitter, true, b.controlsWidth, 1.0f, panels.layout.controlsWidth);
+    splitter("##side_splitter", b.sideSplitter, true, b.sideWidth, -1.0f, panels.layout.sideWidth);
+    splitter("##bottom_splitter", b.bottomSplitter, false, b.bottomHeight, -1.0f, panels.layout.bottomHeight);
 
-    const bool log = !state.shaders.messages.empty();
-    const float logHeight = log ? std::min(panels.logHeight, (display.y - top) * 0.5f) : 0.0f;
-    const ImVec2 viewPos(sidebar, top);
-    const ImVec2 viewSize(std::max(display.x - sidebar, 1.0f), std::max(display.y - top - logHeight, 1.0f));
-    if (log) shaderLog(state, ImVec2(sidebar, top + viewSize.y), ImVec2(viewSize.x, logHeight));
+    const ImVec2 viewPos(b.viewport.x, b.viewport.y);
+    const ImVec2 viewSize(b.viewport.w, b.viewport.h);
+    if (const auto& pane = b.panes[size_t(Pane::Log)]) shaderLog(state, *pane);
 
     if (state.shaders.stale()) {
         ImDrawList* fg = ImGui::GetForegroundDrawList();
@@ -559,7 +590,7 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
     browserWindow(state, panels.browser);
     saveAsWindow(state, panels);
     quitDialog(state, panels.shaderEditor);
-    c.view |= drawVariantsPanel(state, panels.math.showVariants, viewPos.x, viewPos.y, viewSize.x, viewSize.y);
+    if (const auto& pane = b.panes[size_t(Pane::Variants)]) c.view |= drawVariantsPanel(state, panels.math.showVariants, *pane);
     c |= viewportMouse(state, panels, viewPos, viewSize);
     panels.viewPosUi = {viewPos.x, viewPos.y};
     panels.viewSizeUi = {viewSize.x, viewSize.y};
@@ -572,9 +603,10 @@ Changes drawEditor(EditorState& state, PanelState& panels) {
 }
 
 void drawMathPanels(EditorState& state, PanelState& panels) {
-    drawMathView(panels.math, state, panels.viewPosUi, panels.viewSizeUi);
-    drawShaderEditor(panels.shaderEditor, panels.math.showShaderEditor, panels.viewPosUi.x, panels.viewPosUi.y,
-                     panels.viewSizeUi.x, panels.viewSizeUi.y);
+    drawMathView(panels.math, state, panels.viewPosUi, panels.viewSizeUi, panels.boxes);
+    const auto& pane = panels.boxes.panes[size_t(Pane::ShaderEditor)];
+    bool notLaidOut = false;  // opened after the layout of this frame: drawn from the next one
+    drawShaderEditor(panels.shaderEditor, pane ? panels.math.showShaderEditor : notLaidOut, pane.value_or(Box{}));
 }
 
 Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys) {

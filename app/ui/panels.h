@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ui/editor_state.h"
+#include "ui/layout.h"
 #include "ui/math_view.h"
 #include "ui/shader_editor.h"
 
@@ -23,8 +24,8 @@ struct PanelState {
     BrowserState browser;
     bool saveAsOpen = false;
     char saveAsPath[1024] = {};
-    float sidebarWidth = 340.0f;  // pixels
-    float logHeight = 170.0f;     // pixels, when the log has messages
+    PaneLayout layout;            // splitter positions (ui/layout.h), remembered between runs by the host
+    PaneBoxes boxes;              // this frame's panes, viewport and splitters (drawEditor lays them out)
     int dragButton = -1;          // mouse button dragging in the viewport, -1 = none
     float dragDistance = 0.0f;    // pixels moved since the button went down (a click pins a pixel)
     MathView math;                // "Seeing the math" panels (ui/math_view.h)
@@ -49,7 +50,8 @@ struct ShortcutKeys {
 // shortcuts need Ctrl and are ignored while a text field has the keyboard.
 Changes applyShortcuts(EditorState& state, PanelState& panels, const ShortcutKeys& keys);
 
-// Draws every panel for this frame (between ImGui::NewFrame and ImGui::Render) and handles the
+// Draws every panel for this frame (between ImGui::NewFrame and ImGui::Render), lays out the panes
+// beside and below the viewport (ui/layout.h; their splitters drag panels.layout) and handles the
 // mouse over the viewport (left drag: orbit, right or middle drag: pan, wheel: zoom). Sets
 // state.viewportPos/Size; returns what the edits require of the renderer.
 Changes drawEditor(EditorState& state, PanelState& panels);

@@ -398,8 +398,7 @@ std::string defaultFile(const std::vector<std::string>& files) {
 
 }  // namespace
 
-void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPosY, float viewSizeX,
-                      float viewSizeY) {
+void drawShaderEditor(ShaderEditor& ed, bool& open, const Box& pane) {
     ed.focused = false;
     if (!open) {
         ed.drawnMarkers.clear();
@@ -407,13 +406,8 @@ void drawShaderEditor(ShaderEditor& ed, bool& open, float viewPosX, float viewPo
         return;
     }
     if (!ed.doc.isOpen() && !ed.files.empty()) ed.openFile(defaultFile(ed.files));
-    ImGui::SetNextWindowPos(ImVec2(viewPosX + viewSizeX * 0.42f, viewPosY + 8.0f), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(viewSizeX * 0.58f - 8.0f, viewSizeY - 16.0f), ImGuiCond_FirstUseEver);
-    // No taller than the viewport, which shrinks when the shader log opens below it.
-    ImGui::SetNextWindowSizeConstraints(ImVec2(240.0f, 160.0f),
-                                        ImVec2(1e6f, std::max(viewSizeY - 16.0f, 160.0f)));
     const std::string label = ed.doc.isOpen() ? shaderLabel(ed.doc.path(), ed.shaderDir) : "(no file)";
-    if (!ImGui::Begin("Shader editor", &open)) {
+    if (!beginPaneWindow("Shader editor", &open, pane)) {
         ImGui::End();
         return;
     }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ui/editor_state.h"
+#include "ui/layout.h"
 
 namespace plab::ui {
 
@@ -113,9 +114,7 @@ struct ShaderEditor {
     std::vector<std::string> takeEvents();
 };
 
-// Draws the panel (between NewFrame and Render) while `open`; `viewPos`/`viewSize` place it the
-// first time (ImGui coordinates).
-void drawShaderEditor(ShaderEditor& editor, bool& open, float viewPosX, float viewPosY, float viewSizeX,
-                      float viewSizeY);
+// Draws the panel (between NewFrame and Render) while `open`, in its pane (ui/layout.h).
+void drawShaderEditor(ShaderEditor& editor, bool& open, const Box& pane);
 
 }  // namespace plab::ui

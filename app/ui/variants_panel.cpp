@@ -74,12 +74,9 @@ bool effectRow(Preset& preset, const EffectSelection& selection, const char* nam
 
 }  // namespace
 
-bool drawVariantsPanel(EditorState& state, bool& open, float viewPosX, float viewPosY, float viewSizeX,
-                       float viewSizeY) {
+bool drawVariantsPanel(EditorState& state, bool& open, const Box& pane) {
     if (!open) return false;
-    ImGui::SetNextWindowPos(ImVec2(viewPosX + 8.0f, viewPosY + viewSizeY * 0.35f), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(std::min(620.0f, viewSizeX - 16.0f), 0.0f), ImGuiCond_FirstUseEver);
-    if (!ImGui::Begin("Variants", &open)) {
+    if (!beginPaneWindow("Variants", &open, pane)) {
         ImGui::End();
         return false;
     }

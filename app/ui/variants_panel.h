@@ -10,6 +10,7 @@
 #include "core/effects.h"
 #include "core/variant.h"
 #include "ui/editor_state.h"
+#include "ui/layout.h"
 
 namespace plab::ui {
 
@@ -22,9 +23,8 @@ bool setEffectRequested(Preset& preset, const std::string& name, bool on);
 // One line for logs and tests: "key=0x00302 kept=lighting,self_shadow dropped=lod_fade(reason);".
 std::string variantSummary(const ShaderVariant& variant, const EffectSelection& selection);
 
-// Draws the panel while `open` (ImGui coordinates of the viewport place it the first time);
-// returns true when the effect list changed (a view change for the host).
-bool drawVariantsPanel(EditorState& state, bool& open, float viewPosX, float viewPosY, float viewSizeX,
-                       float viewSizeY);
+// Draws the panel while `open`, in its pane (ui/layout.h); returns true when the effect list
+// changed (a view change for the host).
+bool drawVariantsPanel(EditorState& state, bool& open, const Box& pane);
 
 }  // namespace plab::ui

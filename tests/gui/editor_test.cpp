@@ -249,10 +249,12 @@ std::string solid(const std::string& frag, float r, float g, float b) {
     return out;
 }
 
-// The colour at the centre of the viewport in the editor's latest screenshot.
+// The colour at the centre of the viewport in the editor's latest screenshot (the viewport as that
+// screenshot logged it: it shrinks while the shader log's pane is open).
 std::array<float, 3> centreColour(const fs::path& shot, const std::string& log) {
     const plab::Image im = plab::readImage(shot.string());
-    const auto vp = viewportOf(log);
+    const size_t last = log.rfind("screenshot ");
+    const auto vp = viewportOf(last == std::string::npos ? log : log.substr(last));
     if (!vp) return {-1, -1, -1};
     const int x = vp->x + vp->w / 2, y = vp->y + vp->h / 2;
     return {im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2)};

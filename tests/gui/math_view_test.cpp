@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <regex>
 #include <string>
 
@@ -21,7 +22,11 @@
 namespace {
 namespace fs = std::filesystem;
 
-const char* const kPin = "470,420";
+// A pixel of the viewport with the eye and cross-section panes open beside and below it (a
+// 468x351 viewport in a 1280x720 window: the scene area's 934x701 halved, so this is the point
+// 470,420 was with no pane open).
+const int kPinX = 235, kPinY = 210;
+const std::string kPin = std::to_string(kPinX) + "," + std::to_string(kPinY);
 
 using CommandResult = plab::test::CommandOutput;
 
@@ -46,6 +51,13 @@ double numberAfter(const std::string& text, const std::string& key, int index = 
 struct Rect {
     int x = 0, y = 0, w = 0, h = 0;
 };
+// From the editor's "pane NAME X,Y WxH" line (written with a screenshot).
+std::optional<Rect> paneOf(const std::string& log, const std::string& name) {
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex("pane " + name + R"( (\d+),(\d+) (\d+)x(\d+))"))) return std::nullopt;
+    return Rect{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4])};
+}
+
 // Pixels within `tol` (per channel, 0..1) of an sRGB 8-bit colour.
 int countColour(const plab::Image& im, Rect r, std::array<int, 3> rgb, float tol = 0.05f) {
     int n = 0;
@@ -64,7 +76,7 @@ TEST(MathView, ProbeAtAPinnedPixelEqualsTheGpuAndPlabProbe) {
     const CommandResult r = runShell(editor(std::string("--pin-pixel ") + kPin + " --show eye,cross-section --save-as " + saved));
     ASSERT_EQ(r.status, 0) << r.out;
     std::smatch line;
-    ASSERT_TRUE(std::regex_search(r.out, line, std::regex("probe pixel=470,420 viewport=(\\d+)x(\\d+) technique=pom [^\\n]*")))
+    ASSERT_TRUE(std::regex_search(r.out, line, std::regex("probe pixel=" + kPin + " viewport=(\\d+)x(\\d+) technique=pom [^\\n]*")))
         << r.out;
     const std::string probe = line.str();
     // The CPU twin at the GPU's To and E gives the GPU's uv and step count.
@@ -99,28 +111,35 @@ TEST(MathView, ScreenshotsShowTheGizmoTheSectionThePinAndTheHeatMap) {
     std::smatch vpm;
     ASSERT_TRUE(std::regex_search(r.out, vpm, std::regex(R"(viewport (\d+),(\d+) (\d+)x(\d+))"))) << r.out;
     const Rect vp{std::stoi(vpm[1]), std::stoi(vpm[2]), std::stoi(vpm[3]), std::stoi(vpm[4])};
-    // Eye window (top right of the viewport): E's yellow arrow and T's red one.
-    const Rect eye{vp.x + vp.w - 540, vp.y, 540, 270};
+    // Eye window (its pane, right of the viewport): E's yellow arrow and T's red one.
+    const auto eyePane = paneOf(r.out, "eye");
+    ASSERT_TRUE(eyePane) << r.out;
+    const Rect eye = *eyePane;
     EXPECT_GT(countColour(b, eye, {255, 230, 60}), 40) << "E arrow";
     EXPECT_GT(countColour(b, eye, {235, 80, 80}), 20) << "T arrow";
     EXPECT_LT(countColour(a, eye, {255, 230, 60}), 5);
-    // Cross-section (bottom of the viewport): the ray (yellow), B (green), pom's samples (magenta), relief.
-    const Rect section{vp.x, vp.y + vp.h - 330, vp.w, 330};
+    // Cross-section (its pane, below the viewport): the ray (yellow), B (green), pom's samples (magenta), relief.
+    const auto sectionPane = paneOf(r.out, "cross-section");
+    ASSERT_TRUE(sectionPane) << r.out;
+    const Rect section = *sectionPane;
     EXPECT_GT(countColour(b, section, {255, 230, 60}), 200) << "eye ray";
     EXPECT_GT(countColour(b, section, {60, 230, 120}), 20) << "B";
     EXPECT_GT(countColour(b, section, {240, 80, 240}), 40) << "samples";
     EXPECT_GT(countColour(b, section, {120, 105, 90}, 0.02f), 5000) << "relief profile";
     EXPECT_LT(countColour(a, section, {60, 230, 120}), 5);
     // The pin marker around the pinned pixel.
-    const Rect pin{vp.x + 470 - 16, vp.y + 420 - 16, 33, 33};
+    const Rect pin{vp.x + kPinX - 16, vp.y + kPinY - 16, 33, 33};
     EXPECT_GT(countColour(b, pin, {255, 60, 220}, 0.08f), 30) << "pin marker";
     EXPECT_LT(countColour(a, pin, {255, 60, 220}, 0.08f), 3);
     // Error heat map: the viewport's surface takes the ramp's colours (the plain run has none of its
-    // dark-blue low end), and the legend sits at the viewport's bottom left.
-    const Rect view{vp.x, vp.y, vp.w, vp.h};
+    // dark-blue low end), and the legend sits at the viewport's bottom left. No pane is open in
+    // these two runs: their viewport is the whole scene area.
+    std::smatch hvm;
+    ASSERT_TRUE(std::regex_search(h.out, hvm, std::regex(R"(viewport (\d+),(\d+) (\d+)x(\d+))"))) << h.out;
+    const Rect view{std::stoi(hvm[1]), std::stoi(hvm[2]), std::stoi(hvm[3]), std::stoi(hvm[4])};
     EXPECT_GT(countColour(c, view, {48, 18, 59}, 0.08f), 2000) << "error ~ 0: the ramp's first colour";
     EXPECT_LT(countColour(a, view, {48, 18, 59}, 0.08f), 200);
-    const Rect legend{vp.x, vp.y + vp.h - 60, 240, 60};
+    const Rect legend{view.x, view.y + view.h - 60, 240, 60};
     EXPECT_GT(countColour(c, legend, {217, 26, 13}, 0.1f), 20) << "legend's hot end";
     EXPECT_NE(h.out.find("heatmap error"), std::string::npos) << h.out;
 }
