@@ -288,9 +288,11 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, Erro
         md += fmt::format("- maxmip ({}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n", maxmip->setting.key(),
                           maxmip->meanRatio / pom32->meanRatio, maxmip->meanFetches / pom32->meanFetches);
     if (pom32)
-        md += maxmipLod ? fmt::format("- footprint-limited maxmip ({}, worst band p99 {:.3g}) / POM with 32 steps: "
-                                      "time {:.2f}x, fetches {:.2f}x\n",
-                                      maxmipLod->setting.key(), maxmipLod->worstBandP99,
+        md += maxmipLod ? fmt::format("- footprint-limited maxmip ({}{}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n",
+                                      maxmipLod->setting.key(),
+                                      maxmipLod->worstBandP99 >= 0.0
+                                          ? fmt::format(", worst elevation band p99 {:.3g}", maxmipLod->worstBandP99)
+                                          : std::string(),
                                       maxmipLod->meanRatio / pom32->meanRatio, maxmipLod->meanFetches / pom32->meanFetches)
                         : std::string("- footprint-limited maxmip: none within the target everywhere\n");
     return md;

@@ -166,6 +166,36 @@ HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const
     return out;
 }
 
+HeatMapImage buildSwimHeatMap(const Image& eyeSteps, const SwimField& swim, const HeatMapOptions& options) {
+    HeatMapImage out;
+    const int w = eyeSteps.width, h = eyeSteps.height;
+    out.rgba = Image(w, h, 4);
+    if (swim.width != w || swim.height != h) return out;
+    auto surface = [&](int x, int y) { return std::isfinite(eyeSteps.at(x, y, 2)); };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (surface(x, y) && std::isfinite(swim.at(x, y))) out.dataMax = std::max(out.dataMax, double(swim.at(x, y)));
+    out.legendMin = 0.0;
+    out.legendMax = options.legendMax > 0.0 ? options.legendMax : std::max(out.dataMax, 1e-3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!surface(x, y)) continue;  // transparent
+            const float v = swim.at(x, y);
+            glm::vec3 c(0.5f);
+            if (std::isfinite(v)) {
+                c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
+                ++out.pixels;
+            } else {
+                ++out.undefined;
+            }
+            out.rgba.at(x, y, 0) = c.r;
+            out.rgba.at(x, y, 1) = c.g;
+            out.rgba.at(x, y, 2) = c.b;
+            out.rgba.at(x, y, 3) = options.alpha;
+        }
+    return out;
+}
+
 ErrorHeatMapBands::ErrorHeatMapBands(Image uvTo, Image eyeSteps, double heightScale, double referencePlane, int stride,
                                      int mapWidth, int mapHeight, HeatMapOptions options)
     : mUvTo(std::move(uvTo)), mEyeSteps(std::move(eyeSteps)), mHeightScale(heightScale),

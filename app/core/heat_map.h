@@ -12,12 +12,14 @@
 
 #include "core/exact_hit.h"
 #include "core/image.h"
+#include "core/swim.h"
 #include "core/work_control.h"
 
 namespace plab {
 
-// Error: texels of the map; ErrorPx: screen pixels through each pixel's footprint (core/screen_error.h).
-enum class HeatMapKind { Steps, Error, ErrorPx };
+// Error: texels of the map; ErrorPx: screen pixels through each pixel's footprint (core/screen_error.h);
+// SwimPx: texture swim in screen pixels per degree of view change (core/swim.h).
+enum class HeatMapKind { Steps, Error, ErrorPx, SwimPx };
 
 // B at every `stride`-th pixel (both axes, from (0, 0)) of the targets; NotFrontFacing where the
 // pixel is background or its E is unusable. Grid of ceil(W / stride) x ceil(H / stride).
@@ -75,6 +77,8 @@ struct HeatMapImage {
 
 // Steps: eyeSteps.w per pixel. Error: `errors` (an errorField of the same targets) per pixel.
 HeatMapImage buildHeatMap(const Image& eyeSteps, const ErrorField* errors, const HeatMapOptions& options);
+// SwimPx: each surface pixel of `eyeSteps` coloured by its swim field cell (undefined: grey).
+HeatMapImage buildSwimHeatMap(const Image& eyeSteps, const SwimField& swim, const HeatMapOptions& options);
 
 // The error heat map of one frame's targets, computed a band of grid rows at a time: each step()
 // finds B for the next rows, their pixels' errors and, when the legend is fixed (legendMax > 0),

@@ -48,6 +48,42 @@ SwimSplit swimTexels(const ViewMotion& m, int width, int height) {
     return splitSwim(m.technique * scale, m.exact * scale);
 }
 
+SwimField swimField(const Image& uvTo, const Image& eyeSteps, const TechniqueSettings& settings, const HeightMap& map,
+                    Wrap wrap, const TechniqueResources& resources, const ExactHitSolver& solver, int stride,
+                    const WorkControl& control) {
+    SwimField f;
+    f.width = uvTo.width;
+    f.height = uvTo.height;
+    f.stride = std::max(stride, 1);
+    f.gridWidth = (f.width + f.stride - 1) / f.stride;
+    f.gridHeight = (f.height + f.stride - 1) / f.stride;
+    f.swimPx.assign(size_t(f.gridWidth) * size_t(f.gridHeight), NAN);
+    for (int gy = 0; gy < f.gridHeight; ++gy) {
+        control.report(double(gy) / double(std::max(f.gridHeight, 1)));
+        for (int gx = 0; gx < f.gridWidth; ++gx) {
+            control.throwIfCancelled();
+            const int x = gx * f.stride, y = gy * f.stride;
+            if (std::isnan(uvTo.at(x, y, 0))) continue;  // background
+            const glm::vec2 To(uvTo.at(x, y, 2), uvTo.at(x, y, 3));
+            const glm::vec3 E(eyeSteps.at(x, y, 0), eyeSteps.at(x, y, 1), eyeSteps.at(x, y, 2));
+            const std::optional<glm::dmat2> J = footprintAt(uvTo, x, y);
+            std::optional<SwimSplit> sp;
+            if (J)
+                if (const std::optional<ViewMotion> m =
+                        viewMotion(settings, map, wrap, resources, solver, To, E, 0.5, footprintOf(*J)))
+                    sp = swimPixels(*m, *J);
+            if (!sp) {
+                ++f.undefined;
+                continue;
+            }
+            f.swimPx[size_t(gy) * size_t(f.gridWidth) + size_t(gx)] = float(sp->swim);
+            ++f.samples;
+        }
+    }
+    control.report(1.0);
+    return f;
+}
+
 std::optional<SwimSplit> swimPixels(const ViewMotion& m, const glm::dmat2& J) {
     // J maps pixels to uv; through J^-1 a motion in uv is one in pixels (undefined where singular).
     if (!errorPixels(J, glm::dvec2(1.0, 0.0)) || !errorPixels(J, glm::dvec2(0.0, 1.0))) return std::nullopt;

@@ -16,7 +16,9 @@
 #include <glm/vec3.hpp>
 
 #include "core/exact_hit.h"
+#include "core/image.h"
 #include "core/technique.h"
+#include "core/work_control.h"
 
 namespace plab {
 
@@ -45,5 +47,25 @@ SwimSplit splitSwim(glm::dvec2 mT, glm::dvec2 mB);
 // core/screen_error.h; nullopt where J is singular).
 SwimSplit swimTexels(const ViewMotion& m, int width, int height);
 std::optional<SwimSplit> swimPixels(const ViewMotion& m, const glm::dmat2& J);
+
+// Swim in screen pixels per degree at every `stride`-th pixel of a frame's float targets (both
+// axes, from (0, 0); core/image.h layout, NaN on the background): what the editor's swim heat map
+// shows. At each grid pixel, viewMotion at its To and E (the technique's footprint input and the
+// metric J from footprintAt), NaN where the pixel is background, the view cannot tilt, B is
+// undefined or J is singular. `control`: cancel (WorkCancelled, checked at every sample) and the
+// fraction of grid rows done.
+struct SwimField {
+    int width = 0, height = 0;  // of the targets
+    int stride = 1;
+    int gridWidth = 0, gridHeight = 0;
+    std::vector<float> swimPx;  // gridWidth * gridHeight, row-major
+    long long samples = 0;      // grid pixels with a value
+    long long undefined = 0;    // surface grid pixels without one
+    // The value for target pixel (x, y): its grid cell's.
+    float at(int x, int y) const { return swimPx[size_t(y / stride) * size_t(gridWidth) + size_t(x / stride)]; }
+};
+SwimField swimField(const Image& uvTo, const Image& eyeSteps, const TechniqueSettings& settings, const HeightMap& map,
+                    Wrap wrap, const TechniqueResources& resources, const ExactHitSolver& solver, int stride,
+                    const WorkControl& control = {});
 
 }  // namespace plab

@@ -12,12 +12,15 @@
 #include "core/heat_map.h"
 #include "core/probe.h"
 #include "core/screen_error.h"
+#include "core/swim.h"
+#include "core/technique.h"
 #include "core/technique_table.h"
 #include "editor/sweeps.h"
 #include "gl/renderer.h"
 #include "measure/measure.h"
 #include "measure/tune.h"
 #include "ui/math_view.h"
+#include "ui/worker.h"
 
 namespace plab::editor {
 
@@ -27,6 +30,14 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
 }  // namespace
+
+struct Analysis::SwimJob {
+    uint64_t frame = 0;
+    Image eyeSteps;  // the frame's, for the colours
+    SwimField field;
+    Clock::time_point start;
+    std::unique_ptr<ui::Worker> worker;  // last: cancelled and joined first
+};
 
 Analysis::Analysis(AnalysisHost& host) : mHost(host) {}
 
@@ -41,7 +52,7 @@ void Analysis::sceneChanged() {
     mHost.math().heatDirty = true;
 }
 
-bool Analysis::active() const { return mHeatJob.active() || mAccuracySweep || mCheapestSweep; }
+bool Analysis::active() const { return mHeatJob.active() || mSwimJob || mAccuracySweep || mCheapestSweep; }
 
 bool Analysis::wantsFrame() const {
     return (mAccuracySweep && !mAccuracySweep->waiting()) || (mCheapestSweep && !mCheapestSweep->waiting()) ||
@@ -147,12 +158,19 @@ void Analysis::updateHeatMap() {
         mHost.logLine(fmt::format("heat map: exact hits cancelled after {:.0f} ms ({} frames): the frame changed",
                         msBetween(mHeatStart, Clock::now()), mHeatFrames));
     }
+    if (mSwimJob && (math.heatMap != ui::HeatMapView::Swim || mSwimJob->frame != mHost.renderGeneration())) {
+        mSwimJob.reset();  // cancels and joins within one sample
+        math.heatFraction = 1.0f;
+        mHost.logLine("heat map: swim cancelled: the frame changed");
+    }
     if (math.heatMap == ui::HeatMapView::Off || mHost.reducedOnScreen()) return;  // full-resolution frames only
     if (math.heatDirty || mHeatGeneration != mHost.renderGeneration()) {
         math.heatDirty = false;
         mHeatGeneration = mHost.renderGeneration();
         if (math.heatMap == ui::HeatMapView::Error) {
             startHeatMapJob(mHost.renderer().framebufferSize());
+        } else if (math.heatMap == ui::HeatMapView::Swim) {
+            startSwimJob();
         } else {
             const RenderTargets t = mHost.renderer().readback(true);
             HeatMapOptions options;
@@ -178,6 +196,71 @@ void Analysis::updateHeatMap() {
         }
     }
     if (mHeatJob.active()) takeHeatMapRows();
+    if (mSwimJob) takeSwimResult();
+}
+
+// Swim needs the twin at two tilts and B at both per sample (~10 us): the whole frame's targets are
+// read back once (as the steps map does) and the field is computed on a worker.
+void Analysis::startSwimJob() {
+    ui::MathView& math = mHost.math();
+    const RenderTargets t = mHost.renderer().readback(true);
+    auto job = std::make_unique<SwimJob>();
+    job->frame = mHost.renderGeneration();
+    job->eyeSteps = t.eyeSteps;
+    job->start = Clock::now();
+    const TechniqueSettings settings = mHost.state().preset.technique.sanitized();
+    const Wrap wrap = mHost.state().preset.wrap;
+    const int stride = math.swimStride;
+    SwimJob* out = job.get();
+    job->worker = std::make_unique<ui::Worker>(
+        [out, scene = mExact, uvTo = t.uvTo, eyeSteps = t.eyeSteps, settings, wrap, stride](const WorkControl& c) {
+            const TechniqueResources res = techniqueResources(settings, scene->map, wrap, c.cancelOnly());
+            out->field = swimField(uvTo, eyeSteps, settings, scene->map, wrap, res, scene->solver, stride, c);
+        });
+    mSwimJob = std::move(job);
+    math.heatFraction = 0.0f;
+    mHost.logLine(fmt::format("heat map: swim started for frame {} ({}x{}, every {} px)", mHost.renderGeneration(),
+                              t.uvTo.width, t.uvTo.height, stride));
+}
+
+void Analysis::takeSwimResult() {
+    ui::MathView& math = mHost.math();
+    if (!mSwimJob->worker->done()) {
+        math.heatFraction = mSwimJob->worker->progress();
+        return;
+    }
+    const std::unique_ptr<SwimJob> job = std::move(mSwimJob);
+    math.heatFraction = 1.0f;
+    if (job->worker->failed() || job->worker->cancelled()) {
+        if (job->worker->failed()) {
+            mHost.state().statusLine = "swim heat map failed: " + job->worker->error();
+            mHost.logLine(mHost.state().statusLine);
+        }
+        return;
+    }
+    HeatMapOptions options;
+    options.kind = HeatMapKind::SwimPx;
+    options.alpha = math.heatAlpha;
+    options.legendMax = math.swimLegendMax;
+    HeatMapImage image = buildSwimHeatMap(job->eyeSteps, job->field, options);
+    if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
+    glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
+                 image.rgba.pixels.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+    math.heatTexture = mHeatTexture;
+    image.rgba = Image();
+    math.heatLegend = std::move(image);
+    mHost.logLine(fmt::format("heat map: swim {}x{} (every {} px) done in {:.0f} ms", job->field.gridWidth,
+                              job->field.gridHeight, job->field.stride, msBetween(job->start, Clock::now())));
+    if (mHost.logProbe())
+        fmt::print("heatmap swim {}x{} stride={} legend={}..{} data_max={:.4f} pixels={} undefined={} samples={}\n",
+                   job->field.width, job->field.height, job->field.stride, math.heatLegend.legendMin,
+                   math.heatLegend.legendMax, math.heatLegend.dataMax, math.heatLegend.pixels,
+                   math.heatLegend.undefined, job->field.samples);
 }
 
 void Analysis::startHeatMapJob(glm::ivec2 size) {

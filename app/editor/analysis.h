@@ -75,6 +75,8 @@ private:
     using Clock = std::chrono::steady_clock;
     void startHeatMapJob(glm::ivec2 size);
     void takeHeatMapRows();
+    void startSwimJob();
+    void takeSwimResult();
     void startSweep(bool accuracy);
     void finishAccuracy();
     void finishCheapest();
@@ -96,6 +98,10 @@ private:
     int mHeatFrames = 0;       // frames drawn while it filled
     int mHeatReadRows = 32;    // target rows read back a frame (adapts to the readback's speed)
     double mHeatReadMs = 0.0;  // spent reading back for the job in flight
+    // The swim heat map (core/swim.h swimField) of one full frame, on a worker: the twin and B at
+    // +-0.5 degree at every swimStride-th pixel; a new frame cancels it.
+    struct SwimJob;
+    std::unique_ptr<SwimJob> mSwimJob;
     std::unique_ptr<AccuracySweep> mAccuracySweep;
     std::unique_ptr<CheapestSweep> mCheapestSweep;
     uint64_t mSweepVersion = 0;  // the version the sweep in flight measures

@@ -44,6 +44,7 @@ constexpr PanelName kPanels[] = {
     {"variants", [](MathView& v) { v.showVariants = true; }},
     {"heatmap-steps", [](MathView& v) { v.heatMap = HeatMapView::Steps; }},
     {"heatmap-error", [](MathView& v) { v.heatMap = HeatMapView::Error; }},
+    {"heatmap-swim", [](MathView& v) { v.heatMap = HeatMapView::Swim; }},
     {"all-answers", [](MathView& v) { v.allAnswers = true; }},
 };
 }  // namespace
@@ -320,6 +321,11 @@ void statsPanel(MathView& view, const std::optional<PixelProbe>& p, const Editor
     changed |= ImGui::RadioButton("Steps", &heat, 1);
     ImGui::SameLine();
     changed |= ImGui::RadioButton("Error vs B", &heat, 2);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("Swim", &heat, 3);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Texture swim, screen px per degree of view change: the shown point's motion beyond, across "
+                          "or against the true point's as the elevation changes (computed once the view settles)");
     view.heatMap = HeatMapView(heat);
     changed |= ImGui::SliderFloat("Heat opacity", &view.heatAlpha, 0.1f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
     if (view.heatMap == HeatMapView::Error) {
@@ -330,6 +336,11 @@ void statsPanel(MathView& view, const std::optional<PixelProbe>& p, const Editor
         changed |= ImGui::SliderFloat(view.errorInPixels ? "Error scale (px)" : "Error scale (texels)", &view.errorLegendMax,
                                       0.25f, 64.0f, "%.2f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
         changed |= ImGui::SliderInt("Exact hit every n px", &view.errorStride, 1, 8, "%d", ImGuiSliderFlags_AlwaysClamp);
+    }
+    if (view.heatMap == HeatMapView::Swim) {
+        changed |= ImGui::SliderFloat("Swim scale (px/deg)", &view.swimLegendMax, 0.01f, 16.0f, "%.2f",
+                                      ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        changed |= ImGui::SliderInt("Swim every n px", &view.swimStride, 1, 16, "%d", ImGuiSliderFlags_AlwaysClamp);
     }
     if (changed) view.heatDirty = true;
 }
@@ -345,17 +356,21 @@ void heatLegend(const MathView& view, glm::vec2 viewPos, glm::vec2 viewSize) {
         dl->AddRectFilled(ImVec2(a.x + barW * float(i) / 44.0f, a.y), ImVec2(a.x + barW * float(i + 1) / 44.0f, a.y + barH),
                           IM_COL32(int(c.r * 255), int(c.g * 255), int(c.b * 255), 255));
     }
-    const bool error = view.heatMap == HeatMapView::Error;
+    const bool error = view.heatMap == HeatMapView::Error, swim = view.heatMap == HeatMapView::Swim;
     char title[96], lo[32], hi[32];
     if (error && view.heatFraction < 1.0f)
         std::snprintf(title, sizeof title, "error vs B: exact hits %.0f%% (from the top)", 100.0 * view.heatFraction);
+    else if (swim && view.heatFraction < 1.0f)
+        std::snprintf(title, sizeof title, "swim: %.0f%% of the frame", 100.0 * view.heatFraction);
+    else if (swim)
+        std::snprintf(title, sizeof title, "swim, screen px per degree (max %.2f)", h.dataMax);
     else
         std::snprintf(title, sizeof title,
                       error ? (view.errorInPixels ? "error vs B, screen px (max %.2f)" : "error vs B, texels (max %.2f)")
                             : "steps (height fetches, max %.0f)",
                       h.dataMax);
     std::snprintf(lo, sizeof lo, "%g", h.legendMin);
-    std::snprintf(hi, sizeof hi, error ? ">= %.3g" : "%.0f", h.legendMax);
+    std::snprintf(hi, sizeof hi, error || swim ? ">= %.3g" : "%.0f", h.legendMax);
     dl->AddText(ImVec2(a.x, a.y - 18), kColText, title);
     dl->AddText(ImVec2(a.x, a.y + barH + 2), kColText, lo);
     dl->AddText(ImVec2(a.x + barW - ImGui::CalcTextSize(hi).x, a.y + barH + 2), kColText, hi);

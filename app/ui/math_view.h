@@ -53,7 +53,7 @@ struct PixelProbe {
     int mapWidth = 1, mapHeight = 1;
 };
 
-enum class HeatMapView { Off, Steps, Error };
+enum class HeatMapView { Off, Steps, Error, Swim };
 
 struct AccuracyRow {
     TechniqueKind kind = TechniqueKind::Flat;
@@ -78,6 +78,8 @@ struct MathView {
     float errorLegendMax = 4.0f;  // texels (or px) at the top of the error heat map's scale
     bool errorInPixels = false;   // the error heat map in screen pixels (core/screen_error.h), not texels
     int errorStride = 2;          // exact hit at every n-th pixel
+    int swimStride = 4;           // swim (the twin and B at two tilts) at every n-th pixel
+    float swimLegendMax = 1.0f;   // px per degree at the top of the swim heat map's scale
     float heatAlpha = 0.85f;
     std::optional<glm::ivec2> pinned;  // viewport pixel; else the hovered one
     std::optional<glm::ivec2> hovered;

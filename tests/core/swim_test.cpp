@@ -123,5 +123,60 @@ TEST(Swim, NoMotionWhereTheViewCannotTilt) {
     EXPECT_FALSE(viewMotion(s, map, Wrap::Repeat, res, solver, {0.5f, 0.5f}, {0.0f, 0.0f, -1.0f}));  // behind
 }
 
+// The swim field (the editor's swim heat map) of a frame's targets: an orthographic-like 24 x 16
+// view of a constant map at 40 degrees (To = (x, y) / 64, one texel a pixel), a background column.
+// Flat and the exact parallax swim 0 at every sample; offset limiting too (it only flattens);
+// background samples are left NaN and not counted; a pixel takes its grid cell's value.
+TEST(Swim, TheFieldOfAFrameIsEachSamplesSwimInPixels) {
+    const HeightMap map(kN, kN, std::vector<float>(size_t(kN) * kN, float(kH0)));
+    const ExactHitSolver solver(map, Wrap::Repeat);
+    const int W = 24, H = 16;
+    Image uvTo(W, H, 4), eyeSteps(W, H, 4);
+    const glm::vec3 E = eyeAt(40.0, 30.0);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const bool background = x == 8;
+            const float u = float(x) / 64.0f, v = float(y) / 64.0f, nan = NAN;
+            const float to[4] = {u, v, u, v}, es[4] = {E.x, E.y, E.z, 0.0f};
+            for (int c = 0; c < 4; ++c) {
+                uvTo.at(x, y, c) = background ? nan : to[c];
+                eyeSteps.at(x, y, c) = background ? nan : es[c];
+            }
+        }
+    for (TechniqueKind k : {TechniqueKind::Flat, TechniqueKind::Parallax, TechniqueKind::OffsetLimited}) {
+        SCOPED_TRACE(techniqueName(k));
+        const TechniqueSettings s = settingsFor(k);
+        const SwimField f = swimField(uvTo, eyeSteps, s, map, Wrap::Repeat, {}, solver, 4);
+        EXPECT_EQ(f.gridWidth, 6);
+        EXPECT_EQ(f.gridHeight, 4);
+        EXPECT_EQ(f.samples, 5 * 4);  // column 8 (grid column 2) is background
+        EXPECT_EQ(f.undefined, 0);
+        for (int gy = 0; gy < f.gridHeight; ++gy)
+            for (int gx = 0; gx < f.gridWidth; ++gx) {
+                const float v = f.swimPx[size_t(gy) * 6 + size_t(gx)];
+                if (gx == 2) EXPECT_TRUE(std::isnan(v));
+                else EXPECT_NEAR(v, 0.0f, 1e-3f) << gx << "," << gy;
+            }
+        EXPECT_EQ(f.at(13, 9), f.swimPx[size_t(2) * 6 + 3]);
+    }
+    // Plain parallax on noise swims, in pixels as the probe measures it at the same point.
+    GeneratorSpec spec;
+    spec.name = "noise";
+    spec.width = spec.height = kN;
+    const HeightMap noise = generateHeightMap(spec);
+    const ExactHitSolver noiseSolver(noise, Wrap::Repeat);
+    const TechniqueSettings p = settingsFor(TechniqueKind::Parallax);
+    const SwimField f = swimField(uvTo, eyeSteps, p, noise, Wrap::Repeat, {}, noiseSolver, 4);
+    double most = 0.0;
+    for (float v : f.swimPx)
+        if (std::isfinite(v)) most = std::max(most, double(v));
+    EXPECT_GT(most, 1e-3);
+    const glm::dmat2 J = *footprintAt(uvTo, 12, 8);
+    const auto m = viewMotion(p, noise, Wrap::Repeat, {}, noiseSolver, {12.0f / 64.0f, 8.0f / 64.0f}, E, 0.5,
+                              footprintOf(J));
+    ASSERT_TRUE(m);
+    EXPECT_FLOAT_EQ(f.at(12, 8), float(swimPixels(*m, J)->swim));
+}
+
 }  // namespace
 }  // namespace plab::test

@@ -144,6 +144,29 @@ TEST(MathView, ScreenshotsShowTheGizmoTheSectionThePinAndTheHeatMap) {
     EXPECT_NE(h.out.find("heatmap error"), std::string::npos) << h.out;
 }
 
+// The swim heat map (core/swim.h swimField, on a worker once the frame is full size): on the grazing
+// noise preset POM swims somewhere, every sample's value is finite or counted undefined, and the
+// viewport takes the ramp's colours (the plain run has none of its dark-blue low end).
+TEST(MathView, TheSwimHeatMapShowsEachSamplesSwimOnScreen) {
+    const fs::path dir = scratch("swim_heat");
+    const std::string plain = (dir / "plain.png").string(), heat = (dir / "swim.png").string();
+    ASSERT_EQ(runShell(editor("--screenshot " + plain)).status, 0);
+    const CommandResult h = runShell(editor("--show heatmap-swim --screenshot " + heat));
+    ASSERT_EQ(h.status, 0) << h.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(h.out, m, std::regex(R"(heatmap swim (\d+)x(\d+) stride=4 legend=0\.\.1 data_max=([0-9.]+) pixels=(\d+) undefined=(\d+) samples=(\d+))")))
+        << h.out;
+    EXPECT_GT(std::stod(m[3]), 0.01) << "POM at a grazing view swims somewhere";
+    EXPECT_GT(std::stoll(m[4]), 10000) << "surface pixels coloured";
+    EXPECT_GT(std::stoll(m[6]), 1000) << "grid samples with a value";
+    const plab::Image a = plab::readImage(plain), c = plab::readImage(heat);
+    std::smatch vm;
+    ASSERT_TRUE(std::regex_search(h.out, vm, std::regex(R"(viewport (\d+),(\d+) (\d+)x(\d+))"))) << h.out;
+    const Rect view{std::stoi(vm[1]), std::stoi(vm[2]), std::stoi(vm[3]), std::stoi(vm[4])};
+    EXPECT_GT(countColour(c, view, {48, 18, 59}, 0.08f), 2000) << "swim ~ 0: the ramp's first colour";
+    EXPECT_LT(countColour(a, view, {48, 18, 59}, 0.08f), 200);
+}
+
 // The accuracy check runs over several frames (its exact hits on a worker, one technique a frame):
 // while the camera turns (--spin) each change restarts it on the new view, and once the view has
 // settled it ends with a row per technique, flat's time ratio 1, and the window drew frames
