@@ -5,7 +5,7 @@ set -euo pipefail
 PLAB_PACKAGES=(
   cmake ninja-build g++ pkg-config git
   libglm-dev libosmesa6-dev libglfw3-dev libimgui-dev libstb-dev python3-glad
-  libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfontconfig-dev libpugixml-dev
+  libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfontconfig-dev libpugixml-dev libegl-dev libegl-mesa0
   libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools python3-jsonschema
   xvfb xauth fonts-dejavu-core

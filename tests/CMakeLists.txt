@@ -63,6 +63,11 @@ set_tests_properties(textures.Fetch PROPERTIES FIXTURES_SETUP texture_sets LABEL
 if(TARGET plab_gl_tests)
   target_compile_definitions(plab_gl_tests PRIVATE PLAB_TEXTURE_SETS_DIR="${PLAB_TEXTURE_SETS_DIR}")
 endif()
+# The GPU/twin agreement again through EGL (no window; llvmpipe here, a GPU's driver where there is one).
+if(TARGET plab_gl_tests)
+  add_test(NAME gl.TwinOnEgl COMMAND plab_gl_tests --gtest_filter=Techniques/TwinAgreement.*:ParamsBlock.*)
+  set_tests_properties(gl.TwinOnEgl PROPERTIES ENVIRONMENT PLAB_GL=egl LABELS gl)
+endif()
 # Included after the suites' lists (the order of TEST_INCLUDE_FILES), so the suites exist.
 set(texture_suites ${CMAKE_CURRENT_BINARY_DIR}/plab_texture_suites.cmake)
 file(WRITE ${texture_suites}

@@ -716,7 +716,8 @@ int runBench(const BenchOptions& o, const GlobalOptions& global) {
     Headless gl(global);
     Json machine = {{"renderer", gl.renderer.rendererName()},
                     {"cpus", std::thread::hardware_concurrency()},
-                    {"timing", {"wall"}},
+                    {"timing", {frameClockName(frameClockOf(gl.renderer))}},
+                    {"gl", glBackendName(global.gl)},
                     {"resolution", {size.x, size.y}},
                     {"frames", frames},
                     {"warmup_frames", warmup},

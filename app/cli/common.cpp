@@ -12,7 +12,8 @@
 
 namespace plab::cli {
 
-Headless::Headless(const GlobalOptions& global) : renderer(findShaderDir(global.shaders)) {}
+Headless::Headless(const GlobalOptions& global)
+    : context(makeHeadlessContext(global.gl)), renderer(findShaderDir(global.shaders)) {}
 
 CLI::Option* addSizeOption(CLI::App* command, const std::string& name, SizeOption& size, const std::string& help) {
     return command->add_option(name, size, help + " (WIDTHxHEIGHT, each side in [" +

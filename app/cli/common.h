@@ -20,7 +20,7 @@
 #include "core/preset.h"
 #include "gl/renderer.h"
 #include "io/scene_io.h"
-#include "platform/osmesa_context.h"
+#include "platform/headless_context.h"
 
 namespace plab::cli {
 
@@ -36,11 +36,12 @@ struct UsageError : ErrorOf<ErrorKind::BadInput, false> {  // core/error.h
 
 struct GlobalOptions {
     std::optional<std::string> shaders;
+    GlBackend gl = GlBackend::Osmesa;  // --gl osmesa|egl
 };
 
-// An OSMesa context and a renderer for one or more scenes.
+// A headless context (OSMesa, or EGL with --gl egl) and a renderer for one or more scenes.
 struct Headless {
-    OsmesaContext context;
+    std::unique_ptr<HeadlessContext> context;
     Renderer renderer;
     explicit Headless(const GlobalOptions& global);
 };

@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
     app.require_subcommand(0, 1);
     GlobalOptions global;
     app.add_option("--shaders", global.shaders, "Shader directory (default: $PLAB_SHADERS, the source tree's)");
+    app.add_option_function<std::string>(
+           "--gl", [&global](const std::string& name) { global.gl = *plab::glBackendFromName(name); },
+           "Headless GL for render, replay, probe, bench, tune: osmesa (default, Mesa's llvmpipe: the same "
+           "results on any machine) or egl (no window; a GPU's driver where there is one)")
+        ->check(CLI::IsMember({"osmesa", "egl"}))
+        ->type_name("osmesa|egl");
     int exitCode = kExitOk;
     registerEdit(app, global, exitCode);
     registerRender(app, global, exitCode);
@@ -35,7 +41,8 @@ int main(int argc, char** argv) {
         const bool help = !args.empty() && (args[0] == "-h" || args[0] == "--help");
         const std::vector<std::string> commands{"edit", "render", "replay", "probe", "bench", "variants", "tune", "schema", "export", "trial-server"};
         const bool named = !args.empty() && std::find(commands.begin(), commands.end(), args[0]) != commands.end();
-        if (!help && !named && (args.empty() || args[0].rfind("--shaders", 0) != 0)) args.insert(args.begin(), "edit");
+        const bool global = !args.empty() && (args[0].rfind("--shaders", 0) == 0 || args[0].rfind("--gl", 0) == 0);
+        if (!help && !named && !global) args.insert(args.begin(), "edit");
         std::reverse(args.begin(), args.end());  // CLI11 takes the vector last-argument-first
         app.parse(args);
     } catch (const CLI::CallForHelp& e) {

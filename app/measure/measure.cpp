@@ -78,7 +78,24 @@ Preset benchView(const Preset& base, float elevationDeg, glm::ivec2 size) {
 }
 
 // [SECTION] frame timing ----------------------------------------------------------------------------
+FrameClock frameClockOf(const Renderer& r) {
+    return r.rendererName().find("llvmpipe") != std::string::npos ? FrameClock::Wall : FrameClock::GpuTimer;
+}
+
+const char* frameClockName(FrameClock c) { return c == FrameClock::Wall ? "wall" : "gpu_timer"; }
+
 double frameMs(Renderer& r) {
+    if (frameClockOf(r) == FrameClock::GpuTimer) {
+        GLuint query = 0;
+        glCreateQueries(GL_TIME_ELAPSED, 1, &query);
+        glBeginQuery(GL_TIME_ELAPSED, query);
+        r.render(true);
+        glEndQuery(GL_TIME_ELAPSED);
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(query, GL_QUERY_RESULT, &ns);
+        glDeleteQueries(1, &query);
+        return double(ns) * 1e-6;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     r.render(true);
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -52,7 +52,14 @@ struct FrameTiming {
     double ratioToReference = 1;  // median over frame pairs of this frame's time / the reference's
 };
 
-// One frame of the renderer's current view, ended by glFinish, in milliseconds.
+// How frames are timed: the wall clock around a frame ended by glFinish on llvmpipe (whose GL timer
+// queries measure nothing useful: its work runs on threads the query does not see), a GL_TIME_ELAPSED
+// query on any other driver (a GPU's own clock). From the renderer's GL_RENDERER.
+enum class FrameClock { Wall, GpuTimer };
+FrameClock frameClockOf(const Renderer& r);
+const char* frameClockName(FrameClock c);  // "wall", "gpu_timer"
+
+// One frame of the renderer's current view, in milliseconds, by frameClockOf(r).
 double frameMs(Renderer& r);
 
 // `frames` frames of `view` after `warmup` ones. With a `reference` (the flat technique on the same

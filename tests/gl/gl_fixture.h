@@ -1,5 +1,6 @@
-// Shared by the GL tier: one OSMesa context for the whole test binary (llvmpipe), a renderer over
-// the source tree's shaders, and small preset builders.
+// Shared by the GL tier: one headless context for the whole test binary (OSMesa's llvmpipe; EGL
+// where PLAB_GL=egl, as the gl.TwinOnEgl entry runs the twin suite), a renderer over the source
+// tree's shaders, and small preset builders.
 #pragma once
 
 #include <cmath>
@@ -11,13 +12,18 @@
 #include "core/generators.h"
 #include "core/preset.h"
 #include "gl/renderer.h"
-#include "platform/osmesa_context.h"
+#include <cstdlib>
+
+#include "platform/headless_context.h"
 
 namespace plab::test {
 
-inline OsmesaContext& glContext() {
-    static OsmesaContext context;  // lives until exit; one per process
-    return context;
+inline HeadlessContext& glContext() {
+    static const std::unique_ptr<HeadlessContext> context = [] {  // lives until exit; one per process
+        const char* gl = std::getenv("PLAB_GL");
+        return makeHeadlessContext(gl && std::string(gl) == "egl" ? GlBackend::Egl : GlBackend::Osmesa);
+    }();
+    return *context;
 }
 
 inline Renderer& glRenderer() {
