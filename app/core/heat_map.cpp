@@ -131,25 +131,29 @@ double dataMaxOfRows(const Image& eyeSteps, const ErrorField* errors, bool error
     return m;
 }
 
+// Colours surface pixel (x, y) of `out` for value v over its legend (grey where v is not finite),
+// adding to its counts.
+void colourPixel(HeatMapImage& out, int x, int y, float v, float alpha) {
+    glm::vec3 c(0.5f);
+    if (std::isfinite(v)) {
+        c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
+        ++out.pixels;
+    } else {
+        ++out.undefined;
+    }
+    out.rgba.at(x, y, 0) = c.r;
+    out.rgba.at(x, y, 1) = c.g;
+    out.rgba.at(x, y, 2) = c.b;
+    out.rgba.at(x, y, 3) = alpha;
+}
+
 // Colours rows [y0, y1) of `out` over its legend, adding to its counts.
 void colourRows(HeatMapImage& out, const Image& eyeSteps, const ErrorField* errors, bool error, bool px, float alpha,
                 int y0, int y1) {
     float v = 0.0f;
     for (int y = y0; y < y1; ++y)
-        for (int x = 0; x < eyeSteps.width; ++x) {
-            if (!heatValue(eyeSteps, errors, error, px, x, y, v)) continue;  // transparent
-            glm::vec3 c(0.5f);
-            if (std::isfinite(v)) {
-                c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
-                ++out.pixels;
-            } else {
-                ++out.undefined;
-            }
-            out.rgba.at(x, y, 0) = c.r;
-            out.rgba.at(x, y, 1) = c.g;
-            out.rgba.at(x, y, 2) = c.b;
-            out.rgba.at(x, y, 3) = alpha;
-        }
+        for (int x = 0; x < eyeSteps.width; ++x)
+            if (heatValue(eyeSteps, errors, error, px, x, y, v)) colourPixel(out, x, y, v, alpha);  // else transparent
 }
 }  // namespace
 
@@ -178,21 +182,8 @@ HeatMapImage buildSwimHeatMap(const Image& eyeSteps, const SwimField& swim, cons
     out.legendMin = 0.0;
     out.legendMax = options.legendMax > 0.0 ? options.legendMax : std::max(out.dataMax, 1e-3);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            if (!surface(x, y)) continue;  // transparent
-            const float v = swim.at(x, y);
-            glm::vec3 c(0.5f);
-            if (std::isfinite(v)) {
-                c = heatColour((double(v) - out.legendMin) / (out.legendMax - out.legendMin));
-                ++out.pixels;
-            } else {
-                ++out.undefined;
-            }
-            out.rgba.at(x, y, 0) = c.r;
-            out.rgba.at(x, y, 1) = c.g;
-            out.rgba.at(x, y, 2) = c.b;
-            out.rgba.at(x, y, 3) = options.alpha;
-        }
+        for (int x = 0; x < w; ++x)
+            if (surface(x, y)) colourPixel(out, x, y, swim.at(x, y), options.alpha);  // else transparent
     return out;
 }
 

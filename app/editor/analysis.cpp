@@ -150,6 +150,23 @@ void Analysis::updatePixelProbe() {
 // hits are a worker's (ui/heat_map_job.h); the texture starts transparent and takes each band of
 // rows as it is done. A new frame cancels the job in flight; the reduced frames drawn while the
 // view moves do not start one (full-resolution frames only).
+// A whole heat map at once (steps, swim): its texture, and its legend for the panel.
+void Analysis::showHeatImage(HeatMapImage image) {
+    ui::MathView& math = mHost.math();
+    if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
+    glBindTexture(GL_TEXTURE_2D, mHeatTexture);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
+                 image.rgba.pixels.data());
+    glBindTexture(GL_TEXTURE_2D, 0);
+    math.heatTexture = mHeatTexture;
+    image.rgba = Image();
+    math.heatLegend = std::move(image);
+}
+
 void Analysis::updateHeatMap() {
     ui::MathView& math = mHost.math();
     if (mHeatJob.active() && (math.heatMap != ui::HeatMapView::Error || mHeatJob.frame() != mHost.renderGeneration())) {
@@ -176,19 +193,7 @@ void Analysis::updateHeatMap() {
             HeatMapOptions options;
             options.alpha = math.heatAlpha;
             options.kind = HeatMapKind::Steps;
-            HeatMapImage image = buildHeatMap(t.eyeSteps, nullptr, options);
-            if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
-            glBindTexture(GL_TEXTURE_2D, mHeatTexture);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-            // Row 0 of the image is the top: ImGui's uv (0, 0) is the texture's first row, so no flip.
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
-                         image.rgba.pixels.data());
-            glBindTexture(GL_TEXTURE_2D, 0);
-            math.heatTexture = mHeatTexture;
-            image.rgba = Image();
-            math.heatLegend = std::move(image);
+            showHeatImage(buildHeatMap(t.eyeSteps, nullptr, options));
             if (mHost.logProbe())
                 fmt::print("heatmap steps {}x{} legend={}..{} data_max={:.4f} pixels={} undefined={}\n",
                            t.eyeSteps.width, t.eyeSteps.height, math.heatLegend.legendMin, math.heatLegend.legendMax,
@@ -242,18 +247,7 @@ void Analysis::takeSwimResult() {
     options.kind = HeatMapKind::SwimPx;
     options.alpha = math.heatAlpha;
     options.legendMax = math.swimLegendMax;
-    HeatMapImage image = buildSwimHeatMap(job->eyeSteps, job->field, options);
-    if (mHeatTexture == 0) glCreateTextures(GL_TEXTURE_2D, 1, &mHeatTexture);
-    glBindTexture(GL_TEXTURE_2D, mHeatTexture);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.rgba.width, image.rgba.height, 0, GL_RGBA, GL_FLOAT,
-                 image.rgba.pixels.data());
-    glBindTexture(GL_TEXTURE_2D, 0);
-    math.heatTexture = mHeatTexture;
-    image.rgba = Image();
-    math.heatLegend = std::move(image);
+    showHeatImage(buildSwimHeatMap(job->eyeSteps, job->field, options));
     mHost.logLine(fmt::format("heat map: swim {}x{} (every {} px) done in {:.0f} ms", job->field.gridWidth,
                               job->field.gridHeight, job->field.stride, msBetween(job->start, Clock::now())));
     if (mHost.logProbe())

@@ -15,6 +15,7 @@
 #include <glad/gl.h>
 #include <glm/vec2.hpp>
 
+#include "core/heat_map.h"
 #include "core/heightmap.h"
 #include "core/image.h"
 #include "core/mesh.h"
@@ -75,6 +76,7 @@ private:
     using Clock = std::chrono::steady_clock;
     void startHeatMapJob(glm::ivec2 size);
     void takeHeatMapRows();
+    void showHeatImage(HeatMapImage image);
     void startSwimJob();
     void takeSwimResult();
     void startSweep(bool accuracy);
