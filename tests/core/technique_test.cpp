@@ -259,6 +259,14 @@ TEST(Techniques, LayersPerPxTakesTheLayersFromTheFootprint) {
             // B: the slab's bottom, s along -u (relief: its last bracket's midpoint, within a layer).
             EXPECT_NEAR(r.uv.x, 0.45f, refines ? 0.05f / float(layers) : 1e-6f) << px << " px";
         }
+        // A sheared footprint (dTo/dx = (1, 0), dTo/dy = (1, 1) texels) and the ray along v: J^-1
+        // maps its 3.2 texels (0, 3.2) to (-3.2, 3.2) px, 4.5 px: 5 layers (J transposed: 4).
+        if (!(kind == TechniqueKind::Relief || kind == TechniqueKind::Secant)) {
+            t.layersPerPx = 1;
+            const glm::vec3 alongV(0.0f, std::sqrt(0.5f), std::sqrt(0.5f));
+            const glm::vec4 sheared(1.0f / 64.0f, 0.0f, 1.0f / 64.0f, 1.0f / 64.0f);
+            EXPECT_EQ(runTechnique(t, map, Wrap::Repeat, {0.5f, 0.5f}, alongV, {}, sheared).steps, 5 + 1);
+        }
         // 64 a pixel, or a footprint 100 times finer, ask for more layers than the angle's: its count
         // stays the most.
         t.layersPerPx = 64;
@@ -281,7 +289,7 @@ TEST(Techniques, LayersPerPxTakesTheLayersFromTheFootprint) {
 
 // maxmip_lod_px: the descent stops at nodes at most that many pixels wide and answers where the
 // ray meets the node's top. On random rays over noise, with a pixel two texels wide: never past B
-// (conservative), within the stop level's node of B on most rays, fewer fetches than the exact
+// (conservative), within the stop level's node of B on every ray, fewer fetches than the exact
 // descent, and 0 is the exact technique.
 TEST(Techniques, MaxmipLodPxStopsAtTheFootprintsLevelShortOfB) {
     GeneratorSpec spec;
@@ -316,7 +324,10 @@ TEST(Techniques, MaxmipLodPxStopsAtTheFootprintsLevelShortOfB) {
         lodFetches += lod.fetches;
         ++rays;
     }
-    EXPECT_GE(withinNode, rays * 9 / 10);
+    // The stop asks that the ray leave the node no higher than its min, so B is in the node: every
+    // answer is within the node's diagonal of B (stopping on the max alone left one of these 300
+    // rays a groove away).
+    EXPECT_EQ(withinNode, rays);
     EXPECT_LT(lodFetches, exactFetches);
     std::printf("[maxmip lod] %d rays: %d within a level-2 node of B; fetches %lld exact, %lld at 2 px\n", rays,
                 withinNode, exactFetches, lodFetches);
