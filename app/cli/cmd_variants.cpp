@@ -26,7 +26,7 @@ std::string joinedOrNone(const std::vector<std::string>& names) {
 int runVariants(const VariantsOptions& o, const GlobalOptions& global) {
     const Preset preset = loadPreset(o.preset);
     const EffectSelection selection = selectEffects(preset);
-    const ShaderVariant variant = variantFor(preset.technique.sanitized().kind, selection);
+    const ShaderVariant variant = variantFor(preset.technique, selection);
     if (o.source) {
         fmt::print("{}", expandShader(findShaderDir(global.shaders), "parallax.frag", variant.defines()).text);
         return kExitOk;

@@ -9,6 +9,7 @@
 
 #include "core/limits.h"
 #include "core/mesh.h"
+#include "core/technique_table.h"
 #include "core/variant.h"
 
 namespace plab {
@@ -219,8 +220,19 @@ EffectSelection selectEffects(const Preset& preset) {
     return filterEffects(parseEffects(preset.effects), sceneFacts(preset));
 }
 
+bool readsFilteredHeights(const TechniqueSettings& s) {
+    const TechniqueInfo* info = findTechnique(s.kind);
+    return s.filterReads != 0 && info && info->reads(*findSetting(kFilterReadsRange.key));
+}
+
 bool isProducible(const ShaderVariant& v) {
     if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
+    if (v.filteredReads) {
+        TechniqueSettings s;
+        s.kind = v.technique;
+        s.filterReads = 1;
+        if (!readsFilteredHeights(s)) return false;
+    }
     if ((v.effects & ~kAllEffects) != 0) return false;
     if (!v.has(Effect::DepthOffset) && v.depthLayout != DepthLayout::Any) return false;
     if (v.normalMap && !v.has(Effect::Lighting)) return false;
@@ -235,15 +247,17 @@ std::vector<ShaderVariant> allVariants(TechniqueKind technique) {
     for (EffectMask m = 0; m <= kAllEffects; ++m)
         for (int d = 0; d < kDebugViewCount; ++d)
             for (int layout = 0; layout < 3; ++layout)
-                for (bool normalMap : {false, true}) {
-                    ShaderVariant v;
-                    v.technique = technique;
-                    v.effects = m;
-                    v.debug = DebugView(d);
-                    v.depthLayout = DepthLayout(layout);
-                    v.normalMap = normalMap;
-                    if (isProducible(v)) out.push_back(v);
-                }
+                for (bool normalMap : {false, true})
+                    for (bool filtered : {false, true}) {
+                        ShaderVariant v;
+                        v.technique = technique;
+                        v.effects = m;
+                        v.debug = DebugView(d);
+                        v.depthLayout = DepthLayout(layout);
+                        v.normalMap = normalMap;
+                        v.filteredReads = filtered;
+                        if (isProducible(v)) out.push_back(v);
+                    }
     return out;
 }
 

@@ -1,9 +1,13 @@
 // HeightMap: wrapping, double-precision bilinear sampling between texel centres, content hash.
 #include "core/heightmap.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <tuple>
+
+#include "core/recent_cache.h"
 
 namespace plab {
 
@@ -52,6 +56,35 @@ uint64_t HeightMap::contentHash() const {
     mix(&mHeight, sizeof mHeight);
     mix(mTexels.data(), mTexels.size() * sizeof(float));
     return h;
+}
+
+std::vector<HeightMap> heightMipChain(const HeightMap& map) {
+    std::vector<HeightMap> chain;
+    const HeightMap* fine = &map;
+    while (fine->width() > 1 || fine->height() > 1) {
+        const int w = std::max(1, fine->width() / 2), h = std::max(1, fine->height() / 2);
+        std::vector<float> t(size_t(w) * size_t(h));
+        const int fw = fine->width(), fh = fine->height();
+        const std::vector<float>& f = fine->texels();
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i) {
+                const int i0 = std::min(2 * i, fw - 1), i1 = std::min(2 * i + 1, fw - 1);
+                const int j0 = std::min(2 * j, fh - 1), j1 = std::min(2 * j + 1, fh - 1);
+                t[size_t(j) * size_t(w) + size_t(i)] =
+                    0.25f * (f[size_t(j0) * size_t(fw) + size_t(i0)] + f[size_t(j0) * size_t(fw) + size_t(i1)] +
+                             f[size_t(j1) * size_t(fw) + size_t(i0)] + f[size_t(j1) * size_t(fw) + size_t(i1)]);
+            }
+        chain.emplace_back(w, h, std::move(t));
+        fine = &chain.back();
+    }
+    return chain;
+}
+
+std::shared_ptr<const std::vector<HeightMap>> cachedHeightMips(const HeightMap& map) {
+    using Key = std::tuple<uint64_t, int, int>;
+    static RecentCache<Key, std::vector<HeightMap>> cache;
+    return cache.get({map.contentHash(), map.width(), map.height()},
+                     [&] { return std::make_shared<const std::vector<HeightMap>>(heightMipChain(map)); });
 }
 
 }  // namespace plab

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string_view>
 #include <optional>
+#include <memory>
 #include <vector>
 
 namespace plab {
@@ -39,5 +40,13 @@ private:
     int mHeight = 0;
     std::vector<float> mTexels;
 };
+
+// The height map's box-filtered mip chain, levels 1 .. n (level 0 is the map): level k + 1 is
+// max(1, floor(w / 2)) x max(1, floor(h / 2)) texels (GL's mip sizes), each the mean of the 2 x 2
+// texels (2i, 2j) .. (2i + 1, 2j + 1) of level k (a side of 1 repeats its texel), down to 1 x 1.
+// What `filter_reads` reads (the GPU as the texture's levels, the CPU twin trilinearly); cached
+// by content.
+std::vector<HeightMap> heightMipChain(const HeightMap& map);
+std::shared_ptr<const std::vector<HeightMap>> cachedHeightMips(const HeightMap& map);
 
 }  // namespace plab

@@ -38,6 +38,7 @@ inline constexpr ParamRange kMaxmipStepsRange{"maxmip_steps", 1, kMaxmipCap};
 // Footprint limits, screen pixels (0 = off).
 inline constexpr ParamRange kLayersPerPxRange{"layers_per_px", 0, 64};
 inline constexpr ParamRange kMaxmipLodPxRange{"maxmip_lod_px", 0, 64};
+inline constexpr ParamRange kFilterReadsRange{"filter_reads", 0, 1};
 // Height layers of the distance volume (its u, v resolution is the map's; core/distance_volume.h
 // caps its bytes).
 inline constexpr ParamRange kDistanceLayersRange{"distance_layers", 1, 256};

@@ -35,9 +35,20 @@ struct Twin {
     mutable int plabFetchCount = 0;
     mutable int plabIterationCount = 0;
 
+    // filter_reads: GL's LINEAR_MIPMAP_LINEAR at lod plabHeightLod > 0 (GL 4.5 spec 8.14.3: levels
+    // floor(lod) and the next, up to the last, mixed by the fraction), over the chain of
+    // heightMipChain; level 0 (plabHeightLod 0) is the plain bilinear fetch.
+    mutable float plabHeightLod = 0.0f;
     float heightAt(vec2 uv) const {
         ++plabFetchCount;
-        return sampleBilinearF(*map, wrap, uv);
+        if (!(plabHeightLod > 0.0f) || !resources || !resources->heightMips) return sampleBilinearF(*map, wrap, uv);
+        const std::vector<HeightMap>& chain = *resources->heightMips;
+        const int last = int(chain.size());
+        auto level = [&](int k) { return sampleBilinearF(k == 0 ? *map : chain[size_t(k - 1)], wrap, uv); };
+        const float d = std::floor(plabHeightLod);
+        if (d >= float(last)) return level(last);
+        const int d1 = int(d);
+        return glm::mix(level(d1), level(d1 + 1), plabHeightLod - d);
     }
     // The fetches of the structure-based techniques (GLSL: texelFetch / textureLod, parallax.frag).
     // Indices arrive in range from the shared code; they are clamped anyway so that no caller can
@@ -124,6 +135,7 @@ TechniqueResources techniqueResources(const TechniqueSettings& settings, const H
     const TechniqueInfo* info = findTechnique(s.kind);
     const unsigned needs = info ? info->structures : kNoStructure;
     const bool larger = (needs & (kNeedsConeMap | kNeedsDistanceVolume)) != 0;  // then the pyramid's share is ms
+    if (s.filterReads && info && info->reads(*findSetting(kFilterReadsRange.key))) r.heightMips = cachedHeightMips(map);
     if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap, larger ? control.cancelOnly() : control);
     if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap, control);
     if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
@@ -148,6 +160,9 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     const TechniqueInfo* info = findTechnique(s.kind);
     p.layersPerPx = info && info->reads(*findSetting(kLayersPerPxRange.key)) ? s.layersPerPx : 0;
     p.maxmipLodPx = info && info->reads(*findSetting(kMaxmipLodPxRange.key)) ? s.maxmipLodPx : 0;
+    p.filterReads = info && info->reads(*findSetting(kFilterReadsRange.key)) ? s.filterReads : 0;
+    p.heightLevels = p.filterReads && resources.heightMips ? 1 + int(resources.heightMips->size()) : 1;
+    if (!resources.heightMips) p.filterReads = 0;  // no chain to read: the level-0 fetch
     p.stepCap = stepCap(s);
     p.mapWidth = map.width();
     p.mapHeight = map.height();

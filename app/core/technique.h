@@ -50,6 +50,7 @@ struct TechniqueSettings {
     // 0 = off, and off wherever the footprint is unknown (a twin run without one) or singular.
     int layersPerPx = 0;                      // steep/pom/relief/secant: layers per screen px of ray
     int maxmipLodPx = 0;                      // maxmip: stop at nodes of at most this many screen px
+    int filterReads = 0;                      // steep/pom/relief/secant: 1 = height reads at the footprint's LOD
 
     // Every field clamped to its documented range (core/limits.h); NaN becomes the default.
     TechniqueSettings sanitized() const;
@@ -68,6 +69,7 @@ struct TechniqueResult {
 // The precomputed structures cone, distance and maxmip read (core/cone_map.h, distance_volume.h,
 // max_pyramid.h), built for one map and wrap. Null where the technique does not need it.
 struct TechniqueResources {
+    std::shared_ptr<const std::vector<HeightMap>> heightMips;  // filter_reads: heightMipChain
     std::shared_ptr<const MaxPyramid> pyramid;
     std::shared_ptr<const ConeMap> coneMap;
     std::shared_ptr<const DistanceVolume> distanceVolume;

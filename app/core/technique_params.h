@@ -31,8 +31,10 @@ static_assert(offsetof(TechniqueParams, heightScale) == 0 && offsetof(TechniqueP
               offsetof(TechniqueParams, wrapRepeat) == 40 && offsetof(TechniqueParams, pyramidLevels) == 44 &&
               offsetof(TechniqueParams, distanceVoxel) == 48 && offsetof(TechniqueParams, distanceScale) == 60 &&
               offsetof(TechniqueParams, pyramidMax) == 64 && offsetof(TechniqueParams, stepCap) == 68 &&
-              offsetof(TechniqueParams, layersPerPx) == 72 && offsetof(TechniqueParams, maxmipLodPx) == 76,
+              offsetof(TechniqueParams, layersPerPx) == 72 && offsetof(TechniqueParams, maxmipLodPx) == 76 &&
+              offsetof(TechniqueParams, filterReads) == 80 && offsetof(TechniqueParams, heightLevels) == 84 &&
+              offsetof(TechniqueParams, reserved2) == 92,
               "TechniqueParams is not laid out as std140");
-static_assert(sizeof(TechniqueParams) == 80, "TechniqueParams is not the size of its std140 block");
+static_assert(sizeof(TechniqueParams) == 96, "TechniqueParams is not the size of its std140 block");
 
 }  // namespace plab

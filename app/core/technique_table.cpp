@@ -16,7 +16,7 @@ using S = TechniqueSettings;
 
 // [SECTION] settings, in preset order ------------------------------------------------------------
 enum SettingIndex { kHeightScale, kReferencePlane, kMinSteps, kMaxSteps, kRefineSteps, kConeSteps, kDistanceSteps,
-                    kDistanceLayers, kMaxmipSteps, kLayersPerPx, kMaxmipLodPx, kSettingCount };
+                    kDistanceLayers, kMaxmipSteps, kLayersPerPx, kMaxmipLodPx, kFilterReads, kSettingCount };
 
 const std::array<SettingInfo, kSettingCount>& settingTable() {
     static const std::array<SettingInfo, kSettingCount> table = {{
@@ -54,6 +54,10 @@ const std::array<SettingInfo, kSettingCount>& settingTable() {
          "maxmip: stop the descent at a pyramid node at most this many screen pixels wide and answer where the ray "
          "meets its top (short of B, within the node); 0 = exact",
          kMaxmipLodPxRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::maxmipLodPx, true},
+        {kFilterReadsRange.key, "Filtered reads",
+         "steep, pom, relief, secant: 1 = height reads filtered to the pixel's footprint (the map's box-filtered mip "
+         "chain at the footprint's LOD, so distant relief does not alias); errors stay measured against level 0",
+         kFilterReadsRange, SettingType::Int, SettingRole::Steps, false, false, nullptr, nullptr, &S::filterReads, true},
     }};
     return table;
 }
@@ -73,6 +77,8 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
         // The footprint limits: off first, so a sweep's first points are the angle-only ones.
         const SettingUse layersPerPx{setting(kLayersPerPx), {0, 4}, {0}};
         const SettingUse pomLayersPerPx{setting(kLayersPerPx), {0, 2, 4, 8}, {0, 4}};
+        const SettingUse filterReads{setting(kFilterReads), {0}, {0}};
+        const SettingUse pomFilterReads{setting(kFilterReads), {0, 1}, {0}};
         return std::array<TechniqueInfo, kTechniqueCount>{{
             {K::Flat, "flat", "no offset (uv = To)", {}, [](const S&) { return 0; }, kNoStructure},
             {K::Parallax, "parallax", "one fetch: Tn = To + s (h(To) - r) E.xy / E.z (Kaneko et al. 2001)", {s, r},
@@ -80,18 +86,18 @@ const std::array<TechniqueInfo, kTechniqueCount>& techniqueTable() {
             {K::OffsetLimited, "offset_limited", "parallax without the 1 / E.z (Welsh 2004)", {s, r},
              [](const S&) { return 1; }, kNoStructure},
             {K::Steep, "steep", "linear layers, the first sample below (McGuire & McGuire 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}, layersPerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64, 128, 256}, {8, 32}}, layersPerPx, filterReads},
              [](const S& t) { return t.maxSteps + 1; }, kNoStructure},
             {K::Pom, "pom",
              "view-dependent layer count, the last segment intersected linearly (Tatarchuk 2006)",
              {s, r, {setting(kMaxSteps), {8, 16, 32, 64, 128, 256}, {8, 32}}, {setting(kMinSteps), {}, {}, pomBenchMinSteps},
-              pomLayersPerPx},
+              pomLayersPerPx, pomFilterReads},
              [](const S& t) { return std::max(t.minSteps, t.maxSteps) + 1; }, kNoStructure},
             {K::Relief, "relief", "linear search, then binary search (Policarpo, Oliveira & Comba 2005)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}, layersPerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {3, 6}, {4}}, layersPerPx, filterReads},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Secant, "secant", "linear search, then bracketing secant steps (Risser, Shah & Pattanaik 2007)",
-             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}, layersPerPx},
+             {s, r, {setting(kMaxSteps), {4, 8, 16, 32, 64}, {8}}, {setting(kRefineSteps), {2, 4}, {2}}, layersPerPx, filterReads},
              [](const S& t) { return t.maxSteps + 1 + t.refineSteps; }, kNoStructure},
             {K::Cone, "cone", "relaxed cone stepping over a cone map, then binary search (Policarpo & Oliveira 2007)",
              {s, r, {setting(kConeSteps), {8, 16, 32, 64, 128}, {16}}, refine6},

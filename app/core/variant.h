@@ -22,6 +22,7 @@ namespace plab {
 // | 13-14 | debug view   | DebugView: 0 none, 1 steps, 2 uv, 3 eye                     |
 // | 15-16 | depth layout | DepthLayout: 0 any, 1 greater, 2 less (0 without depth_offset) |
 // | 17    | normal map   | 1: lighting reads the scene's normal map (only with lighting) |
+// | 19    | filtered reads | 1: height reads at the footprint's LOD (filter_reads; steep, pom, relief, secant) |
 // Everything else in a scene (parameters, light, camera) is a uniform and shares the program.
 struct ShaderVariant {
     TechniqueKind technique = TechniqueKind::Flat;
@@ -29,12 +30,13 @@ struct ShaderVariant {
     DebugView debug = DebugView::None;
     DepthLayout depthLayout = DepthLayout::Any;
     bool normalMap = false;  // PLAB_NORMAL_MAP: lighting's normal from the normal map
+    bool filteredReads = false;  // PLAB_FILTERED_READS: the height map's mip chain is bound and read
 
     bool has(Effect e) const { return (effects & effectBit(e)) != 0; }
     uint32_t key() const {
         const uint32_t layout = has(Effect::DepthOffset) ? uint32_t(depthLayout) : 0u;
         return (uint32_t(technique) & 0xffu) | ((effects & kAllEffects) << 8) | (uint32_t(debug) << 13) |
-               (layout << 15) | (uint32_t(normalMap) << 17);
+               (layout << 15) | (uint32_t(normalMap) << 17) | (uint32_t(filteredReads) << 19);
     }
     static ShaderVariant fromKey(uint32_t key) {
         ShaderVariant v;
@@ -43,6 +45,7 @@ struct ShaderVariant {
         v.debug = DebugView((key >> 13) & 3u);
         v.depthLayout = DepthLayout((key >> 15) & 3u);
         v.normalMap = ((key >> 17) & 1u) != 0;
+        v.filteredReads = ((key >> 19) & 1u) != 0;
         return v;
     }
     std::vector<std::pair<std::string, std::string>> defines() const;
@@ -58,6 +61,7 @@ inline std::vector<std::pair<std::string, std::string>> variantDefines(const Sha
     for (const EffectInfo& info : kEffectTable) d.emplace_back(info.define, v.has(info.effect) ? "1" : "0");
     d.emplace_back("PLAB_DEBUG_VIEW", std::to_string(kDebugViewTable[size_t(v.debug)].value));
     d.emplace_back("PLAB_NORMAL_MAP", v.normalMap ? "1" : "0");
+    d.emplace_back("PLAB_FILTERED_READS", v.filteredReads ? "1" : "0");
     d.emplace_back("PLAB_DEPTH_LAYOUT",
                    depthLayoutQualifier(v.has(Effect::DepthOffset) ? v.depthLayout : DepthLayout::Any));
     return d;
@@ -74,10 +78,18 @@ inline ShaderVariant variantFor(TechniqueKind technique, const EffectSelection& 
     return v;
 }
 
-// What the preset's scene can show (selectEffects), as the variant that renders it.
-inline ShaderVariant variantForPreset(const Preset& preset) {
-    return variantFor(preset.technique.sanitized().kind, selectEffects(preset));
+// The same for a technique's settings: also whether it reads heights filtered to the footprint
+// (filter_reads on, for a technique that reads it).
+bool readsFilteredHeights(const TechniqueSettings& sanitized);
+inline ShaderVariant variantFor(const TechniqueSettings& technique, const EffectSelection& selection) {
+    const TechniqueSettings s = technique.sanitized();
+    ShaderVariant v = variantFor(s.kind, selection);
+    v.filteredReads = readsFilteredHeights(s);
+    return v;
 }
+
+// What the preset's scene can show (selectEffects), as the variant that renders it.
+inline ShaderVariant variantForPreset(const Preset& preset) { return variantFor(preset.technique, selectEffects(preset)); }
 
 // Every variant the filter can produce, for one technique or all (the glslang test compiles each):
 // self_shadow only with lighting; a debug view without lighting/self_shadow; flat without

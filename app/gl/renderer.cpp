@@ -225,6 +225,7 @@ void Renderer::releaseScene() {
     deleteTexture(mDistanceTex);
     mResources = {};
     deleteTexture(mHeightTex);
+    deleteTexture(mHeightMipsTex);
     deleteTexture(mAlbedoTex);
     deleteTexture(mGradientTex);
     deleteTexture(mNormalTex);
@@ -284,8 +285,28 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
 // wrapped like the map, w clamped). Structures come from the core's caches (built once per map).
 void Renderer::uploadResources(const TechniqueSettings& technique) {
     const TechniqueSettings t = technique.sanitized();
-    if (!needsResources(t.kind) || mHeightMap.empty()) return;
+    if (mHeightMap.empty()) return;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // filter_reads: the height map again with its box-filtered mip chain (core/heightmap.h), read
+    // by textureLod at the footprint's LOD (unit 8; only the filtered-reads variant samples it).
+    if (readsFilteredHeights(t) && !mHeightMipsTex) {
+        mResources.heightMips = cachedHeightMips(mHeightMap);
+        const std::vector<HeightMap>& chain = *mResources.heightMips;
+        glCreateTextures(GL_TEXTURE_2D, 1, &mHeightMipsTex);
+        glTextureStorage2D(mHeightMipsTex, GLsizei(chain.size() + 1), GL_R32F, mHeightMap.width(), mHeightMap.height());
+        glTextureSubImage2D(mHeightMipsTex, 0, 0, 0, mHeightMap.width(), mHeightMap.height(), GL_RED, GL_FLOAT,
+                            mHeightMap.texels().data());
+        for (size_t k = 0; k < chain.size(); ++k)
+            glTextureSubImage2D(mHeightMipsTex, GLint(k + 1), 0, 0, chain[k].width(), chain[k].height(), GL_RED,
+                                GL_FLOAT, chain[k].texels().data());
+        const GLint wrapMode = mWrap == Wrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+        glTextureParameteri(mHeightMipsTex, GL_TEXTURE_WRAP_S, wrapMode);
+        glTextureParameteri(mHeightMipsTex, GL_TEXTURE_WRAP_T, wrapMode);
+        glTextureParameteri(mHeightMipsTex, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTextureParameteri(mHeightMipsTex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        checkGl("height mip chain upload");
+    }
+    if (!needsResources(t.kind)) return;
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
@@ -342,7 +363,7 @@ void Renderer::setView(const Preset& preset) {
     uploadResources(preset.technique);
     mPreset = preset;
     mEffects = mEffectOverride ? *mEffectOverride : selectEffects(preset);
-    mVariant = variantFor(preset.technique.sanitized().kind, mEffects);
+    mVariant = variantFor(preset.technique, mEffects);
     mProgram = &programFor(mVariant);
 }
 
@@ -397,6 +418,7 @@ void Renderer::ensureFramebuffer(glm::ivec2 size) {
 // CPU twin runs with, uploaded as it is into the uniform buffer at kTechniqueParamsBinding.
 void Renderer::applyTechnique() const {
     TechniqueResources uploaded;  // only what is on the GPU: a structure not uploaded reads as none
+    if (mHeightMipsTex) uploaded.heightMips = mResources.heightMips;
     if (mPyramidTex) uploaded.pyramid = mResources.pyramid;
     if (mConeTex) uploaded.coneMap = mResources.coneMap;
     if (mDistanceTex) uploaded.distanceVolume = mResources.distanceVolume;
@@ -473,6 +495,7 @@ void Renderer::drawScene(bool fragments) {
     glBindTextureUnit(1, mAlbedoTex);
     glBindTextureUnit(2, mGradientTex);
     glBindTextureUnit(6, mNormalTex);  // 0 when the scene has none (the variant then has no sampler)
+    glBindTextureUnit(8, mHeightMipsTex);  // 0 unless filter_reads
     glBindVertexArray(mVao);
     glDrawElements(GL_TRIANGLES, mIndexCount, GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);

@@ -173,7 +173,7 @@ private:
     std::vector<std::string> mShaderFiles;
     std::vector<std::string> mVertexFiles;
 
-    GLuint mHeightTex = 0, mAlbedoTex = 0, mGradientTex = 0, mNormalTex = 0;
+    GLuint mHeightTex = 0, mHeightMipsTex = 0, mAlbedoTex = 0, mGradientTex = 0, mNormalTex = 0;
     // Structures for cone / distance / maxmip, uploaded only when the technique needs them.
     HeightMap mHeightMap;
     Wrap mWrap = Wrap::Repeat;

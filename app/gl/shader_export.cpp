@@ -73,7 +73,11 @@ std::map<std::string, std::string> paramValues(const TechniqueParams& p) {
             {"pyramidMax", floatLiteral(p.pyramidMax)},
             {"stepCap", std::to_string(p.stepCap)},
             {"layersPerPx", std::to_string(p.layersPerPx)},
-            {"maxmipLodPx", std::to_string(p.maxmipLodPx)}};
+            {"maxmipLodPx", std::to_string(p.maxmipLodPx)},
+            {"filterReads", std::to_string(p.filterReads)},
+            {"heightLevels", std::to_string(p.heightLevels)},
+            {"reserved1", std::to_string(p.reserved1)},
+            {"reserved2", std::to_string(p.reserved2)}};
 }
 
 // The default of every plain uniform the fragment sources may declare: what Renderer::render sets
@@ -346,7 +350,7 @@ ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std
 
 std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input) {
     const EffectSelection selection = selectEffects(input.preset);
-    const ShaderVariant variant = variantFor(input.preset.technique.sanitized().kind, selection);
+    const ShaderVariant variant = variantFor(input.preset.technique, selection);
     // The block's file becomes the struct (included as before) and one constant of it.
     const SourceOverrides overrides{
         {std::string(kParamsFile), "#include \"" + std::string(kParamsStructFile) + "\"\n\n" +

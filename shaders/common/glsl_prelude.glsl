@@ -10,3 +10,5 @@
 // members (app/core/technique.cpp).
 int plabFetchCount = 0;
 int plabIterationCount = 0;
+// The height reads' LOD under filter_reads (plabRunTechnique sets it from the footprint; 0: level 0).
+float plabHeightLod = 0.0f;

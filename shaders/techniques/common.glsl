@@ -54,6 +54,20 @@ bool plabEyeUsable(vec3 E) {
 
 int plabClampSteps(int n, int cap) { return min(max(n, 1), cap); }
 
+// The height reads' LOD under filter_reads: log2 of the footprint's longer side in texels (GL's
+// scale factor rho, GL 4.5 spec 8.14.1), at most the last level; 0 (level 0) where the limit is
+// off, the map is magnified (rho <= 1) or the footprint unknown or not finite.
+float plabFootprintLod(vec4 footprint, TechniqueParams p) {
+    if (p.filterReads == 0 || p.heightLevels < 2) return 0.0f;
+    float W = float(p.mapWidth);
+    float H = float(p.mapHeight);
+    float rx = sqrt(footprint.x * W * footprint.x * W + footprint.y * H * footprint.y * H);
+    float ry = sqrt(footprint.z * W * footprint.z * W + footprint.w * H * footprint.w * H);
+    float rho = max(rx, ry);
+    if (!(rho > 1.0f) || !(rho < 1e30f)) return 0.0f;
+    return min(log2(rho), float(p.heightLevels - 1));
+}
+
 // The pixel's footprint, the techniques' `footprint` input: (dFdx(To), dFdy(To)) in uv per screen
 // pixel, the columns of J = dTo/d(x, y) (core/screen_error.h); all zero where it is unknown.
 // The screen length, in pixels, of the uv vector d: |J^-1 d|; -1 where J is unknown, singular

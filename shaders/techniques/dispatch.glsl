@@ -19,6 +19,7 @@ vec2 plabRunTechnique(int technique, vec2 To, vec3 eye, vec4 footprint, Techniqu
     capReached = false;
     plabFetchCount = 0;
     plabIterationCount = 0;
+    plabHeightLod = plabFootprintLod(footprint, p);
     vec3 E = plabNormalizeEye(eye);
     if (technique == PLAB_TECH_PARALLAX) return plabParallax(To, E, p, steps);
     if (technique == PLAB_TECH_OFFSET_LIMITED) return plabOffsetLimited(To, E, p, steps);

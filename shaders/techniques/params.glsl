@@ -3,8 +3,8 @@
 // (app/core/technique_params.h), fills it with plab::techniqueParams and uploads it as it is.
 // Member order makes the std140 layout and the C++ layout the same without padding: twelve 4-byte
 // scalars (offsets 0..44), the vec3 at 48 (std140 aligns a vec3 to 16 bytes), the float after it
-// in the vec3's fourth slot (60), four more scalars (64..76); 80 bytes (std140 rounds a block up to
-// 16 bytes, and the C++ struct must be as long). technique_params.h static_asserts the C++ offsets and
+// in the vec3's fourth slot (60), eight more scalars (64..92; the last two reserved); 96 bytes
+// (std140 rounds a block up to 16 bytes, and the C++ struct must be as long). technique_params.h static_asserts the C++ offsets and
 // tests/gl/params_block_test.cpp compares them with the driver's. Common subset of GLSL and C++:
 // no #define here, so none reaches the C++ header.
 struct TechniqueParams {
@@ -30,4 +30,8 @@ struct TechniqueParams {
     // read through the pixel's footprint, the technique's `footprint` input:
     int layersPerPx;       // steep/pom/relief/secant: layers per screen pixel the ray crosses
     int maxmipLodPx;       // maxmip: stop at a node whose screen extent is at most this many px
+    int filterReads;       // steep/pom/relief/secant: 1 = height reads at the footprint's LOD
+    int heightLevels;      // the height map's mip levels, level 0 included (filterReads; else 1)
+    int reserved1;         // 0: pad the block to a multiple of 16 bytes
+    int reserved2;
 };

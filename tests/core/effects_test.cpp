@@ -191,8 +191,15 @@ TEST(Variant, KeyIsInjectiveAndRoundTrips) {
     }
     // 9 relief techniques x (96 + 32 lit variants with a normal map) + flat x (12 + 4: lighting
     // with or without self_shadow, or neither, or a debug view, each with or without
-    // silhouette_clip; the lit ones also with a normal map) (core/variant.h's constraints).
-    EXPECT_EQ(all.size(), 9u * 128u + 16u);
+    // silhouette_clip; the lit ones also with a normal map) (core/variant.h's constraints), and the
+    // four marches' 128 again with filtered reads.
+    EXPECT_EQ(all.size(), 9u * 128u + 16u + 4u * 128u);
+    for (const ShaderVariant& v : all) {
+        TechniqueSettings s;
+        s.kind = v.technique;
+        s.filterReads = 1;
+        if (v.filteredReads) EXPECT_TRUE(readsFilteredHeights(s)) << v.key();
+    }
     for (const ShaderVariant& v : all) EXPECT_FALSE(v.normalMap && !v.has(Effect::Lighting)) << v.key();
     ShaderVariant v;
     v.technique = TechniqueKind::Pom;
@@ -254,9 +261,14 @@ TEST(Variant, ProducibleMatchesTheFilter) {
                         f.technique = TechniqueKind(t);
                         f.referencePlane = std::min(r, 1.0f);
                         EffectRequest req{m, DebugView(d)};
-                        const ShaderVariant v = variantFor(f.technique, filterEffects(req, f));
-                        EXPECT_TRUE(isProducible(v));
-                        reached.insert(v.key());
+                        for (int filter : {0, 1}) {  // filter_reads, which only the marches read
+                            TechniqueSettings s;
+                            s.kind = f.technique;
+                            s.filterReads = filter;
+                            const ShaderVariant v = variantFor(s, filterEffects(req, f));
+                            EXPECT_TRUE(isProducible(v));
+                            reached.insert(v.key());
+                        }
                     }
     EXPECT_EQ(reached.size(), allVariants().size());
 }

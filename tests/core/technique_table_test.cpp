@@ -68,7 +68,8 @@ TEST(TechniqueTable, DefaultsAndPresetOrder) {
     const std::vector<std::pair<std::string, double>> expected = {
         {"height_scale", double(0.05f)}, {"reference_plane", 1.0}, {"min_steps", 8},        {"max_steps", 32},
         {"refine_steps", 6},             {"cone_steps", 32},       {"distance_steps", 32}, {"distance_layers", 16},
-        {"maxmip_steps", 512},           {"layers_per_px", 0},          {"maxmip_lod_px", 0}};
+        {"maxmip_steps", 512},           {"layers_per_px", 0},          {"maxmip_lod_px", 0},
+        {"filter_reads", 0}};
     ASSERT_EQ(techniqueSettings().size(), expected.size());
     for (size_t i = 0; i < expected.size(); ++i) {
         EXPECT_EQ(techniqueSettings()[i].key, expected[i].first);

@@ -333,5 +333,53 @@ TEST(Techniques, MaxmipLodPxStopsAtTheFootprintsLevelShortOfB) {
                 withinNode, exactFetches, lodFetches);
 }
 
+// filter_reads' mip chain: GL's level sizes (floor halving, at least 1) down to 1 x 1, each texel the
+// mean of its 2 x 2 (an odd side's last texel unread), and the twin's read at LOD 0 the plain
+// bilinear fetch, at LOD 1 level 1's, between them the two mixed.
+TEST(Techniques, FilterReadsReadsTheMipChainAtTheFootprintsLod) {
+    std::vector<float> t(7 * 5);
+    for (size_t i = 0; i < t.size(); ++i) t[i] = float(i % 7) / 7.0f + float(i / 7) / 50.0f;
+    const HeightMap map(7, 5, t);
+    const std::vector<HeightMap> chain = heightMipChain(map);
+    ASSERT_EQ(chain.size(), 2u);  // 3 x 2, 1 x 1
+    EXPECT_EQ(chain[0].width(), 3);
+    EXPECT_EQ(chain[0].height(), 2);
+    EXPECT_EQ(chain[1].width(), 1);
+    EXPECT_EQ(chain[1].height(), 1);
+    EXPECT_FLOAT_EQ(chain[0].texel(1, 1, Wrap::Clamp), 0.25f * (t[2 * 7 + 2] + t[2 * 7 + 3] + t[3 * 7 + 2] + t[3 * 7 + 3]));
+    EXPECT_FLOAT_EQ(chain[1].texel(0, 0, Wrap::Clamp),
+                    0.25f * (chain[0].texel(0, 0, Wrap::Clamp) + chain[0].texel(1, 0, Wrap::Clamp) +
+                             chain[0].texel(0, 1, Wrap::Clamp) + chain[0].texel(1, 1, Wrap::Clamp)));
+    // A 64^2 noise map seen two texels a pixel: LOD 1. POM's answer with filtered reads differs
+    // from the level-0 one, and equals a march over level 1 where the whole ray reads level 1.
+    GeneratorSpec spec;
+    spec.name = "noise";
+    spec.width = spec.height = 64;
+    const HeightMap noise = generateHeightMap(spec);
+    TechniqueSettings s;
+    s.kind = TechniqueKind::Pom;
+    s.heightScale = 0.06f;
+    const glm::vec3 E(0.6f, 0.0f, 0.8f);
+    const glm::vec4 twoTexels(2.0f / 64.0f, 0.0f, 0.0f, 2.0f / 64.0f);
+    s.filterReads = 0;
+    const TechniqueResult plain = runTechnique(s, noise, Wrap::Repeat, {0.3f, 0.4f}, E, {}, twoTexels);
+    s.filterReads = 1;
+    const TechniqueResources res = techniqueResources(s, noise, Wrap::Repeat);
+    ASSERT_TRUE(res.heightMips);
+    EXPECT_EQ(res.heightMips->size(), 6u);
+    const TechniqueResult filtered = runTechnique(s, noise, Wrap::Repeat, {0.3f, 0.4f}, E, res, twoTexels);
+    EXPECT_NE(filtered.uv, plain.uv);
+    EXPECT_EQ(filtered.fetches, plain.fetches);  // the same reads, one level coarser
+    TechniqueSettings level1 = s;
+    level1.filterReads = 0;
+    const TechniqueResult onLevel1 =
+        runTechnique(level1, (*res.heightMips)[0], Wrap::Repeat, {0.3f, 0.4f}, E, {}, twoTexels);
+    EXPECT_NEAR(filtered.uv.x, onLevel1.uv.x, 1e-6f);
+    EXPECT_NEAR(filtered.uv.y, onLevel1.uv.y, 1e-6f);
+    // No footprint, or a magnified one (a texel wider than the pixel): level 0, the plain answer.
+    EXPECT_EQ(runTechnique(s, noise, Wrap::Repeat, {0.3f, 0.4f}, E, res).uv, plain.uv);
+    EXPECT_EQ(runTechnique(s, noise, Wrap::Repeat, {0.3f, 0.4f}, E, res, twoTexels / 4.0f).uv, plain.uv);
+}
+
 }  // namespace
 }  // namespace plab

@@ -34,7 +34,9 @@ TEST(Measure, SweepIsTheBenchsSettingsInOrder) {
         for (const char* l : {"", ",layers_per_px=4"}) full.push_back("steep max_steps=" + std::to_string(n) + l);
     for (int n : {8, 16, 32, 64, 128, 256})
         for (const char* l : {"", ",layers_per_px=2", ",layers_per_px=4", ",layers_per_px=8"})
-            full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)) + l);
+            for (const char* f : {"", ",filter_reads=1"})
+                full.push_back("pom max_steps=" + std::to_string(n) + ",min_steps=" + std::to_string(std::max(4, n / 4)) + l +
+                               f);
     for (int n : {4, 8, 16, 32, 64})
         for (int r : {3, 6})
             for (const char* l : {"", ",layers_per_px=4"})

@@ -25,7 +25,8 @@ const Member kMembers[] = {
     PLAB_MEMBER(refineSteps), PLAB_MEMBER(coneSteps),      PLAB_MEMBER(distanceSteps), PLAB_MEMBER(maxmipSteps),
     PLAB_MEMBER(mapWidth),    PLAB_MEMBER(mapHeight),      PLAB_MEMBER(wrapRepeat),    PLAB_MEMBER(pyramidLevels),
     PLAB_MEMBER(distanceVoxel), PLAB_MEMBER(distanceScale), PLAB_MEMBER(pyramidMax),  PLAB_MEMBER(stepCap),
-    PLAB_MEMBER(layersPerPx),     PLAB_MEMBER(maxmipLodPx)};
+    PLAB_MEMBER(layersPerPx),     PLAB_MEMBER(maxmipLodPx),    PLAB_MEMBER(filterReads),   PLAB_MEMBER(heightLevels),
+    PLAB_MEMBER(reserved1),   PLAB_MEMBER(reserved2)};
 #undef PLAB_MEMBER
 
 TEST(ParamsBlock, DriverOffsetsAreTheCppStructs) {
@@ -97,6 +98,9 @@ TEST(ParamsBlock, UploadedBlockIsTheTwinsParameters) {
         EXPECT_EQ(gpu.stepCap, stepCap(p.technique));  // the debug-steps ramp ends at the table's cap
         EXPECT_EQ(gpu.layersPerPx, cpu.layersPerPx);
         EXPECT_EQ(gpu.maxmipLodPx, cpu.maxmipLodPx);
+        EXPECT_EQ(gpu.filterReads, cpu.filterReads);
+        EXPECT_EQ(gpu.heightLevels, cpu.heightLevels);
+        EXPECT_EQ(gpu.reserved1, 0);
         EXPECT_EQ(kind == TechniqueKind::Maxmip, gpu.pyramidLevels > 0);
         EXPECT_EQ(kind == TechniqueKind::Distance, gpu.distanceScale > 0.0f);
     }

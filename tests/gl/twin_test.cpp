@@ -39,6 +39,7 @@ struct TwinCase {
     // The footprint limits (0: off); the twin is given the GPU's footprint input at each pixel.
     int layersPerPx = 0;
     int maxmipLodPx = 0;
+    int filterReads = 0;
 };
 
 std::string caseName(const testing::TestParamInfo<TwinCase>& info) { return info.param.name; }
@@ -55,6 +56,7 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     preset.wrap = c.wrap;
     preset.technique.layersPerPx = c.layersPerPx;
     preset.technique.maxmipLodPx = c.maxmipLodPx;
+    preset.technique.filterReads = c.filterReads;
     const HeightMap map = generateHeightMap(preset.heightMap.generator);
     Renderer& r = glRenderer();
     r.setScene(preset, map, deriveAlbedo(map));
@@ -136,6 +138,13 @@ const TwinCase kCases[] = {
      0, 1},
     {"maxmip_lod_px_pillars_plane_clamp", TechniqueKind::Maxmip, "pillars", MeshKind::Plane, 20, 1, {200, 120},
      Wrap::Clamp, 0, 2},
+    // Filtered reads where the map is minified (a 256^2 or 200 x 120 map over 96 x 96 pixels: LOD 1 to 3).
+    {"pom_filter_reads_noise_sphere", TechniqueKind::Pom, "noise", MeshKind::Sphere, 30, 1, {256, 256}, Wrap::Repeat, 0, 0,
+     1},
+    {"relief_filter_reads_bricks_plane_clamp", TechniqueKind::Relief, "bricks", MeshKind::Plane, 25, 0.5f, {200, 120},
+     Wrap::Clamp, 0, 0, 1},
+    {"steep_filter_reads_layers_pillars_plane", TechniqueKind::Steep, "pillars", MeshKind::Plane, 20, 1, {256, 256},
+     Wrap::Repeat, 4, 0, 1},
 };
 INSTANTIATE_TEST_SUITE_P(Techniques, TwinAgreement, testing::ValuesIn(kCases), caseName);
 

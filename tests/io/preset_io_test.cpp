@@ -166,7 +166,7 @@ std::vector<BadCase> badCases() {
         {"unknown_key_escaped", v1(R"("a/b~c": 1)"), "/a~1b~0c: unknown key"},
         {"unknown_technique_key", v1(R"("technique": {"heightscale": 0.1})"),
          "/technique/heightscale: unknown key (known: name, height_scale, reference_plane, min_steps, "
-         "max_steps, refine_steps, cone_steps, distance_steps, distance_layers, maxmip_steps, layers_per_px, maxmip_lod_px); did you mean "
+         "max_steps, refine_steps, cone_steps, distance_steps, distance_layers, maxmip_steps, layers_per_px, maxmip_lod_px, filter_reads); did you mean "
          "\"height_scale\"?"},
         {"unknown_camera_key", v1(R"("camera": {"fov": 40})"),
          "/camera/fov: unknown key (known: azimuth_deg, elevation_deg, distance, target, projection, "
