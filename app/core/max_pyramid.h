@@ -69,6 +69,11 @@ inline void cellCorners(int64_t c, int64_t n, Wrap wrap, int64_t& i0, int64_t& i
     }
 }
 
+// The width of the 2D texture that holds the flat array (the same order) in the structures-2D
+// variant (GLSL ES: no buffer textures): texel i at (i % width, i / width). 2048 is GLSL ES 3.00's
+// least MAX_TEXTURE_SIZE. shaders/common/structures.glsl's PLAB_PYRAMID_ROW_TEXELS (a test checks).
+inline constexpr int kPyramidRowTexels = 2048;
+
 // Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid. A
 // cancelled build throws WorkCancelled and caches nothing.
 std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control = {});

@@ -22,6 +22,7 @@ namespace plab {
 // | 13-14 | debug view   | DebugView: 0 none, 1 steps, 2 uv, 3 eye                     |
 // | 15-16 | depth layout | DepthLayout: 0 any, 1 greater, 2 less (0 without depth_offset) |
 // | 17    | normal map   | 1: lighting reads the scene's normal map (only with lighting) |
+// | 18    | structures 2D| 1: PLAB_STRUCTURES_2D, no buffer texture or textureGather (the max pyramid in a 2D RG32F texture, patch corners by texelFetch: shaders/common/structures.glsl); plab export sets it for glsl-es, Renderer::setStructures2D draws it |
 // Everything else in a scene (parameters, light, camera) is a uniform and shares the program.
 struct ShaderVariant {
     TechniqueKind technique = TechniqueKind::Flat;
@@ -29,12 +30,13 @@ struct ShaderVariant {
     DebugView debug = DebugView::None;
     DepthLayout depthLayout = DepthLayout::Any;
     bool normalMap = false;  // PLAB_NORMAL_MAP: lighting's normal from the normal map
+    bool structures2D = false;  // PLAB_STRUCTURES_2D: structures read without buffer textures or gathers
 
     bool has(Effect e) const { return (effects & effectBit(e)) != 0; }
     uint32_t key() const {
         const uint32_t layout = has(Effect::DepthOffset) ? uint32_t(depthLayout) : 0u;
         return (uint32_t(technique) & 0xffu) | ((effects & kAllEffects) << 8) | (uint32_t(debug) << 13) |
-               (layout << 15) | (uint32_t(normalMap) << 17);
+               (layout << 15) | (uint32_t(normalMap) << 17) | (uint32_t(structures2D) << 18);
     }
     static ShaderVariant fromKey(uint32_t key) {
         ShaderVariant v;
@@ -43,13 +45,15 @@ struct ShaderVariant {
         v.debug = DebugView((key >> 13) & 3u);
         v.depthLayout = DepthLayout((key >> 15) & 3u);
         v.normalMap = ((key >> 17) & 1u) != 0;
+        v.structures2D = ((key >> 18) & 1u) != 0;
         return v;
     }
     std::vector<std::pair<std::string, std::string>> defines() const;
 };
 
 // THE preamble: PLAB_TECHNIQUE, every PLAB_EFFECT_* as 0 or 1, PLAB_DEBUG_VIEW (0-3),
-// PLAB_NORMAL_MAP (0 or 1: shaders/effects/lighting.glsl) and PLAB_DEPTH_LAYOUT (the qualifier parallax.frag's `layout(PLAB_DEPTH_LAYOUT) out float
+// PLAB_NORMAL_MAP (0 or 1: shaders/effects/lighting.glsl), PLAB_STRUCTURES_2D (0 or 1:
+// shaders/common/structures.glsl) and PLAB_DEPTH_LAYOUT (the qualifier parallax.frag's `layout(PLAB_DEPTH_LAYOUT) out float
 // gl_FragDepth;` line declares, depth_any when depth_offset is not kept). expandShader puts these
 // after #version and before `#line 1 1`, so messages keep the author's lines.
 inline std::vector<std::pair<std::string, std::string>> variantDefines(const ShaderVariant& v) {
@@ -58,6 +62,7 @@ inline std::vector<std::pair<std::string, std::string>> variantDefines(const Sha
     for (const EffectInfo& info : kEffectTable) d.emplace_back(info.define, v.has(info.effect) ? "1" : "0");
     d.emplace_back("PLAB_DEBUG_VIEW", std::to_string(kDebugViewTable[size_t(v.debug)].value));
     d.emplace_back("PLAB_NORMAL_MAP", v.normalMap ? "1" : "0");
+    d.emplace_back("PLAB_STRUCTURES_2D", v.structures2D ? "1" : "0");
     d.emplace_back("PLAB_DEPTH_LAYOUT",
                    depthLayoutQualifier(v.has(Effect::DepthOffset) ? v.depthLayout : DepthLayout::Any));
     return d;

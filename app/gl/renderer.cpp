@@ -276,7 +276,7 @@ void Renderer::setScene(const Preset& preset, const HeightMap& heightMap, const 
 }
 
 // Uploads what `technique` reads and is not up yet: the max pyramid as one RG32F buffer texture
-// (each node's max and min),
+// (each node's max and min; a 2D texture for the structures-2D variant, setStructures2D),
 // every level row-major one after another, with a uniform block of each level's first texel and
 // width (common/structures.glsl: a fetch at a fixed level 0 costs llvmpipe about half of a 2D
 // texelFetch whose mip level varies lane by lane, measured side by side), the cone map as
@@ -286,6 +286,11 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     const TechniqueSettings t = technique.sanitized();
     if (!needsResources(t.kind) || mHeightMap.empty()) return;
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (t.kind == TechniqueKind::Maxmip && mPyramidTex && mPyramid2D != mStructures2D) {
+        deleteTexture(mPyramidTex);  // uploaded for the other variant
+        if (mPyramidBuf) glDeleteBuffers(1, &mPyramidBuf);
+        mPyramidBuf = 0;
+    }
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
@@ -298,15 +303,35 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
                 texels.push_back(l.minHeight[i]);
             }
         }
-        GLint maxTexels = 0;
-        glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
-        if (texels.size() / 2 > size_t(maxTexels))
-            throw std::runtime_error(fmt::format("max pyramid of {} cells: the GL's texture buffers hold {}",
-                                                 texels.size() / 2, maxTexels));
-        glCreateBuffers(1, &mPyramidBuf);
-        glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
-        glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
-        glTextureBuffer(mPyramidTex, GL_RG32F, mPyramidBuf);
+        const int64_t count = int64_t(texels.size() / 2);
+        mPyramid2D = mStructures2D;
+        if (mStructures2D) {
+            // The same flat array, kPyramidRowTexels a row (shaders/common/structures.glsl), the last
+            // row padded; texelFetch'd.
+            const int width = int(std::min<int64_t>(count, kPyramidRowTexels));
+            const int rows = int((count + kPyramidRowTexels - 1) / kPyramidRowTexels);
+            GLint maxSize = 0;
+            glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSize);
+            if (rows > maxSize)
+                throw std::runtime_error(fmt::format("max pyramid of {} cells: {} rows of {} exceed the GL's 2D textures ({})",
+                                                     count, rows, kPyramidRowTexels, maxSize));
+            texels.resize(size_t(width) * size_t(rows) * 2, 0.0f);
+            glCreateTextures(GL_TEXTURE_2D, 1, &mPyramidTex);
+            glTextureStorage2D(mPyramidTex, 1, GL_RG32F, width, rows);
+            glTextureSubImage2D(mPyramidTex, 0, 0, 0, width, rows, GL_RG, GL_FLOAT, texels.data());
+            glTextureParameteri(mPyramidTex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glTextureParameteri(mPyramidTex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        } else {
+            GLint maxTexels = 0;
+            glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+            if (count > int64_t(maxTexels))
+                throw std::runtime_error(
+                    fmt::format("max pyramid of {} cells: the GL's texture buffers hold {}", count, maxTexels));
+            glCreateBuffers(1, &mPyramidBuf);
+            glNamedBufferStorage(mPyramidBuf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
+            glCreateTextures(GL_TEXTURE_BUFFER, 1, &mPyramidTex);
+            glTextureBuffer(mPyramidTex, GL_RG32F, mPyramidBuf);
+        }
         checkGl("max pyramid upload");
     }
     if (t.kind == TechniqueKind::Cone && !mConeTex) {
@@ -343,6 +368,7 @@ void Renderer::setView(const Preset& preset) {
     mPreset = preset;
     mEffects = mEffectOverride ? *mEffectOverride : selectEffects(preset);
     mVariant = variantFor(preset.technique.sanitized().kind, mEffects);
+    mVariant.structures2D = mStructures2D;
     mProgram = &programFor(mVariant);
 }
 

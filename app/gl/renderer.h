@@ -146,6 +146,11 @@ public:
     // filtered one (selectEffects), e.g. a dropped effect forced back into the variant to see
     // what it would have drawn; nullopt restores the filter.
     void setEffectOverride(std::optional<EffectSelection> selection) { mEffectOverride = std::move(selection); }
+    // The next setScene / setView draws the PLAB_STRUCTURES_2D variant (core/variant.h bit 18: what
+    // plab export gives GLSL ES): the max pyramid uploaded as an RG32F 2D texture
+    // kPyramidRowTexels wide instead of a buffer texture, the patch corners read by texelFetch.
+    // Off by default; tests check that it draws what the default variant draws.
+    void setStructures2D(bool on) { mStructures2D = on; }
     GLuint programId() const { return mProgram ? mProgram->id() : 0; }
     size_t cachedProgramCount() const { return mPrograms.size(); }
     const std::string& shaderDir() const { return mShaderDir; }
@@ -180,6 +185,8 @@ private:
     TechniqueResources mResources;
     GLuint mPyramidTex = 0, mConeTex = 0, mDistanceTex = 0;
     GLuint mPyramidBuf = 0;         // the pyramid's texels, viewed by mPyramidTex (a buffer texture)
+    bool mPyramid2D = false;        // mPyramidTex is the 2D texture of the structures-2D variant
+    bool mStructures2D = false;     // setStructures2D
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;

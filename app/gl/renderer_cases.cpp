@@ -21,15 +21,17 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
     if (To.size() > size_t(maxSize)) throw std::invalid_argument("evaluateCases: too many cases for one row");
 
     const int technique = int(mPreset.technique.kind);
-    auto it = mCasePrograms.find(technique);
+    const int caseKey = technique | (mVariant.structures2D ? 0x100 : 0);  // the structures as uploaded
+    auto it = mCasePrograms.find(caseKey);
     if (it == mCasePrograms.end()) {
-        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(technique)}};
+        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(technique)},
+                              {"PLAB_STRUCTURES_2D", mVariant.structures2D ? "1" : "0"}};
         ProgramBuild build = ProgramBuild::build(expandShader(mShaderDir, "tests/grid.vert", defines),
                                                  expandShader(mShaderDir, "tests/grid.frag", defines));
         if (!build.program.valid())
             throw std::runtime_error(fmt::format("case program for technique {} does not build:\n{}", technique,
                                                  build.log()));
-        it = mCasePrograms.emplace(technique, std::move(build.program)).first;
+        it = mCasePrograms.emplace(caseKey, std::move(build.program)).first;
     }
     const Program& program = it->second;
 

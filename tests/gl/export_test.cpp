@@ -212,20 +212,23 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
         glBindTextureUnit(6, textures.back());
     }
     const TechniqueResources r = techniqueResources(p.technique, map, p.wrap);
-    // The max pyramid as the header lists it: one R32F buffer texture, every level row-major one
-    // after another (unit 3); the shader derives where each level starts.
+    // The max pyramid as the header lists it: one RG32F buffer texture of each node's (max, min),
+    // every level row-major one after another (unit 3); the shader derives where each level starts.
     std::vector<GLuint> pyramidBuffers;
     if (r.pyramid) {
         std::vector<float> texels;
         for (int k = 0; k < r.pyramid->levelCount(); ++k) {
             const MaxPyramid::Level& l = r.pyramid->level(k);
-            texels.insert(texels.end(), l.maxHeight.begin(), l.maxHeight.end());
+            for (size_t i = 0; i < l.maxHeight.size(); ++i) {
+                texels.push_back(l.maxHeight[i]);
+                texels.push_back(l.minHeight[i]);
+            }
         }
         GLuint buf = 0, tex = 0;
         glCreateBuffers(1, &buf);
         glNamedBufferStorage(buf, GLsizeiptr(texels.size() * sizeof(float)), texels.data(), 0);
         glCreateTextures(GL_TEXTURE_BUFFER, 1, &tex);
-        glTextureBuffer(tex, GL_R32F, buf);
+        glTextureBuffer(tex, GL_RG32F, buf);
         glBindTextureUnit(3, tex);
         textures.push_back(tex);
         pyramidBuffers.push_back(buf);

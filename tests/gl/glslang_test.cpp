@@ -105,7 +105,7 @@ TEST(Glslang, EveryVariantCompiles) {
     }
     // The case-evaluation program (Renderer::evaluateCases) of every technique.
     for (int t = 0; t < kTechniqueCount; ++t) {
-        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)}};
+        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)}, {"PLAB_STRUCTURES_2D", "0"}};
         for (const char* stage : {"vert", "frag"}) {
             const ExpandedSource src = expandShader(shaderRoot(), std::string("tests/grid.") + stage, defines);
             std::string out;
