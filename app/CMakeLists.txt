@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(gl)
+add_subdirectory(translate)
 add_subdirectory(measure)
 add_subdirectory(platform)
 add_subdirectory(ui)

@@ -8,6 +8,7 @@ PLAB_PACKAGES=(
   libopenimageio-dev nlohmann-json3-dev libcli11-dev libfmt-dev libfontconfig-dev libpugixml-dev
   libassimp-dev assimp-testmodels
   libgtest-dev libgmock-dev libbenchmark-dev glslang-tools python3-jsonschema
+  glslang-dev spirv-tools libspirv-cross-c-shared-dev
   xvfb xauth fonts-dejavu-core
   clang libclang-rt-14-dev
 )

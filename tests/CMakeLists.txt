@@ -29,7 +29,7 @@ endfunction()
 plab_test_tier(core plab_core)
 plab_test_tier(io plab_io plab_core plab::oiio nlohmann_json::nlohmann_json)
 plab_test_tier(gl plab_measure plab_gl plab_platform plab_io plab_core)
-plab_test_tier(cli plab_measure plab_platform plab_io plab_core)  # platform: frame trials run the binary; measure: the sweep
+plab_test_tier(cli plab_translate plab_measure plab_platform plab_gl plab_io plab_core)  # platform: frame trials run the binary; measure: the sweep; translate: the export formats in-process
 if(TARGET plab_cli_tests)
   add_dependencies(plab_cli_tests plab)
   target_link_libraries(plab_cli_tests PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml)

@@ -1,7 +1,8 @@
-// `plab export PRESET -o FILE [--format glsl]`: the preset's shader variant as one self-contained
-// GLSL 4.50 fragment shader (gl/shader_export.h), written atomically. Refuses to write over the
-// preset itself. Loads the preset's maps (the baked constants hold the map's size and structures'
-// parameters); needs no GL context.
+// `plab export PRESET -o FILE [--format glsl|glsl-es|spirv|hlsl|msl]`: the preset's shader variant
+// as one self-contained fragment shader in that format (translate/export_formats.h), written
+// atomically, and for the SPIR-V formats the interface's JSON side file FILE.json. Refuses to write
+// over the preset itself. Loads the preset's maps (the baked constants hold the map's size and
+// structures' parameters); needs no GL context.
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -10,6 +11,7 @@
 #include "gl/shader_export.h"
 #include "gl/shader_source.h"
 #include "io/atomic_file.h"
+#include "translate/export_formats.h"
 
 namespace plab::cli {
 
@@ -23,26 +25,39 @@ struct ExportOptions {
 };
 
 int runExport(const ExportOptions& o, const GlobalOptions& global) {
-    if (o.format != "glsl") throw UsageError(fmt::format("--format {}: unknown format (known: glsl)", o.format));
-    std::error_code ec;
-    if (fs::equivalent(o.preset, o.output, ec) ||
-        fs::absolute(o.preset).lexically_normal() == fs::absolute(o.output).lexically_normal())
+    const ExportFormatInfo* format = findExportFormat(o.format);
+    if (!format) throw UsageError(fmt::format("--format {}: unknown format (known: {})", o.format, exportFormatNames()));
+    const std::string sideFile = o.output + ".json";
+    auto isPreset = [&](const std::string& path) {
+        std::error_code ec;
+        return fs::equivalent(o.preset, path, ec) ||
+               fs::absolute(o.preset).lexically_normal() == fs::absolute(path).lexically_normal();
+    };
+    if (isPreset(o.output))
         throw UsageError(fmt::format("-o {}: is the preset itself; export writes a shader, never over its preset", o.output));
+    if (format->format != ExportFormat::Glsl && isPreset(sideFile))
+        throw UsageError(fmt::format("-o {}: its side file {} is the preset itself; export never writes over its preset",
+                                     o.output, sideFile));
     const std::string shaderDir = findShaderDir(global.shaders);
     const LoadedScene scene = loadScene(o.preset);
-    const ExportInput in = exportInputFor(scene.preset, scene.heightMap, o.preset);
-    writeFileAtomically(o.output, exportFragmentShader(shaderDir, in));
-    fmt::print("wrote {} ({}, GLSL 4.50 fragment shader)\n", o.output, techniqueName(scene.preset.technique.kind));
+    const FormatOutput out = exportInFormat(shaderDir, exportInputFor(scene.preset, scene.heightMap, o.preset), *format);
+    // Everything is made before anything is written: a refused variant leaves no file.
+    writeFileAtomically(o.output, out.bytes);
+    if (out.layout) writeFileAtomically(sideFile, *out.layout);
+    fmt::print("wrote {} ({}, {}){}\n", o.output, techniqueName(scene.preset.technique.kind), format->description,
+               out.layout ? " and " + sideFile : std::string());
     return kExitOk;
 }
 }  // namespace
 
 void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     auto opts = std::make_shared<ExportOptions>();
-    CLI::App* sub = app.add_subcommand("export", "Write the preset's shader as one self-contained GLSL 4.50 fragment shader");
+    CLI::App* sub = app.add_subcommand("export", "Write the preset's shader as one self-contained fragment shader (GLSL, GLSL ES, SPIR-V, HLSL, MSL)");
     sub->add_option("preset", opts->preset, "Preset JSON file")->required();
     sub->add_option("-o,--output", opts->output, "Shader file to write (never the preset)")->required();
-    sub->add_option("--format", opts->format, "Output format: glsl (the only one)");
+    sub->add_option("--format", opts->format,
+                    "Output format: glsl (4.50, default), glsl-es (3.00), spirv (Vulkan; with FILE.json), hlsl (SM 5.0), "
+                    "msl (2.1); all but glsl come from the SPIR-V through SPIRV-Cross, with FILE.json");
     sub->callback([opts, &global, &exitCode] { exitCode = runExport(*opts, global); });
 }
 

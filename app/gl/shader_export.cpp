@@ -1,5 +1,6 @@
 // `plab export`'s shader (gl/shader_export.h): the renderer's variant of parallax.frag, expanded with
-// the parameter block replaced by a constant, then rewritten line by line into plain GLSL 4.50.
+// the parameter block replaced by a constant, then rewritten line by line into plain GLSL 4.50 (or
+// its Vulkan flavour, ExportTarget::Vulkan: set 0 bindings, one uniform block, varying locations).
 //
 // [SECTION] Literals
 // [SECTION] Rewriting: #line markers, the variant's #if blocks, uniform defaults
@@ -18,6 +19,7 @@
 #include "core/camera.h"
 #include "core/effects.h"
 #include "core/limits.h"
+#include "core/max_pyramid.h"
 #include "core/technique.h"
 #include "core/technique_table.h"
 #include "core/variant.h"
@@ -173,16 +175,30 @@ struct ConditionalResolver {
 
 struct Rewritten {
     std::string text;
-    std::vector<std::string> uniforms;  // "vec3 uLightDirection = ...", for the header
+    std::vector<ExportedUniform> uniforms;  // in declaration order, for the header and the block
 };
 
+// The Vulkan flavour's one uniform block of the plain uniforms, at the first one's place (every
+// later declaration follows it, so each use still comes after its declaration).
+std::string uniformBlock(const std::vector<std::string>& members) {
+    std::string b = fmt::format("layout(std140, set = 0, binding = {}) uniform PlabUniforms {{\n", kUniformBlockBinding);
+    for (const auto& m : members) b += "    " + m + "\n";
+    return b + "};\n";
+}
+
 Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& defineValues,
-                  const std::map<std::string, std::string>& defaults) {
+                  const std::map<std::string, std::string>& defaults, ExportTarget target) {
     static const std::regex lineRe(R"(^\s*#\s*line\s+(\d+)\s+(\d+)\s*$)");
     static const std::regex uniformRe(
         R"(^(\s*)uniform\s+(bool|int|uint|float|vec[234]|ivec[234]|mat[234])\s+([A-Za-z_][A-Za-z0-9_]*)\s*;(.*)$)");
     static const std::regex anyUniformRe(R"(^\s*(layout\s*\([^)]*\)\s*)?uniform\s+([A-Za-z_][A-Za-z0-9_]*)\b.*$)");
     static const std::regex uniformBlockRe(R"(^\s*(layout\s*\([^)]*\)\s*)?uniform\s+[A-Za-z_][A-Za-z0-9_]*\s*\{.*$)");
+    static const std::regex bindingRe(R"(^(\s*)layout\s*\(\s*binding\s*=)");
+    static const std::regex varyingRe(R"(^(\s*)in\s+(vec[234]|float)\s+([A-Za-z_][A-Za-z0-9_]*)\s*;(.*)$)");
+    const bool vulkan = target == ExportTarget::Vulkan;
+    std::vector<std::string> blockMembers;
+    size_t blockAt = std::string::npos;  // where in out.text the block goes
+    int nextLocation = 0;
     ConditionalResolver cond;
     cond.values = defineValues;
     Rewritten out;
@@ -217,8 +233,18 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
                 throw ShaderSourceError(fmt::format(
                     "plab export: uniform {} {} has no default (add it to uniformDefaults in app/gl/shader_export.cpp)",
                     m[2].str(), m[3].str()));
-            out.uniforms.push_back(fmt::format("{} {} = {}", m[2].str(), m[3].str(), it->second));
+            out.uniforms.push_back({m[2].str(), m[3].str(), it->second});
+            if (vulkan) {
+                if (blockAt == std::string::npos) blockAt = out.text.size();
+                blockMembers.push_back(fmt::format("{} {};{}", m[2].str(), m[3].str(), m[4].str()));
+                continue;
+            }
             put(fmt::format("{}uniform {} {} = {};{}", m[1].str(), m[2].str(), m[3].str(), it->second, m[4].str()));
+            continue;
+        }
+        if (vulkan && std::regex_match(line, m, varyingRe)) {
+            put(fmt::format("{}layout(location = {}) in {} {};{}", m[1].str(), nextLocation++, m[2].str(), m[3].str(),
+                            m[4].str()));
             continue;
         }
         if (std::regex_match(line, m, anyUniformRe)) {
@@ -227,10 +253,17 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
             const std::string type = m[2].str();
             if (type.find("sampler") == std::string::npos && !std::regex_match(line, uniformBlockRe))
                 throw ShaderSourceError("plab export: cannot give a default to: " + line);
+            if (vulkan) {
+                if (!std::regex_search(line, bindingRe))
+                    throw ShaderSourceError("plab export: a Vulkan resource needs layout(binding = N): " + line);
+                put(std::regex_replace(line, bindingRe, "$1layout(set = 0, binding =", std::regex_constants::format_first_only));
+                continue;
+            }
         }
         put(line);
     }
     if (!cond.stack.empty()) throw ShaderSourceError("plab export: unterminated #if in the expanded source");
+    if (blockAt != std::string::npos) out.text.insert(blockAt, uniformBlock(blockMembers));
     return out;
 }
 
@@ -275,7 +308,8 @@ std::string readStructSource(const std::string& shaderDir) {
 // ----------------------------------------------------------------------------------------------
 
 std::string header(const ExportInput& in, const ShaderVariant& variant, const EffectSelection& selection,
-                   const std::vector<std::string>& uniforms) {
+                   const std::vector<ExportedUniform>& uniforms) {
+    const bool vulkan = in.target == ExportTarget::Vulkan;
     const Preset& p = in.preset;
     std::vector<std::string> kept;
     for (const EffectInfo& info : kEffectTable)
@@ -286,7 +320,9 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     const unsigned structures = findTechnique(variant.technique) ? findTechnique(variant.technique)->structures : 0u;
     const char* wrap = p.wrap == Wrap::Repeat ? "GL_REPEAT" : "GL_CLAMP_TO_EDGE";
     std::string h;
-    h += "// Parallax Lab export (plab export, GLSL 4.50 core): one fragment shader, self-contained.\n";
+    h += vulkan ? "// Parallax Lab export (plab export, Vulkan GLSL 4.50: the source of --format spirv, hlsl, msl, glsl-es):\n"
+                  "// one fragment shader, self-contained.\n"
+                : "// Parallax Lab export (plab export, GLSL 4.50 core): one fragment shader, self-contained.\n";
     h += fmt::format("// Preset: {}\n// Technique: {}; effects kept: {} (variant key {:#07x}).\n", in.source,
                      techniqueName(variant.technique), keptList.empty() ? "none" : keptList, variant.key());
     h += "//\n// Conventions (Parallax Lab docs/design.md \"Units and spaces\"): texture space has u, v in texture\n"
@@ -302,10 +338,10 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
          "//   steps, fetches and iterations), which may be left unattached.\n";
     if (variant.has(Effect::DepthOffset)) h += "//   gl_FragDepth: the relief's depth (depth_offset), for a depth test GL_LESS.\n";
     h += fmt::format(
-        "//\n// Texture bindings (2D and 3D textures {} in s and t, linear filtering unless noted):\n"
+        "//\n// Texture bindings{} (2D and 3D textures {} in s and t, linear filtering unless noted):\n"
         "//   0 uHeightMap      R32F {}x{}, no mipmaps (the technique reads LOD 0)\n"
         "//   1 uAlbedo         RGB, linear colour, mipmapped (GL_LINEAR_MIPMAP_LINEAR; read with textureGrad)\n",
-        wrap, in.mapWidth, in.mapHeight);
+        vulkan ? " (descriptor set 0, combined image samplers)" : "", wrap, in.mapWidth, in.mapHeight);
     if (variant.has(Effect::Lighting) && variant.normalMap)
         h += fmt::format(
             "//   6 uNormalMap      RGB32F, the normal map decoded to unit texture-space normals (u, v, z) by its\n"
@@ -315,18 +351,31 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     else if (variant.has(Effect::Lighting))
         h += "//   2 uHeightGradient RG32F, the same size: (dh/du, dh/dv) per uv unit at each texel centre, central\n"
              "//                     differences (Parallax Lab core/generators.h heightGradient), no mipmaps\n";
-    if (structures & kNeedsMaxPyramid)
-        h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of R32F holding every level of the max pyramid\n"
-             "//                     (core/max_pyramid.h) row-major, level 0 first, one level after another (level k\n"
-             "//                     is ceil(cells / 2^k) a side; the shader derives the layout)\n";
+    if ((structures & kNeedsMaxPyramid) && in.structures2D)
+        h += fmt::format(
+            "//   3 uMaxPyramid     sampler2D RG32F, {} texels wide, nearest: every level of the max pyramid\n"
+            "//                     (core/max_pyramid.h; each node's (max, min)) as one flat array, level 0 first,\n"
+            "//                     each level row-major, node i at texel (i % {}, i / {}), the last row padded\n",
+            kPyramidRowTexels, kPyramidRowTexels, kPyramidRowTexels);
+    else if (structures & kNeedsMaxPyramid)
+        h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of RG32F holding every level of the max pyramid\n"
+             "//                     (core/max_pyramid.h; each node's (max, min)) row-major, level 0 first, one level\n"
+             "//                     after another (level k is ceil(cells / 2^k) a side; the shader derives the layout)\n";
     if (structures & kNeedsConeMap)
         h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
     if (structures & kNeedsDistanceVolume)
         h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
     h += "//   Samplers the variant does not read (other bindings) need nothing bound.\n";
-    h += "//\n// Uniforms: none need setting. The technique parameters are the constant uParams below (baked in);\n"
-         "// every other uniform has the preset's value as its default (camera at the preset's render size):\n";
-    for (const auto& u : uniforms) h += "//   " + u + "\n";
+    if (vulkan)
+        h += fmt::format(
+            "//\n// Uniforms: the technique parameters are the constant uParams below (baked in); the others are the\n"
+            "// std140 block PlabUniforms at set 0, binding {} (offsets: the export's JSON side file), to be filled\n"
+            "// with these values, the preset's (camera at the preset's render size):\n",
+            kUniformBlockBinding);
+    else
+        h += "//\n// Uniforms: none need setting. The technique parameters are the constant uParams below (baked in);\n"
+             "// every other uniform has the preset's value as its default (camera at the preset's render size):\n";
+    for (const auto& u : uniforms) h += fmt::format("//   {} {} = {}\n", u.type, u.name, u.value);
     h += "// Set uEyePosition / uViewToEye (and uViewProjection with depth_offset) when the camera moves.\n";
     return h;
 }
@@ -345,8 +394,13 @@ ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std
 }
 
 std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input) {
+    return exportShader(shaderDir, input).text;
+}
+
+ExportedShader exportShader(const std::string& shaderDir, const ExportInput& input) {
     const EffectSelection selection = selectEffects(input.preset);
-    const ShaderVariant variant = variantFor(input.preset.technique.sanitized().kind, selection);
+    ShaderVariant variant = variantFor(input.preset.technique.sanitized().kind, selection);
+    variant.structures2D = input.structures2D;
     // The block's file becomes the struct (included as before) and one constant of it.
     const SourceOverrides overrides{
         {std::string(kParamsFile), "#include \"" + std::string(kParamsStructFile) + "\"\n\n" +
@@ -359,12 +413,13 @@ std::string exportFragmentShader(const std::string& shaderDir, const ExportInput
         const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
         if (r.ec == std::errc() && r.ptr == value.data() + value.size()) values[name] = n;
     }
-    const Rewritten body = rewrite(src, values, uniformDefaults(input.preset));
+    const Rewritten body = rewrite(src, values, uniformDefaults(input.preset), input.target);
 
     // #version first, then the header, then the rest (the define preamble included).
     const size_t firstLine = body.text.find('\n');
-    return body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +
-           body.text.substr(firstLine + 1);
+    return {body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +
+                body.text.substr(firstLine + 1),
+            body.uniforms};
 }
 
 }  // namespace plab

@@ -43,9 +43,12 @@ TEST(CliExport, WritesTheShaderAndNeverThePreset) {
     }
     EXPECT_EQ(readFile(copy), before);
 
-    const auto format = runPlab("export " + copy.string() + " -o " + (dir / "x.spv").string() + " --format spirv");
+    const auto format = runPlab("export " + copy.string() + " -o " + (dir / "x.spv").string() + " --format vulkan");
     EXPECT_EQ(format.status, 2) << format.out;
-    EXPECT_NE(format.out.find("--format spirv: unknown format"), std::string::npos) << format.out;
+    EXPECT_NE(format.out.find("--format vulkan: unknown format (known: glsl, glsl-es, spirv, hlsl, msl)"),
+              std::string::npos)
+        << format.out;
+    EXPECT_EQ(lineCount(format.out), 1u) << format.out;
     EXPECT_FALSE(fs::exists(dir / "x.spv"));
 
     const auto missing = runPlab("export " + (dir / "none.json").string() + " -o " + (dir / "y.frag").string());

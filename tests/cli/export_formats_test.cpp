@@ -1,0 +1,205 @@
+// `plab export --format glsl-es|spirv|hlsl|msl` checked by the compilers, every shipped preset
+// (presets/ and its sub-folders), in-process where a library can do it: the SPIR-V passes
+// `spirv-val --target-env vulkan1.0` (the tool, one process per file); the HLSL compiles again
+// through glslang's HLSL front end (and its SPIR-V back end); the GLSL ES passes glslang as
+// `#version 300 es`; MSL (no Metal compiler on Debian) is only what SPIRV-Cross produced without
+// error, and it must name the documented inputs. In every translated text the names the side file
+// lists (samplers, varyings, outputs, block members) appear as they are, never as `_123` renames.
+// `glsl` is tests/gl/export_test.cpp's. Then the command end to end: the side file, refusals.
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/scene_io.h"
+#include "run_command.h"
+#include "shader_copies.h"
+#include "test_paths.h"
+#include "translate/export_formats.h"
+
+namespace plab::test {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<fs::path> shippedPresets() {  // as replay lists them: every *.json under presets/
+    std::vector<fs::path> out;
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(PLAB_SOURCE_DIR) / "presets"))
+        if (e.path().extension() == ".json") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+size_t lineCount(const std::string& s) { return size_t(std::count(s.begin(), s.end(), '\n')); }
+
+bool hasWord(const std::string& text, const std::string& word) {
+    return std::regex_search(text, std::regex("\\b" + word + "\\b"));
+}
+
+// The names a host binds or feeds, as the side file lists them, appear in `text` under their own
+// name (HLSL prefixes the block's members with its instance: plab_uEyePosition), and no
+// `_N_name` or `_N` stands for them.
+void expectDocumentedNames(const std::string& text, const nlohmann::json& layout, const std::string& what) {
+    std::vector<std::string> names;
+    for (const auto& b : layout["descriptor_bindings"]) names.push_back(b["name"]);
+    for (const auto& v : layout["inputs"]) names.push_back(v["name"]);
+    for (const auto& v : layout["outputs"]) names.push_back(v["name"]);
+    for (const auto& block : layout["uniform_blocks"])
+        for (const auto& m : block["members"]) names.push_back(m["name"]);
+    EXPECT_GE(names.size(), 12u) << what;
+    for (const std::string& n : names) {
+        EXPECT_TRUE(hasWord(text, n) || hasWord(text, "plab_" + n)) << what << ": " << n << " not named";
+        EXPECT_FALSE(std::regex_search(text, std::regex("\\b_[0-9]+_" + n + "\\b"))) << what << ": " << n << " renamed";
+    }
+    EXPECT_TRUE(hasWord(text, "uParams") || text.find("TechniqueParams(") != std::string::npos ||
+                text.find("TechniqueParams{") != std::string::npos)
+        << what << ": the baked parameters lost their name";
+}
+
+TEST(ExportFormats, EveryShippedPresetInEveryFormatPassesItsCompiler) {
+    ASSERT_EQ(std::system("spirv-val --version > /dev/null 2>&1"), 0) << "spirv-val (spirv-tools) not installed";
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path dir = scratchDir("export-formats", "all");
+    const std::string shaders = std::string(PLAB_SOURCE_DIR) + "/shaders";
+    std::vector<fs::path> spirvFiles;
+    int checked = 0;
+    for (const fs::path& preset : shippedPresets()) {
+        SCOPED_TRACE(preset.string());
+        const LoadedScene scene = loadScene(preset.string());
+        const ExportInput input = exportInputFor(scene.preset, scene.heightMap, preset.string());
+        for (const ExportFormatInfo& format : kExportFormats) {
+            if (format.format == ExportFormat::Glsl) continue;
+            const std::string what = preset.stem().string() + " " + format.name;
+            FormatOutput out;
+            try {
+                out = exportInFormat(shaders, input, format);
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << what << ": " << e.what();
+                continue;
+            }
+            ASSERT_TRUE(out.layout) << what;
+            const nlohmann::json layout = nlohmann::json::parse(*out.layout);
+            EXPECT_EQ(layout["format"], format.name);
+            EXPECT_EQ(layout["uniform_blocks"].size(), 1u) << what;
+            EXPECT_EQ(layout["uniform_blocks"][0]["name"], "PlabUniforms") << what;
+            EXPECT_EQ(layout["uniform_blocks"][0]["binding"], kUniformBlockBinding) << what;
+            for (const auto& m : layout["uniform_blocks"][0]["members"]) EXPECT_TRUE(m.contains("default")) << what << m;
+            EXPECT_EQ(layout["descriptor_bindings"][0]["name"], "uHeightMap") << what;
+            EXPECT_EQ(layout["inputs"].size(), 5u) << what;
+            switch (format.format) {
+                case ExportFormat::Spirv: {
+                    const fs::path file = dir / (preset.stem().string() + ".spv");
+                    std::ofstream(file, std::ios::binary) << out.bytes;
+                    spirvFiles.push_back(file);
+                    break;
+                }
+                case ExportFormat::Hlsl:
+                    EXPECT_EQ(frontEndErrors(out.bytes, FrontEnd::Hlsl), std::nullopt) << what;
+                    expectDocumentedNames(out.bytes, layout, what);
+                    break;
+                case ExportFormat::GlslEs:
+                    EXPECT_NE(out.bytes.find("#version 300 es\n"), std::string::npos) << what;
+                    EXPECT_EQ(frontEndErrors(out.bytes, FrontEnd::GlslEs), std::nullopt) << what;
+                    expectDocumentedNames(out.bytes, layout, what);
+                    break;
+                case ExportFormat::Msl:
+                    EXPECT_NE(out.bytes.find("fragment main0_out main0("), std::string::npos) << what;
+                    expectDocumentedNames(out.bytes, layout, what);
+                    break;
+                case ExportFormat::Glsl: break;
+            }
+            ++checked;
+        }
+    }
+    ASSERT_GE(spirvFiles.size(), 20u);
+    for (const fs::path& f : spirvFiles) {
+        const CommandOutput r = runCommand("spirv-val --target-env vulkan1.0 " + f.string());
+        EXPECT_EQ(r.status, 0) << f << ": " << r.out;
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[export-formats] %zu presets, %d exports checked (spirv-val, glslang HLSL and ES 3.00, MSL names) in %.1f s\n",
+                spirvFiles.size(), checked, seconds);
+}
+
+// The GLSL ES export of maxmip and distance is the structures-2D variant; the other formats read
+// the buffer texture and gather as the renderer does.
+TEST(ExportFormats, GlslEsReadsThePyramidFromA2DTexture) {
+    const std::string shaders = std::string(PLAB_SOURCE_DIR) + "/shaders";
+    const LoadedScene scene = loadScene(presetPath("maxmip_pillars.json"));
+    const ExportInput input = exportInputFor(scene.preset, scene.heightMap, "p");
+    const std::string es = exportInFormat(shaders, input, *findExportFormat("glsl-es")).bytes;
+    EXPECT_NE(es.find("uniform highp sampler2D uMaxPyramid;"), std::string::npos);
+    EXPECT_FALSE(hasWord(es, "textureGather"));
+    EXPECT_TRUE(hasWord(es, "texelFetch"));
+    const nlohmann::json layout = nlohmann::json::parse(*exportInFormat(shaders, input, *findExportFormat("spirv")).layout);
+    bool buffer = false;
+    for (const auto& b : layout["descriptor_bindings"])
+        if (b["name"] == "uMaxPyramid")
+            buffer = b["binding"] == 3 && b["set"] == 0 && b["descriptor_type"] == "uniform_texel_buffer";
+    EXPECT_TRUE(buffer) << layout["descriptor_bindings"];
+}
+
+TEST(CliExportFormats, WritesTheBinaryAndItsSideFile) {
+    const fs::path dir = scratchDir("export-formats", "cli");
+    const fs::path out = dir / "pom.spv";
+    const auto r = runPlab("export " + presetPath("default.json") + " -o " + out.string() + " --format spirv");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const std::string bytes = readFileText(out);
+    ASSERT_GE(bytes.size(), 20u);
+    EXPECT_EQ(bytes.substr(0, 4), std::string("\x03\x02\x23\x07", 4));  // SPIR-V's magic, little-endian
+    const nlohmann::json layout = nlohmann::json::parse(readFileText(out.string() + ".json"));
+    EXPECT_EQ(layout["plab_export_layout"], 1);
+    EXPECT_EQ(layout["technique"], "pom");
+    const auto& members = layout["uniform_blocks"][0]["members"];
+    ASSERT_GE(members.size(), 3u);
+    EXPECT_EQ(members[0]["name"], "uEyePosition");
+    EXPECT_EQ(members[0]["offset"], 0);
+    EXPECT_EQ(members[0]["type"], "vec3");
+    EXPECT_EQ(members[0]["default"].size(), 3u);
+    EXPECT_EQ(members[1]["offset"], 16);  // std140: a vec3 takes 16 bytes' alignment
+
+    const auto hlsl = runPlab("export " + presetPath("default.json") + " -o " + (dir / "pom.hlsl").string() + " --format hlsl");
+    ASSERT_EQ(hlsl.status, 0) << hlsl.out;
+    EXPECT_NE(readFileText(dir / "pom.hlsl").find("cbuffer PlabUniforms : register(b7)"), std::string::npos);
+
+    // The side file is never the preset either.
+    fs::copy_file(presetPath("default.json"), dir / "p.json.json", fs::copy_options::overwrite_existing);
+    const std::string before = readFileText(dir / "p.json.json");
+    const auto same = runPlab("export " + (dir / "p.json.json").string() + " -o " + (dir / "p.json").string() +
+                              " --format msl");
+    EXPECT_EQ(same.status, 2) << same.out;
+    EXPECT_EQ(lineCount(same.out), 1u) << same.out;
+    EXPECT_EQ(readFileText(dir / "p.json.json"), before);
+    EXPECT_FALSE(fs::exists(dir / "p.json"));
+}
+
+// A variant a format cannot express (here a shader directory whose structures-2D branch gathers
+// again): one line naming the feature, exit 2, nothing written.
+TEST(CliExportFormats, AFeatureTheFormatLacksIsRefusedInOneLine) {
+    const fs::path dir = scratchDir("export-formats", "refused");
+    const fs::path shaders = dir / "shaders";
+    fs::remove_all(shaders);
+    fs::copy(fs::path(PLAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    const fs::path structures = shaders / "common" / "structures.glsl";
+    std::string text = readFileText(structures);
+    const std::string fetch = "    return vec4(texelFetch(uHeightMap, ivec2(i0.x, i1.y), 0).r,";
+    const size_t at = text.find(fetch);
+    ASSERT_NE(at, std::string::npos) << "structures.glsl changed: update this test";
+    text.insert(at, "    if (n.x < 0) return textureGather(uHeightMap, vec2(0.5f), 0);\n");
+    std::ofstream(structures) << text;
+    const fs::path out = dir / "m.frag";
+    const auto r = runPlab("--shaders " + shaders.string() + " export " + presetPath("maxmip_pillars.json") + " -o " +
+                           out.string() + " --format glsl-es");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_EQ(lineCount(r.out), 1u) << r.out;
+    EXPECT_NE(r.out.find("--format glsl-es: the maxmip variant uses textureGather"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out.string() + ".json"));
+}
+
+}  // namespace
+}  // namespace plab::test
