@@ -65,7 +65,7 @@ if(TARGET plab_gl_tests)
 endif()
 # The GPU/twin agreement again through EGL (no window; llvmpipe here, a GPU's driver where there is one).
 if(TARGET plab_gl_tests)
-  add_test(NAME gl.TwinOnEgl COMMAND plab_gl_tests --gtest_filter=Techniques/TwinAgreement.*:ParamsBlock.*)
+  add_test(NAME gl.TwinOnEgl COMMAND plab_gl_tests --gtest_filter=Techniques/TwinAgreement.*:ParamsBlock.*:HeadlessContext.*)
   set_tests_properties(gl.TwinOnEgl PROPERTIES ENVIRONMENT PLAB_GL=egl LABELS gl)
 endif()
 # Included after the suites' lists (the order of TEST_INCLUDE_FILES), so the suites exist.

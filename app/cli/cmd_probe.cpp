@@ -80,8 +80,7 @@ int runProbe(const ProbeOptions& o, const GlobalOptions& global) {
         E = {t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2)};
         out["pixel"] = {x, y};
         footprint = footprintAt(t.uvTo, x, y);
-        techniqueFootprint = {t.footprint.at(x, y, 0), t.footprint.at(x, y, 1), t.footprint.at(x, y, 2),
-                              t.footprint.at(x, y, 3)};
+        techniqueFootprint = t.techniqueFootprint(x, y);
         out["gpu"] = {{"technique", techniqueName(scene.preset.technique.kind)},
                       {"uv", {t.uvTo.at(x, y, 0), t.uvTo.at(x, y, 1)}},
                       {"steps", int(t.eyeSteps.at(x, y, 3))}};

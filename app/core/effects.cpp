@@ -220,11 +220,6 @@ EffectSelection selectEffects(const Preset& preset) {
     return filterEffects(parseEffects(preset.effects), sceneFacts(preset));
 }
 
-bool readsFilteredHeights(const TechniqueSettings& s) {
-    const TechniqueInfo* info = findTechnique(s.kind);
-    return s.filterReads != 0 && info && info->reads(*findSetting(kFilterReadsRange.key));
-}
-
 bool isProducible(const ShaderVariant& v) {
     if (int(v.technique) < 0 || int(v.technique) >= kTechniqueCount) return false;
     if (v.filteredReads) {

@@ -135,7 +135,7 @@ TechniqueResources techniqueResources(const TechniqueSettings& settings, const H
     const TechniqueInfo* info = findTechnique(s.kind);
     const unsigned needs = info ? info->structures : kNoStructure;
     const bool larger = (needs & (kNeedsConeMap | kNeedsDistanceVolume)) != 0;  // then the pyramid's share is ms
-    if (s.filterReads && info && info->reads(*findSetting(kFilterReadsRange.key))) r.heightMips = cachedHeightMips(map);
+    if (readsFilteredHeights(s)) r.heightMips = cachedHeightMips(map);
     if (needs & kNeedsMaxPyramid) r.pyramid = cachedMaxPyramid(map, wrap, larger ? control.cancelOnly() : control);
     if (needs & kNeedsConeMap) r.coneMap = cachedConeMap(map, wrap, control);
     if ((needs & kNeedsDistanceVolume) && s.heightScale > 0.0f)
@@ -156,13 +156,16 @@ TechniqueParams techniqueParams(const TechniqueSettings& settings, const HeightM
     p.coneSteps = s.coneSteps;
     p.distanceSteps = s.distanceSteps;
     p.maxmipSteps = s.maxmipSteps;
-    // Only for the techniques that read them (the table), so a stray key cannot change another.
+    // Only for the techniques that read them (the table), so a stray key cannot change another. The
+    // twin fills this per call, per pixel in its loops: the settings are looked up once.
+    static const SettingInfo& layersPerPx = *findSetting(kLayersPerPxRange.key);
+    static const SettingInfo& maxmipLodPx = *findSetting(kMaxmipLodPxRange.key);
     const TechniqueInfo* info = findTechnique(s.kind);
-    p.layersPerPx = info && info->reads(*findSetting(kLayersPerPxRange.key)) ? s.layersPerPx : 0;
-    p.maxmipLodPx = info && info->reads(*findSetting(kMaxmipLodPxRange.key)) ? s.maxmipLodPx : 0;
-    p.filterReads = info && info->reads(*findSetting(kFilterReadsRange.key)) ? s.filterReads : 0;
-    p.heightLevels = p.filterReads && resources.heightMips ? 1 + int(resources.heightMips->size()) : 1;
-    if (!resources.heightMips) p.filterReads = 0;  // no chain to read: the level-0 fetch
+    p.layersPerPx = info && info->reads(layersPerPx) ? s.layersPerPx : 0;
+    p.maxmipLodPx = info && info->reads(maxmipLodPx) ? s.maxmipLodPx : 0;
+    // No chain to read (not filtered, or not in `resources`): the level-0 fetch.
+    p.filterReads = readsFilteredHeights(s) && resources.heightMips ? 1 : 0;
+    p.heightLevels = p.filterReads ? 1 + int(resources.heightMips->size()) : 1;
     p.stepCap = stepCap(s);
     p.mapWidth = map.width();
     p.mapHeight = map.height();

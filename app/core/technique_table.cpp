@@ -213,6 +213,11 @@ int stepCap(const TechniqueSettings& settings) {
     return info ? info->stepCap(settings.sanitized()) : 0;
 }
 
+bool readsFilteredHeights(const TechniqueSettings& s) {
+    const TechniqueInfo* info = findTechnique(s.kind);
+    return s.filterReads != 0 && info && info->reads(*setting(kFilterReads));
+}
+
 bool needsResources(TechniqueKind kind) {
     const TechniqueInfo* info = findTechnique(kind);
     return info && info->structures != kNoStructure;

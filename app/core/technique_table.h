@@ -91,6 +91,10 @@ struct TechniqueInfo {
     bool reads(const SettingInfo& s) const { return use(s) != nullptr; }
 };
 
+// Whether `s.kind` reads heights filtered to the footprint: filter_reads on, for a technique that
+// reads it (the variant bit PLAB_FILTERED_READS, the mip chain in its structures).
+bool readsFilteredHeights(const TechniqueSettings& s);
+
 // Every setting, in preset order (the reader's known keys, the writer's order).
 std::span<const SettingInfo> techniqueSettings();
 const SettingInfo* findSetting(std::string_view key);

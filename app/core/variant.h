@@ -11,6 +11,7 @@
 #include "core/effects.h"
 #include "core/preset.h"
 #include "core/technique.h"
+#include "core/technique_table.h"
 
 namespace plab {
 
@@ -85,8 +86,7 @@ inline ShaderVariant variantFor(TechniqueKind technique, const EffectSelection& 
 }
 
 // The same for a technique's settings: also whether it reads heights filtered to the footprint
-// (filter_reads on, for a technique that reads it).
-bool readsFilteredHeights(const TechniqueSettings& sanitized);
+// (readsFilteredHeights, core/technique_table.h).
 inline ShaderVariant variantFor(const TechniqueSettings& technique, const EffectSelection& selection) {
     const TechniqueSettings s = technique.sanitized();
     ShaderVariant v = variantFor(s.kind, selection);

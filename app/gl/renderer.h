@@ -37,6 +37,12 @@ struct RenderTargets {
     // test, the technique's uv in attachment 1 is NaN on the background.
     bool covered(int x, int y) const { return !std::isnan(uvTo.at(x, y, 0)); }
     bool covered(size_t i) const { return !std::isnan(uvTo.pixels[i * 4]); }
+    // The technique's footprint input at pixel (x, y) (dFdx(To), dFdy(To)); zero where the frame
+    // was not counted (no footprint target).
+    glm::vec4 techniqueFootprint(int x, int y) const {
+        if (footprint.pixels.empty()) return glm::vec4(0.0f);
+        return {footprint.at(x, y, 0), footprint.at(x, y, 1), footprint.at(x, y, 2), footprint.at(x, y, 3)};
+    }
     long long coveredPixels() const {
         long long n = 0;
         for (size_t i = 0; i < uvTo.pixels.size() / 4; ++i) n += covered(i);

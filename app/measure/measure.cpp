@@ -242,10 +242,8 @@ SwimSummary measureSwim(const RenderTargets& t, const TechniqueSettings& setting
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             // The technique's footprint input: the GPU's where the frame counted it, else J's.
             const std::optional<glm::dmat2> J = footprintAt(t.uvTo, x, y);
-            const glm::vec4 footprint = !t.footprint.pixels.empty()
-                                            ? glm::vec4(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1),
-                                                        t.footprint.at(x, y, 2), t.footprint.at(x, y, 3))
-                                            : (J ? footprintOf(*J) : glm::vec4(0.0f));
+            const glm::vec4 footprint = !t.footprint.pixels.empty() ? t.techniqueFootprint(x, y)
+                                                                    : (J ? footprintOf(*J) : glm::vec4(0.0f));
             const std::optional<ViewMotion> m = viewMotion(settings, map, wrap, resources, solver, To, E, 0.5, footprint);
             if (!m) continue;
             const SwimSplit st = swimTexels(*m, map.width(), map.height());
@@ -305,11 +303,7 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             if (recordSamples &&
                 ((x == size.x / 2 && (y == size.y / 4 || y == size.y / 2)) || (x == size.x / 5 && y == 3 * size.y / 4)))
                 a.samples.push_back({{x, y}, To, E, uv, e, px, counted ? int(t.cost.at(x, y, 0)) : -1,
-                                     counted ? int(t.cost.at(x, y, 1)) : -1,
-                                     t.footprint.pixels.empty()
-                                         ? glm::vec4(0.0f)
-                                         : glm::vec4(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1),
-                                                     t.footprint.at(x, y, 2), t.footprint.at(x, y, 3))});
+                                     counted ? int(t.cost.at(x, y, 1)) : -1, t.techniqueFootprint(x, y)});
         }
     a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
     a.errorsPx = summarizePixelErrors(std::move(errorsPx), undefinedPx);

@@ -108,6 +108,7 @@ TEST(ConservativeGpu, NoPixelPassesTheFirstHitOnGpuOrTwin) {
                     r.render();
                     const RenderTargets t = r.readback(true);
                     r.setCountCost(false);
+                    ASSERT_FALSE(t.footprint.pixels.empty()) << "the footprint target was not read back";
                     image += t.uvTo.width * t.uvTo.height;
                     for (int y = 0; y < t.uvTo.height; ++y)
                         for (int x = 0; x < t.uvTo.width; ++x) {
@@ -126,8 +127,7 @@ TEST(ConservativeGpu, NoPixelPassesTheFirstHitOnGpuOrTwin) {
                                 ++travelled;
                             const TechniqueResult cpu =
                                 runTechnique(p.technique, scene.map, p.wrap, To, E, resources,
-                                             glm::vec4(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1),
-                                                       t.footprint.at(x, y, 2), t.footprint.at(x, y, 3)));
+                                             t.techniqueFootprint(x, y));
                             const double s = p.technique.heightScale, rp = p.technique.referencePlane;
                             // Past B by more than rounding, through relief deeper than a graze
                             // (kGrazeDepth)? A graze counts as at B.

@@ -64,6 +64,7 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
     r.render();
     const RenderTargets t = r.readback(true);
     r.setCountCost(false);
+    ASSERT_FALSE(t.footprint.pixels.empty()) << "the footprint target was not read back";
 
     const TechniqueResources resources = techniqueResources(preset.technique, map, preset.wrap);
     std::vector<double> errors;
@@ -79,9 +80,8 @@ TEST_P(TwinAgreement, EveryPixelMatchesTheCpuTwin) {
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             const int gpuSteps = int(t.eyeSteps.at(x, y, 3));
             const int gpuFetches = int(t.cost.at(x, y, 0)), gpuIterations = int(t.cost.at(x, y, 1));
-            const glm::vec4 footprint(t.footprint.at(x, y, 0), t.footprint.at(x, y, 1), t.footprint.at(x, y, 2),
-                                      t.footprint.at(x, y, 3));
-            const TechniqueResult cpu = runTechnique(preset.technique, map, preset.wrap, To, E, resources, footprint);
+            const TechniqueResult cpu =
+                runTechnique(preset.technique, map, preset.wrap, To, E, resources, t.techniqueFootprint(x, y));
             const double e = texelDistance(double(cpu.uv.x) - gpuUv.x, double(cpu.uv.y) - gpuUv.y, map.width(),
                                            map.height());
             ASSERT_TRUE(std::isfinite(e)) << "pixel " << x << "," << y;
