@@ -1,6 +1,7 @@
-// `plab export PRESET -o FILE [--format glsl|glsl-es|spirv|hlsl|msl]`: the preset's shader variant
-// as one self-contained fragment shader in that format (translate/export_formats.h), written
-// atomically, and for the SPIR-V formats the interface's JSON side file FILE.json. Refuses to write
+// `plab export PRESET -o FILE [--format glsl|glsl-es|spirv|hlsl|msl] [--function]`: the preset's
+// shader variant as one self-contained fragment shader in that format (translate/export_formats.h),
+// written atomically, and for the SPIR-V formats the interface's JSON side file FILE.json; with
+// --function, the technique alone as the function plabShiftedUv (no side file). Refuses to write
 // over the preset itself. Loads the preset's maps (the baked constants hold the map's size and
 // structures' parameters); needs no GL context.
 #include <filesystem>
@@ -22,6 +23,7 @@ struct ExportOptions {
     std::string preset;
     std::string output;
     std::string format = "glsl";
+    bool function = false;
 };
 
 int runExport(const ExportOptions& o, const GlobalOptions& global) {
@@ -35,16 +37,19 @@ int runExport(const ExportOptions& o, const GlobalOptions& global) {
     };
     if (isPreset(o.output))
         throw UsageError(fmt::format("-o {}: is the preset itself; export writes a shader, never over its preset", o.output));
-    if (format->format != ExportFormat::Glsl && isPreset(sideFile))
+    if (format->format != ExportFormat::Glsl && !o.function && isPreset(sideFile))
         throw UsageError(fmt::format("-o {}: its side file {} is the preset itself; export never writes over its preset",
                                      o.output, sideFile));
     const std::string shaderDir = findShaderDir(global.shaders);
     const LoadedScene scene = loadScene(o.preset);
-    const FormatOutput out = exportInFormat(shaderDir, exportInputFor(scene.preset, scene.heightMap, o.preset), *format);
+    const ExportInput input = exportInputFor(scene.preset, scene.heightMap, o.preset);
+    const FormatOutput out = o.function ? exportFunctionInFormat(shaderDir, input, *format)
+                                        : exportInFormat(shaderDir, input, *format);
     // Everything is made before anything is written: a refused variant leaves no file.
     writeFileAtomically(o.output, out.bytes);
     if (out.layout) writeFileAtomically(sideFile, *out.layout);
-    fmt::print("wrote {} ({}, {}){}\n", o.output, techniqueName(scene.preset.technique.kind), format->description,
+    fmt::print("wrote {} ({}, {}{}){}\n", o.output, techniqueName(scene.preset.technique.kind),
+               o.function ? "the function plabShiftedUv, " : "", format->description,
                out.layout ? " and " + sideFile : std::string());
     return kExitOk;
 }
@@ -58,6 +63,9 @@ void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_option("--format", opts->format,
                     "Output format: glsl (4.50, default), glsl-es (3.00), spirv (Vulkan; with FILE.json), hlsl (SM 5.0), "
                     "msl (2.1); all but glsl come from the SPIR-V through SPIRV-Cross, with FILE.json");
+    sub->add_flag("--function", opts->function,
+                  "Write the technique as one function, plabShiftedUv(To, E, footprint), for an engine's own material "
+                  "(glsl, glsl-es, hlsl, msl; no side file)");
     sub->callback([opts, &global, &exitCode] { exitCode = runExport(*opts, global); });
 }
 

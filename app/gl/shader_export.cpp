@@ -311,6 +311,30 @@ std::string readStructSource(const std::string& shaderDir) {
 // [SECTION] Header and assembly
 // ----------------------------------------------------------------------------------------------
 
+// The textures a variant's technique reads, one comment line each (both headers).
+std::string textureLines(const ExportInput& in, const ShaderVariant& variant) {
+    const unsigned structures = findTechnique(variant.technique) ? findTechnique(variant.technique)->structures : 0u;
+    std::string h;
+    if (variant.filteredReads)
+        h += "//   8 uHeightMips     R32F, the height map with its box-filtered mip chain (Parallax Lab core/heightmap.h\n"
+             "//                     heightMipChain), trilinear: filter_reads reads it at the footprint's LOD\n";
+    if ((structures & kNeedsMaxPyramid) && in.structures2D)
+        h += fmt::format(
+            "//   3 uMaxPyramid     sampler2D RG32F, {} texels wide, nearest: every level of the max pyramid\n"
+            "//                     (core/max_pyramid.h; each node's (max, min)) as one flat array, level 0 first,\n"
+            "//                     each level row-major, node i at texel (i % {}, i / {}), the last row padded\n",
+            kPyramidRowTexels, kPyramidRowTexels, kPyramidRowTexels);
+    else if (structures & kNeedsMaxPyramid)
+        h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of RG32F holding every level of the max pyramid\n"
+             "//                     (core/max_pyramid.h; each node's (max, min)) row-major, level 0 first, one level\n"
+             "//                     after another (level k is ceil(cells / 2^k) a side; the shader derives the layout)\n";
+    if (structures & kNeedsConeMap)
+        h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
+    if (structures & kNeedsDistanceVolume)
+        h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
+    return h;
+}
+
 std::string header(const ExportInput& in, const ShaderVariant& variant, const EffectSelection& selection,
                    const std::vector<ExportedUniform>& uniforms) {
     const bool vulkan = in.target == ExportTarget::Vulkan;
@@ -321,7 +345,6 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     if (selection.debug != DebugView::None) kept.emplace_back(debugViewName(selection.debug));
     std::string keptList;
     for (const auto& k : kept) keptList += (keptList.empty() ? "" : ", ") + k;
-    const unsigned structures = findTechnique(variant.technique) ? findTechnique(variant.technique)->structures : 0u;
     const char* wrap = p.wrap == Wrap::Repeat ? "GL_REPEAT" : "GL_CLAMP_TO_EDGE";
     std::string h;
     h += vulkan ? "// Parallax Lab export (plab export, Vulkan GLSL 4.50: the source of --format spirv, hlsl, msl, glsl-es):\n"
@@ -355,20 +378,7 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     else if (variant.has(Effect::Lighting))
         h += "//   2 uHeightGradient RG32F, the same size: (dh/du, dh/dv) per uv unit at each texel centre, central\n"
              "//                     differences (Parallax Lab core/generators.h heightGradient), no mipmaps\n";
-    if ((structures & kNeedsMaxPyramid) && in.structures2D)
-        h += fmt::format(
-            "//   3 uMaxPyramid     sampler2D RG32F, {} texels wide, nearest: every level of the max pyramid\n"
-            "//                     (core/max_pyramid.h; each node's (max, min)) as one flat array, level 0 first,\n"
-            "//                     each level row-major, node i at texel (i % {}, i / {}), the last row padded\n",
-            kPyramidRowTexels, kPyramidRowTexels, kPyramidRowTexels);
-    else if (structures & kNeedsMaxPyramid)
-        h += "//   3 uMaxPyramid     samplerBuffer: a GL_TEXTURE_BUFFER of RG32F holding every level of the max pyramid\n"
-             "//                     (core/max_pyramid.h; each node's (max, min)) row-major, level 0 first, one level\n"
-             "//                     after another (level k is ceil(cells / 2^k) a side; the shader derives the layout)\n";
-    if (structures & kNeedsConeMap)
-        h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
-    if (structures & kNeedsDistanceVolume)
-        h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
+    h += textureLines(in, variant);
     h += "//   Samplers the variant does not read (other bindings) need nothing bound.\n";
     if (vulkan)
         h += fmt::format(
@@ -385,6 +395,59 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
 }
 
 }  // namespace
+
+std::string functionHeader(const ExportInput& in, const std::string& language, const std::string& signature) {
+    const EffectSelection selection = selectEffects(in.preset);
+    ShaderVariant variant = variantFor(in.preset.technique, selection);
+    variant.structures2D = in.structures2D;
+    const bool depth = variant.has(Effect::DepthOffset);
+    const char* wrap = in.preset.wrap == Wrap::Repeat ? "repeat" : "clamp to edge";
+    std::string h = fmt::format(
+        "// Parallax Lab export (plab export --function, {}): the preset's technique as one function for\n"
+        "// your own material. Preset: {}; technique: {} (variant key {:#07x}); parameters baked in (uParams).\n",
+        language, in.source, techniqueName(variant.technique), variant.key());
+    h += "//\n//   " +
+         (signature.empty() ? fmt::format("vec2 plabShiftedUv(vec2 To, vec3 E, vec4 footprint{})", depth ? ", out float hitHeight" : "")
+                            : signature) +
+         "\n";
+    if (language.rfind("MSL", 0) == 0)
+        h += "//\n// MSL has no mutable globals or global resources: SPIRV-Cross passes plab's three private variables\n"
+             "// (plabFetchCount, plabIterationCount: counters; plabHeightLod: set inside) as thread references\n"
+             "// (pass locals) and the textures and samplers as parameters, as the signature shows.\n";
+    h += "//\n// returns the uv to shade with (read albedo, normals, roughness there), where the eye ray meets the relief.\n"
+         "//   To         the interpolated uv, texture units (1.0 = one repeat of the height map).\n"
+         "//   E          the vector toward the eye in texture space: (u, v, z), u and v along the uv axes, z out of\n"
+         "//              the surface in uv units; any length (normalised inside). From world space with\n"
+         "//              E = plabToTextureSpace(dPdu, dPdv, normal, toEye) (in this file): dPdu, dPdv the\n"
+         "//              unnormalised derivatives of the world position along u and v (not a unit tangent frame).\n"
+         "//   footprint  (dFdx(To), dFdy(To)) (HLSL/MSL: ddx/ddy, dfdx/dfdy), uv per screen pixel, taken in uniform\n"
+         "//              control flow; read only by the footprint limits (layers_per_px, maxmip_lod_px,\n"
+         "//              filter_reads); pass zero to turn them off.\n";
+    if (depth)
+        h += "//   hitHeight  the hit's height z = heightScale * (h(uv) - referencePlane) above the polygon, uv units.\n"
+             "//              For depth: the hit's world position is P + toEyeT * (hitHeight / E.z) with toEyeT =\n"
+             "//              dPdu * E.x + dPdv * E.y + normalize(n) * sqrt(|dPdu| |dPdv|) * E.z; project it.\n";
+    if (variant.technique == TechniqueKind::Flat && !depth) {
+        h += "//\n// Textures it reads: none (flat returns To).\n";
+    } else {
+        h += fmt::format(
+            "//\n// Textures it reads, declared above it at file scope under these names (bind yours there{}):\n"
+            "//   0 uHeightMap      R32F {}x{}, {} in u and v, bilinear, no mipmaps (read at LOD 0); h in [0, 1],\n"
+            "//                     1 = highest, image row 0 at v = 0\n",
+            language.rfind("MSL", 0) == 0 ? "; in MSL, parameters" : "", in.mapWidth, in.mapHeight, wrap);
+        h += textureLines(in, variant);
+        h += "// plab export --data DIR writes each of them, with a manifest of bindings, formats and sizes.\n";
+    }
+    std::vector<std::string> others;
+    for (const EffectInfo& info : kEffectTable)
+        if (selection.has(info.effect) && info.effect != Effect::DepthOffset) others.emplace_back(info.name);
+    if (!others.empty()) {
+        std::string list;
+        for (const auto& o : others) list += (list.empty() ? "" : ", ") + o;
+        h += fmt::format("// The preset's other effects ({}) are your material's: this function is the technique only.\n", list);
+    }
+    return h;
+}
 
 ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std::string source) {
     ExportInput in;
@@ -409,18 +472,26 @@ ExportedShader exportShader(const std::string& shaderDir, const ExportInput& inp
     const SourceOverrides overrides{
         {std::string(kParamsFile), "#include \"" + std::string(kParamsStructFile) + "\"\n\n" +
                                        paramsConstant(readStructSource(shaderDir), input.params)}};
-    const ExpandedSource src = expandShader(shaderDir, "parallax.frag", variant.defines(), overrides);
+    std::vector<std::pair<std::string, std::string>> defines = variant.defines();
+    if (input.function) defines.emplace_back("PLAB_EXPORT_HOST", input.target == ExportTarget::Vulkan ? "1" : "0");
+    const ExpandedSource src =
+        expandShader(shaderDir, input.function ? "export_function.frag" : "parallax.frag", defines, overrides);
 
     std::map<std::string, long> values;
-    for (const auto& [name, value] : variant.defines()) {
+    for (const auto& [name, value] : defines) {
         long n = 0;
         const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
         if (r.ec == std::errc() && r.ptr == value.data() + value.size()) values[name] = n;
     }
     const Rewritten body = rewrite(src, values, uniformDefaults(input.preset), input.target);
 
-    // #version first, then the header, then the rest (the define preamble included).
+    // #version first, then the header, then the rest (the define preamble included). A GLSL
+    // function export is a chunk for the includer's shader: no #version of its own.
     const size_t firstLine = body.text.find('\n');
+    if (input.function && input.target == ExportTarget::OpenGl)
+        return {functionHeader(input, "GLSL 4.50: include it after your #version 450") + body.text.substr(firstLine + 1),
+                body.uniforms};
+    if (input.function) return {body.text, body.uniforms};  // compiled, translated, then given its header
     return {body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +
                 body.text.substr(firstLine + 1),
             body.uniforms};

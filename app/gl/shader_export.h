@@ -33,6 +33,10 @@ struct ExportInput {
     // The PLAB_STRUCTURES_2D variant (core/variant.h): no buffer texture, no textureGather; what
     // GLSL ES 3.00 needs for maxmip and distance.
     bool structures2D = false;
+    // `plab export --function`: the technique as one function (shaders/export_function.frag
+    // plabShiftedUv) instead of a whole shader. The Vulkan target keeps the file's host entry point
+    // (PLAB_EXPORT_HOST), which translate/export_formats.h removes again from SPIRV-Cross's output.
+    bool function = false;
 };
 
 // One plain uniform of the exported variant: GLSL type, name, and the preset's value as a GLSL
@@ -56,5 +60,10 @@ ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std
 // default, a parameter member without a value): exporting never leaves a uniform silently unset.
 std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input);
 ExportedShader exportShader(const std::string& shaderDir, const ExportInput& input);
+
+// The header comment of a function export (`input.function`): which language (`language`, e.g.
+// "HLSL Shader Model 5.0"), the function's signature as the file declares it (`signature`; empty:
+// the GLSL source's), what the caller passes and in which space, the textures it reads.
+std::string functionHeader(const ExportInput& input, const std::string& language, const std::string& signature = {});
 
 }  // namespace plab

@@ -114,7 +114,82 @@ void refuseMissingFeatures(const std::string& text, const ExportInput& input, co
     }
 }
 
+// The header's name of each language (gl/shader_export.h functionHeader).
+const char* functionLanguage(ExportFormat f) {
+    switch (f) {
+        case ExportFormat::Glsl: return "GLSL 4.50";
+        case ExportFormat::GlslEs: return "GLSL ES 3.00: include it after your #version 300 es";
+        case ExportFormat::Hlsl: return "HLSL Shader Model 5.0";
+        case ExportFormat::Msl: return "MSL 2.1";
+        case ExportFormat::Spirv: break;
+    }
+    return "?";
+}
+
 }  // namespace
+
+std::string removeHostEntryPoint(const std::string& text) {
+    static const std::regex host(
+        R"(\b(plabHost[A-Za-z0-9_]*|SPIRV_Cross_Input|SPIRV_Cross_Output|frag_main|main0|main0_in|main0_out)\b|\bmain\s*\()");
+    std::string out;
+    size_t i = 0;
+    const size_t n = text.size();
+    while (i < n) {
+        // One top-level item: a preprocessor line, or text up to a ';' at depth 0 or the '}' that
+        // closes its outermost brace (with the ';' after it, if any).
+        size_t start = i;
+        size_t end = i;
+        const size_t firstChar = text.find_first_not_of(" \t\r\n", i);
+        if (firstChar == std::string::npos) break;
+        if (text[firstChar] == '#') {
+            end = text.find('\n', firstChar);
+            end = end == std::string::npos ? n : end + 1;
+        } else {
+            int depth = 0;
+            for (end = firstChar; end < n; ++end) {
+                const char c = text[end];
+                if (c == '{') ++depth;
+                if (c == '}' && --depth == 0) {
+                    const size_t next = text.find_first_not_of(" \t\r\n", end + 1);
+                    end = next != std::string::npos && text[next] == ';' ? next + 1 : end + 1;
+                    break;
+                }
+                if (c == ';' && depth == 0) {
+                    ++end;
+                    break;
+                }
+            }
+            if (end < n && text[end] == '\n') ++end;
+        }
+        i = end;
+        const std::string item = text.substr(start, end - start);
+        if (std::regex_search(item, host) || item.find("#version") != std::string::npos) continue;
+        out += item;
+    }
+    // Blank runs the removed items leave, to one blank line.
+    static const std::regex blanks("\n{3,}");
+    return std::regex_replace(out, blanks, "\n\n");
+}
+
+FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput input, const ExportFormatInfo& format) {
+    if (format.format == ExportFormat::Spirv)
+        throw TranslateError("--function --format spirv: SPIR-V has no free function (export the whole shader with "
+                             "--format spirv, or the function as glsl, glsl-es, hlsl or msl)");
+    input.function = true;
+    input.target = format.format == ExportFormat::Glsl ? ExportTarget::OpenGl : ExportTarget::Vulkan;
+    input.structures2D = format.structures2D;
+    const ExportedShader shader = exportShader(shaderDir, input);
+    if (format.format == ExportFormat::Glsl) return {shader.text, std::nullopt};
+    refuseMissingFeatures(shader.text, input, format);
+    const std::vector<uint32_t> spirv = compileVulkanFragment(shader.text);
+    const std::string text = removeHostEntryPoint(crossCompile(spirv, *format.cross, {{"TechniqueParams", "uParams"}}));
+    // The signature as the translation declares it (MSL adds parameters), for the header.
+    static const std::regex signature(R"(^[^\n]*\bplabShiftedUv\([^\n]*\)$)", std::regex::multiline);
+    std::smatch m;
+    if (!std::regex_search(text, m, signature))
+        throw TranslateError(fmt::format("--function --format {}: no plabShiftedUv in the translation", format.name));
+    return {functionHeader(input, functionLanguage(format.format), m.str()) + text, std::nullopt};
+}
 
 nlohmann::ordered_json layoutJson(const std::vector<uint32_t>& spirv, const ExportedShader& shader, const ExportInput& input,
                           const ExportFormatInfo& format) {

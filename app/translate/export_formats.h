@@ -46,6 +46,20 @@ struct FormatOutput {
 // format cannot express: one line naming it).
 FormatOutput exportInFormat(const std::string& shaderDir, ExportInput input, const ExportFormatInfo& format);
 
+// `plab export --function`: the preset's technique as the function plabShiftedUv
+// (shaders/export_function.frag) in `format`, with its header. glsl is the expanded source; glsl-es,
+// hlsl and msl are SPIRV-Cross's translation of the function compiled in a host shader, with the
+// host's entry point and stage variables removed (removeHostEntryPoint). Refuses spirv (SPIR-V has
+// no free function) with a TranslateError.
+FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput input, const ExportFormatInfo& format);
+
+// SPIRV-Cross's translation of a host shader, less its entry point: every top-level declaration
+// (a preprocessor line, a statement, a struct or function with its braces) that names the host's
+// stage variables (plabHost*), SPIRV-Cross's entry-point structs and wrappers (SPIRV_Cross_Input,
+// SPIRV_Cross_Output, frag_main, main0, main0_in, main0_out) or defines main, and the #version line.
+// Declarations are dropped whole; no other text changes.
+std::string removeHostEntryPoint(const std::string& text);
+
 // The side file's JSON (docs/design.md "Export formats"): reflectInterface(spirv) with the
 // preset's value beside each uniform-block member ("default").
 nlohmann::ordered_json layoutJson(const std::vector<uint32_t>& spirv, const ExportedShader& shader, const ExportInput& input,

@@ -137,6 +137,7 @@ std::vector<uint32_t> compileVulkanFragment(const std::string& glsl) {
 
 std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                          const std::map<std::string, std::string>& constantNames) {
+    auto restrict = [](spirv_cross::Compiler& c) { c.set_enabled_interface_variables(c.get_active_interface_variables()); };
     try {
         switch (target) {
             case CrossTarget::GlslEs300: {
@@ -149,6 +150,7 @@ std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                 o.fragment.default_int_precision = spirv_cross::CompilerGLSL::Options::Highp;
                 c.set_common_options(o);
                 nameBlocks(c);
+                restrict(c);
                 return c.compile();
             }
             case CrossTarget::Hlsl50: {
@@ -157,6 +159,7 @@ std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                 o.shader_model = 50;
                 c.set_hlsl_options(o);
                 nameBlocks(c);
+                restrict(c);
                 return c.compile();
             }
             case CrossTarget::Msl21: {
@@ -166,6 +169,7 @@ std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                 o.texture_buffer_native = true;  // samplerBuffer as texture_buffer (MSL 2.1)
                 c.set_msl_options(o);
                 nameBlocks(c);
+                restrict(c);
                 return c.compile();
             }
         }
@@ -241,7 +245,7 @@ nlohmann::ordered_json blockJson(const spirv_cross::Compiler& c, const spirv_cro
 nlohmann::ordered_json reflectInterface(const std::vector<uint32_t>& spirv) {
     try {
         const spirv_cross::Compiler c(spirv);
-        const spirv_cross::ShaderResources r = c.get_shader_resources();
+        const spirv_cross::ShaderResources r = c.get_shader_resources(c.get_active_interface_variables());
         nlohmann::ordered_json out;
         nlohmann::ordered_json bindings = nlohmann::ordered_json::array();
         auto binding = [&](const spirv_cross::Resource& res, const std::string& descriptorType) {

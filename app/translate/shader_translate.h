@@ -33,12 +33,15 @@ std::vector<uint32_t> compileVulkanFragment(const std::string& glsl);
 // SPIR-V to the target's text. The names of the SPIR-V (plab's uniforms, samplers, varyings,
 // outputs) are kept; the uniform block's instance, unnamed in the source, is named `plab`, and a
 // constant of a struct type named in `constantNames` (type name -> constant name: SPIR-V constants
-// carry no name) is given that name instead of an `_ID`. Throws TranslateError naming the target
-// and SPIRV-Cross's reason.
+// carry no name) is given that name instead of an `_ID`. Only the resources and stage variables
+// the entry point reaches are declared (SPIRV-Cross's active interface: a variant's technique
+// reads its own textures alone, shaders/techniques/dispatch.glsl), as reflectInterface lists them.
+// Throws TranslateError naming the target and SPIRV-Cross's reason.
 std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                          const std::map<std::string, std::string>& constantNames = {});
 
-// The fragment shader's interface as SPIRV-Cross reflects it:
+// The fragment shader's interface as SPIRV-Cross reflects it, the resources and stage variables
+// the entry point reaches (what a host must bind or feed):
 //   {"descriptor_bindings": [{"name", "set", "binding", "type", "descriptor_type"}...],
 //    "uniform_blocks": [{"name", "set", "binding", "size", "members": [{"name", "offset", "type",
 //                        "size"}...]}...],

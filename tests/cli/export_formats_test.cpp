@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/effects.h"
 #include "io/scene_io.h"
 #include "run_command.h"
 #include "shader_copies.h"
@@ -88,7 +90,16 @@ TEST(ExportFormats, EveryShippedPresetInEveryFormatPassesItsCompiler) {
             EXPECT_EQ(layout["uniform_blocks"][0]["name"], "PlabUniforms") << what;
             EXPECT_EQ(layout["uniform_blocks"][0]["binding"], kUniformBlockBinding) << what;
             for (const auto& m : layout["uniform_blocks"][0]["members"]) EXPECT_TRUE(m.contains("default")) << what << m;
-            EXPECT_EQ(layout["descriptor_bindings"][0]["name"], "uHeightMap") << what;
+            // What the variant reads, no more: the albedo always, the height map for every
+            // technique but flat, a structure only for its technique.
+            std::set<std::string> bound;
+            for (const auto& b : layout["descriptor_bindings"]) bound.insert(b["name"].get<std::string>());
+            const TechniqueKind kind = scene.preset.technique.sanitized().kind;
+            EXPECT_TRUE(bound.count("uAlbedo")) << what;
+            if (kind != TechniqueKind::Flat) EXPECT_TRUE(bound.count("uHeightMap")) << what;
+            EXPECT_EQ(bound.count("uMaxPyramid"), kind == TechniqueKind::Maxmip ? 1u : 0u) << what;
+            EXPECT_EQ(bound.count("uConeMap"), kind == TechniqueKind::Cone ? 1u : 0u) << what;
+            EXPECT_EQ(bound.count("uDistanceMap"), kind == TechniqueKind::Distance ? 1u : 0u) << what;
             EXPECT_EQ(layout["inputs"].size(), 5u) << what;
             switch (format.format) {
                 case ExportFormat::Spirv: {
@@ -141,6 +152,105 @@ TEST(ExportFormats, GlslEsReadsThePyramidFromA2DTexture) {
         if (b["name"] == "uMaxPyramid")
             buffer = b["binding"] == 3 && b["set"] == 0 && b["descriptor_type"] == "uniform_texel_buffer";
     EXPECT_TRUE(buffer) << layout["descriptor_bindings"];
+}
+
+// ------------------------------------------------------------------------------------------------
+// --function: the technique as plabShiftedUv inside a caller's host shader
+// ------------------------------------------------------------------------------------------------
+
+// A minimal caller of the function in each language: its own version line, stage inputs and
+// output, E through the file's plabToTextureSpace, the footprint from its own derivatives.
+std::string functionHost(const std::string& chunk, ExportFormat format, bool depth) {
+    const std::string hit = depth ? ", hitHeight" : "";
+    switch (format) {
+        case ExportFormat::Glsl:
+        case ExportFormat::GlslEs:
+            return std::string(format == ExportFormat::Glsl ? "#version 450 core\n" : "#version 300 es\nprecision highp float;\n") +
+                   chunk +
+                   "in vec2 vUv;\nin vec3 vDpdu;\nin vec3 vDpdv;\nin vec3 vNormal;\nin vec3 vToEye;\nout vec4 oColor;\n"
+                   "void main() {\n    float hitHeight = 0.0;\n"
+                   "    vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, vToEye);\n"
+                   "    vec2 uv = plabShiftedUv(vUv, E, vec4(dFdx(vUv), dFdy(vUv))" + hit + ");\n"
+                   "    oColor = vec4(uv, hitHeight, 1.0);\n}\n";
+        case ExportFormat::Hlsl:
+            return chunk +
+                   "float4 main(float2 uv : TEXCOORD0, float3 dPdu : TEXCOORD1, float3 dPdv : TEXCOORD2, float3 n : TEXCOORD3,\n"
+                   "            float3 toEye : TEXCOORD4) : SV_Target {\n    float hitHeight = 0.0;\n"
+                   "    float3 E = plabToTextureSpace(dPdu, dPdv, n, toEye);\n"
+                   "    float2 shifted = plabShiftedUv(uv, E, float4(ddx(uv), ddy(uv))" + hit + ");\n"
+                   "    return float4(shifted, hitHeight, 1.0);\n}\n";
+        default: return chunk;
+    }
+}
+
+// Every shipped preset's function in glsl, glsl-es and hlsl compiles inside that host (glslang's
+// GLSL, ES 3.00 and HLSL front ends; the HLSL through its SPIR-V back end too); MSL (no compiler
+// here) declares the function. No entry point of the exporter's own host is left, and the only
+// textures declared are the ones the technique reads (pom: the height map alone).
+TEST(ExportFormats, EveryShippedPresetsFunctionCompilesInAHostShader) {
+    const std::string shaders = std::string(PLAB_SOURCE_DIR) + "/shaders";
+    static const std::regex leftover(R"(\b(plabHost\w*|SPIRV_Cross_Input|SPIRV_Cross_Output|frag_main|main0\w*)\b|\bmain\s*\()");
+    int checked = 0;
+    for (const fs::path& preset : shippedPresets()) {
+        const LoadedScene scene = loadScene(preset.string());
+        const ExportInput input = exportInputFor(scene.preset, scene.heightMap, preset.string());
+        const bool depth = selectEffects(scene.preset).has(Effect::DepthOffset);
+        const TechniqueKind kind = scene.preset.technique.sanitized().kind;
+        for (const ExportFormatInfo& format : kExportFormats) {
+            if (format.format == ExportFormat::Spirv) continue;
+            const std::string what = preset.stem().string() + " --function " + format.name;
+            std::string chunk;
+            try {
+                chunk = exportFunctionInFormat(shaders, input, format).bytes;
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << what << ": " << e.what();
+                continue;
+            }
+            size_t headerEnd = 0;  // past the header: its leading comment lines
+            while (chunk.compare(headerEnd, 2, "//") == 0) headerEnd = chunk.find('\n', headerEnd) + 1;
+            const std::string code = chunk.substr(headerEnd);
+            EXPECT_FALSE(std::regex_search(code, leftover)) << what;
+            EXPECT_TRUE(hasWord(code, "plabShiftedUv")) << what;
+            EXPECT_TRUE(hasWord(code, "plabToTextureSpace")) << what;
+            // flat reads no texture (the glsl chunk is the expanded source: it declares the map still)
+            EXPECT_EQ(hasWord(code, "uHeightMap"), kind != TechniqueKind::Flat || depth || format.format == ExportFormat::Glsl)
+                << what;
+            if (kind == TechniqueKind::Pom && format.format != ExportFormat::Glsl)
+                for (const char* unused : {"uMaxPyramid", "uConeMap", "uDistanceMap", "uAlbedo"})
+                    EXPECT_FALSE(hasWord(code, unused)) << what << ": declares " << unused;
+            const std::string host = functionHost(chunk, format.format, depth);
+            switch (format.format) {
+                case ExportFormat::Glsl:
+                case ExportFormat::GlslEs:
+                    EXPECT_EQ(frontEndErrors(host, FrontEnd::GlslEs), std::nullopt) << what << "\n" << host.substr(0, 200);
+                    break;
+                case ExportFormat::Hlsl: EXPECT_EQ(frontEndErrors(host, FrontEnd::Hlsl), std::nullopt) << what; break;
+                case ExportFormat::Msl:
+                    EXPECT_TRUE(std::regex_search(code, std::regex(R"(\nfloat2 plabShiftedUv\(thread const float2& To)"))) << what;
+                    break;
+                case ExportFormat::Spirv: break;
+            }
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 80);
+}
+
+TEST(CliExportFormats, FunctionIsWrittenAndSpirvRefused) {
+    const fs::path dir = scratchDir("export-formats", "function");
+    const fs::path out = dir / "pom_function.hlsl";
+    fs::remove(out);
+    const auto r = runPlab("export " + presetPath("default.json") + " -o " + out.string() + " --format hlsl --function");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const std::string text = readFileText(out);
+    EXPECT_NE(text.find("//   float2 plabShiftedUv(float2 To, float3 E, float4 footprint)\n"), std::string::npos) << text.substr(0, 800);
+    EXPECT_FALSE(fs::exists(out.string() + ".json")) << "a function export has no side file";
+    const fs::path spv = dir / "f.spv";
+    const auto refused = runPlab("export " + presetPath("default.json") + " -o " + spv.string() + " --format spirv --function");
+    EXPECT_EQ(refused.status, 2) << refused.out;
+    EXPECT_EQ(lineCount(refused.out), 1u) << refused.out;
+    EXPECT_NE(refused.out.find("SPIR-V has no free function"), std::string::npos) << refused.out;
+    EXPECT_FALSE(fs::exists(spv));
 }
 
 TEST(CliExportFormats, WritesTheBinaryAndItsSideFile) {

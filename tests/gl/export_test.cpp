@@ -182,8 +182,9 @@ GLuint texture2D(int w, int h, GLenum format, GLenum layout, const float* data, 
     return tex;
 }
 
-// Draws `scene` with the exported fragment shader; the RGB picture, row 0 at the top.
-Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
+// Draws `scene` with the exported fragment shader; the RGB picture, row 0 at the top. `colorFormat`:
+// the colour target's (GL_RGBA32F for the function export's uv).
+Image harnessRender(const LoadedScene& scene, const std::string& fragment, GLenum colorFormat = GL_RGBA8) {
     const Preset& p = scene.preset;
     const GLuint vs = compile(GL_VERTEX_SHADER, kHarnessVertex);
     const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment);
@@ -284,7 +285,7 @@ Image harnessRender(const LoadedScene& scene, const std::string& fragment) {
     const glm::ivec2 size = p.renderSize;
     GLuint color = 0, depth = 0, fbo = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &color);
-    glTextureStorage2D(color, 1, GL_RGBA8, size.x, size.y);
+    glTextureStorage2D(color, 1, colorFormat, size.x, size.y);
     glCreateTextures(GL_TEXTURE_2D, 1, &depth);
     glTextureStorage2D(depth, 1, GL_DEPTH_COMPONENT32F, size.x, size.y);
     glCreateFramebuffers(1, &fbo);
@@ -380,6 +381,83 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ExportHarness, ::testing::ValuesIn(shippedPres
                                  if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                              return name;
                          });
+
+// ------------------------------------------------------------------------------------------------
+// plab export --function: the GLSL chunk inside a host shader of the caller's own
+// ------------------------------------------------------------------------------------------------
+
+// What a caller writes around the chunk: its own #version, varyings and output; E from its own
+// frame through the chunk's plabToTextureSpace, the footprint from its own derivatives. The camera
+// is the preset's at the harness size, written in as literals (the chunk has no uniforms).
+std::string functionHost(const LoadedScene& scene, const std::string& chunk, bool depth) {
+    const Preset& p = scene.preset;
+    const CameraFrame cam = cameraFrame(p.camera, float(p.renderSize.x) / float(p.renderSize.y));
+    const bool ortho = p.camera.projection == Projection::Orthographic;
+    const glm::vec3 v = ortho ? -cam.forward : cam.eye;
+    const std::string eye = "vec3(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+    std::string host = "#version 450 core\n" + chunk +
+                       "\nin vec3 vWorldPos;\nin vec3 vNormal;\nin vec2 vUv;\nin vec3 vDpdu;\nin vec3 vDpdv;\n"
+                       "layout(location = 0) out vec4 oHost;\nvoid main() {\n"
+                       "    vec4 footprint = vec4(dFdx(vUv), dFdy(vUv));\n";
+    host += ortho ? "    vec3 toEye = " + eye + ";\n" : "    vec3 toEye = normalize(" + eye + " - vWorldPos);\n";
+    host += "    vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, toEye);\n";
+    host += depth ? "    float hitHeight = -1.0;\n    oHost = vec4(plabShiftedUv(vUv, E, footprint, hitHeight), hitHeight, 1.0);\n"
+                  : "    oHost = vec4(plabShiftedUv(vUv, E, footprint), 0.0, 1.0);\n";
+    return host + "}\n";
+}
+
+// Every shipped preset but the lod_fade ones (that effect mixes the renderer's uv back toward To:
+// the caller's material, not the function): the chunk, called from the host, gives the renderer's
+// technique uv within 1e-5 uv at all but 0.1% of the pixels the renderer covers (the same technique
+// source in another program, fed by the host's own vertex stage: where E differs in its last bits a
+// relief edge can fall one layer over; relief_pyramids_sphere has 6 such pixels of 8096, the other
+// presets none), and with depth_offset the hit's height s (h(uv) - r) at that uv (core bilinear
+// sampling, within 1e-4 uv units).
+TEST(ExportFunction, GlslChunkGivesTheRenderersUvOnEveryShippedPreset) {
+    constexpr double kUvTolerance = 1e-5;
+    int presets = 0;
+    for (const fs::path& path : shippedPresets()) {
+        LoadedScene scene = loadScene(path.string());
+        const ShaderVariant variant = variantForPreset(scene.preset);
+        if (variant.has(Effect::LodFade)) continue;
+        SCOPED_TRACE(path.string());
+        scene.preset.renderSize = kHarnessSize;
+        ExportInput input = exportInputFor(scene.preset, scene.heightMap, path.string());
+        input.function = true;
+        const std::string chunk = exportFragmentShader(shaderRoot(), input);
+        EXPECT_FALSE(std::regex_search(chunk, std::regex(R"((^|\n)\s*#\s*version)"))) << "a chunk has no #version of its own";
+        EXPECT_EQ(chunk.find("plabHost"), std::string::npos);
+        const bool depth = variant.has(Effect::DepthOffset);
+        Renderer& renderer = glRenderer();  // and the context the harness draws in
+        renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
+        renderer.render();
+        const RenderTargets t = renderer.readback(true);
+        const Image actual = harnessRender(scene, functionHost(scene, chunk, depth), GL_RGBA32F);
+        ASSERT_EQ(actual.width, t.uvTo.width);
+        int covered = 0, off = 0;
+        double worst = 0.0, worstHeight = 0.0;
+        for (int y = 0; y < actual.height; ++y)
+            for (int x = 0; x < actual.width; ++x) {
+                if (!t.covered(x, y)) continue;
+                ++covered;
+                const double du = std::abs(actual.at(x, y, 0) - t.uvTo.at(x, y, 0));
+                const double dv = std::abs(actual.at(x, y, 1) - t.uvTo.at(x, y, 1));
+                worst = std::max({worst, du, dv});
+                if (du > kUvTolerance || dv > kUvTolerance) ++off;
+                if (depth) {
+                    const double u = actual.at(x, y, 0), v = actual.at(x, y, 1);
+                    const double z = scene.preset.technique.heightScale *
+                                     (scene.heightMap.sample(u, v, scene.preset.wrap) - scene.preset.technique.referencePlane);
+                    worstHeight = std::max(worstHeight, std::abs(actual.at(x, y, 2) - z));
+                }
+            }
+        EXPECT_GT(covered, 1000);
+        EXPECT_LE(off, covered / 1000) << "of " << covered << " pixels; worst " << worst;
+        EXPECT_LE(worstHeight, 1e-4);
+        ++presets;
+    }
+    EXPECT_GE(presets, 18);
+}
 
 }  // namespace
 }  // namespace plab::test
