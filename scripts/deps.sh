@@ -11,7 +11,11 @@ PLAB_PACKAGES=(
   glslang-dev spirv-tools libspirv-cross-c-shared-dev
   xvfb xauth fonts-dejavu-core
   clang libclang-rt-14-dev
+  chromium
 )
+# The real-client test (tests/web): Node.js and npm install the pinned three.js. The machines here
+# come with their own; Debian's are installed only where there is none.
+command -v npm > /dev/null 2>&1 || PLAB_PACKAGES+=(nodejs npm)
 missing=()
 for p in "${PLAB_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

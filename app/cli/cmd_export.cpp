@@ -1,7 +1,8 @@
 // `plab export PRESET -o FILE [--format glsl|glsl-es|spirv|hlsl|msl] [--function]`: the preset's
 // shader variant as one self-contained fragment shader in that format (translate/export_formats.h),
 // written atomically, and for the SPIR-V formats the interface's JSON side file FILE.json; with
-// --function, the technique alone as the function plabShiftedUv (no side file). Refuses to write
+// --function, the technique alone as the function plabShiftedUv (no side file); with --data DIR,
+// the textures it reads and a manifest (io/export_data.h). Refuses to write
 // over the preset itself. Loads the preset's maps (the baked constants hold the map's size and
 // structures' parameters); needs no GL context.
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "gl/shader_export.h"
 #include "gl/shader_source.h"
 #include "io/atomic_file.h"
+#include "io/export_data.h"
 #include "translate/export_formats.h"
 
 namespace plab::cli {
@@ -24,6 +26,7 @@ struct ExportOptions {
     std::string output;
     std::string format = "glsl";
     bool function = false;
+    std::string data;  // --data DIR
 };
 
 int runExport(const ExportOptions& o, const GlobalOptions& global) {
@@ -45,12 +48,20 @@ int runExport(const ExportOptions& o, const GlobalOptions& global) {
     const ExportInput input = exportInputFor(scene.preset, scene.heightMap, o.preset);
     const FormatOutput out = o.function ? exportFunctionInFormat(shaderDir, input, *format)
                                         : exportInFormat(shaderDir, input, *format);
-    // Everything is made before anything is written: a refused variant leaves no file.
+    // Everything is made (and the data folder checked) before anything is written: a refused
+    // variant or folder leaves no file.
+    if (!o.data.empty()) checkExportDataDir(o.data, o.preset);
+    size_t dataFiles = 0;
+    if (!o.data.empty())
+        dataFiles = writeExportData(scene, {o.preset, format->name, format->structures2D, o.function}, o.data)["textures"].size();
     writeFileAtomically(o.output, out.bytes);
     if (out.layout) writeFileAtomically(sideFile, *out.layout);
-    fmt::print("wrote {} ({}, {}{}){}\n", o.output, techniqueName(scene.preset.technique.kind),
+    fmt::print("wrote {} ({}, {}{}){}{}\n", o.output, techniqueName(scene.preset.technique.kind),
                o.function ? "the function plabShiftedUv, " : "", format->description,
-               out.layout ? " and " + sideFile : std::string());
+               out.layout ? " and " + sideFile : std::string(),
+               o.data.empty() ? std::string()
+                              : fmt::format("; its data in {} ({} textures{}, manifest.json)", o.data, dataFiles,
+                                            o.function ? "" : ", mesh, camera"));
     return kExitOk;
 }
 }  // namespace
@@ -66,6 +77,9 @@ void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode) {
     sub->add_flag("--function", opts->function,
                   "Write the technique as one function, plabShiftedUv(To, E, footprint), for an engine's own material "
                   "(glsl, glsl-es, hlsl, msl; no side file)");
+    sub->add_option("--data", opts->data,
+                    "Also write the textures the variant reads (EXR; raw float32 for the pyramid buffer and the distance "
+                    "volume), the mesh and camera, and DIR/manifest.json (a new, empty or earlier --data folder)");
     sub->callback([opts, &global, &exitCode] { exitCode = runExport(*opts, global); });
 }
 

@@ -91,4 +91,17 @@ std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wr
                      [&] { return std::make_shared<const MaxPyramid>(map, wrap, control); });
 }
 
+std::vector<float> flatMaxMinTexels(const MaxPyramid& pyramid) {
+    std::vector<float> texels;
+    texels.reserve(size_t(pyramid.texelCount()) * 2);
+    for (int k = 0; k < pyramid.levelCount(); ++k) {
+        const MaxPyramid::Level& l = pyramid.level(k);
+        for (size_t i = 0; i < l.maxHeight.size(); ++i) {
+            texels.push_back(l.maxHeight[i]);
+            texels.push_back(l.minHeight[i]);
+        }
+    }
+    return texels;
+}
+
 }  // namespace plab

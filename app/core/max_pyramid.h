@@ -74,6 +74,10 @@ inline void cellCorners(int64_t c, int64_t n, Wrap wrap, int64_t& i0, int64_t& i
 // least MAX_TEXTURE_SIZE. shaders/common/structures.glsl's PLAB_PYRAMID_ROW_TEXELS (a test checks).
 inline constexpr int kPyramidRowTexels = 2048;
 
+// The flat array the GPU reads: each node's (max, min), level 0 first, each level row-major, one
+// level after another (texelCount() pairs). What the renderer uploads and plab export --data writes.
+std::vector<float> flatMaxMinTexels(const MaxPyramid& pyramid);
+
 // Cached by (map.contentHash(), size, wrap): reopening a preset reuses the built pyramid. A
 // cancelled build throws WorkCancelled and caches nothing.
 std::shared_ptr<const MaxPyramid> cachedMaxPyramid(const HeightMap& map, Wrap wrap, const WorkControl& control = {});

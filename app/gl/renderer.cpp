@@ -315,15 +315,7 @@ void Renderer::uploadResources(const TechniqueSettings& technique) {
     if (t.kind == TechniqueKind::Maxmip && !mPyramidTex) {
         mResources.pyramid = cachedMaxPyramid(mHeightMap, mWrap);
         const MaxPyramid& p = *mResources.pyramid;
-        std::vector<float> texels;  // (max, min) per node
-        texels.reserve(size_t(p.texelCount()) * 2);
-        for (int k = 0; k < p.levelCount(); ++k) {
-            const MaxPyramid::Level& l = p.level(k);
-            for (size_t i = 0; i < l.maxHeight.size(); ++i) {
-                texels.push_back(l.maxHeight[i]);
-                texels.push_back(l.minHeight[i]);
-            }
-        }
+        std::vector<float> texels = flatMaxMinTexels(p);  // (max, min) per node
         const int64_t count = int64_t(texels.size() / 2);
         mPyramid2D = mStructures2D;
         if (mStructures2D) {

@@ -190,7 +190,8 @@ namespace {
 // Encodes `image` into memory in the format `path`'s extension names; the bytes then go to disk
 // through writeFileAtomically, which checks every write (OpenImageIO's own file writers do not
 // report a full disk: they left an empty file and said nothing).
-std::vector<unsigned char> encode(const Image& image, const std::string& path, TypeDesc type, bool sRGB) {
+std::vector<unsigned char> encode(const Image& image, const std::string& path, TypeDesc type, bool sRGB,
+                                  const std::vector<std::string>& channelNames = {}) {
     StderrCapture capture;
     auto out = ImageOutput::create(path);
     if (!out) {
@@ -204,6 +205,7 @@ std::vector<unsigned char> encode(const Image& image, const std::string& path, T
     Filesystem::IOVecOutput memory(bytes);
     ImageSpec spec(image.width, image.height, image.channels, type);
     if (sRGB) spec.attribute("oiio:ColorSpace", "sRGB");
+    if (channelNames.size() == size_t(image.channels)) spec.channelnames = channelNames;
     bool ok = out->set_ioproxy(&memory) && out->open(path, spec);
     ok = ok && out->write_image(TypeDesc::FLOAT, image.pixels.data());
     ok = out->close() && ok;
@@ -228,8 +230,8 @@ void writePng8(const Image& image, const std::string& path) {
     writeEncoded(encode(clamped, path, TypeDesc::UINT8, true), path);
 }
 
-void writeImage(const Image& image, const std::string& path) {
-    writeEncoded(encode(image, path, TypeDesc::FLOAT, false), path);
+void writeImage(const Image& image, const std::string& path, const std::vector<std::string>& channelNames) {
+    writeEncoded(encode(image, path, TypeDesc::FLOAT, false, channelNames), path);
 }
 
 namespace {

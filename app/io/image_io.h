@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/heightmap.h"
 #include "core/image.h"
@@ -34,7 +35,8 @@ int imageChannelCount(const std::string& path);
 // then written by writeFileAtomically (io/atomic_file.h; WriteError on failure, old file kept).
 void writePng8(const Image& image, const std::string& path);
 // Writes float images by extension (.exr; any format OpenImageIO can encode to memory), likewise.
-void writeImage(const Image& image, const std::string& path);
+// `channelNames`: one per channel ("R", "G"...); empty: OpenImageIO's defaults.
+void writeImage(const Image& image, const std::string& path, const std::vector<std::string>& channelNames = {});
 
 // The height map a preset asks for: generated, or read from file (channel chosen; float files
 // outside [0, 1] or non-finite refused, naming the file, unless `normalize`).

@@ -148,6 +148,9 @@ std::string crossCompile(const std::vector<uint32_t>& spirv, CrossTarget target,
                 o.vulkan_semantics = false;
                 o.fragment.default_float_precision = spirv_cross::CompilerGLSL::Options::Highp;
                 o.fragment.default_int_precision = spirv_cross::CompilerGLSL::Options::Highp;
+                // WebGL2 clients (three.js among them) set plain uniforms by name and have no
+                // std140 block of their own layout: the block becomes one struct uniform, `plab`.
+                o.emit_uniform_buffer_as_plain_uniforms = true;
                 c.set_common_options(o);
                 nameBlocks(c);
                 restrict(c);

@@ -30,7 +30,8 @@ enum class CrossTarget { GlslEs300, Hlsl50, Msl21 };
 // first error line.
 std::vector<uint32_t> compileVulkanFragment(const std::string& glsl);
 
-// SPIR-V to the target's text. The names of the SPIR-V (plab's uniforms, samplers, varyings,
+// SPIR-V to the target's text (GLSL ES: the uniform block as one struct uniform, `uniform
+// PlabUniforms plab;`, which WebGL2 clients set member by member, "plab.uEyePosition"). The names of the SPIR-V (plab's uniforms, samplers, varyings,
 // outputs) are kept; the uniform block's instance, unnamed in the source, is named `plab`, and a
 // constant of a struct type named in `constantNames` (type name -> constant name: SPIR-V constants
 // carry no name) is given that name instead of an `_ID`. Only the resources and stage variables
