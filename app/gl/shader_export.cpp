@@ -7,9 +7,11 @@
 // [SECTION] Header and assembly
 #include "gl/shader_export.h"
 
+#include <cctype>
 #include <charconv>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <vector>
 
@@ -124,15 +126,55 @@ struct ConditionalResolver {
 
     bool live() const { return stack.empty() || (stack.back().parentLive && (!stack.back().resolved || stack.back().taken)); }
 
-    std::optional<bool> evaluate(const std::string& cond) const {
-        static const std::regex re(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:(==|!=)\s*(-?\d+))?\s*(//.*)?$)");
+    // One term: NAME, NAME == N, NAME != N, defined(NAME), !defined(NAME), over the variant's names.
+    std::optional<bool> term(const std::string& cond) const {
+        static const std::regex re(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:(==|!=)\s*(-?\d+|[A-Za-z_][A-Za-z0-9_]*))?\s*$)");
+        static const std::regex definedRe(R"(^\s*(!?)\s*defined\s*\(\s*([A-Za-z_][A-Za-z0-9_]*)\s*\)\s*$)");
         std::smatch m;
+        if (std::regex_match(cond, m, definedRe)) {
+            if (!values.count(m[2].str())) return std::nullopt;  // perhaps #defined in the source
+            return m[1].str().empty();
+        }
         if (!std::regex_match(cond, m, re)) return std::nullopt;
         const auto it = values.find(m[1].str());
         if (it == values.end()) return std::nullopt;
         if (!m[2].matched) return it->second != 0;
-        const long n = std::stol(m[3].str());
+        long n = 0;
+        if (std::isdigit(static_cast<unsigned char>(m[3].str().back()))) {
+            n = std::stol(m[3].str());
+        } else {
+            const auto named = values.find(m[3].str());  // a name #defined to a number above
+            if (named == values.end()) return std::nullopt;
+            n = named->second;
+        }
         return m[2].str() == "==" ? it->second == n : it->second != n;
+    }
+    // Whether every enclosing block was resolved (nothing kept verbatim around this line).
+    bool certain() const {
+        for (const Level& l : stack)
+            if (!l.resolved) return false;
+        return true;
+    }
+    // `#define NAME N` on a line that certainly survives: NAME becomes a value conditions may name
+    // (shaders/techniques/common.glsl's PLAB_TECH_*); the variant's own defines come first.
+    void define(const std::string& line) {
+        static const std::regex re(R"(^\s*#\s*define\s+([A-Za-z_][A-Za-z0-9_]*)\s+(-?\d+)\s*(//.*)?$)");
+        std::smatch m;
+        if (live() && certain() && std::regex_match(line, m, re) && !values.count(m[1].str()))
+            values[m[1].str()] = std::stol(m[2].str());
+    }
+    // A term, or terms joined by || (shaders/techniques/dispatch.glsl); a trailing // comment.
+    std::optional<bool> evaluate(std::string cond) const {
+        if (const size_t c = cond.find("//"); c != std::string::npos) cond.resize(c);
+        bool any = false;
+        for (size_t start = 0;;) {
+            const size_t bar = cond.find("||", start);
+            const std::optional<bool> v = term(cond.substr(start, bar == std::string::npos ? std::string::npos : bar - start));
+            if (!v) return std::nullopt;
+            any = any || *v;
+            if (bar == std::string::npos) return any;
+            start = bar + 2;
+        }
     }
 
     // Whether `line` is a directive this resolver consumed; `emit` is set to whether to keep it.
@@ -231,6 +273,7 @@ Rewritten rewrite(const ExpandedSource& src, const std::map<std::string, long>& 
             continue;
         }
         if (!cond.live()) continue;
+        cond.define(line);
         if (std::regex_match(line, m, uniformRe)) {
             const auto it = defaults.find(m[3].str());
             if (it == defaults.end())
@@ -305,6 +348,229 @@ std::string readStructSource(const std::string& shaderDir) {
     while (std::getline(lines, line))
         if (line.rfind("#", 0) != 0) text += line + "\n";
     return text;
+}
+
+// ----------------------------------------------------------------------------------------------
+// [SECTION] The function export: samplers as parameters
+// ----------------------------------------------------------------------------------------------
+
+// GLSL source as top-level function definitions: each one's name, where its parameter list's
+// parentheses and its body's braces are. Comments and preprocessor lines are skipped.
+struct FunctionSpan {
+    std::string name;
+    size_t paramOpen, paramClose, bodyOpen, bodyClose;
+};
+
+bool identChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// Past the comment or preprocessor line at `i`, or `i` itself when there is none.
+size_t skipNonCode(const std::string& t, size_t i) {
+    for (;;) {
+        if (t.compare(i, 2, "//") == 0) {
+            i = t.find('\n', i);
+            if (i == std::string::npos) return t.size();
+        } else if (t.compare(i, 2, "/*") == 0) {
+            i = t.find("*/", i + 2);
+            if (i == std::string::npos) return t.size();
+            i += 2;
+        } else if (i < t.size() && t[i] == '#' && (i == 0 || t.find_last_not_of(" \t", i - 1) == std::string::npos ||
+                                                    t[t.find_last_not_of(" \t", i - 1)] == '\n')) {
+            i = t.find('\n', i);
+            if (i == std::string::npos) return t.size();
+        } else {
+            return i;
+        }
+    }
+}
+
+// The index of the bracket closing the one at `open` (same kind), comments skipped.
+size_t matching(const std::string& t, size_t open) {
+    const char o = t[open], c = o == '(' ? ')' : '}';
+    int depth = 0;
+    for (size_t i = open; i < t.size(); ++i) {
+        i = skipNonCode(t, i);
+        if (i >= t.size()) break;
+        if (t[i] == o) ++depth;
+        if (t[i] == c && --depth == 0) return i;
+    }
+    throw ShaderSourceError(std::string("plab export --function: unbalanced '") + o + "' in the expanded source");
+}
+
+std::vector<FunctionSpan> functionSpans(const std::string& t) {
+    std::vector<FunctionSpan> out;
+    size_t i = 0;
+    std::string lastIdent;
+    while (i < t.size()) {
+        i = skipNonCode(t, i);
+        if (i >= t.size()) break;
+        const char c = t[i];
+        if (identChar(c)) {
+            const size_t start = i;
+            while (i < t.size() && identChar(t[i])) ++i;
+            lastIdent = t.substr(start, i - start);
+            continue;
+        }
+        if (c == '(') {
+            const size_t close = matching(t, i);
+            size_t next = close + 1;
+            while (next < t.size() && std::isspace(static_cast<unsigned char>(t[next]))) ++next;
+            if (next < t.size() && t[next] == '{') {
+                const size_t end = matching(t, next);
+                out.push_back({lastIdent, i, close, next, end});
+                i = end + 1;
+            } else {
+                i = close + 1;
+            }
+            lastIdent.clear();
+            continue;
+        }
+        if (c == '{') {
+            i = matching(t, i) + 1;  // a struct's or an initialiser's braces
+            continue;
+        }
+        if (!std::isspace(static_cast<unsigned char>(c))) lastIdent.clear();
+        ++i;
+    }
+    return out;
+}
+
+struct SamplerDecl {
+    std::string type;
+    std::string name;
+    int binding;
+};
+
+// `plab export --function`: every function that reads a sampler, itself or through the functions
+// it calls, takes that sampler as a parameter of the same name, first in its list, in binding
+// order; every call passes it on; functions the export does not reach are dropped. The file-scope declarations go (OpenGl: the caller has its own
+// textures and passes them), or are renamed plabHost_NAME for the host entry point of the Vulkan
+// text, whose calls pass those (translate/export_formats.h removes the host again). GLSL into the
+// same GLSL, by the definitions and calls found in the expanded source; the tests compile and run
+// the result (tests/gl/export_test.cpp, tests/cli/export_formats_test.cpp).
+std::string samplersAsParameters(const std::string& text, bool keepHost) {
+    static const std::regex declRe(
+        R"((^|\n)[ \t]*layout\s*\(\s*(?:set\s*=\s*\d+\s*,\s*)?binding\s*=\s*(\d+)\s*\)\s*uniform\s+((?:lowp|mediump|highp)\s+)?(\w*sampler\w+)\s+(\w+)\s*;[^\n]*)");
+    std::vector<SamplerDecl> samplers;
+    std::string t;
+    {
+        // Declarations out (or renamed for the host), noted with their bindings.
+        size_t last = 0;
+        for (std::sregex_iterator it(text.begin(), text.end(), declRe), end; it != end; ++it) {
+            const std::smatch& m = *it;
+            samplers.push_back({m[4].str(), m[5].str(), std::stoi(m[2].str())});
+            t += text.substr(last, size_t(m.position(0)) - last);
+            t += m[1].str();
+            if (keepHost) {
+                std::string line = m[0].str().substr(m[1].length());
+                std::string spaced = " ";  // appended, not "literal" + string (GCC 12's -Wrestrict false positive)
+                spaced += m[5].str();
+                std::string renamed = "plabHost_";
+                renamed += m[5].str();
+                line.replace(line.find(spaced) + 1, m[5].length(), renamed);
+                t += line;
+            }  // else dropped: a parameter of the functions that read it
+            last = size_t(m.position(0) + m.length(0));
+        }
+        t += text.substr(last);
+    }
+    std::sort(samplers.begin(), samplers.end(), [](const SamplerDecl& a, const SamplerDecl& b) { return a.binding < b.binding; });
+    const std::vector<FunctionSpan> fns = functionSpans(t);
+    std::map<std::string, size_t> index;
+    for (size_t k = 0; k < fns.size(); ++k) index[fns[k].name] = k;
+    if (index.size() != fns.size()) throw ShaderSourceError("plab export --function: overloaded functions are not supported");
+
+    // What each body names: samplers (whole words) and calls of defined functions, comments skipped.
+    std::vector<std::set<size_t>> reads(fns.size()), calls(fns.size());
+    std::vector<std::vector<std::pair<size_t, size_t>>> callSites(fns.size());  // (position after '(', callee)
+    for (size_t k = 0; k < fns.size(); ++k) {
+        for (size_t i = fns[k].bodyOpen; i < fns[k].bodyClose;) {
+            i = skipNonCode(t, i);
+            if (i >= fns[k].bodyClose) break;
+            if (!identChar(t[i]) || (i > 0 && identChar(t[i - 1]))) {
+                ++i;
+                continue;
+            }
+            const size_t start = i;
+            while (i < t.size() && identChar(t[i])) ++i;
+            const std::string word = t.substr(start, i - start);
+            for (size_t s = 0; s < samplers.size(); ++s)
+                if (word == samplers[s].name) reads[k].insert(s);
+            size_t j = i;
+            while (j < t.size() && std::isspace(static_cast<unsigned char>(t[j]))) ++j;
+            const auto callee = index.find(word);
+            if (j < t.size() && t[j] == '(' && callee != index.end()) {
+                calls[k].insert(callee->second);
+                callSites[k].emplace_back(j + 1, callee->second);
+            }
+        }
+    }
+    for (bool changed = true; changed;) {  // reads through calls, to a fixed point
+        changed = false;
+        for (size_t k = 0; k < fns.size(); ++k)
+            for (size_t c : calls[k])
+                for (size_t s : reads[c]) changed = reads[k].insert(s).second || changed;
+    }
+
+    // What the export holds: the function, plabToTextureSpace (for the caller's E) and the host's
+    // main, with what they call. The rest is dropped with the comment lines right above it.
+    std::vector<bool> kept(fns.size(), false);
+    std::vector<size_t> todo;
+    for (const char* root : {"plabShiftedUv", "plabToTextureSpace", "main"})
+        if (index.count(root)) todo.push_back(index.at(root));
+    while (!todo.empty()) {
+        const size_t k = todo.back();
+        todo.pop_back();
+        if (kept[k]) continue;
+        kept[k] = true;
+        for (size_t c : calls[k]) todo.push_back(c);
+    }
+
+    // Edits, applied from the end so earlier positions hold: erase `erase` characters at `at`, then
+    // insert `text` there.
+    struct Edit {
+        size_t at;
+        size_t erase;
+        std::string text;
+    };
+    std::vector<Edit> edits;
+    for (size_t k = 0; k < fns.size(); ++k) {
+        if (kept[k]) continue;
+        size_t start = t.rfind('\n', fns[k].paramOpen);
+        start = start == std::string::npos ? 0 : start + 1;
+        while (start > 0) {  // the comment lines above it (not a file's marker)
+            const size_t prev = t.rfind('\n', start - 2);
+            const size_t lineStart = prev == std::string::npos ? 0 : prev + 1;
+            const size_t first = t.find_first_not_of(" \t", lineStart);
+            if (t.compare(first, 2, "//") != 0 || t.compare(first, 15, "// ---- shaders") == 0) break;
+            start = lineStart;
+        }
+        size_t end = fns[k].bodyClose + 1;
+        if (end < t.size() && t[end] == '\n') ++end;
+        edits.push_back({start, end - start, ""});
+    }
+    for (size_t k = 0; k < fns.size(); ++k) {
+        if (!kept[k]) continue;
+        const bool isMain = fns[k].name == "main";
+        if (!reads[k].empty() && !isMain) {
+            std::string params;
+            for (size_t s : reads[k]) params += samplers[s].type + " " + samplers[s].name + ", ";
+            const bool empty = t.find_first_not_of(" \t\n", fns[k].paramOpen + 1) == fns[k].paramClose ||
+                               t.compare(fns[k].paramOpen + 1, 4, "void") == 0;
+            if (empty) params.resize(params.size() - 2);
+            edits.push_back({fns[k].paramOpen + 1, 0, params});
+        }
+        for (const auto& [at, callee] : callSites[k]) {
+            if (reads[callee].empty()) continue;
+            std::string args;
+            for (size_t s : reads[callee]) args += (isMain ? "plabHost_" : "") + samplers[s].name + ", ";
+            const size_t close = matching(t, at - 1);
+            if (t.find_first_not_of(" \t\n", at) == close) args.resize(args.size() - 2);
+            edits.push_back({at, 0, args});
+        }
+    }
+    std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.at > b.at; });
+    for (const Edit& e : edits) t.replace(e.at, e.erase, e.text);
+    return t;
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -411,9 +677,8 @@ std::string functionHeader(const ExportInput& in, const std::string& language, c
                             : signature) +
          "\n";
     if (language.rfind("MSL", 0) == 0)
-        h += "//\n// MSL has no mutable globals or global resources: SPIRV-Cross passes plab's three private variables\n"
-             "// (plabFetchCount, plabIterationCount: counters; plabHeightLod: set inside) as thread references\n"
-             "// (pass locals) and the textures and samplers as parameters, as the signature shows.\n";
+        h += "//\n// MSL has no mutable globals: SPIRV-Cross passes plab's three private variables (plabFetchCount,\n"
+             "// plabIterationCount: counters; plabHeightLod: set inside) as thread references: pass locals.\n";
     h += "//\n// returns the uv to shade with (read albedo, normals, roughness there), where the eye ray meets the relief.\n"
          "//   To         the interpolated uv, texture units (1.0 = one repeat of the height map).\n"
          "//   E          the vector toward the eye in texture space: (u, v, z), u and v along the uv axes, z out of\n"
@@ -431,10 +696,10 @@ std::string functionHeader(const ExportInput& in, const std::string& language, c
         h += "//\n// Textures it reads: none (flat returns To).\n";
     } else {
         h += fmt::format(
-            "//\n// Textures it reads, declared above it at file scope under these names (bind yours there{}):\n"
+            "//\n// Textures it reads, its first parameters{} (plab's binding, for --data's manifest):\n"
             "//   0 uHeightMap      R32F {}x{}, {} in u and v, bilinear, no mipmaps (read at LOD 0); h in [0, 1],\n"
             "//                     1 = highest, image row 0 at v = 0\n",
-            language.rfind("MSL", 0) == 0 ? "; in MSL, parameters" : "", in.mapWidth, in.mapHeight, wrap);
+            language.rfind("HLSL", 0) == 0 ? " (each a Texture and its SamplerState)" : "", in.mapWidth, in.mapHeight, wrap);
         h += textureLines(in, variant);
         h += "// plab export --data DIR writes each of them, with a manifest of bindings, formats and sizes.\n";
     }
@@ -483,14 +748,21 @@ ExportedShader exportShader(const std::string& shaderDir, const ExportInput& inp
         const auto r = std::from_chars(value.data(), value.data() + value.size(), n);
         if (r.ec == std::errc() && r.ptr == value.data() + value.size()) values[name] = n;
     }
-    const Rewritten body = rewrite(src, values, uniformDefaults(input.preset), input.target);
+    Rewritten body = rewrite(src, values, uniformDefaults(input.preset), input.target);
+    if (input.function) body.text = samplersAsParameters(body.text, input.target == ExportTarget::Vulkan);
 
     // #version first, then the header, then the rest (the define preamble included). A GLSL
     // function export is a chunk for the includer's shader: no #version of its own.
     const size_t firstLine = body.text.find('\n');
-    if (input.function && input.target == ExportTarget::OpenGl)
-        return {functionHeader(input, "GLSL 4.50: include it after your #version 450") + body.text.substr(firstLine + 1),
+    if (input.function && input.target == ExportTarget::OpenGl) {
+        static const std::regex definition(R"((^|\n)([^\n]*\bplabShiftedUv\([^\n]*\))\s*\{)");
+        std::smatch m;
+        if (!std::regex_search(body.text, m, definition))
+            throw ShaderSourceError("plab export --function: no definition of plabShiftedUv in export_function.frag");
+        return {functionHeader(input, "GLSL 4.50: include it after your #version 450", m[2].str()) +
+                    body.text.substr(firstLine + 1),
                 body.uniforms};
+    }
     if (input.function) return {body.text, body.uniforms};  // compiled, translated, then given its header
     return {body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +
                 body.text.substr(firstLine + 1),

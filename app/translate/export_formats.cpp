@@ -130,7 +130,7 @@ const char* functionLanguage(ExportFormat f) {
 
 std::string removeHostEntryPoint(const std::string& text) {
     static const std::regex host(
-        R"(\b(plabHost[A-Za-z0-9_]*|SPIRV_Cross_Input|SPIRV_Cross_Output|frag_main|main0|main0_in|main0_out)\b|\bmain\s*\()");
+        R"(plabHost|\b(SPIRV_Cross_Input|SPIRV_Cross_Output|frag_main|main0|main0_in|main0_out)\b|\bmain\s*\()");
     std::string out;
     size_t i = 0;
     const size_t n = text.size();
@@ -184,7 +184,7 @@ FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput in
     const std::vector<uint32_t> spirv = compileVulkanFragment(shader.text);
     const std::string text = removeHostEntryPoint(crossCompile(spirv, *format.cross, {{"TechniqueParams", "uParams"}}));
     // The signature as the translation declares it (MSL adds parameters), for the header.
-    static const std::regex signature(R"(^[^\n]*\bplabShiftedUv\([^\n]*\)$)", std::regex::multiline);
+    static const std::regex signature(R"(^[^\n]*\bplabShiftedUv\([^\n]*\)$)", std::regex::multiline);  // the definition's line
     std::smatch m;
     if (!std::regex_search(text, m, signature))
         throw TranslateError(fmt::format("--function --format {}: no plabShiftedUv in the translation", format.name));

@@ -55,7 +55,7 @@ FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput in
 
 // SPIRV-Cross's translation of a host shader, less its entry point: every top-level declaration
 // (a preprocessor line, a statement, a struct or function with its braces) that names the host's
-// stage variables (plabHost*), SPIRV-Cross's entry-point structs and wrappers (SPIRV_Cross_Input,
+// stage variables and textures (plabHost*, also inside SPIRV-Cross's sampler names), SPIRV-Cross's entry-point structs and wrappers (SPIRV_Cross_Input,
 // SPIRV_Cross_Output, frag_main, main0, main0_in, main0_out) or defines main, and the #version line.
 // Declarations are dropped whole; no other text changes.
 std::string removeHostEntryPoint(const std::string& text);

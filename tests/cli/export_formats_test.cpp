@@ -96,7 +96,9 @@ TEST(ExportFormats, EveryShippedPresetInEveryFormatPassesItsCompiler) {
             for (const auto& b : layout["descriptor_bindings"]) bound.insert(b["name"].get<std::string>());
             const TechniqueKind kind = scene.preset.technique.sanitized().kind;
             EXPECT_TRUE(bound.count("uAlbedo")) << what;
-            if (kind != TechniqueKind::Flat) EXPECT_TRUE(bound.count("uHeightMap")) << what;
+            if (kind != TechniqueKind::Flat) {
+                EXPECT_TRUE(bound.count("uHeightMap")) << what;
+            }
             EXPECT_EQ(bound.count("uMaxPyramid"), kind == TechniqueKind::Maxmip ? 1u : 0u) << what;
             EXPECT_EQ(bound.count("uConeMap"), kind == TechniqueKind::Cone ? 1u : 0u) << what;
             EXPECT_EQ(bound.count("uDistanceMap"), kind == TechniqueKind::Distance ? 1u : 0u) << what;
@@ -160,24 +162,43 @@ TEST(ExportFormats, GlslEsReadsThePyramidFromA2DTexture) {
 
 // A minimal caller of the function in each language: its own version line, stage inputs and
 // output, E through the file's plabToTextureSpace, the footprint from its own derivatives.
+// The texture parameters of the header's signature, up to the first plain one (To): (type, name).
+std::vector<std::pair<std::string, std::string>> textureParams(const std::string& chunk) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(chunk, m, std::regex(R"(//   \w+ plabShiftedUv\(([^)]*)\))")));
+    std::vector<std::pair<std::string, std::string>> out;
+    const std::string list = m[1].str();
+    static const std::regex param(R"(\s*([^,]*\S)\s+(\w+)\s*(,|$))");
+    for (std::sregex_iterator it(list.begin(), list.end(), param), end; it != end; ++it) {
+        if ((*it)[2].str() == "To") break;
+        out.emplace_back((*it)[1].str(), (*it)[2].str());
+    }
+    return out;
+}
+
 std::string functionHost(const std::string& chunk, ExportFormat format, bool depth) {
     const std::string hit = depth ? ", hitHeight" : "";
+    std::string declarations, args;  // the caller's own textures, passed as the first parameters
+    for (const auto& [type, name] : textureParams(chunk)) {
+        declarations += (format == ExportFormat::Hlsl ? "" : "uniform ") + type + " " + name + ";\n";
+        args += name + ", ";
+    }
     switch (format) {
         case ExportFormat::Glsl:
         case ExportFormat::GlslEs:
             return std::string(format == ExportFormat::Glsl ? "#version 450 core\n" : "#version 300 es\nprecision highp float;\n") +
-                   chunk +
+                   chunk + declarations +
                    "in vec2 vUv;\nin vec3 vDpdu;\nin vec3 vDpdv;\nin vec3 vNormal;\nin vec3 vToEye;\nout vec4 oColor;\n"
                    "void main() {\n    float hitHeight = 0.0;\n"
                    "    vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, vToEye);\n"
-                   "    vec2 uv = plabShiftedUv(vUv, E, vec4(dFdx(vUv), dFdy(vUv))" + hit + ");\n"
+                   "    vec2 uv = plabShiftedUv(" + args + "vUv, E, vec4(dFdx(vUv), dFdy(vUv))" + hit + ");\n"
                    "    oColor = vec4(uv, hitHeight, 1.0);\n}\n";
         case ExportFormat::Hlsl:
-            return chunk +
+            return chunk + declarations +
                    "float4 main(float2 uv : TEXCOORD0, float3 dPdu : TEXCOORD1, float3 dPdv : TEXCOORD2, float3 n : TEXCOORD3,\n"
                    "            float3 toEye : TEXCOORD4) : SV_Target {\n    float hitHeight = 0.0;\n"
                    "    float3 E = plabToTextureSpace(dPdu, dPdv, n, toEye);\n"
-                   "    float2 shifted = plabShiftedUv(uv, E, float4(ddx(uv), ddy(uv))" + hit + ");\n"
+                   "    float2 shifted = plabShiftedUv(" + args + "uv, E, float4(ddx(uv), ddy(uv))" + hit + ");\n"
                    "    return float4(shifted, hitHeight, 1.0);\n}\n";
         default: return chunk;
     }
@@ -212,12 +233,21 @@ TEST(ExportFormats, EveryShippedPresetsFunctionCompilesInAHostShader) {
             EXPECT_FALSE(std::regex_search(code, leftover)) << what;
             EXPECT_TRUE(hasWord(code, "plabShiftedUv")) << what;
             EXPECT_TRUE(hasWord(code, "plabToTextureSpace")) << what;
-            // flat reads no texture (the glsl chunk is the expanded source: it declares the map still)
-            EXPECT_EQ(hasWord(code, "uHeightMap"), kind != TechniqueKind::Flat || depth || format.format == ExportFormat::Glsl)
-                << what;
-            if (kind == TechniqueKind::Pom && format.format != ExportFormat::Glsl)
-                for (const char* unused : {"uMaxPyramid", "uConeMap", "uDistanceMap", "uAlbedo"})
+            EXPECT_EQ(hasWord(code, "uHeightMap"), kind != TechniqueKind::Flat || depth) << what;  // flat reads none
+            if (kind == TechniqueKind::Pom) {
+                for (const char* unused : {"uMaxPyramid", "uConeMap", "uDistanceMap", "uAlbedo"}) {
                     EXPECT_FALSE(hasWord(code, unused)) << what << ": declares " << unused;
+                }
+            }
+            // The textures are parameters: none at file scope (GLSL: uniform samplers; HLSL: Texture
+            // or SamplerState globals; MSL has no globals anyway).
+            EXPECT_FALSE(std::regex_search(code, std::regex(R"((^|\n)\s*(layout\([^)]*\)\s*)?uniform\s+(highp\s+)?\w*sampler)"))) << what;
+            EXPECT_FALSE(std::regex_search(code, std::regex(R"((^|\n)(Texture\w*|Buffer|SamplerState)\b)"))) << what;
+            const auto textures = textureParams(chunk);
+            if (kind != TechniqueKind::Flat || depth) {
+                EXPECT_FALSE(textures.empty()) << what;
+                EXPECT_TRUE(!textures.empty() && textures[0].second.find("uHeightMap") != std::string::npos) << what;
+            }
             const std::string host = functionHost(chunk, format.format, depth);
             switch (format.format) {
                 case ExportFormat::Glsl:
@@ -226,7 +256,10 @@ TEST(ExportFormats, EveryShippedPresetsFunctionCompilesInAHostShader) {
                     break;
                 case ExportFormat::Hlsl: EXPECT_EQ(frontEndErrors(host, FrontEnd::Hlsl), std::nullopt) << what; break;
                 case ExportFormat::Msl:
-                    EXPECT_TRUE(std::regex_search(code, std::regex(R"(\nfloat2 plabShiftedUv\(thread const float2& To)"))) << what;
+                    EXPECT_TRUE(std::regex_search(code, std::regex(R"(\nfloat2 plabShiftedUv\()"))) << what;
+                    if (kind != TechniqueKind::Flat || depth) {
+                        EXPECT_TRUE(hasWord(chunk.substr(0, headerEnd), "uHeightMap")) << what;
+                    }
                     break;
                 case ExportFormat::Spirv: break;
             }
@@ -243,7 +276,10 @@ TEST(CliExportFormats, FunctionIsWrittenAndSpirvRefused) {
     const auto r = runPlab("export " + presetPath("default.json") + " -o " + out.string() + " --format hlsl --function");
     ASSERT_EQ(r.status, 0) << r.out;
     const std::string text = readFileText(out);
-    EXPECT_NE(text.find("//   float2 plabShiftedUv(float2 To, float3 E, float4 footprint)\n"), std::string::npos) << text.substr(0, 800);
+    EXPECT_NE(text.find("//   float2 plabShiftedUv(Texture2D<float4> uHeightMap, SamplerState _uHeightMap_sampler, float2 To, "
+                        "float3 E, float4 footprint)\n"),
+              std::string::npos)
+        << text.substr(0, 800);
     EXPECT_FALSE(fs::exists(out.string() + ".json")) << "a function export has no side file";
     const fs::path spv = dir / "f.spv";
     const auto refused = runPlab("export " + presetPath("default.json") + " -o " + spv.string() + " --format spirv --function");

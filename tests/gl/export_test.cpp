@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -386,23 +387,46 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ExportHarness, ::testing::ValuesIn(shippedPres
 // plab export --function: the GLSL chunk inside a host shader of the caller's own
 // ------------------------------------------------------------------------------------------------
 
-// What a caller writes around the chunk: its own #version, varyings and output; E from its own
-// frame through the chunk's plabToTextureSpace, the footprint from its own derivatives. The camera
-// is the preset's at the harness size, written in as literals (the chunk has no uniforms).
+// What a caller writes around the chunk: its own #version, textures, varyings and output; E from
+// its own frame through the chunk's plabToTextureSpace, the footprint from its own derivatives, its
+// textures passed as the function's first parameters. The camera is the preset's at the harness
+// size, written in as literals (the chunk has no uniforms).
+// The sampler parameters the header's signature lists ("sampler2D uHeightMap, samplerBuffer
+// uMaxPyramid, vec2 To, ..."): (type, name) pairs, in order.
+std::vector<std::pair<std::string, std::string>> samplerParams(const std::string& chunk) {
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(chunk, m, std::regex(R"(//   \w+ plabShiftedUv\(([^)]*)\))")));
+    std::vector<std::pair<std::string, std::string>> out;
+    static const std::regex param(R"((\w*sampler\w+)\s+(\w+))");
+    const std::string list = m[1].str();
+    for (std::sregex_iterator it(list.begin(), list.end(), param), end; it != end; ++it)
+        out.emplace_back((*it)[1].str(), (*it)[2].str());
+    return out;
+}
+
 std::string functionHost(const LoadedScene& scene, const std::string& chunk, bool depth) {
     const Preset& p = scene.preset;
+    // The caller's own textures, at the units the harness binds, passed to the function.
+    const std::map<std::string, int> units{{"uHeightMap", 0}, {"uMaxPyramid", 3}, {"uConeMap", 4}, {"uDistanceMap", 5}};
+    std::string declarations, args;
+    for (const auto& [type, name] : samplerParams(chunk)) {
+        EXPECT_TRUE(units.count(name)) << name;
+        declarations += "layout(binding = " + std::to_string(units.count(name) ? units.at(name) : 0) + ") uniform " + type +
+                        " host" + name + ";\n";
+        args += "host" + name + ", ";
+    }
     const CameraFrame cam = cameraFrame(p.camera, float(p.renderSize.x) / float(p.renderSize.y));
     const bool ortho = p.camera.projection == Projection::Orthographic;
     const glm::vec3 v = ortho ? -cam.forward : cam.eye;
     const std::string eye = "vec3(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
-    std::string host = "#version 450 core\n" + chunk +
-                       "\nin vec3 vWorldPos;\nin vec3 vNormal;\nin vec2 vUv;\nin vec3 vDpdu;\nin vec3 vDpdv;\n"
+    std::string host = "#version 450 core\n" + chunk + "\n" + declarations +
+                       "in vec3 vWorldPos;\nin vec3 vNormal;\nin vec2 vUv;\nin vec3 vDpdu;\nin vec3 vDpdv;\n"
                        "layout(location = 0) out vec4 oHost;\nvoid main() {\n"
                        "    vec4 footprint = vec4(dFdx(vUv), dFdy(vUv));\n";
     host += ortho ? "    vec3 toEye = " + eye + ";\n" : "    vec3 toEye = normalize(" + eye + " - vWorldPos);\n";
     host += "    vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, toEye);\n";
-    host += depth ? "    float hitHeight = -1.0;\n    oHost = vec4(plabShiftedUv(vUv, E, footprint, hitHeight), hitHeight, 1.0);\n"
-                  : "    oHost = vec4(plabShiftedUv(vUv, E, footprint), 0.0, 1.0);\n";
+    host += depth ? "    float hitHeight = -1.0;\n    oHost = vec4(plabShiftedUv(" + args + "vUv, E, footprint, hitHeight), hitHeight, 1.0);\n"
+                  : "    oHost = vec4(plabShiftedUv(" + args + "vUv, E, footprint), 0.0, 1.0);\n";
     return host + "}\n";
 }
 
@@ -427,6 +451,11 @@ TEST(ExportFunction, GlslChunkGivesTheRenderersUvOnEveryShippedPreset) {
         const std::string chunk = exportFragmentShader(shaderRoot(), input);
         EXPECT_FALSE(std::regex_search(chunk, std::regex(R"((^|\n)\s*#\s*version)"))) << "a chunk has no #version of its own";
         EXPECT_EQ(chunk.find("plabHost"), std::string::npos);
+        EXPECT_FALSE(std::regex_search(chunk, std::regex(R"((^|\n)\s*(layout\([^)]*\)\s*)?uniform\s+\w*sampler)")))
+            << "the textures are the function's parameters, not file-scope samplers";
+        if (scene.preset.technique.sanitized().kind != TechniqueKind::Flat || variant.has(Effect::DepthOffset)) {
+            EXPECT_FALSE(samplerParams(chunk).empty());
+        }
         const bool depth = variant.has(Effect::DepthOffset);
         Renderer& renderer = glRenderer();  // and the context the harness draws in
         renderer.setScene(scene.preset, scene.heightMap, scene.albedo, scene.normalMap);
