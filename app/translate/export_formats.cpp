@@ -126,6 +126,22 @@ const char* functionLanguage(ExportFormat f) {
     return "?";
 }
 
+// The export of `input` in the format's flavour (its target and structures variant) and, for
+// every format but glsl, its SPIR-V (after the check for features the format lacks).
+struct Compiled {
+    ExportedShader shader;
+    std::vector<uint32_t> spirv;
+};
+Compiled compiledFor(const std::string& shaderDir, ExportInput& input, const ExportFormatInfo& format) {
+    input.target = format.format == ExportFormat::Glsl ? ExportTarget::OpenGl : ExportTarget::Vulkan;
+    input.structures2D = format.structures2D;
+    Compiled c{exportShader(shaderDir, input), {}};
+    if (format.format == ExportFormat::Glsl) return c;
+    refuseMissingFeatures(c.shader.text, input, format);
+    c.spirv = compileVulkanFragment(c.shader.text);
+    return c;
+}
+
 }  // namespace
 
 std::string removeHostEntryPoint(const std::string& text) {
@@ -176,13 +192,9 @@ FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput in
         throw TranslateError("--function --format spirv: SPIR-V has no free function (export the whole shader with "
                              "--format spirv, or the function as glsl, glsl-es, hlsl or msl)");
     input.function = true;
-    input.target = format.format == ExportFormat::Glsl ? ExportTarget::OpenGl : ExportTarget::Vulkan;
-    input.structures2D = format.structures2D;
-    const ExportedShader shader = exportShader(shaderDir, input);
-    if (format.format == ExportFormat::Glsl) return {shader.text, std::nullopt};
-    refuseMissingFeatures(shader.text, input, format);
-    const std::vector<uint32_t> spirv = compileVulkanFragment(shader.text);
-    const std::string text = removeHostEntryPoint(crossCompile(spirv, *format.cross, {{"TechniqueParams", "uParams"}}));
+    const Compiled c = compiledFor(shaderDir, input, format);
+    if (format.format == ExportFormat::Glsl) return {c.shader.text, std::nullopt};
+    const std::string text = removeHostEntryPoint(crossCompile(c.spirv, *format.cross, {{"TechniqueParams", "uParams"}}));
     // The signature as the translation declares it (MSL adds parameters), for the header.
     static const std::regex signature(R"(^[^\n]*\bplabShiftedUv\([^\n]*\)$)", std::regex::multiline);  // the definition's line
     std::smatch m;
@@ -211,13 +223,10 @@ nlohmann::ordered_json layoutJson(const std::vector<uint32_t>& spirv, const Expo
 }
 
 FormatOutput exportInFormat(const std::string& shaderDir, ExportInput input, const ExportFormatInfo& format) {
-    input.target = format.format == ExportFormat::Glsl ? ExportTarget::OpenGl : ExportTarget::Vulkan;
-    input.structures2D = format.structures2D;
-    const ExportedShader shader = exportShader(shaderDir, input);
-    if (format.format == ExportFormat::Glsl) return {shader.text, std::nullopt};
-    refuseMissingFeatures(shader.text, input, format);
-    const std::vector<uint32_t> spirv = compileVulkanFragment(shader.text);
-    const std::string layout = layoutJson(spirv, shader, input, format).dump(2) + "\n";
+    const Compiled c = compiledFor(shaderDir, input, format);
+    if (format.format == ExportFormat::Glsl) return {c.shader.text, std::nullopt};
+    const std::vector<uint32_t>& spirv = c.spirv;
+    const std::string layout = layoutJson(spirv, c.shader, input, format).dump(2) + "\n";
     if (format.format == ExportFormat::Spirv) return {spirvBytes(spirv), layout};
     // The baked parameter block keeps its name (gl/shader_export.cpp paramsConstant).
     return {withHeader(crossCompile(spirv, *format.cross, {{"TechniqueParams", "uParams"}}), input, format), layout};

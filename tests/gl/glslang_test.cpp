@@ -67,7 +67,8 @@ std::string variantTag(const ShaderVariant& v) {
 }
 
 // Every variant the effect filter can produce (core/variant.h allVariants: 9 x (96 + 32 lit with a
-// normal map) + (12 + 4) = 1168 fragment sources) and each technique's vertex stage, expanded and
+// normal map) + (12 + 4) = 1168 fragment sources), maxmip's and distance's again as structures-2D
+// variants (2 x 128 more), and each technique's vertex stage, expanded and
 // checked by glslang. Budget: about a minute on 2 cores (one glslang process per technique); the
 // count and time are printed, never asserted.
 TEST(Glslang, EveryVariantCompiles) {
@@ -80,8 +81,18 @@ TEST(Glslang, EveryVariantCompiles) {
     for (int t = 0; t < kTechniqueCount; ++t) {
         std::vector<fs::path> files;
         std::map<std::string, ExpandedSource> sources;
-        const std::vector<ShaderVariant> variants = allVariants(TechniqueKind(t));
+        std::vector<ShaderVariant> variants = allVariants(TechniqueKind(t));
         ASSERT_FALSE(variants.empty());
+        // And the structures-2D variants (GLSL ES's, plab export --format glsl-es) of the techniques
+        // whose code it changes (the pyramid and the patch corners: maxmip, distance).
+        if (TechniqueKind(t) == TechniqueKind::Maxmip || TechniqueKind(t) == TechniqueKind::Distance) {
+            const size_t n = variants.size();
+            for (size_t i = 0; i < n; ++i) {
+                ShaderVariant v = variants[i];
+                v.structures2D = true;
+                variants.push_back(v);
+            }
+        }
         for (const ShaderVariant& v : variants) {
             const fs::path file = dir / (variantTag(v) + ".frag");
             sources[file.string()] = expandShader(shaderRoot(), "parallax.frag", v.defines());
