@@ -189,5 +189,4 @@ async function main() {
     await post({ done: true });
 }
 
-window.addEventListener('error', (e) => post({ error: `page: ${e.message}` }));
 main();

@@ -18,6 +18,7 @@ const args = {};
 for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
 for (const k of ['modules', 'root', 'cases', 'out'])
     if (!args[k]) { console.error(`run.mjs: --${k} is required`); process.exit(2); }
+for (const k of ['modules', 'root', 'out']) args[k] = resolve(args[k]);  // relative paths: from the caller's folder
 const cases = args.cases.split(',');
 const timeoutS = Number(args.timeout || 180);
 const chromium = args.chromium || 'chromium';
