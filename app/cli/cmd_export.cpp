@@ -75,7 +75,7 @@ void registerExport(CLI::App& app, const GlobalOptions& global, int& exitCode) {
                     "Output format: glsl (4.50, default), glsl-es (3.00), spirv (Vulkan; with FILE.json), hlsl (SM 5.0), "
                     "msl (2.1); all but glsl come from the SPIR-V through SPIRV-Cross, with FILE.json");
     sub->add_flag("--function", opts->function,
-                  "Write the technique as one function, plabShiftedUv(To, E, footprint), for an engine's own material "
+                  "Write the technique as one function, plabShiftedUv(its textures, To, E, footprint), for an engine's own material "
                   "(glsl, glsl-es, hlsl, msl; no side file)");
     sub->add_option("--data", opts->data,
                     "Also write the textures the variant reads (EXR; raw float32 for the pyramid buffer and the distance "
