@@ -115,7 +115,9 @@ nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDat
     const HeightMap& map = scene.heightMap;
     const std::string wrap = glWrapName(p.wrap);
     Writer w{fs::path(dir)};
-    fs::create_directories(w.dir);
+    std::error_code ec;
+    fs::create_directories(w.dir, ec);
+    if (ec) throw WriteError(fmt::format("--data {}: cannot create the folder: {}", dir, ec.message()));
 
     // Every variant reads the height map (the technique, and the effects that read it again).
     w.exr(singleChannel(map.width(), map.height(), map.texels()), "height.exr");

@@ -146,7 +146,7 @@ TEST(CliExportData, DistanceVolumeRawAndFunctionDataAlone) {
 }
 
 // A folder holding anything but an earlier export is refused in one line, untouched, and no shader
-// is written; an earlier export's folder is written again.
+// is written; so is one that cannot be made; an earlier export's folder is written again.
 TEST(CliExportData, AForeignFolderIsRefusedAndAnEarlierExportReused) {
     const fs::path dir = scratchDir("export-data", "folders");
     fs::create_directories(dir / "mine");
@@ -156,6 +156,13 @@ TEST(CliExportData, AForeignFolderIsRefusedAndAnEarlierExportReused) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
     EXPECT_NE(r.out.find("--data " + (dir / "mine").string()), std::string::npos) << r.out;
     EXPECT_EQ(readFile(dir / "mine" / "height.exr"), "my own file");
+    EXPECT_FALSE(fs::exists(dir / "s.frag"));
+
+    // A folder that cannot be made (its parent is a file): one line, exit 3, no shader.
+    const auto unmade = runPlab(exportArgs("default.json", dir / "s.frag", "glsl", dir / "mine" / "height.exr" / "sub"));
+    EXPECT_EQ(unmade.status, 3) << unmade.out;
+    EXPECT_EQ(std::count(unmade.out.begin(), unmade.out.end(), '\n'), 1) << unmade.out;
+    EXPECT_NE(unmade.out.find("cannot create the folder"), std::string::npos) << unmade.out;
     EXPECT_FALSE(fs::exists(dir / "s.frag"));
 
     ASSERT_EQ(runPlab(exportArgs("default.json", dir / "s.frag", "glsl", dir / "again")).status, 0);
