@@ -30,6 +30,7 @@ vec2 plabShiftedUv(vec2 To, vec3 E, vec4 footprint) {
     bool capReached = false;
     vec2 uv = plabRunTechnique(PLAB_TECHNIQUE, To, E, footprint, uParams, steps, capReached);
 #if PLAB_EFFECT_DEPTH_OFFSET
+    plabHeightLod = 0.0f;  // h(uv) of the level-0 map, also under filter_reads
     hitHeight = uParams.heightScale * (heightAt(uv) - uParams.referencePlane);
 #endif
     return uv;

@@ -140,7 +140,7 @@ struct ConditionalResolver {
         if (it == values.end()) return std::nullopt;
         if (!m[2].matched) return it->second != 0;
         long n = 0;
-        if (std::isdigit(static_cast<unsigned char>(m[3].str().back()))) {
+        if (!std::isalpha(static_cast<unsigned char>(m[3].str().front())) && m[3].str().front() != '_') {
             n = std::stol(m[3].str());
         } else {
             const auto named = values.find(m[3].str());  // a name #defined to a number above
@@ -157,11 +157,19 @@ struct ConditionalResolver {
     }
     // `#define NAME N` on a line that certainly survives: NAME becomes a value conditions may name
     // (shaders/techniques/common.glsl's PLAB_TECH_*); the variant's own defines come first.
+    // `#undef NAME` anywhere it may survive: NAME is no longer known (conditions on it are kept as
+    // written), as is a name #defined again to anything but a number.
     void define(const std::string& line) {
         static const std::regex re(R"(^\s*#\s*define\s+([A-Za-z_][A-Za-z0-9_]*)\s+(-?\d+)\s*(//.*)?$)");
+        static const std::regex other(R"(^\s*#\s*(?:define|undef)\s+([A-Za-z_][A-Za-z0-9_]*).*$)");
         std::smatch m;
-        if (live() && certain() && std::regex_match(line, m, re) && !values.count(m[1].str()))
-            values[m[1].str()] = std::stol(m[2].str());
+        if (!live()) return;
+        if (std::regex_match(line, m, re)) {
+            if (certain() && !values.count(m[1].str())) values[m[1].str()] = std::stol(m[2].str());
+            else if (!certain()) values.erase(m[1].str());
+        } else if (std::regex_match(line, m, other)) {
+            values.erase(m[1].str());
+        }
     }
     // A term, or terms joined by || (shaders/techniques/dispatch.glsl); a trailing // comment.
     std::optional<bool> evaluate(std::string cond) const {
@@ -180,7 +188,8 @@ struct ConditionalResolver {
     // Whether `line` is a directive this resolver consumed; `emit` is set to whether to keep it.
     bool directive(const std::string& line, bool& emit) {
         static const std::regex ifRe(R"(^\s*#\s*if\s+(.*)$)");
-        static const std::regex otherIfRe(R"(^\s*#\s*if(n?def)\b.*$)");
+        static const std::regex otherIfRe(R"(^\s*#\s*if(n?def)\s+([A-Za-z_][A-Za-z0-9_]*).*$)");
+        static const std::regex anyIfdefRe(R"(^\s*#\s*ifn?def\b.*$)");
         static const std::regex elseRe(R"(^\s*#\s*else\b.*$)");
         static const std::regex elifRe(R"(^\s*#\s*elif\b.*$)");
         static const std::regex endifRe(R"(^\s*#\s*endif\b.*$)");
@@ -192,7 +201,15 @@ struct ConditionalResolver {
             emit = parent && !v;
             return true;
         }
-        if (std::regex_match(line, otherIfRe)) {
+        if (std::regex_match(line, m, otherIfRe)) {
+            // #ifdef / #ifndef NAME: resolved for a name known here (the variant's, or #defined to a
+            // number above), kept as written otherwise.
+            const bool known = values.count(m[2].str()) > 0;
+            stack.push_back({known, known ? m[1].str() == "def" : true, parent});
+            emit = parent && !known;
+            return true;
+        }
+        if (std::regex_match(line, anyIfdefRe)) {  // an #ifdef of another form: kept as written
             stack.push_back({false, true, parent});
             emit = parent;
             return true;
@@ -358,7 +375,8 @@ std::string readStructSource(const std::string& shaderDir) {
 // parentheses and its body's braces are. Comments and preprocessor lines are skipped.
 struct FunctionSpan {
     std::string name;
-    size_t paramOpen, paramClose, bodyOpen, bodyClose;
+    size_t paramOpen, paramClose, bodyOpen, bodyClose;  // body: npos for a prototype
+    bool prototype() const { return bodyOpen == std::string::npos; }
 };
 
 bool identChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
@@ -400,6 +418,7 @@ std::vector<FunctionSpan> functionSpans(const std::string& t) {
     std::vector<FunctionSpan> out;
     size_t i = 0;
     std::string lastIdent;
+    bool assignment = false;  // an '=' since the statement began (then `name(...)` is a call)
     while (i < t.size()) {
         i = skipNonCode(t, i);
         if (i >= t.size()) break;
@@ -413,12 +432,20 @@ std::vector<FunctionSpan> functionSpans(const std::string& t) {
         if (c == '(') {
             const size_t close = matching(t, i);
             size_t next = close + 1;
-            while (next < t.size() && std::isspace(static_cast<unsigned char>(t[next]))) ++next;
+            for (size_t before = std::string::npos; before != next;) {  // spaces, comments, # lines
+                before = next;
+                while (next < t.size() && std::isspace(static_cast<unsigned char>(t[next]))) ++next;
+                next = skipNonCode(t, next);
+            }
             if (next < t.size() && t[next] == '{') {
                 const size_t end = matching(t, next);
                 out.push_back({lastIdent, i, close, next, end});
                 i = end + 1;
             } else {
+                // `type name(...);` with no '=' before it in the statement: a prototype, which
+                // gets the same parameters as its definition.
+                if (next < t.size() && t[next] == ';' && !assignment && !lastIdent.empty())
+                    out.push_back({lastIdent, i, close, std::string::npos, std::string::npos});
                 i = close + 1;
             }
             lastIdent.clear();
@@ -428,6 +455,8 @@ std::vector<FunctionSpan> functionSpans(const std::string& t) {
             i = matching(t, i) + 1;  // a struct's or an initialiser's braces
             continue;
         }
+        if (c == '=') assignment = true;
+        if (c == ';') assignment = false;
         if (!std::isspace(static_cast<unsigned char>(c))) lastIdent.clear();
         ++i;
     }
@@ -474,7 +503,8 @@ std::string samplersAsParameters(const std::string& text, bool keepHost) {
         t += text.substr(last);
     }
     std::sort(samplers.begin(), samplers.end(), [](const SamplerDecl& a, const SamplerDecl& b) { return a.binding < b.binding; });
-    const std::vector<FunctionSpan> fns = functionSpans(t);
+    std::vector<FunctionSpan> fns, prototypes;
+    for (const FunctionSpan& f : functionSpans(t)) (f.prototype() ? prototypes : fns).push_back(f);
     std::map<std::string, size_t> index;
     for (size_t k = 0; k < fns.size(); ++k) index[fns[k].name] = k;
     if (index.size() != fns.size()) throw ShaderSourceError("plab export --function: overloaded functions are not supported");
@@ -548,17 +578,24 @@ std::string samplersAsParameters(const std::string& text, bool keepHost) {
         if (end < t.size() && t[end] == '\n') ++end;
         edits.push_back({start, end - start, ""});
     }
+    // The samplers first in a parameter list: `()` and `(void)` take them alone.
+    auto addParams = [&](const FunctionSpan& f, const std::set<size_t>& which) {
+        std::string params;
+        for (size_t s : which) params += samplers[s].type + " " + samplers[s].name + ", ";
+        const std::string inside = t.substr(f.paramOpen + 1, f.paramClose - f.paramOpen - 1);
+        const size_t a = inside.find_first_not_of(" \t\n"), b = inside.find_last_not_of(" \t\n");
+        const bool none = a == std::string::npos || inside.substr(a, b - a + 1) == "void";
+        if (none) params.resize(params.size() - 2);
+        edits.push_back({f.paramOpen + 1, none ? inside.size() : 0, params});
+    };
+    for (const FunctionSpan& p : prototypes) {
+        const auto def = index.find(p.name);
+        if (def != index.end() && kept[def->second] && !reads[def->second].empty()) addParams(p, reads[def->second]);
+    }
     for (size_t k = 0; k < fns.size(); ++k) {
         if (!kept[k]) continue;
         const bool isMain = fns[k].name == "main";
-        if (!reads[k].empty() && !isMain) {
-            std::string params;
-            for (size_t s : reads[k]) params += samplers[s].type + " " + samplers[s].name + ", ";
-            const bool empty = t.find_first_not_of(" \t\n", fns[k].paramOpen + 1) == fns[k].paramClose ||
-                               t.compare(fns[k].paramOpen + 1, 4, "void") == 0;
-            if (empty) params.resize(params.size() - 2);
-            edits.push_back({fns[k].paramOpen + 1, 0, params});
-        }
+        if (!reads[k].empty() && !isMain) addParams(fns[k], reads[k]);
         for (const auto& [at, callee] : callSites[k]) {
             if (reads[callee].empty()) continue;
             std::string args;
@@ -581,12 +618,10 @@ std::string samplersAsParameters(const std::string& text, bool keepHost) {
 std::string textureLines(const ExportInput& in, const ShaderVariant& variant) {
     const unsigned structures = findTechnique(variant.technique) ? findTechnique(variant.technique)->structures : 0u;
     std::string h;
-    if (variant.filteredReads)
-        h += "//   8 uHeightMips     R32F, the height map with its box-filtered mip chain (Parallax Lab core/heightmap.h\n"
-             "//                     heightMipChain), trilinear: filter_reads reads it at the footprint's LOD\n";
     if ((structures & kNeedsMaxPyramid) && in.structures2D)
         h += fmt::format(
-            "//   3 uMaxPyramid     sampler2D RG32F, {} texels wide, nearest: every level of the max pyramid\n"
+            "//   3 uMaxPyramid     sampler2D RG32F, {} texels wide (fewer when the pyramid has fewer nodes), nearest:\n"
+            "//                     every level of the max pyramid\n"
             "//                     (core/max_pyramid.h; each node's (max, min)) as one flat array, level 0 first,\n"
             "//                     each level row-major, node i at texel (i % {}, i / {}), the last row padded\n",
             kPyramidRowTexels, kPyramidRowTexels, kPyramidRowTexels);
@@ -598,6 +633,9 @@ std::string textureLines(const ExportInput& in, const ShaderVariant& variant) {
         h += "//   4 uConeMap        R32F, one cone ratio per patch cell, nearest (core/cone_map.h)\n";
     if (structures & kNeedsDistanceVolume)
         h += "//   5 uDistanceMap    R32F 3D, trilinear, s and t wrapped as the map, r clamped (core/distance_volume.h)\n";
+    if (variant.filteredReads)
+        h += "//   8 uHeightMips     R32F, the height map with its box-filtered mip chain (Parallax Lab core/heightmap.h\n"
+             "//                     heightMipChain), trilinear: filter_reads reads it at the footprint's LOD\n";
     return h;
 }
 

@@ -119,10 +119,13 @@ nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDat
     fs::create_directories(w.dir, ec);
     if (ec) throw WriteError(fmt::format("--data {}: cannot create the folder: {}", dir, ec.message()));
 
-    // Every variant reads the height map (the technique, and the effects that read it again).
-    w.exr(singleChannel(map.width(), map.height(), map.texels()), "height.exr");
-    w.texture2D("uHeightMap", 0, "height.exr", "R32F", map.width(), map.height(), "linear", "none", wrap,
-                "h(u, v) in [0, 1], 1 = highest; relief z = height_scale * (h - reference_plane)");
+    // Every variant reads the height map (the technique, and the effects that read it again), but
+    // flat's function without depth_offset, which reads no texture.
+    if (!(request.function && t.kind == TechniqueKind::Flat && !variant.has(Effect::DepthOffset))) {
+        w.exr(singleChannel(map.width(), map.height(), map.texels()), "height.exr");
+        w.texture2D("uHeightMap", 0, "height.exr", "R32F", map.width(), map.height(), "linear", "none", wrap,
+                    "h(u, v) in [0, 1], 1 = highest; relief z = height_scale * (h - reference_plane)");
+    }
     if (variant.filteredReads) {
         const std::vector<HeightMap> chain = heightMipChain(map);
         nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -257,7 +260,7 @@ nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDat
             for (int r2 = 0; r2 < 4; ++r2) vp[size_t(c * 4 + r2)] = cam.viewProjection[c][r2];
         m["camera"] = {{"render_size", {p.renderSize.x, p.renderSize.y}},
                        {"view_projection", vp},
-                       {"view_projection_order", "column-major, clip = M * (position, 1); depth range 0..1 after / w"},
+                       {"view_projection_order", "column-major, clip = M * (position, 1); OpenGL clip space (z / w in -1..1, window depth 0..1)"},
                        {"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
                        {"background", {p.background.x, p.background.y, p.background.z}},
                        {"background_encoding", "sRGB-encoded, as the colour target stores it"}};

@@ -25,11 +25,12 @@ struct ExportDataRequest {
 
 // Checks that DIR can take the files: it is new, empty, or holds an earlier manifest of plab's (a
 // folder of anything else is refused, so nothing a user put there is overwritten). Throws
-// WriteError (one line naming DIR) otherwise. Call before anything is written.
+// ImageError (bad input, exit 2: one line naming DIR) otherwise. Call before anything is written.
 void checkExportDataDir(const std::string& dir, const std::string& presetPath);
 
 // Writes every file the variant of `scene` reads into `dir` (each atomically, io/atomic_file.h),
-// then the manifest; returns the manifest.
+// then the manifest; returns the manifest. WriteError (exit 3, one line) when DIR cannot be made
+// or a file cannot be written.
 nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDataRequest& request, const std::string& dir);
 
 }  // namespace plab

@@ -58,9 +58,10 @@ std::string spirvBytes(const std::vector<uint32_t>& words) {
 std::string withHeader(const std::string& text, const ExportInput& input, const ExportFormatInfo& format) {
     const std::string header = fmt::format(
         "// Parallax Lab export (plab export --format {}): {}, translated by SPIRV-Cross from the SPIR-V\n"
-        "// of --format spirv. Preset: {}; technique: {}. Bindings, inputs, outputs and the layout and values of\n"
-        "// the uniform block PlabUniforms (instance `plab`): the side file (this file's name + .json).\n",
-        format.name, format.description, input.source, techniqueName(input.preset.technique.sanitized().kind));
+        "// of --format spirv. Preset: {}; technique: {}. Bindings, inputs, outputs and the members and values\n"
+        "// of the uniform block PlabUniforms (instance `plab`{}): the side file (this file's name + .json).\n",
+        format.name, format.description, input.source, techniqueName(input.preset.technique.sanitized().kind),
+        format.format == ExportFormat::GlslEs ? "; here one struct uniform, set member by member" : "");
     if (text.rfind("#version", 0) == 0) {
         const size_t eol = text.find('\n');
         return text.substr(0, eol + 1) + header + text.substr(eol + 1);

@@ -269,6 +269,54 @@ TEST(ExportFormats, EveryShippedPresetsFunctionCompilesInAHostShader) {
     EXPECT_GE(checked, 80);
 }
 
+// The function export's rewriting on GLSL forms the shipped shaders do not use yet, in a shader
+// directory of the test's own: a prototype, a `(void)` list, a comment and a preprocessor line
+// between a list and its body, and a #define'd name that is #undef'd again. Each function reading
+// the map takes it as its parameter (prototype too), and the chunk still compiles in a host in
+// glsl, glsl-es and hlsl.
+TEST(ExportFormats, FunctionRewritingTakesPrototypesVoidListsAndCommentsBeforeBodies) {
+    const fs::path dir = scratchDir("export-formats", "function-forms");
+    const fs::path shaders = dir / "shaders";
+    fs::copy(fs::path(PLAB_SOURCE_DIR) / "shaders", shaders, fs::copy_options::recursive);
+    const fs::path file = shaders / "export_function.frag";
+    std::string text = readFileText(file);
+    const std::string before = "#if PLAB_EFFECT_DEPTH_OFFSET\nvec2 plabShiftedUv(";
+    const std::string ret = "    return uv;\n}";
+    ASSERT_NE(text.find(before), std::string::npos) << "export_function.frag changed: update this test";
+    ASSERT_NE(text.find(ret), std::string::npos);
+    text.insert(text.find(ret), "    uv += 0.0f * plabTestProbe();\n");
+    text.insert(text.find(before),
+                "#define PLAB_TEST_2 2\n#undef PLAB_TEST_2\n"
+                "#if PLAB_TEST_2\nfloat plabTestGone() { return 1.0f; }\n#endif\n"
+                "float plabTestProbe(void);\n"
+                "float plabTestRead() // a comment (with a { brace ) between the list and the body\n"
+                "#if 1\n#endif\n"
+                "{\n    return heightAt(vec2(0.5f));\n}\n"
+                "float plabTestProbe( void ) { return plabTestRead(); }\n\n");
+    std::ofstream(file) << text;
+    const LoadedScene scene = loadScene(presetPath("default.json"));
+    const ExportInput input = exportInputFor(scene.preset, scene.heightMap, "p");
+    for (const char* name : {"glsl", "glsl-es", "hlsl"}) {
+        const ExportFormatInfo& format = *findExportFormat(name);
+        std::string chunk;
+        try {
+            chunk = exportFunctionInFormat(shaders.string(), input, format).bytes;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << name << ": " << e.what();
+            continue;
+        }
+        if (format.format == ExportFormat::Glsl) {
+            EXPECT_NE(chunk.find("float plabTestProbe(sampler2D uHeightMap);"), std::string::npos) << chunk.substr(0, 4000);
+            EXPECT_NE(chunk.find("float plabTestProbe(sampler2D uHeightMap) { return plabTestRead(uHeightMap); }"),
+                      std::string::npos);
+            EXPECT_NE(chunk.find("float plabTestRead(sampler2D uHeightMap)"), std::string::npos);
+        }
+        const std::string host = functionHost(chunk, format.format, false);
+        EXPECT_EQ(frontEndErrors(host, format.format == ExportFormat::Hlsl ? FrontEnd::Hlsl : FrontEnd::GlslEs), std::nullopt)
+            << name;
+    }
+}
+
 TEST(CliExportFormats, FunctionIsWrittenAndSpirvRefused) {
     const fs::path dir = scratchDir("export-formats", "function");
     const fs::path out = dir / "pom_function.hlsl";

@@ -53,6 +53,7 @@ const filters = {
 // the manifest's convention is scanline 0 at v = 0, the texture's first row, so the rows are put
 // back in file order.
 async function exrTexture(base, entry) {
+    if (entry.mipmaps === 'files') throw new Error(`${entry.name}: a mip chain in files (filter_reads) is not loaded by this client`);
     const loader = new EXRLoader();
     loader.setDataType(THREE.FloatType);
     const single = entry.format === 'R32F';

@@ -82,9 +82,17 @@ server.listen(0, '127.0.0.1', () => {
     let stderr = '';
     child.stderr.on('data', (d) => { stderr += d; });
     let startFailed = null;
+    let timedOut = false;  // then Chromium started (it is killed here): a failure, not a skip
     child.on('error', (e) => { startFailed = e.message; finish(); });
-    child.on('exit', (code) => { if (requests === 0) startFailed = `exited with ${code} before loading the page`; finish(); });
-    const timer = setTimeout(() => { problems.push(`timed out after ${timeoutS} s (${results.size} of ${cases.length} cases reported)`); finish(); }, timeoutS * 1000);
+    child.on('exit', (code) => {
+        if (requests === 0 && !timedOut) startFailed = `exited with ${code} before loading the page`;
+        finish();
+    });
+    const timer = setTimeout(() => {
+        timedOut = true;
+        problems.push(`timed out after ${timeoutS} s (${results.size} of ${cases.length} cases reported)`);
+        finish();
+    }, timeoutS * 1000);
     finished.then(async () => {
         clearTimeout(timer);
         if (child.exitCode === null && !startFailed) {
