@@ -66,9 +66,9 @@ std::string variantTag(const ShaderVariant& v) {
     return std::string(techniqueName(v.technique)) + "_" + key;
 }
 
-// Every variant the effect filter can produce (core/variant.h allVariants: 9 x (96 + 32 lit with a
-// normal map) + (12 + 4) = 1168 fragment sources), maxmip's and distance's again as structures-2D
-// variants (2 x 128 more), and each technique's vertex stage, expanded and
+// Every variant the effect filter can produce (core/variant.h allVariants: 1680 fragment sources
+// on 2026-12-22, the filter_reads variants included), maxmip's and distance's again as
+// structures-2D variants, and each technique's vertex stage, expanded and
 // checked by glslang. Budget: about a minute on 2 cores (one glslang process per technique); the
 // count and time are printed, never asserted.
 TEST(Glslang, EveryVariantCompiles) {
