@@ -262,6 +262,8 @@ nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDat
                        {"view_projection", vp},
                        {"view_projection_order", "column-major, clip = M * (position, 1); OpenGL clip space (z / w in -1..1, window depth 0..1)"},
                        {"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                       {"orthographic", p.camera.projection == Projection::Orthographic},
+                       {"view_to_eye", {-cam.forward.x, -cam.forward.y, -cam.forward.z}},
                        {"background", {p.background.x, p.background.y, p.background.z}},
                        {"background_encoding", "sRGB-encoded, as the colour target stores it"}};
     }

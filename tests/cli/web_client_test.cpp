@@ -1,6 +1,7 @@
 // A real client draws the export (issue: the tuned shader into engines): `plab export --format
 // glsl-es --data` of three presets (pom on lit bricks with the height gradient, maxmip with its
-// pyramid in a 2D texture, a normal-mapped texture set), drawn by three.js (the version pinned in
+// pyramid in a 2D texture, a normal-mapped texture set), and the function export of a fourth
+// (`--function`: plabShiftedUv inside the client's own unlit material), drawn by three.js (the version pinned in
 // tests/web/package-lock.json, installed with `npm ci` under the build folder) through WebGL2 in
 // headless Chromium (Debian's, software WebGL through SwiftShader), from nothing but the exported
 // files (tests/web/client.mjs), read back and compared with `plab render` of the same preset.
@@ -59,7 +60,10 @@ Image rgbaFile(const fs::path& path, int width, int height) {
 }
 
 TEST(WebClient, ThreeJsDrawsTheGlslEsExportAsPlabRendersIt) {
-    const char* presets[] = {"default", "maxmip_pillars", "normal_map_tiles"};
+    // The last one through the function export, in the client's own material (no lighting: the
+    // preset has no light, so the renderer's colour is the albedo at the technique's uv).
+    const char* presets[] = {"default", "maxmip_pillars", "normal_map_tiles", "effect_no_light"};
+    const std::string functionCase = "effect_no_light";
     const fs::path dir = scratchDir("web-client", "three");
     std::string cases;
     for (const std::string name : presets) {
@@ -70,6 +74,13 @@ TEST(WebClient, ThreeJsDrawsTheGlslEsExportAsPlabRendersIt) {
         exportArgs += " -o " + (caseDir / "shader.frag").string() + " --format glsl-es --data " + (caseDir / "data").string();
         const auto e = runPlab(exportArgs);
         ASSERT_EQ(e.status, 0) << e.out;
+        if (name == functionCase) {
+            std::string functionArgs = "export ";
+            functionArgs += preset;
+            functionArgs += " -o " + (caseDir / "function.frag").string() + " --format glsl-es --function";
+            const auto f = runPlab(functionArgs);
+            ASSERT_EQ(f.status, 0) << f.out;
+        }
         std::string renderArgs = "render ";
         renderArgs += preset;
         renderArgs += " -o " + (dir / (name + ".plab.png")).string();

@@ -1,7 +1,8 @@
 // Parallax Lab's real-client test, the browser side (tests/web/README.md). For each case named in
 // ?cases=a,b,c it loads nothing but what `plab export --format glsl-es --data` wrote under
 // /export/NAME/: the fragment shader (shader.frag), its side file (shader.frag.json: the uniform
-// values) and the data folder (data/manifest.json: textures, mesh, camera). three.js draws the mesh
+// values) and the data folder (data/manifest.json: textures, mesh, camera); or, where the case has
+// a function.frag (`--function --format glsl-es`), that function inside a material of its own. three.js draws the mesh
 // with that shader through WebGL2 into an RGBA8 target at the preset's size; the pixels (row 0 at
 // the top) go back to run.mjs as base64. Any error, WebGL2 missing among them, is posted instead.
 import * as THREE from 'three';
@@ -99,14 +100,60 @@ function uniformValue(member) {
     return v;
 }
 
+// A function case (function.frag beside the data: plab export --function --format glsl-es): the
+// client's own material around plabShiftedUv, as an engine's would be: its textures passed as the
+// function's first parameters (named in the file's header), E from its own varyings, the albedo
+// read at the shifted uv and written sRGB-encoded, no lighting (the preset has none).
+function functionMaterialShader(chunk, manifest) {
+    const signature = chunk.match(/\/\/   vec2 plabShiftedUv\(([^)]*)\)/);
+    if (!signature) throw new Error('function.frag: no plabShiftedUv signature in its header');
+    const textures = [];
+    for (const param of signature[1].split(',').map((p) => p.trim())) {
+        const m = param.match(/^(?:highp\s+|mediump\s+|lowp\s+)?(\w*sampler\w+)\s+(\w+)$/);
+        if (!m) break;
+        textures.push({ type: m[1], name: m[2] });
+    }
+    const eye = manifest.camera.orthographic ? 'uClientViewToEye' : 'normalize(uClientEye - vWorldPos)';
+    return chunk + `
+${textures.map((t) => `uniform highp ${t.type} ${t.name};`).join('\n')}
+uniform highp sampler2D uAlbedo;
+uniform vec3 uClientEye;
+uniform vec3 uClientViewToEye;
+in vec3 vWorldPos;
+in vec3 vNormal;
+in vec2 vUv;
+in vec3 vDpdu;
+in vec3 vDpdv;
+layout(location = 0) out vec4 oColor;
+vec3 clientSrgb(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+void main() {
+    vec2 dx = dFdx(vUv), dy = dFdy(vUv);
+    vec3 E = plabToTextureSpace(vDpdu, vDpdv, vNormal, ${eye});
+    vec2 uv = plabShiftedUv(${textures.map((t) => t.name + ', ').join('')}vUv, E, vec4(dx, dy));
+    oColor = vec4(clientSrgb(textureGrad(uAlbedo, uv, dx, dy).rgb), 1.0);
+}
+`;
+}
+
 async function drawCase(renderer, name) {
     const base = `/export/${name}/`;
     const manifest = await (await fetchOk(base + 'data/manifest.json')).json();
-    const side = await (await fetchOk(base + 'shader.frag.json')).json();
-    // The export's first line is its #version; three.js puts its own first (glslVersion below).
-    const exported = await (await fetchOk(base + 'shader.frag')).text();
-    if (!exported.startsWith('#version 300 es\n')) throw new Error(`${name}: shader.frag does not start with #version 300 es`);
-    const fragmentShader = exported.slice('#version 300 es\n'.length);
+    const functionFile = await fetch(base + 'function.frag');
+    let fragmentShader;
+    const plab = {};
+    if (functionFile.ok) {
+        fragmentShader = functionMaterialShader(await functionFile.text(), manifest);
+    } else {
+        const side = await (await fetchOk(base + 'shader.frag.json')).json();
+        // The export's first line is its #version; three.js puts its own first (glslVersion below).
+        const exported = await (await fetchOk(base + 'shader.frag')).text();
+        if (!exported.startsWith('#version 300 es\n')) throw new Error(`${name}: shader.frag does not start with #version 300 es`);
+        fragmentShader = exported.slice('#version 300 es\n'.length);
+        for (const block of side.uniform_blocks) for (const m of block.members) plab[m.name] = uniformValue(m);
+    }
 
     const uniforms = {};
     for (const entry of manifest.textures) {
@@ -114,9 +161,13 @@ async function drawCase(renderer, name) {
         else if (entry.target === '3d') uniforms[entry.name] = { value: await volumeTexture(base + 'data/', entry) };
         else throw new Error(`${name}: a ${entry.target} texture (${entry.name}) has no WebGL2 form`);
     }
-    const plab = {};
-    for (const block of side.uniform_blocks) for (const m of block.members) plab[m.name] = uniformValue(m);
-    uniforms.plab = { value: plab };
+    if (functionFile.ok) {
+        const [ex, ey, ez] = manifest.camera.eye, [vx, vy, vz] = manifest.camera.view_to_eye;
+        uniforms.uClientEye = { value: new THREE.Vector3(ex, ey, ez) };
+        uniforms.uClientViewToEye = { value: new THREE.Vector3(vx, vy, vz) };
+    } else {
+        uniforms.plab = { value: plab };
+    }
     uniforms.uClientViewProjection = { value: new THREE.Matrix4().fromArray(manifest.camera.view_projection) };
 
     const vertices = new Float32Array(await (await fetchOk(base + 'data/' + manifest.mesh.vertices)).arrayBuffer());
