@@ -698,22 +698,36 @@ std::string header(const ExportInput& in, const ShaderVariant& variant, const Ef
     return h;
 }
 
+// The export's variant: the preset's technique and kept effects, in the input's structures flavour.
+struct ExportVariant {
+    EffectSelection selection;
+    ShaderVariant variant;
+};
+ExportVariant exportVariant(const ExportInput& in) {
+    ExportVariant v{selectEffects(in.preset), {}};
+    v.variant = variantFor(in.preset.technique, v.selection);
+    v.variant.structures2D = in.structures2D;
+    return v;
+}
+
 }  // namespace
 
-std::string functionHeader(const ExportInput& in, const std::string& language, const std::string& signature) {
-    const EffectSelection selection = selectEffects(in.preset);
-    ShaderVariant variant = variantFor(in.preset.technique, selection);
-    variant.structures2D = in.structures2D;
+std::string functionHeader(const ExportInput& in, const std::string& language, const std::string& code) {
+    // The definition's line: the first line not a comment that names plabShiftedUv( and whose
+    // parameter list a '{' follows (on that line in plab's source, on the next in SPIRV-Cross's).
+    static const std::regex definition(R"((^|\n)([^\n/][^\n]*\bplabShiftedUv\([^\n]*\))\s*\{)");
+    std::smatch m;
+    if (!std::regex_search(code, m, definition))
+        throw ShaderSourceError("plab export --function: no definition of plabShiftedUv in the " + language + " text");
+    const std::string signature = m[2].str();
+    const auto [selection, variant] = exportVariant(in);
     const bool depth = variant.has(Effect::DepthOffset);
     const char* wrap = in.preset.wrap == Wrap::Repeat ? "repeat" : "clamp to edge";
     std::string h = fmt::format(
         "// Parallax Lab export (plab export --function, {}): the preset's technique as one function for\n"
         "// your own material. Preset: {}; technique: {} (variant key {:#07x}); parameters baked in (uParams).\n",
         language, in.source, techniqueName(variant.technique), variant.key());
-    h += "//\n//   " +
-         (signature.empty() ? fmt::format("vec2 plabShiftedUv(vec2 To, vec3 E, vec4 footprint{})", depth ? ", out float hitHeight" : "")
-                            : signature) +
-         "\n";
+    h += "//\n//   " + signature + "\n";
     if (language.rfind("MSL", 0) == 0)
         h += "//\n// MSL has no mutable globals: SPIRV-Cross passes plab's three private variables (plabFetchCount,\n"
              "// plabIterationCount: counters; plabHeightLod: set inside) as thread references: pass locals.\n";
@@ -768,9 +782,7 @@ std::string exportFragmentShader(const std::string& shaderDir, const ExportInput
 }
 
 ExportedShader exportShader(const std::string& shaderDir, const ExportInput& input) {
-    const EffectSelection selection = selectEffects(input.preset);
-    ShaderVariant variant = variantFor(input.preset.technique, selection);
-    variant.structures2D = input.structures2D;
+    const auto [selection, variant] = exportVariant(input);
     // The block's file becomes the struct (included as before) and one constant of it.
     const SourceOverrides overrides{
         {std::string(kParamsFile), "#include \"" + std::string(kParamsStructFile) + "\"\n\n" +
@@ -793,13 +805,8 @@ ExportedShader exportShader(const std::string& shaderDir, const ExportInput& inp
     // function export is a chunk for the includer's shader: no #version of its own.
     const size_t firstLine = body.text.find('\n');
     if (input.function && input.target == ExportTarget::OpenGl) {
-        static const std::regex definition(R"((^|\n)([^\n]*\bplabShiftedUv\([^\n]*\))\s*\{)");
-        std::smatch m;
-        if (!std::regex_search(body.text, m, definition))
-            throw ShaderSourceError("plab export --function: no definition of plabShiftedUv in export_function.frag");
-        return {functionHeader(input, "GLSL 4.50: include it after your #version 450", m[2].str()) +
-                    body.text.substr(firstLine + 1),
-                body.uniforms};
+        const std::string chunk = body.text.substr(firstLine + 1);
+        return {functionHeader(input, "GLSL 4.50: include it after your #version 450", chunk) + chunk, body.uniforms};
     }
     if (input.function) return {body.text, body.uniforms};  // compiled, translated, then given its header
     return {body.text.substr(0, firstLine + 1) + header(input, variant, selection, body.uniforms) +

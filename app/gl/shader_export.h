@@ -61,9 +61,10 @@ ExportInput exportInputFor(const Preset& preset, const HeightMap& heightMap, std
 std::string exportFragmentShader(const std::string& shaderDir, const ExportInput& input);
 ExportedShader exportShader(const std::string& shaderDir, const ExportInput& input);
 
-// The header comment of a function export (`input.function`): which language (`language`, e.g.
-// "HLSL Shader Model 5.0"), the function's signature as the file declares it (`signature`; empty:
-// the GLSL source's), what the caller passes and in which space, the textures it reads.
-std::string functionHeader(const ExportInput& input, const std::string& language, const std::string& signature = {});
+// The header comment of a function export (`input.function`) for `code`, the function's file in
+// `language` (e.g. "HLSL Shader Model 5.0"): the signature as `code` declares it (the definition's
+// line), what the caller passes and in which space, the textures it reads. Throws
+// ShaderSourceError when `code` defines no plabShiftedUv.
+std::string functionHeader(const ExportInput& input, const std::string& language, const std::string& code);
 
 }  // namespace plab

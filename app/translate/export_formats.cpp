@@ -196,12 +196,7 @@ FormatOutput exportFunctionInFormat(const std::string& shaderDir, ExportInput in
     const Compiled c = compiledFor(shaderDir, input, format);
     if (format.format == ExportFormat::Glsl) return {c.shader.text, std::nullopt};
     const std::string text = removeHostEntryPoint(crossCompile(c.spirv, *format.cross, {{"TechniqueParams", "uParams"}}));
-    // The signature as the translation declares it (MSL adds parameters), for the header.
-    static const std::regex signature(R"(^[^\n]*\bplabShiftedUv\([^\n]*\)$)", std::regex::multiline);  // the definition's line
-    std::smatch m;
-    if (!std::regex_search(text, m, signature))
-        throw TranslateError(fmt::format("--function --format {}: no plabShiftedUv in the translation", format.name));
-    return {functionHeader(input, functionLanguage(format.format), m.str()) + text, std::nullopt};
+    return {functionHeader(input, functionLanguage(format.format), text) + text, std::nullopt};
 }
 
 nlohmann::ordered_json layoutJson(const std::vector<uint32_t>& spirv, const ExportedShader& shader, const ExportInput& input,
