@@ -254,7 +254,10 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, Erro
     const Candidate* maxmipLod = nullptr;
     auto cheaper = [&](const Candidate* best, const Candidate& c) { return !best || c.cost(cost) < best->cost(cost); };
     for (const Candidate& c : cands) {
-        const bool plainPom = c.setting.kind == TechniqueKind::Pom && c.setting.value("layers_per_px") <= 0;
+        // Plain POM: no footprint limit and level-0 reads (filter_reads, swept beside it, is a
+        // variant of its own at about twice the time: never the reference).
+        const bool plainPom = c.setting.kind == TechniqueKind::Pom && c.setting.value("layers_per_px") <= 0 &&
+                              c.setting.value("filter_reads") <= 0;
         const bool within = c.worstP99 <= kTarget;
         if (within && cheaper(cheapest, c)) cheapest = &c;
         if (plainPom && within && cheaper(pom, c)) pom = &c;
