@@ -36,6 +36,16 @@ int plabWrapIndex(int i, int n) {
 // Hard caps on every loop (app/core/limits.h: kMaxStepsCap, kMaxRefineCap; a test checks them).
 #define PLAB_MAX_STEPS_CAP 256
 #define PLAB_MAX_REFINE_CAP 32
+// No loop here has a trip count of 32 or less that the compiler can prove: Mesa's compiler (NIR)
+// unrolls such a loop whole when its body is small, and llvmpipe then runs every unrolled body in
+// every pixel, needed or not, because it executes both sides of a branch, masked, and never jumps
+// over code that no lane of its 8-wide group needs. A clamp such as min(refine, 32) is such a
+// proof. So the refinement loops (refine_steps, which the core clamps to [0, PLAB_MAX_REFINE_CAP]
+// before it reaches a shader: core/limits.h, TechniqueSettings::sanitized) break at the setting
+// itself under this larger hard cap. Measured side by side on llvmpipe (the four perspective bench
+// scenes): relief at 4 layers + 3 halvings went from 3.74x to 1.77x flat's time, and maxmip,
+// whose patch-root fallback halved a constant 32 times, from 3.75x to 3.05x.
+#define PLAB_REFINE_LOOP_CAP 256
 // maxmip's traversal visits nodes, not layers: its own cap (kMaxmipCap).
 #define PLAB_MAXMIP_CAP 1024
 // Smallest E.z that plain parallax divides by: |offset| <= s * |E.xy| / PLAB_PARALLAX_MIN_EZ.

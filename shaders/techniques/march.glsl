@@ -111,13 +111,12 @@ vec2 plabPom(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int) s
 }
 
 // Binary search of the bracket [zA (above), zB (on or below)] with `refine` halvings (at most
-// PLAB_MAX_REFINE_CAP), one fetch each; the bracket keeps one crossing inside. Shared by relief
-// and cone.
+// PLAB_MAX_REFINE_CAP: see PLAB_REFINE_LOOP_CAP), one fetch each; the bracket keeps one crossing
+// inside. Shared by relief and cone.
 void plabBisect(vec2 To, vec2 dir, int refine, TechniqueParams p, PLAB_INOUT(int) steps, PLAB_INOUT(float) zA,
                 PLAB_INOUT(float) zB) {
-    int n = min(max(refine, 0), PLAB_MAX_REFINE_CAP);
-    for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
-        if (i >= n) break;
+    for (int i = 0; i < PLAB_REFINE_LOOP_CAP; ++i) {
+        if (i >= refine) break;
         plabIterationCount += 1;
         float zM = 0.5f * (zA + zB);
         vec2 uv = To + dir * zM;
@@ -153,9 +152,8 @@ vec2 plabSecant(vec2 To, vec3 E, vec4 footprint, TechniqueParams p, PLAB_OUT(int
     float zA, dA, zB, dB;
     if (!plabLinearSearch(To, dir, zTop, dz, n, p, steps, zA, dA, zB, dB) || !(dA > dB))
         return To + dir * zB;
-    int refine = min(max(p.refineSteps, 0), PLAB_MAX_REFINE_CAP);
-    for (int i = 0; i < PLAB_MAX_REFINE_CAP; ++i) {
-        if (i >= refine) break;
+    for (int i = 0; i < PLAB_REFINE_LOOP_CAP; ++i) {  // at most refineSteps: see PLAB_REFINE_LOOP_CAP
+        if (i >= p.refineSteps) break;
         plabIterationCount += 1;
         // Secant (regula falsi) point of the bracket; dA > 0 >= dB so dA - dB > 0.
         float zM = mix(zA, zB, dA / (dA - dB));

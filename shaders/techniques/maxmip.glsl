@@ -20,8 +20,10 @@
 // mapping (GPU Pro, 2009) stops at a LOD for the same reason.
 
 // A cap on the levels below the walk's start (the loop that finds where that level begins): the
-// start is half the log2 of a footprint under PLAB_MAXMIP_MAX_PATCHES patches, so at most 11.
-#define PLAB_MAXMIP_MAX_LEVELS 16
+// start is at most the pyramid's top, under 16 levels (maps are at most 4096 texels a side, so 13).
+// The cap is 64, not 16, so that the compiler does not unroll that loop (techniques/common.glsl,
+// PLAB_REFINE_LOOP_CAP): it runs `level` bodies.
+#define PLAB_MAXMIP_MAX_LEVELS 64
 
 
 
@@ -153,7 +155,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
     int lodLevel = plabMaxmipLodLevel(pixelFootprint, W, H, top, p);
     level = max(level, lodLevel);
     int base = 0;
-    for (int k = 0; k < PLAB_MAXMIP_MAX_LEVELS; ++k) {
+    for (int k = 0; k < PLAB_MAXMIP_MAX_LEVELS; ++k) {  // no more than `level` (< 16) bodies run
         if (k >= level) break;
         base += plabMaxmipLevelTexels(cellsX, cellsY, k);
     }

@@ -33,9 +33,14 @@ float plabPatchFirstRoot(float A, float B, float C) {
         if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
         if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
         if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
-        // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1).
+        // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1) until it is under
+        // float's resolution of sigma near 1 (2^-24: 24 halvings). The loop stops on the bracket,
+        // under a hard cap of 64, and not after a constant 32 halvings: a compiler unrolls a
+        // constant count that small, and llvmpipe then runs every unrolled halving in every pass
+        // of maxmip and distance (it does not branch around code that no lane needs).
         float lo = 0.0f, hi = 1.0f;
-        for (int k = 0; k < 32; ++k) {
+        for (int k = 0; k < 64; ++k) {
+            if (!(hi - lo > 5.9604645e-8f)) break;
             plabIterationCount += 1;
             float mid = 0.5f * (lo + hi);
             if (C + mid * (B + mid * A) > 0.0f) lo = mid;
