@@ -1,8 +1,9 @@
 // The max-height pyramid the `maxmip` technique traverses (Tevs, Ihrke & Seidel, I3D 2008) and the
 // cone-map builder bounds its search with. Level 0 holds one cell per bilinear patch (the max of its
 // four corner texels); level k+1 is the 2x2 max of level k, odd sizes rounded up, down to 1x1.
-// Each node also holds the min, built the same way: maxmip's footprint limit (maxmip_lod_px) stops
-// at a node only where the ray reaches the node's min before it leaves it.
+// Each node also holds the min, built the same way: maxmip answers at once in a flat node (min ==
+// max: one plane), and its footprint limit (maxmip_lod_px) stops at a node only where the ray
+// reaches the node's min before it leaves it.
 // Pure data, GLM + std; built once per (map content, wrap) and cached in memory.
 #pragma once
 

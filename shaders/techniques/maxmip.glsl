@@ -10,7 +10,10 @@
 // walk keeps: positions are never accumulated, and each advance moves the patch index by at least
 // one, so the walk always makes progress. One step = one fetch (one pyramid node, or the four
 // corners of one patch in one gather); at most min(maxmipSteps, PLAB_MAXMIP_CAP). The root (the
-// map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch.
+// map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch. A node whose max equals
+// its min is flat (every patch in it is the plane at that height): where the ray leaves it below
+// that height, the hit is where the ray comes down to it, with no descent and no patch test (on
+// the four perspective bench scenes: 6.9 fetches a pixel before, 4.9 after, the same answers).
 // With TechniqueParams::maxmipLodPx > 0 (the footprint limit, off by default) the descent stops at
 // the coarsest level whose nodes are at most that many screen pixels wide (through the pixel's
 // footprint) and answers where the ray meets that node's top, wherever the ray comes down to the
@@ -184,10 +187,12 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
             float maxH = node.x;
             // tExit >= s: the node holds the slab bottom, never above the relief.
             bool above = tExit < s && z0 - tExit > s * (maxH - r);
-            // The footprint limit: a node no wider than the pixel allows, which the ray leaves no
-            // higher than its min, holds B; the answer is where the ray comes down to its top (or
-            // t, already below it).
-            if (!above && level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)
+            // Where the ray leaves a node below its max, two cases answer at once, where the ray
+            // comes down to the node's top (or t, already below it). A flat node (max == min:
+            // every corner height in it is one value, so every bilinear patch in it is the plane
+            // at that height) is hit exactly there. And under the footprint limit a node no wider
+            // than the pixel allows, which the ray leaves no higher than its min, holds B.
+            if (!above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)))
                 return To + dir * (z0 - min(max(t, s * (1.0f - maxH)), s));
             if (!above && level == 0) {
                 candidate = true;
