@@ -25,6 +25,7 @@ namespace plab {
 // | 17    | normal map   | 1: lighting reads the scene's normal map (only with lighting) |
 // | 18    | structures 2D| 1: PLAB_STRUCTURES_2D, no buffer texture or textureGather (the max pyramid in a 2D RG32F texture, patch corners by texelFetch: shaders/common/structures.glsl); plab export sets it for glsl-es, Renderer::setStructures2D draws it |
 // | 19    | filtered reads | 1: height reads at the footprint's LOD (filter_reads; steep, pom, relief, secant) |
+// | 20    | pow2 repeat  | 1: PLAB_POW2_REPEAT, maxmip's walk for a repeat map with power-of-two sides only (shaders/techniques/maxmip.glsl plabMaxmipWalkPow2; 0: only the general walk); set from the map by Renderer::setView, plab export and evaluateCases (pow2RepeatWalk) |
 // Everything else in a scene (parameters, light, camera) is a uniform and shares the program.
 struct ShaderVariant {
     TechniqueKind technique = TechniqueKind::Flat;
@@ -34,13 +35,14 @@ struct ShaderVariant {
     bool normalMap = false;  // PLAB_NORMAL_MAP: lighting's normal from the normal map
     bool structures2D = false;  // PLAB_STRUCTURES_2D: structures read without buffer textures or gathers
     bool filteredReads = false;  // PLAB_FILTERED_READS: the height map's mip chain is bound and read
+    bool pow2Repeat = false;  // PLAB_POW2_REPEAT: maxmip's power-of-two repeat walk (pow2RepeatWalk)
 
     bool has(Effect e) const { return (effects & effectBit(e)) != 0; }
     uint32_t key() const {
         const uint32_t layout = has(Effect::DepthOffset) ? uint32_t(depthLayout) : 0u;
         return (uint32_t(technique) & 0xffu) | ((effects & kAllEffects) << 8) | (uint32_t(debug) << 13) |
                (layout << 15) | (uint32_t(normalMap) << 17) | (uint32_t(structures2D) << 18) |
-               (uint32_t(filteredReads) << 19);
+               (uint32_t(filteredReads) << 19) | (uint32_t(pow2Repeat) << 20);
     }
     static ShaderVariant fromKey(uint32_t key) {
         ShaderVariant v;
@@ -51,6 +53,7 @@ struct ShaderVariant {
         v.normalMap = ((key >> 17) & 1u) != 0;
         v.structures2D = ((key >> 18) & 1u) != 0;
         v.filteredReads = ((key >> 19) & 1u) != 0;
+        v.pow2Repeat = ((key >> 20) & 1u) != 0;
         return v;
     }
     std::vector<std::pair<std::string, std::string>> defines() const;
@@ -69,6 +72,7 @@ inline std::vector<std::pair<std::string, std::string>> variantDefines(const Sha
     d.emplace_back("PLAB_NORMAL_MAP", v.normalMap ? "1" : "0");
     d.emplace_back("PLAB_STRUCTURES_2D", v.structures2D ? "1" : "0");
     d.emplace_back("PLAB_FILTERED_READS", v.filteredReads ? "1" : "0");
+    d.emplace_back("PLAB_POW2_REPEAT", v.pow2Repeat ? "1" : "0");
     d.emplace_back("PLAB_DEPTH_LAYOUT",
                    depthLayoutQualifier(v.has(Effect::DepthOffset) ? v.depthLayout : DepthLayout::Any));
     return d;
@@ -92,6 +96,18 @@ inline ShaderVariant variantFor(const TechniqueSettings& technique, const Effect
     ShaderVariant v = variantFor(s.kind, selection);
     v.filteredReads = readsFilteredHeights(s);
     return v;
+}
+
+// Whether the variant for these parameters holds maxmip's power-of-two walk (PLAB_POW2_REPEAT):
+// maxmip on a repeat-wrapped map whose sides are both powers of two, the test the shader's
+// plabMaxmipPow2 makes on the same parameters. The map's size is known only once it is loaded, so
+// the renderer and the exporter set the bit, not variantFor.
+inline bool pow2RepeatWalk(TechniqueKind technique, Wrap wrap, int mapWidth, int mapHeight) {
+    const auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+    return technique == TechniqueKind::Maxmip && wrap == Wrap::Repeat && pow2(mapWidth) && pow2(mapHeight);
+}
+inline bool pow2RepeatWalk(TechniqueKind technique, const TechniqueParams& p) {
+    return pow2RepeatWalk(technique, p.wrapRepeat != 0 ? Wrap::Repeat : Wrap::Clamp, p.mapWidth, p.mapHeight);
 }
 
 // What the preset's scene can show (selectEffects), as the variant that renders it.

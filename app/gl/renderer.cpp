@@ -382,6 +382,7 @@ void Renderer::setView(const Preset& preset) {
     mEffects = mEffectOverride ? *mEffectOverride : selectEffects(preset);
     mVariant = variantFor(preset.technique, mEffects);
     mVariant.structures2D = mStructures2D;
+    mVariant.pow2Repeat = mPow2Walk && pow2RepeatWalk(mPreset.technique.kind, mWrap, mHeightMap.width(), mHeightMap.height());
     mProgram = &programFor(mVariant);
 }
 

@@ -157,6 +157,10 @@ public:
     // kPyramidRowTexels wide instead of a buffer texture, the patch corners read by texelFetch.
     // Off by default; tests check that it draws what the default variant draws.
     void setStructures2D(bool on) { mStructures2D = on; }
+    // The next setScene / setView may draw maxmip's power-of-two walk where the map allows it
+    // (PLAB_POW2_REPEAT, core/variant.h bit 20; on by default). Off, every map takes the general
+    // walk: tests check that the two draw the same.
+    void setPow2Walk(bool allowed) { mPow2Walk = allowed; }
     GLuint programId() const { return mProgram ? mProgram->id() : 0; }
     size_t cachedProgramCount() const { return mPrograms.size(); }
     const std::string& shaderDir() const { return mShaderDir; }
@@ -193,6 +197,7 @@ private:
     GLuint mPyramidBuf = 0;         // the pyramid's texels, viewed by mPyramidTex (a buffer texture)
     bool mPyramid2D = false;        // mPyramidTex is the 2D texture of the structures-2D variant
     bool mStructures2D = false;     // setStructures2D
+    bool mPow2Walk = true;          // setPow2Walk
     GLuint mVao = 0, mVbo = 0, mIbo = 0;
     GLuint mParamsUbo = 0;  // TechniqueParamsBlock (core/technique_params.h), made with the first scene
     GLsizei mIndexCount = 0;

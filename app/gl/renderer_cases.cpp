@@ -21,11 +21,13 @@ std::vector<Renderer::CaseResult> Renderer::evaluateCases(const std::vector<glm:
     if (To.size() > size_t(maxSize)) throw std::invalid_argument("evaluateCases: too many cases for one row");
 
     const int technique = int(mPreset.technique.kind);
-    const int caseKey = technique | (mVariant.structures2D ? 0x100 : 0);  // the structures as uploaded
+    // The structures as uploaded, and the maxmip walk the map takes (setView).
+    const int caseKey = technique | (mVariant.structures2D ? 0x100 : 0) | (mVariant.pow2Repeat ? 0x200 : 0);
     auto it = mCasePrograms.find(caseKey);
     if (it == mCasePrograms.end()) {
         const Defines defines{{"PLAB_TECHNIQUE", std::to_string(technique)},
-                              {"PLAB_STRUCTURES_2D", mVariant.structures2D ? "1" : "0"}};
+                              {"PLAB_STRUCTURES_2D", mVariant.structures2D ? "1" : "0"},
+                              {"PLAB_POW2_REPEAT", mVariant.pow2Repeat ? "1" : "0"}};
         ProgramBuild build = ProgramBuild::build(expandShader(mShaderDir, "tests/grid.vert", defines),
                                                  expandShader(mShaderDir, "tests/grid.frag", defines));
         if (!build.program.valid())

@@ -707,6 +707,7 @@ ExportVariant exportVariant(const ExportInput& in) {
     ExportVariant v{selectEffects(in.preset), {}};
     v.variant = variantFor(in.preset.technique, v.selection);
     v.variant.structures2D = in.structures2D;
+    v.variant.pow2Repeat = pow2RepeatWalk(in.preset.technique.kind, in.params);
     return v;
 }
 

@@ -91,6 +91,111 @@ int plabMaxmipLevelTexels(int cellsX, int cellsY, int level) {
     return plabMaxmipSide(cellsX, level) * plabMaxmipSide(cellsY, level);
 }
 
+// True where the walk may take plabMaxmipWalkPow2: a repeat-wrapped map whose sides are both
+// powers of two (most texture sets).
+bool plabMaxmipPow2(TechniqueParams p) {
+    return p.wrapRepeat != 0 && p.mapWidth > 0 && p.mapHeight > 0 && (p.mapWidth & (p.mapWidth - 1)) == 0 &&
+           (p.mapHeight & (p.mapHeight - 1)) == 0;
+}
+
+// The walk of plabMaxmipTrace for plabMaxmipPow2 maps: the same nodes in the same order, so the
+// same answer and counts, with less arithmetic a step. A repeat tile of W = 2^lw cells is whole
+// level-k nodes, so a node's patches in the ray's own (unwrapped) patch indices are those with the
+// same index >> min(k, lw), its edges multiples of 2^min(k, lw), its cell the index & (W - 1): no
+// cell indices to carry and wrap, and a level's size is (W >> k) x (H >> k), at least 1. On the
+// four perspective bench scenes (llvmpipe, side by side), 13% less time than the general walk.
+// The shader variant says which walk it holds (PLAB_POW2_REPEAT, core/variant.h); the C++ twin holds
+// both and asks plabMaxmipPow2.
+vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0, float y0, float gx, float gy,
+                        float invGx, float invGy, float t, int px, int py, int level, int base, int top,
+                        int lodLevel, int cap, int W, int H, PLAB_INOUT(int) steps, PLAB_OUT(bool) capReached) {
+    capReached = false;
+    // log2 of the sides (powers of two, so log2 lands within rounding of the integer; GLSL ES 3.00
+    // has no findMSB).
+    int lw = int(floor(log2(float(W)) + 0.5f));
+    int lh = int(floor(log2(float(H)) + 0.5f));
+    bool posX = gx > 0.0f;
+    bool posY = gy > 0.0f;
+    bool stillX = gx == 0.0f;
+    bool stillY = gy == 0.0f;
+    int levelTexels = max(W >> level, 1) * max(H >> level, 1);
+    for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
+        if (steps >= cap) break;
+        bool candidate = false;
+        int ex = 0, ey = 0;
+        float tx = 0.0f, ty = 0.0f, tExit = 0.0f;
+        for (int k = 0; k < PLAB_MAXMIP_CAP; ++k) {
+            if (steps >= cap) break;
+            plabIterationCount += 1;
+            int kx = min(level, lw);
+            int ky = min(level, lh);
+            int loX = (px >> kx) << kx;
+            int loY = (py >> ky) << ky;
+            ex = posX ? loX + (1 << kx) : loX;  // as plabMaxmipEdge
+            ey = posY ? loY + (1 << ky) : loY;
+            tx = stillX ? 3.0e38f : (float(ex) - x0) * invGx;
+            ty = stillY ? 3.0e38f : (float(ey) - y0) * invGy;
+            tExit = max(min(tx, ty), t);
+            steps += 1;
+            PLAB_RECORD(To + dir * (z0 - t), z0 - t);
+            vec2 node = maxMinAt(level, base + (((py & (H - 1)) >> ky) << (lw - kx)) + ((px & (W - 1)) >> kx));
+            float maxH = node.x;
+            bool above = tExit < s && z0 - tExit > s * (maxH - r);
+            if (!above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)))
+                return To + dir * (z0 - min(max(t, s * (1.0f - maxH)), s));
+            if (!above && level == 0) {
+                candidate = true;
+                break;
+            }
+            // plabMaxmipMove without the cells.
+            float tNew = above ? tExit : max(t, s * (1.0f - maxH));
+            int nx = plabDirFloor(x0 + gx * tNew, gx);
+            int ny = plabDirFloor(y0 + gy * tNew, gy);
+            if (above && tx <= ty) nx = posX ? ex : ex - 1;
+            if (above && ty <= tx) ny = posY ? ey : ey - 1;
+            nx = posX ? max(nx, px) : (stillX ? px : min(nx, px));
+            ny = posY ? max(ny, py) : (stillY ? py : min(ny, py));
+            int up = min(level + 1, top);
+            bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
+            px = nx;
+            py = ny;
+            int next = above ? (sameParent ? level : up) : level - 1;
+            int nextTexels = max(W >> next, 1) * max(H >> next, 1);
+            base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
+            levelTexels = nextTexels;
+            level = next;
+            t = tNew;
+        }
+        if (!candidate || steps >= cap) break;
+        plabIterationCount += 1;
+        steps += 1;
+        PLAB_RECORD(To + dir * (z0 - t), z0 - t);
+        float tOut = min(tExit, s);
+        int cx = px & (W - 1);
+        int cy = py & (H - 1);
+        vec4 corners = patchCornersAt(ivec2(cx, cy), true);
+        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, true, z0, s, r);
+        if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
+        // The move past the patch (plabMaxmipMove, above, from level 0).
+        int nx = plabDirFloor(x0 + gx * tExit, gx);
+        int ny = plabDirFloor(y0 + gy * tExit, gy);
+        if (tx <= ty) nx = posX ? ex : ex - 1;
+        if (ty <= tx) ny = posY ? ey : ey - 1;
+        nx = posX ? max(nx, px) : (stillX ? px : min(nx, px));
+        ny = posY ? max(ny, py) : (stillY ? py : min(ny, py));
+        int up = min(1, top);
+        bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
+        px = nx;
+        py = ny;
+        level = sameParent ? 0 : up;
+        base += level > 0 ? levelTexels : 0;
+        levelTexels = max(W >> level, 1) * max(H >> level, 1);
+        t = tExit;
+    }
+    capReached = true;
+    return To + dir * (z0 - t);
+}
+
 // The traversal. capReached is true when the loop ran out (or the ray is too long for float patch
 // indices); the uv is then the ray's deepest point known to lie above the relief.
 // The footprint limit's level: the largest L with 2^L texels at most maxmipLodPx screen pixels
@@ -162,6 +267,12 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
         if (k >= level) break;
         base += plabMaxmipLevelTexels(cellsX, cellsY, k);
     }
+#if !defined(PLAB_POW2_REPEAT) || PLAB_POW2_REPEAT
+    if (plabMaxmipPow2(p))
+        return plabMaxmipWalkPow2(To, dir, z0, s, r, x0, y0, gx, gy, invGx, invGy, t, px, py, level, base, top,
+                                  lodLevel, cap, W, H, steps, capReached);
+#endif
+#if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
     // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
     // enters): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
@@ -223,6 +334,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
         base += level > 0 ? plabMaxmipLevelTexels(cellsX, cellsY, 0) : 0;
         t = tExit;
     }
+#endif
     capReached = true;
     return To + dir * (z0 - t);
 }

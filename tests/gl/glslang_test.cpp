@@ -93,6 +93,15 @@ TEST(Glslang, EveryVariantCompiles) {
                 variants.push_back(v);
             }
         }
+        // And maxmip's power-of-two walk (PLAB_POW2_REPEAT), in both structures flavours.
+        if (TechniqueKind(t) == TechniqueKind::Maxmip) {
+            const size_t n = variants.size();
+            for (size_t i = 0; i < n; ++i) {
+                ShaderVariant v = variants[i];
+                v.pow2Repeat = true;
+                variants.push_back(v);
+            }
+        }
         for (const ShaderVariant& v : variants) {
             const fs::path file = dir / (variantTag(v) + ".frag");
             sources[file.string()] = expandShader(shaderRoot(), "parallax.frag", v.defines());
@@ -116,7 +125,9 @@ TEST(Glslang, EveryVariantCompiles) {
     }
     // The case-evaluation program (Renderer::evaluateCases) of every technique.
     for (int t = 0; t < kTechniqueCount; ++t) {
-        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)}, {"PLAB_STRUCTURES_2D", "0"}};
+        const Defines defines{{"PLAB_TECHNIQUE", std::to_string(t)},
+                              {"PLAB_STRUCTURES_2D", "0"},
+                              {"PLAB_POW2_REPEAT", TechniqueKind(t) == TechniqueKind::Maxmip ? "1" : "0"}};
         for (const char* stage : {"vert", "frag"}) {
             const ExpandedSource src = expandShader(shaderRoot(), std::string("tests/grid.") + stage, defines);
             std::string out;
