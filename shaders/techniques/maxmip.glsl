@@ -201,14 +201,27 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
 // The footprint limit's level: the largest L with 2^L texels at most maxmipLodPx screen pixels
 // along both texel axes (their screen lengths through J^-1), at most `top`; -1 where the limit is
 // off, the footprint unknown or a texel already wider than the limit.
+// With J = [a b; c e] (plabScreenLength), J^-1 takes a texel along u, (1/W, 0), to (e, -c) / (W det)
+// and one along v to (-b, a) / (H det); L = floor(log2(maxmipLodPx / t)) with t the longer, taken
+// from the squared lengths as floor(log2(maxmipLodPx^2 det^2 / max(...)) / 2): one division, no
+// square root (this runs in every pixel, limit on or off, and llvmpipe pays for every operation).
 int plabMaxmipLodLevel(vec4 footprint, int W, int H, int top, TechniqueParams p) {
     if (p.maxmipLodPx <= 0) return -1;
-    float ax = plabScreenLength(footprint, vec2(1.0f / float(W), 0.0f));
-    float ay = plabScreenLength(footprint, vec2(0.0f, 1.0f / float(H)));
-    if (!(ax >= 0.0f) || !(ay >= 0.0f)) return -1;
-    float texelPx = max(ax, ay);
-    if (!(texelPx > 0.0f)) return top;
-    float l = floor(log2(float(p.maxmipLodPx) / texelPx));
+    float a = footprint.x;
+    float c = footprint.y;
+    float b = footprint.z;
+    float e = footprint.w;
+    float det = a * e - b * c;
+    float frob = a * a + b * b + c * c + e * e;
+    if (!(abs(det) > 1e-4f * frob) || !(frob < 1e30f)) return -1;  // as plabScreenLength
+    float fw = float(W);
+    float fh = float(H);
+    float texel2 = max((e * e + c * c) / (fw * fw), (a * a + b * b) / (fh * fh));  // t^2 det^2
+    float lod = float(p.maxmipLodPx);
+    float ratio2 = lod * lod * det * det / texel2;  // (maxmipLodPx / t)^2
+    if (!(ratio2 == ratio2)) return -1;
+    if (!(ratio2 < 3.0e38f)) return top;
+    float l = floor(0.5f * log2(ratio2));
     return l < 0.0f ? -1 : (l >= float(top) ? top : int(l));
 }
 
