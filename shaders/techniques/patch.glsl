@@ -22,37 +22,40 @@ int plabMaxmipCell(int pIdx, int n, bool repeat) {
 float plabPatchFirstRoot(float A, float B, float C) {
     if (C <= 0.0f) return 0.0f;
     float q1 = C + B + A;
-    if (q1 <= 0.0f) {
-        if (A == 0.0f) return clamp(-C / B, 0.0f, 1.0f);
-        float sq = sqrt(max(0.0f, B * B - 4.0f * A * C));
-        // Numerical Recipes 5.6: q = -(B + sign(B) sqrt(D)) / 2, roots q/A and C/q.
-        float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
-        float best = 2.0f;
-        float r0 = q / A;
-        float r1 = q != 0.0f ? C / q : 2.0f;
-        if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
-        if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
-        if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
-        // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1) until it is under
-        // float's resolution of sigma near 1 (2^-24: 24 halvings). The loop stops on the bracket,
-        // under a hard cap of 64, and not after a constant 32 halvings: a compiler unrolls a
-        // constant count that small, and llvmpipe then runs every unrolled halving in every pass
-        // of maxmip and distance (it does not branch around code that no lane needs).
-        float lo = 0.0f, hi = 1.0f;
-        for (int k = 0; k < 64; ++k) {
-            if (!(hi - lo > 5.9604645e-8f)) break;
-            plabIterationCount += 1;
-            float mid = 0.5f * (lo + hi);
-            if (C + mid * (B + mid * A) > 0.0f) lo = mid;
-            else hi = mid;
-        }
-        return hi;
-    }
-    // Both ends above: a crossing needs a convex q dipping below 0 inside (0, 1).
-    if (A <= 0.0f || B >= 0.0f || -B >= 2.0f * A) return -1.0f;
+    // One square root and one stable pair of roots for every case (Numerical Recipes 5.6: q = -(B +
+    // sign(B) sqrt(D)) / 2, roots q/A and C/q): code that runs in every pass on llvmpipe, needed or
+    // not (techniques/common.glsl, PLAB_REFINE_LOOP_CAP), so it is written once.
     float disc = B * B - 4.0f * A * C;
-    if (disc < 0.0f) return -1.0f;
-    return clamp(2.0f * C / (-B + sqrt(disc)), 0.0f, 1.0f);
+    float sq = sqrt(max(0.0f, disc));
+    float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
+    float r1 = q != 0.0f ? C / q : 2.0f;
+    if (q1 > 0.0f) {
+        // Both ends above: a crossing needs a convex q dipping below 0 inside (0, 1); then B < 0 and
+        // the first root is C/q = 2C / (-B + sqrt(D)).
+        if (A <= 0.0f || B >= 0.0f || -B >= 2.0f * A || disc < 0.0f) return -1.0f;
+        return clamp(r1, 0.0f, 1.0f);
+    }
+    // The end is below, so B < 0 here; a line (A == 0) crosses at -C/B, which C/q is (q = -B).
+    if (A == 0.0f) return clamp(r1, 0.0f, 1.0f);
+    float best = 2.0f;
+    float r0 = q / A;
+    if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
+    if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
+    if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
+    // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1) until it is under
+    // float's resolution of sigma near 1 (2^-24: 24 halvings). The loop stops on the bracket,
+    // under a hard cap of 64, and not after a constant 32 halvings: a compiler unrolls a
+    // constant count that small, and llvmpipe then runs every unrolled halving in every pass
+    // of maxmip and distance (it does not branch around code that no lane needs).
+    float lo = 0.0f, hi = 1.0f;
+    for (int k = 0; k < 64; ++k) {
+        if (!(hi - lo > 5.9604645e-8f)) break;
+        plabIterationCount += 1;
+        float mid = 0.5f * (lo + hi);
+        if (C + mid * (B + mid * A) > 0.0f) lo = mid;
+        else hi = mid;
+    }
+    return hi;
 }
 
 // First sigma in [0, 1] at which the ray, over descents [t, tOut] inside patch (px, py) (cell cx,
