@@ -1,13 +1,15 @@
 // `plab variants PRESET [--source]`: which effects the preset's scene keeps and which it drops (with
 // the rule's reason), the normal map lighting reads (if any), the variant's define preamble and
 // packed key; `--source` prints the expanded
-// fragment shader instead of the defines. Needs no GL context.
+// fragment shader instead of the defines. Needs no GL context (maxmip's presets load their map:
+// the variant's walk depends on its size).
 #include <fmt/format.h>
 
 #include "cli/common.h"
 #include "core/variant.h"
 #include "gl/shader_source.h"
 #include "io/preset_io.h"
+#include "io/scene_io.h"
 
 namespace plab::cli {
 
@@ -26,7 +28,14 @@ std::string joinedOrNone(const std::vector<std::string>& names) {
 int runVariants(const VariantsOptions& o, const GlobalOptions& global) {
     const Preset preset = loadPreset(o.preset);
     const EffectSelection selection = selectEffects(preset);
-    const ShaderVariant variant = variantFor(preset.technique, selection);
+    ShaderVariant variant = variantFor(preset.technique, selection);
+    // maxmip's walk depends on the map's size (PLAB_POW2_REPEAT, core/variant.h bit 20): load it,
+    // so the key printed is the one the renderer draws with.
+    if (variant.technique == TechniqueKind::Maxmip) {
+        const LoadedScene scene = loadScene(o.preset);
+        variant.pow2Repeat =
+            pow2RepeatWalk(variant.technique, scene.preset.wrap, scene.heightMap.width(), scene.heightMap.height());
+    }
     if (o.source) {
         fmt::print("{}", expandShader(findShaderDir(global.shaders), "parallax.frag", variant.defines()).text);
         return kExitOk;
