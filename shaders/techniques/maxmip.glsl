@@ -91,6 +91,44 @@ int plabMaxmipLevelTexels(int cellsX, int cellsY, int level) {
     return plabMaxmipSide(cellsX, level) * plabMaxmipSide(cellsY, level);
 }
 
+// The node test both walks make, the node's (max, min) read: `above` where the ray leaves the node
+// (exit at tExit) above its max. Where it leaves below, two cases answer at once, where the ray
+// comes down to the node's top (or t, already below it): a flat node (max == min: every corner
+// height in it is one value, so every bilinear patch in it is the plane at that height) is hit
+// exactly there; and under the footprint limit a node no wider than the pixel allows
+// (level <= lodLevel), which the ray leaves no higher than its min, holds B. tExit >= s: the node
+// holds the slab bottom, never above the relief.
+bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, float s, float r, float z0,
+                           PLAB_OUT(bool) above) {
+    above = tExit < s && z0 - tExit > s * (node.x - r);
+    return !above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit));
+}
+
+// The move of plabMaxmipWalkPow2 (plabMaxmipMove without the cells), to the ray's point at tNew
+// from the level-`level` node whose exit is tx, ty through edges ex, ey; keeps the level's first
+// texel `base` and texel count `levelTexels`, and returns the level to test next.
+int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
+                       bool above, int level, int top, int W, int H, int lw, int lh, PLAB_INOUT(int) px,
+                       PLAB_INOUT(int) py, PLAB_INOUT(int) base, PLAB_INOUT(int) levelTexels) {
+    bool posX = gx > 0.0f;
+    bool posY = gy > 0.0f;
+    int nx = plabDirFloor(x0 + gx * tNew, gx);
+    int ny = plabDirFloor(y0 + gy * tNew, gy);
+    if (above && tx <= ty) nx = posX ? ex : ex - 1;
+    if (above && ty <= tx) ny = posY ? ey : ey - 1;
+    nx = posX ? max(nx, px) : (gx == 0.0f ? px : min(nx, px));
+    ny = posY ? max(ny, py) : (gy == 0.0f ? py : min(ny, py));
+    int up = min(level + 1, top);
+    bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
+    px = nx;
+    py = ny;
+    int next = above ? (sameParent ? level : up) : level - 1;
+    int nextTexels = max(W >> next, 1) * max(H >> next, 1);
+    base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
+    levelTexels = nextTexels;
+    return next;
+}
+
 // True where the walk may take plabMaxmipWalkPow2: a repeat-wrapped map whose sides are both
 // powers of two (most texture sets).
 bool plabMaxmipPow2(TechniqueParams p) {
@@ -140,30 +178,16 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
             vec2 node = maxMinAt(level, base + (((py & (H - 1)) >> ky) << (lw - kx)) + ((px & (W - 1)) >> kx));
             float maxH = node.x;
-            bool above = tExit < s && z0 - tExit > s * (maxH - r);
-            if (!above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)))
+            bool above;
+            if (plabMaxmipAnswersHere(node, tExit, level, lodLevel, s, r, z0, above))
                 return To + dir * (z0 - min(max(t, s * (1.0f - maxH)), s));
             if (!above && level == 0) {
                 candidate = true;
                 break;
             }
-            // plabMaxmipMove without the cells.
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            int nx = plabDirFloor(x0 + gx * tNew, gx);
-            int ny = plabDirFloor(y0 + gy * tNew, gy);
-            if (above && tx <= ty) nx = posX ? ex : ex - 1;
-            if (above && ty <= tx) ny = posY ? ey : ey - 1;
-            nx = posX ? max(nx, px) : (stillX ? px : min(nx, px));
-            ny = posY ? max(ny, py) : (stillY ? py : min(ny, py));
-            int up = min(level + 1, top);
-            bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
-            px = nx;
-            py = ny;
-            int next = above ? (sameParent ? level : up) : level - 1;
-            int nextTexels = max(W >> next, 1) * max(H >> next, 1);
-            base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
-            levelTexels = nextTexels;
-            level = next;
+            level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, lw, lh, px, py,
+                                       base, levelTexels);
             t = tNew;
         }
         if (!candidate || steps >= cap) break;
@@ -176,20 +200,8 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         vec4 corners = patchCornersAt(ivec2(cx, cy), true);
         float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, true, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        // The move past the patch (plabMaxmipMove, above, from level 0).
-        int nx = plabDirFloor(x0 + gx * tExit, gx);
-        int ny = plabDirFloor(y0 + gy * tExit, gy);
-        if (tx <= ty) nx = posX ? ex : ex - 1;
-        if (ty <= tx) ny = posY ? ey : ey - 1;
-        nx = posX ? max(nx, px) : (stillX ? px : min(nx, px));
-        ny = posY ? max(ny, py) : (stillY ? py : min(ny, py));
-        int up = min(1, top);
-        bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
-        px = nx;
-        py = ny;
-        level = sameParent ? 0 : up;
-        base += level > 0 ? levelTexels : 0;
-        levelTexels = max(W >> level, 1) * max(H >> level, 1);
+        level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, lw, lh, px, py, base,
+                                   levelTexels);
         t = tExit;
     }
     capReached = true;
@@ -309,14 +321,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
             vec2 node = maxMinAt(level, base + (cy >> level) * plabMaxmipSide(cellsX, level) + (cx >> level));
             float maxH = node.x;
-            // tExit >= s: the node holds the slab bottom, never above the relief.
-            bool above = tExit < s && z0 - tExit > s * (maxH - r);
-            // Where the ray leaves a node below its max, two cases answer at once, where the ray
-            // comes down to the node's top (or t, already below it). A flat node (max == min:
-            // every corner height in it is one value, so every bilinear patch in it is the plane
-            // at that height) is hit exactly there. And under the footprint limit a node no wider
-            // than the pixel allows, which the ray leaves no higher than its min, holds B.
-            if (!above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit)))
+            bool above;
+            if (plabMaxmipAnswersHere(node, tExit, level, lodLevel, s, r, z0, above))
                 return To + dir * (z0 - min(max(t, s * (1.0f - maxH)), s));
             if (!above && level == 0) {
                 candidate = true;
