@@ -284,6 +284,7 @@ void Editor::logShaderEditorEvents() {
 // The variant the renderer draws, for the Variants panel; logged when it changes.
 void Editor::noteVariant() {
     mState.rendererVariantKey = mRenderer.variant().key();
+    mState.rendererMapSize = mRenderer.heightMapSize();
     if (mLoggedVariant == mState.rendererVariantKey) return;
     mLoggedVariant = mState.rendererVariantKey;
     log("variant " + ui::variantSummary(mRenderer.variant(), mRenderer.effects()));

@@ -161,6 +161,7 @@ public:
     // (PLAB_POW2_REPEAT, core/variant.h bit 20; on by default). Off, every map takes the general
     // walk: tests check that the two draw the same.
     void setPow2Walk(bool allowed) { mPow2Walk = allowed; }
+    glm::ivec2 heightMapSize() const { return {mHeightMap.width(), mHeightMap.height()}; }  // the scene's
     GLuint programId() const { return mProgram ? mProgram->id() : 0; }
     size_t cachedProgramCount() const { return mPrograms.size(); }
     const std::string& shaderDir() const { return mShaderDir; }

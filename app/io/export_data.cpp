@@ -113,6 +113,7 @@ nlohmann::ordered_json writeExportData(const LoadedScene& scene, const ExportDat
     ShaderVariant variant = variantForPreset(p);
     variant.structures2D = request.structures2D;
     const HeightMap& map = scene.heightMap;
+    variant.pow2Repeat = pow2RepeatWalk(t.kind, p.wrap, map.width(), map.height());  // as the shader's header
     const std::string wrap = glWrapName(p.wrap);
     Writer w{fs::path(dir)};
     std::error_code ec;

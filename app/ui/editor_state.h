@@ -78,6 +78,7 @@ struct EditorState {
     glm::ivec2 viewportSize{1, 1};
     bool showQuitDialog = false;
     uint32_t rendererVariantKey = 0;  // ShaderVariant::key() of the program the renderer draws (host)
+    glm::ivec2 rendererMapSize{0, 0};  // the height map it draws (host): maxmip's walk depends on it
     DocumentHistory history;          // undo / redo of every change to `preset` (ui/document_history.h)
 };
 

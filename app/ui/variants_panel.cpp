@@ -103,7 +103,9 @@ bool drawVariantsPanel(EditorState& state, bool& open, const Box& pane) {
     if (!problem.empty()) {
         ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.45f, 1.0f), "%s", problem.c_str());
     } else {
-        const ShaderVariant variant = variantFor(preset.technique, selection);
+        ShaderVariant variant = variantFor(preset.technique, selection);
+        variant.pow2Repeat = pow2RepeatWalk(variant.technique, preset.wrap, state.rendererMapSize.x,
+                                            state.rendererMapSize.y);
         ImGui::Text("variant key 0x%05x (%s)", unsigned(variant.key()), techniqueName(variant.technique));
         if (state.rendererVariantKey != variant.key())
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.45f, 1.0f), "the renderer draws 0x%05x (build failed?)",

@@ -118,8 +118,10 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     if (above && ty <= tx) ny = posY ? ey : ey - 1;
     nx = posX ? max(nx, px) : (gx == 0.0f ? px : min(nx, px));
     ny = posY ? max(ny, py) : (gy == 0.0f ? py : min(ny, py));
+    // The parent compared by cells, as plabMaxmipMove does: a level at or above a side's log2
+    // holds that side whole, so crossing a tile edge there does not leave the parent.
     int up = min(level + 1, top);
-    bool sameParent = (nx >> min(up, lw)) == (px >> min(up, lw)) && (ny >> min(up, lh)) == (py >> min(up, lh));
+    bool sameParent = ((nx & (W - 1)) >> up) == ((px & (W - 1)) >> up) && ((ny & (H - 1)) >> up) == ((py & (H - 1)) >> up);
     px = nx;
     py = ny;
     int next = above ? (sameParent ? level : up) : level - 1;

@@ -8,6 +8,7 @@
 
 #include <cstring>
 
+#include "core/generators.h"
 #include "gl_fixture.h"
 #include "io/scene_io.h"
 #include "test_paths.h"
@@ -19,6 +20,8 @@ struct Case {
     const char* name;
     const char* preset;
     int lodPx;
+    int mapWidth = 0;  // > 0: the preset's generator at this size instead of its own
+    int mapHeight = 0;
 };
 constexpr Case kCases[] = {
     {"pillars", "maxmip_pillars.json", 0},
@@ -26,6 +29,13 @@ constexpr Case kCases[] = {
     {"bricks_floor", "scenes/receding_floor.json", 0},
     {"bricks_floor_lod1", "scenes/receding_floor.json", 1},
     {"spiky_lod2", "bench/spiky.json", 2},
+    // Sides of different powers of two: levels at or above the shorter side's log2 hold that side
+    // whole (a tile edge crossed there leaves no parent), where a first version of the walk climbed:
+    // the receding floor at 256x16 and 8x64 caught it (13 and 21 pixels with other counts).
+    {"pillars_256x64", "maxmip_pillars.json", 0, 256, 64},
+    {"floor_256x16", "scenes/receding_floor.json", 0, 256, 16},
+    {"floor_8x64_lod2", "scenes/receding_floor.json", 2, 8, 64},
+    {"spiky_128x2", "bench/spiky.json", 0, 128, 2},
 };
 
 RenderTargets draw(const LoadedScene& scene, bool pow2Walk, bool* pow2Drawn) {
@@ -41,8 +51,14 @@ RenderTargets draw(const LoadedScene& scene, bool pow2Walk, bool* pow2Drawn) {
     return t;
 }
 
-LoadedScene maxmipScene(const char* preset, int lodPx) {
+LoadedScene maxmipScene(const char* preset, int lodPx, int mapWidth = 0, int mapHeight = 0) {
     LoadedScene scene = loadScene(presetPath(preset));
+    if (mapWidth > 0) {
+        GeneratorSpec spec = scene.preset.heightMap.generator;
+        spec.width = mapWidth;
+        spec.height = mapHeight;
+        scene.heightMap = generateHeightMap(spec);
+    }
     scene.preset.technique.kind = TechniqueKind::Maxmip;
     scene.preset.technique.maxmipSteps = 1024;
     scene.preset.technique.maxmipLodPx = lodPx;
@@ -54,7 +70,7 @@ class Pow2Walk : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Pow2Walk, DrawsWhatTheGeneralWalkDraws) {
     const Case& c = GetParam();
-    const LoadedScene scene = maxmipScene(c.preset, c.lodPx);
+    const LoadedScene scene = maxmipScene(c.preset, c.lodPx, c.mapWidth, c.mapHeight);
     ASSERT_EQ(scene.preset.wrap, Wrap::Repeat);
     bool generalIsPow2 = true, fastIsPow2 = false;
     const RenderTargets general = draw(scene, false, &generalIsPow2);
