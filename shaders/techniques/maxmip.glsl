@@ -13,7 +13,7 @@
 // map's max) is a parameter, TechniqueParams::pyramidMax, not a fetch. A node whose max equals
 // its min is flat (every patch in it is the plane at that height): where the ray leaves it below
 // that height, the hit is where the ray comes down to it, with no descent and no patch test (on
-// the four perspective bench scenes: 6.9 fetches a pixel before, 4.9 after, the same answers).
+// the four perspective bench scenes: 6.9 fetches a pixel before, 5.2 after, the same answers).
 // With TechniqueParams::maxmipLodPx > 0 (the footprint limit, off by default) the descent stops at
 // the coarsest level whose nodes are at most that many screen pixels wide (through the pixel's
 // footprint) and answers where the ray meets that node's top, wherever the ray comes down to the
