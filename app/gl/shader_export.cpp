@@ -126,11 +126,18 @@ struct ConditionalResolver {
 
     bool live() const { return stack.empty() || (stack.back().parentLive && (!stack.back().resolved || stack.back().taken)); }
 
-    // One term: NAME, NAME == N, NAME != N, defined(NAME), !defined(NAME), over the variant's names.
+    // One term: NAME, !NAME, NAME == N, NAME != N, defined(NAME), !defined(NAME), over the variant's
+    // names.
     std::optional<bool> term(const std::string& cond) const {
         static const std::regex re(R"(^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:(==|!=)\s*(-?\d+|[A-Za-z_][A-Za-z0-9_]*))?\s*$)");
         static const std::regex definedRe(R"(^\s*(!?)\s*defined\s*\(\s*([A-Za-z_][A-Za-z0-9_]*)\s*\)\s*$)");
+        static const std::regex notRe(R"(^\s*!\s*([A-Za-z_][A-Za-z0-9_]*)\s*$)");
         std::smatch m;
+        if (std::regex_match(cond, m, notRe)) {
+            const auto it = values.find(m[1].str());
+            if (it == values.end()) return std::nullopt;
+            return it->second == 0;
+        }
         if (std::regex_match(cond, m, definedRe)) {
             if (!values.count(m[2].str())) return std::nullopt;  // perhaps #defined in the source
             return m[1].str().empty();

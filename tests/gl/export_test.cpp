@@ -94,6 +94,26 @@ TEST(Export, EveryShippedPresetIsPlainGlslThatGlslangAccepts) {
     EXPECT_EQ(readFile(log).find("ERROR"), std::string::npos) << readFile(log);
 }
 
+// maxmip's export holds the walk its map takes and nothing of the other's conditional code
+// (PLAB_POW2_REPEAT, resolved by the exporter's #if reader, `!NAME` included): the repeat 256^2
+// pillars call the power-of-two walk, the same preset clamped does not.
+TEST(Export, MaxmipHoldsTheWalkItsMapTakes) {
+    LoadedScene scene = loadScene(presetPath("maxmip_pillars.json"));
+    ASSERT_EQ(scene.preset.wrap, Wrap::Repeat);
+    const std::string pow2 = exportOf(scene, "p");
+    EXPECT_NE(pow2.find("#define PLAB_POW2_REPEAT 1"), std::string::npos);
+    EXPECT_NE(pow2.find("return plabMaxmipWalkPow2("), std::string::npos);
+    EXPECT_EQ(pow2.find("PLAB_POW2_REPEAT ||"), std::string::npos);
+    EXPECT_EQ(pow2.find("|| !PLAB_POW2_REPEAT"), std::string::npos);
+    EXPECT_EQ(pow2.find("int next = plabMaxmipMove("), std::string::npos) << "the general walk is gone";
+    scene.preset.wrap = Wrap::Clamp;
+    const std::string clamp = exportOf(scene, "p");
+    EXPECT_NE(clamp.find("#define PLAB_POW2_REPEAT 0"), std::string::npos);
+    EXPECT_EQ(clamp.find("return plabMaxmipWalkPow2("), std::string::npos);
+    EXPECT_EQ(clamp.find("|| !PLAB_POW2_REPEAT"), std::string::npos);
+    EXPECT_NE(clamp.find("int next = plabMaxmipMove("), std::string::npos);
+}
+
 TEST(Export, ParametersAreTheRenderersAndUnkeptEffectsAreGone) {
     const LoadedScene scene = loadScene(presetPath("effect_self_shadow.json"));
     const std::string text = exportOf(scene, "p");
