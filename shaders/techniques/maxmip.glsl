@@ -142,8 +142,10 @@ bool plabMaxmipPow2(TechniqueParams p) {
 // same answer and counts, with less arithmetic a step. A repeat tile of W = 2^lw cells is whole
 // level-k nodes, so a node's patches in the ray's own (unwrapped) patch indices are those with the
 // same index >> min(k, lw), its edges multiples of 2^min(k, lw), its cell the index & (W - 1): no
-// cell indices to carry and wrap, and a level's size is (W >> k) x (H >> k), at least 1. On the
-// four perspective bench scenes (llvmpipe, side by side), 13% less time than the general walk.
+// cell indices to carry and wrap, and a level's size is (W >> k) x (H >> k), at least 1. (Whether
+// a move leaves the parent is still read from the cells: plabMaxmipMovePow2.) On the four
+// perspective bench scenes (llvmpipe, side by side), 2.59x flat's time against the general walk's
+// 2.78x.
 // The shader variant says which walk it holds (PLAB_POW2_REPEAT, core/variant.h); the C++ twin holds
 // both and asks plabMaxmipPow2.
 vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0, float y0, float gx, float gy,
