@@ -108,7 +108,7 @@ bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, floa
 // from the level-`level` node whose exit is tx, ty through edges ex, ey; keeps the level's first
 // texel `base` and texel count `levelTexels`, and returns the level to test next.
 int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
-                       bool above, int level, int top, int W, int H, int lw, int lh, PLAB_INOUT(int) px,
+                       bool above, int level, int top, int W, int H, PLAB_INOUT(int) px,
                        PLAB_INOUT(int) py, PLAB_INOUT(int) base, PLAB_INOUT(int) levelTexels) {
     bool posX = gx > 0.0f;
     bool posY = gy > 0.0f;
@@ -190,8 +190,8 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
                 break;
             }
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, lw, lh, px, py,
-                                       base, levelTexels);
+            level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, px, py, base,
+                                       levelTexels);
             t = tNew;
         }
         if (!candidate || steps >= cap) break;
@@ -204,7 +204,7 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         vec4 corners = patchCornersAt(ivec2(cx, cy), true);
         float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, true, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, lw, lh, px, py, base,
+        level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, px, py, base,
                                    levelTexels);
         t = tExit;
     }
