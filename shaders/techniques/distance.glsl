@@ -86,8 +86,9 @@ vec2 plabDistance(vec2 To, vec3 E, TechniqueParams p, PLAB_OUT(int) steps) {
     bool walked = false;
     int used = 0;
     // Two inner loops, sphere steps and patch tests, rather than one loop with a branch: a SIMD
-    // machine runs both sides of a branch for the whole group, but skips a loop no lane enters,
-    // so a lane in one phase does not pay for the other's work on every step (as in maxmip).
+    // machine runs both sides of a branch for the whole group, but a loop only while some lane is
+    // in it (llvmpipe: its body at least once), so a lane in one phase does not pay for the other's
+    // work on every step (as in maxmip).
     int cap = PLAB_MAX_STEPS_CAP + PLAB_MAX_REFINE_CAP;
     for (int pass = 0; pass < cap; ++pass) {
         if (used >= budget || t >= s) break;

@@ -303,8 +303,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
 #endif
 #if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
-    // beside every node test (a SIMD machine runs both sides of a branch; it skips a loop no lane
-    // enters): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
+    // beside every node test (a SIMD machine runs both sides of a branch; a loop runs only while
+    // some lane is in it, though llvmpipe runs its body once even when none is): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
     // to the next patch that the ray leaves below its max; the outer one tests that patch exactly.
     // `steps` counts both and stops both at the cap.
     for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
