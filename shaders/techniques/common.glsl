@@ -22,6 +22,13 @@ int plabWrapIndex(int i, int n) {
     return c;
 }
 
+// floor(log2(x)) for a normal, finite x > 0, exactly: its IEEE-754 exponent (-127 for x below
+// float's normal range, 0 and denormals included). Cheaper than log2(), which llvmpipe evaluates as a
+// polynomial, and exact where log2() rounds to the integer beside it.
+int plabFloorLog2(float x) { return (floatBitsToInt(x) >> 23) - 127; }
+// ceil(log2(x)) for a normal, finite x > 0, exactly (the exponent, plus one unless x is a power of two).
+int plabCeilLog2(float x) { return plabFloorLog2(x) + ((floatBitsToInt(x) & 0x7fffff) != 0 ? 1 : 0); }
+
 #define PLAB_TECH_FLAT 0
 #define PLAB_TECH_PARALLAX 1
 #define PLAB_TECH_OFFSET_LIMITED 2

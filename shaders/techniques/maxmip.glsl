@@ -104,22 +104,22 @@ bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, floa
     return !above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit));
 }
 
-// The move of plabMaxmipWalkPow2 (plabMaxmipMove without the cells), to the ray's point at tNew
-// from the level-`level` node whose exit is tx, ty through edges ex, ey; keeps the level's first
-// texel `base` and texel count `levelTexels`, and returns the level to test next.
+// The move of plabMaxmipWalkPow2 (plabMaxmipMove without the cells, in the walk's mirrored indices,
+// where the ray moves towards +x and +y) to the ray's point at tNew from the level-`level` node
+// whose exit is tx, ty through edges ex, ey; keeps the level's first texel `base` and texel count
+// `levelTexels`, and returns the level to test next.
 int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
                        bool above, int level, int top, int W, int H, PLAB_INOUT(int) px,
                        PLAB_INOUT(int) py, PLAB_INOUT(int) base, PLAB_INOUT(int) levelTexels) {
-    bool posX = gx > 0.0f;
-    bool posY = gy > 0.0f;
-    int nx = plabDirFloor(x0 + gx * tNew, gx);
-    int ny = plabDirFloor(y0 + gy * tNew, gy);
-    if (above && tx <= ty) nx = posX ? ex : ex - 1;
-    if (above && ty <= tx) ny = posY ? ey : ey - 1;
-    nx = posX ? max(nx, px) : (gx == 0.0f ? px : min(nx, px));
-    ny = posY ? max(ny, py) : (gy == 0.0f ? py : min(ny, py));
+    int nx = int(floor(x0 + gx * tNew));
+    int ny = int(floor(y0 + gy * tNew));
+    if (above && tx <= ty) nx = ex;
+    if (above && ty <= tx) ny = ey;
+    nx = max(nx, px);  // indices never move backwards (gx == 0: floor(x0) is px already)
+    ny = max(ny, py);
     // The parent compared by cells, as plabMaxmipMove does: a level at or above a side's log2
-    // holds that side whole, so crossing a tile edge there does not leave the parent.
+    // holds that side whole, so crossing a tile edge there does not leave the parent. (A mirrored
+    // cell is the cell with every bit flipped, the same flip for both: the comparison holds.)
     int up = min(level + 1, top);
     bool sameParent = ((nx & (W - 1)) >> up) == ((px & (W - 1)) >> up) && ((ny & (H - 1)) >> up) == ((py & (H - 1)) >> up);
     px = nx;
@@ -129,6 +129,21 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
     levelTexels = nextTexels;
     return next;
+}
+
+// The first texel of level `level` of a 2^lw x 2^lh map's pyramid (plabMaxmipLevelTexels summed
+// over the finer levels), in closed form: level k is 2^(lw + lh - 2k) texels while k <= min(lw, lh),
+// then 2^(max(lw, lh) - k), so the sum is two geometric series (the first over powers of 4, whose
+// differences 3 divides exactly). No loop: llvmpipe would run as many bodies as the deepest start
+// of an 8-pixel group.
+int plabMaxmipPow2Base(int lw, int lh, int level) {
+    int m = min(lw, lh);
+    int n = lw + lh;
+    int l1 = min(level, m + 1);
+    int square = ((1 << (n + 2)) - (1 << (n + 2 - 2 * l1))) / 3;
+    int big = max(lw, lh);
+    int rest = level > m + 1 ? (1 << (big - m)) - (1 << (big - level + 1)) : 0;
+    return square + rest;
 }
 
 // True where the walk may take plabMaxmipWalkPow2: a repeat-wrapped map whose sides are both
@@ -143,24 +158,37 @@ bool plabMaxmipPow2(TechniqueParams p) {
 // level-k nodes, so a node's patches in the ray's own (unwrapped) patch indices are those with the
 // same index >> min(k, lw), its edges multiples of 2^min(k, lw), its cell the index & (W - 1): no
 // cell indices to carry and wrap, and a level's size is (W >> k) x (H >> k), at least 1. (Whether
-// a move leaves the parent is still read from the cells: plabMaxmipMovePow2.) On the four
+// a move leaves the parent is still read from the cells: plabMaxmipMovePow2.) Each axis the ray
+// descends along towards -x (or -y) is mirrored, x' = -x: patch p, which holds [p, p + 1), becomes
+// p' = ~p = -p - 1, which holds [p', p' + 1) again, and its cell is p' & (W - 1) with every bit
+// flipped. Negation is exact, so every edge, exit and index is the one the unmirrored walk
+// computes, and the walk needs no sign tests: it always moves towards +x and +y. On the four
 // perspective bench scenes (llvmpipe, side by side), 2.59x flat's time against the general walk's
 // 2.78x.
 // The shader variant says which walk it holds (PLAB_POW2_REPEAT, core/variant.h); the C++ twin holds
 // both and asks plabMaxmipPow2.
 vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0, float y0, float gx, float gy,
-                        float invGx, float invGy, float t, int px, int py, int level, int base, int top,
-                        int lodLevel, int cap, int W, int H, PLAB_INOUT(int) steps, PLAB_OUT(bool) capReached) {
+                        float t, int px, int py, int level, int top, int lodLevel, int cap, int W, int H,
+                        PLAB_INOUT(int) steps, PLAB_OUT(bool) capReached) {
     capReached = false;
-    // log2 of the sides (powers of two, so log2 lands within rounding of the integer; GLSL ES 3.00
-    // has no findMSB).
-    int lw = int(floor(log2(float(W)) + 0.5f));
-    int lh = int(floor(log2(float(H)) + 0.5f));
-    bool posX = gx > 0.0f;
-    bool posY = gy > 0.0f;
+    int lw = plabFloorLog2(float(W));  // the sides' log2 (powers of two; GLSL ES 3.00 has no findMSB)
+    int lh = plabFloorLog2(float(H));
+    int base = plabMaxmipPow2Base(lw, lh, level);
+    int levelTexels = max(W >> level, 1) * max(H >> level, 1);
+    bool flipX = gx < 0.0f;
+    bool flipY = gy < 0.0f;
+    int flipCellX = flipX ? W - 1 : 0;  // a mirrored index's cell is (p' & (W - 1)) ^ flipCellX
+    int flipCellY = flipY ? H - 1 : 0;
+    float mx0 = flipX ? -x0 : x0;
+    float my0 = flipY ? -y0 : y0;
+    float mgx = abs(gx);
+    float mgy = abs(gy);
+    float invGx = mgx > 0.0f ? 1.0f / mgx : 0.0f;
+    float invGy = mgy > 0.0f ? 1.0f / mgy : 0.0f;
     bool stillX = gx == 0.0f;
     bool stillY = gy == 0.0f;
-    int levelTexels = max(W >> level, 1) * max(H >> level, 1);
+    int mpx = flipX ? ~px : px;
+    int mpy = flipY ? ~py : py;
     for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
         if (steps >= cap) break;
         bool candidate = false;
@@ -171,16 +199,16 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
             plabIterationCount += 1;
             int kx = min(level, lw);
             int ky = min(level, lh);
-            int loX = (px >> kx) << kx;
-            int loY = (py >> ky) << ky;
-            ex = posX ? loX + (1 << kx) : loX;  // as plabMaxmipEdge
-            ey = posY ? loY + (1 << ky) : loY;
-            tx = stillX ? 3.0e38f : (float(ex) - x0) * invGx;
-            ty = stillY ? 3.0e38f : (float(ey) - y0) * invGy;
+            ex = ((mpx >> kx) + 1) << kx;  // the first patch past the node (plabMaxmipEdge)
+            ey = ((mpy >> ky) + 1) << ky;
+            tx = stillX ? 3.0e38f : (float(ex) - mx0) * invGx;
+            ty = stillY ? 3.0e38f : (float(ey) - my0) * invGy;
             tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
-            vec2 node = maxMinAt(level, base + (((py & (H - 1)) >> ky) << (lw - kx)) + ((px & (W - 1)) >> kx));
+            int cellX = (mpx & (W - 1)) ^ flipCellX;
+            int cellY = (mpy & (H - 1)) ^ flipCellY;
+            vec2 node = maxMinAt(level, base + ((cellY >> ky) << (lw - kx)) + (cellX >> kx));
             float maxH = node.x;
             bool above;
             if (plabMaxmipAnswersHere(node, tExit, level, lodLevel, s, r, z0, above))
@@ -190,8 +218,8 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
                 break;
             }
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, px, py, base,
-                                       levelTexels);
+            level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tNew, ex, ey, above, level, top, W, H, mpx, mpy,
+                                       base, levelTexels);
             t = tNew;
         }
         if (!candidate || steps >= cap) break;
@@ -199,12 +227,13 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         steps += 1;
         PLAB_RECORD(To + dir * (z0 - t), z0 - t);
         float tOut = min(tExit, s);
-        int cx = px & (W - 1);
-        int cy = py & (H - 1);
+        int cx = (mpx & (W - 1)) ^ flipCellX;
+        int cy = (mpy & (H - 1)) ^ flipCellY;
         vec4 corners = patchCornersAt(ivec2(cx, cy), true);
-        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, true, z0, s, r);
+        float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, flipX ? ~mpx : mpx, flipY ? ~mpy : mpy, cx, cy,
+                                   W, H, true, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        level = plabMaxmipMovePow2(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, px, py, base,
+        level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tExit, ex, ey, true, 0, top, W, H, mpx, mpy, base,
                                    levelTexels);
         t = tExit;
     }
@@ -237,8 +266,8 @@ int plabMaxmipLodLevel(vec4 footprint, int W, int H, int top, TechniqueParams p)
     float ratio2 = lod * lod * det * det / texel2;  // (maxmipLodPx / t)^2
     if (!(ratio2 == ratio2)) return -1;
     if (!(ratio2 < 3.0e38f)) return top;
-    float l = floor(0.5f * log2(ratio2));
-    return l < 0.0f ? -1 : (l >= float(top) ? top : int(l));
+    int l = plabFloorLog2(ratio2) >> 1;  // floor(log2(ratio2) / 2), exactly (0 and denormals: < 0)
+    return l < 0 ? -1 : min(l, top);
 }
 
 vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PLAB_OUT(int) steps,
@@ -267,12 +296,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
     }
     int top = p.pyramidLevels - 1;
     int cap = min(max(p.maxmipSteps, 1), PLAB_MAXMIP_CAP);
-    float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
-    float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
 
     // No relief above the map's max: start where the ray comes down to it.
-    int cellsX = repeat ? W : W + 1;
-    int cellsY = repeat ? H : H + 1;
     float globalMax = p.pyramidMax;  // the pyramid's root, a parameter: no fetch
     float t = max(0.0f, s * (1.0f - globalMax));
     int px = plabDirFloor(x0 + gx * t, gx);
@@ -285,23 +310,27 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
     // from the root 16.7, from the footprint's level 12.9, from half of it 11.1, from level 0 11.4.
     // Any start level gives the same answer.
     float footprint = max(abs(gx), abs(gy)) * (s - t);
-    int cx = plabMaxmipCell(px, W, repeat);
-    int cy = plabMaxmipCell(py, H, repeat);
-    int level = footprint < 1.0f ? 0 : min(top, int(ceil(log2(footprint))) / 2);
+    int level = footprint < 1.0f ? 0 : min(top, plabCeilLog2(footprint) / 2);
     // Under the footprint limit no node finer than lodLevel is visited: start there at the least.
     int lodLevel = plabMaxmipLodLevel(pixelFootprint, W, H, top, p);
     level = max(level, lodLevel);
+#if !defined(PLAB_POW2_REPEAT) || PLAB_POW2_REPEAT
+    if (plabMaxmipPow2(p))
+        return plabMaxmipWalkPow2(To, dir, z0, s, r, x0, y0, gx, gy, t, px, py, level, top, lodLevel, cap, W, H,
+                                  steps, capReached);
+#endif
+#if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
+    float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
+    float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
+    int cellsX = repeat ? W : W + 1;
+    int cellsY = repeat ? H : H + 1;
+    int cx = plabMaxmipCell(px, W, repeat);
+    int cy = plabMaxmipCell(py, H, repeat);
     int base = 0;
     for (int k = 0; k < PLAB_MAXMIP_MAX_LEVELS; ++k) {  // no more than `level` (< 16) bodies run
         if (k >= level) break;
         base += plabMaxmipLevelTexels(cellsX, cellsY, k);
     }
-#if !defined(PLAB_POW2_REPEAT) || PLAB_POW2_REPEAT
-    if (plabMaxmipPow2(p))
-        return plabMaxmipWalkPow2(To, dir, z0, s, r, x0, y0, gx, gy, invGx, invGy, t, px, py, level, base, top,
-                                  lodLevel, cap, W, H, steps, capReached);
-#endif
-#if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
     // Two loops, so that the expensive exact patch test runs once per candidate patch rather than
     // beside every node test (a SIMD machine runs both sides of a branch; a loop runs only while
     // some lane is in it, though llvmpipe runs its body once even when none is): the inner loop walks the pyramid, one node max per step (level 0: the patch's max),
