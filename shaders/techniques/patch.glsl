@@ -19,43 +19,24 @@ int plabMaxmipCell(int pIdx, int n, bool repeat) {
 
 // First sigma in [0, 1] with q(sigma) = C + B*sigma + A*sigma^2 <= 0, or -1 (the patch quadratic
 // of Ramsey, Potter & Hansen, JGT 2004, as in core/exact_hit.cpp, in float).
+// With C > 0 (the segment starts above the relief), the stable pair of roots (Numerical Recipes
+// 5.6: q = -(B + sign(B) sqrt(D)) / 2, roots C/q and q/A, neither cancelling) holds the first
+// crossing in one of them, known from B's sign alone: for B < 0, q > 0 and C/q is the smaller root
+// when A > 0 (both positive) and the only positive one when A < 0 (their product C/A is negative);
+// for B >= 0 a positive root needs A < 0, and it is q/A. So one division, no branch: code that runs
+// in every pass of maxmip and distance on llvmpipe, needed or not (techniques/common.glsl,
+// PLAB_REFINE_LOOP_CAP). That root is the answer where the end is at or below the relief (q(1) <= 0:
+// exactly one root in (0, 1], clamped there against rounding), or, with both ends above, where a
+// convex q dips below 0 inside (A > 0, B < 0, its vertex -B / 2A inside, D >= 0).
 float plabPatchFirstRoot(float A, float B, float C) {
-    if (C <= 0.0f) return 0.0f;
     float q1 = C + B + A;
-    // One square root and one stable pair of roots for every case (Numerical Recipes 5.6: q = -(B +
-    // sign(B) sqrt(D)) / 2, roots q/A and C/q): code that runs in every pass on llvmpipe, needed or
-    // not (techniques/common.glsl, PLAB_REFINE_LOOP_CAP), so it is written once.
     float disc = B * B - 4.0f * A * C;
     float sq = sqrt(max(0.0f, disc));
-    float q = -0.5f * (B + (B >= 0.0f ? sq : -sq));
-    float r1 = q != 0.0f ? C / q : 2.0f;
-    if (q1 > 0.0f) {
-        // Both ends above: a crossing needs a convex q dipping below 0 inside (0, 1); then B < 0 and
-        // the first root is C/q = 2C / (-B + sqrt(D)).
-        if (A <= 0.0f || B >= 0.0f || -B >= 2.0f * A || disc < 0.0f) return -1.0f;
-        return clamp(r1, 0.0f, 1.0f);
-    }
-    // The end is below, so B < 0 here; a line (A == 0) crosses at -C/B, which C/q is (q = -B).
-    if (A == 0.0f) return clamp(r1, 0.0f, 1.0f);
-    float best = 2.0f;
-    float r0 = q / A;
-    if (r0 >= -1e-6f && r0 <= 1.0f + 1e-6f) best = min(best, r0);
-    if (r1 >= -1e-6f && r1 <= 1.0f + 1e-6f) best = min(best, r1);
-    if (best <= 1.0f + 1e-6f) return clamp(best, 0.0f, 1.0f);
-    // Rounding put both roots outside: bisect the bracket q(0) > 0 >= q(1) until it is under
-    // float's resolution of sigma near 1 (2^-24: 24 halvings). The loop stops on the bracket,
-    // under a hard cap of 64, and not after a constant 32 halvings: a compiler unrolls a
-    // constant count that small, and llvmpipe then runs every unrolled halving in every pass
-    // of maxmip and distance (it does not branch around code that no lane needs).
-    float lo = 0.0f, hi = 1.0f;
-    for (int k = 0; k < 64; ++k) {
-        if (!(hi - lo > 5.9604645e-8f)) break;
-        plabIterationCount += 1;
-        float mid = 0.5f * (lo + hi);
-        if (C + mid * (B + mid * A) > 0.0f) lo = mid;
-        else hi = mid;
-    }
-    return hi;
+    bool falling = B < 0.0f;
+    float q = -0.5f * (B + (falling ? -sq : sq));
+    float root = (falling ? C : q) / (falling ? q : A);  // q > 0 when falling; A's zero case is never a hit
+    bool hit = q1 <= 0.0f || (A > 0.0f && falling && -B < 2.0f * A && disc >= 0.0f);
+    return C <= 0.0f ? 0.0f : (hit ? clamp(root, 0.0f, 1.0f) : -1.0f);
 }
 
 // First sigma in [0, 1] at which the ray, over descents [t, tOut] inside patch (px, py) (cell cx,
@@ -80,7 +61,7 @@ float plabPatchHit(vec4 corners, float x0, float y0, float gx, float gy, float t
     float c1 = h10 - h00;
     float c2 = h01 - h00;
     float c3 = (h00 - h10) - (h01 - h11);
-    float hIn = mix(mix(h00, h10, aIn), mix(h01, h11, aIn), bIn);
+    float hIn = h00 + c1 * aIn + (c2 + c3 * aIn) * bIn;  // the bilinear height at the entry
     float C = (z0 - t) - s * (hIn - r);
     float B = -dt - s * ((c1 + c3 * bIn) * da + (c2 + c3 * aIn) * db);
     float A = -s * c3 * da * db;
