@@ -118,10 +118,11 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     nx = max(nx, px);  // indices never move backwards (gx == 0: floor(x0) is px already)
     ny = max(ny, py);
     // The parent compared by cells, as plabMaxmipMove does: a level at or above a side's log2
-    // holds that side whole, so crossing a tile edge there does not leave the parent. (A mirrored
-    // cell is the cell with every bit flipped, the same flip for both: the comparison holds.)
+    // holds that side whole, so crossing a tile edge there does not leave the parent. The cells
+    // share their parent where they agree above bit `up`. (A mirrored cell is the cell with every
+    // bit flipped, the same flip for both: the comparison holds.)
     int up = min(level + 1, top);
-    bool sameParent = ((nx & (W - 1)) >> up) == ((px & (W - 1)) >> up) && ((ny & (H - 1)) >> up) == ((py & (H - 1)) >> up);
+    bool sameParent = ((((nx ^ px) & (W - 1)) | ((ny ^ py) & (H - 1))) >> up) == 0;
     px = nx;
     py = ny;
     int next = above ? (sameParent ? level : up) : level - 1;
@@ -183,27 +184,25 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
     float my0 = flipY ? -y0 : y0;
     float mgx = abs(gx);
     float mgy = abs(gy);
-    float invGx = mgx > 0.0f ? 1.0f / mgx : 0.0f;
-    float invGy = mgy > 0.0f ? 1.0f / mgy : 0.0f;
-    bool stillX = gx == 0.0f;
-    bool stillY = gy == 0.0f;
+    // A still axis (g == 0) never exits: its exit (edge - x') / g', with edge - x' > 0, is made at
+    // least 3e38 (or +inf) by the factor, so the other axis's always comes first.
+    float invGx = mgx > 0.0f ? 1.0f / mgx : 3.0e38f;
+    float invGy = mgy > 0.0f ? 1.0f / mgy : 3.0e38f;
     int mpx = flipX ? ~px : px;
     int mpy = flipY ? ~py : py;
     for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
         if (steps >= cap) break;
         bool candidate = false;
-        int ex = 0, ey = 0;
-        float tx = 0.0f, ty = 0.0f, tExit = 0.0f;
         for (int k = 0; k < PLAB_MAXMIP_CAP; ++k) {
             if (steps >= cap) break;
             plabIterationCount += 1;
             int kx = min(level, lw);
             int ky = min(level, lh);
-            ex = ((mpx >> kx) + 1) << kx;  // the first patch past the node (plabMaxmipEdge)
-            ey = ((mpy >> ky) + 1) << ky;
-            tx = stillX ? 3.0e38f : (float(ex) - mx0) * invGx;
-            ty = stillY ? 3.0e38f : (float(ey) - my0) * invGy;
-            tExit = max(min(tx, ty), t);
+            int ex = ((mpx >> kx) + 1) << kx;  // the first patch past the node (plabMaxmipEdge)
+            int ey = ((mpy >> ky) + 1) << ky;
+            float tx = (float(ex) - mx0) * invGx;
+            float ty = (float(ey) - my0) * invGy;
+            float tExit = max(min(tx, ty), t);
             steps += 1;
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
             int cellX = (mpx & (W - 1)) ^ flipCellX;
@@ -226,6 +225,13 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         plabIterationCount += 1;
         steps += 1;
         PLAB_RECORD(To + dir * (z0 - t), z0 - t);
+        // The patch's exit, as the node loop found it at level 0 (recomputed: cheaper here, once a
+        // pass, than carried out of every step).
+        int ex = mpx + 1;
+        int ey = mpy + 1;
+        float tx = (float(ex) - mx0) * invGx;
+        float ty = (float(ey) - my0) * invGy;
+        float tExit = max(min(tx, ty), t);
         float tOut = min(tExit, s);
         int cx = (mpx & (W - 1)) ^ flipCellX;
         int cy = (mpy & (H - 1)) ^ flipCellY;
