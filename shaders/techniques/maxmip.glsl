@@ -164,8 +164,8 @@ bool plabMaxmipPow2(TechniqueParams p) {
 // p' = ~p = -p - 1, which holds [p', p' + 1) again, and its cell is p' & (W - 1) with every bit
 // flipped. Negation is exact, so every edge, exit and index is the one the unmirrored walk
 // computes, and the walk needs no sign tests: it always moves towards +x and +y. On the four
-// perspective bench scenes (llvmpipe, side by side), 2.59x flat's time against the general walk's
-// 2.78x.
+// perspective bench scenes (llvmpipe, maxmip only, three paired runs), 2.35x flat's time against
+// the general walk's 2.67x in the same shaders.
 // The shader variant says which walk it holds (PLAB_POW2_REPEAT, core/variant.h); the C++ twin holds
 // both and asks plabMaxmipPow2.
 vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0, float y0, float gx, float gy,
