@@ -34,7 +34,8 @@ float plabPatchFirstRoot(float A, float B, float C) {
     float sq = sqrt(max(0.0f, disc));
     bool falling = B < 0.0f;
     float q = -0.5f * (B + (falling ? -sq : sq));
-    // q > 0 when falling; A == 0 (or a q flushed to 0) is never a hit, but is kept off a division by zero.
+    // q > 0 when falling; A == 0 with B >= 0 is never a hit. A zero divisor (that, or a q flushed
+    // to zero by denormal inputs) divides by 1 instead: no division by zero, whatever the inputs.
     float den = falling ? q : A;
     float root = (falling ? C : q) / (den != 0.0f ? den : 1.0f);
     bool hit = q1 <= 0.0f || (A > 0.0f && falling && -B < 2.0f * A && disc >= 0.0f);
