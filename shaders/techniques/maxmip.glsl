@@ -104,6 +104,9 @@ bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, floa
     return !above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit));
 }
 
+// Level `level` of a 2^a x 2^b map's pyramid is (W >> level) x (H >> level) texels, each side at least 1.
+int plabMaxmipPow2LevelTexels(int W, int H, int level) { return max(W >> level, 1) * max(H >> level, 1); }
+
 // The move of plabMaxmipWalkPow2 (plabMaxmipMove without the cells, in the walk's mirrored indices,
 // where the ray moves towards +x and +y) to the ray's point at tNew from the level-`level` node
 // whose exit is tx, ty through edges ex, ey; keeps the level's first texel `base` and texel count
@@ -126,7 +129,7 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     px = nx;
     py = ny;
     int next = above ? (sameParent ? level : up) : level - 1;
-    int nextTexels = max(W >> next, 1) * max(H >> next, 1);
+    int nextTexels = plabMaxmipPow2LevelTexels(W, H, next);
     base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
     levelTexels = nextTexels;
     return next;
@@ -175,7 +178,7 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
     int lw = plabFloorLog2(float(W));  // the sides' log2 (powers of two; GLSL ES 3.00 has no findMSB)
     int lh = plabFloorLog2(float(H));
     int base = plabMaxmipPow2Base(lw, lh, level);
-    int levelTexels = max(W >> level, 1) * max(H >> level, 1);
+    int levelTexels = plabMaxmipPow2LevelTexels(W, H, level);
     bool flipX = gx < 0.0f;
     bool flipY = gy < 0.0f;
     int flipCellX = flipX ? W - 1 : 0;  // a mirrored index's cell is (p' & (W - 1)) ^ flipCellX
