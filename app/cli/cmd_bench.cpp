@@ -65,12 +65,17 @@ static void from_json(const BenchJson& j, PixelErrorSummary& e) {
     e.max = stat("max");
 }
 
-static void to_json(BenchJson& j, const CountSummary& c) { j = {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}}; }
+static void to_json(BenchJson& j, const CountSummary& c) {
+    j = {{"mean", c.mean}, {"p99", c.p99}, {"max", c.max}, {"group_max_8", c.groupMax8}, {"group_max_32", c.groupMax32}};
+}
 static void from_json(const BenchJson& j, CountSummary& c) {
     c.counted = j.is_object();
     c.mean = numberAt(j, "mean");
     c.p99 = numberAt(j, "p99");
     c.max = numberAt(j, "max");
+    // Sweeps from before the group figures have none: 0, and the Markdown leaves them out.
+    c.groupMax8 = j.is_object() && j.contains("group_max_8") ? numberAt(j, "group_max_8") : 0.0;
+    c.groupMax32 = j.is_object() && j.contains("group_max_32") ? numberAt(j, "group_max_32") : 0.0;
 }
 
 static void to_json(BenchJson& j, const ElevationBand& b) {
@@ -164,6 +169,7 @@ struct Candidate {
     double worstP99 = 0, meanRatio = 0;
     double worstBandP99 = -1;  // --view preset: the worst p99 over its runs' elevation bands (-1: none)
     double meanFetches = 0, meanIterations = 0;  // means over elevations of the per-pixel means
+    double meanGroupFetches8 = 0;  // the same of CountSummary::groupMax8 (0: a sweep without it)
     double cost(Cost c) const { return c == Cost::Time ? meanRatio : meanFetches; }
 };
 
@@ -187,12 +193,14 @@ std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vecto
                 c.meanRatio += r.timeRatio;
                 c.meanFetches += r.fetches.mean;
                 c.meanIterations += r.iterations.mean;
+                c.meanGroupFetches8 += r.fetches.groupMax8;
                 ++n;
             }
         if (n) {
             c.meanRatio /= n;
             c.meanFetches /= n;
             c.meanIterations /= n;
+            c.meanGroupFetches8 /= n;
             out.push_back(c);
         }
     }
@@ -287,16 +295,26 @@ std::string matchedAccuracy(const std::vector<Candidate>& cands, Cost cost, Erro
                           pom ? "tuned POM" : fmt::format("POM at its cap ({}, p99 {:.3g})", pomRef->setting.key(),
                                                           pomRef->worstP99),
                           unit, (cheapest->cost(cost) - flatCost) / (pomRef->cost(cost) - flatCost));
+    // The fetches of each group of 4 x 2 pixels' slowest too, where the sweep has them: what
+    // lock-step shading pays (core/bench_stats.h groupMaxMean).
+    const auto groupRatio = [&](const Candidate& c) {
+        return c.meanGroupFetches8 > 0 && pom32->meanGroupFetches8 > 0
+                   ? fmt::format(", fetches at each 4x2 group's slowest pixel {:.2f}x",
+                                 c.meanGroupFetches8 / pom32->meanGroupFetches8)
+                   : std::string();
+    };
     if (maxmip && pom32)
-        md += fmt::format("- maxmip ({}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n", maxmip->setting.key(),
-                          maxmip->meanRatio / pom32->meanRatio, maxmip->meanFetches / pom32->meanFetches);
+        md += fmt::format("- maxmip ({}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x{}\n", maxmip->setting.key(),
+                          maxmip->meanRatio / pom32->meanRatio, maxmip->meanFetches / pom32->meanFetches,
+                          groupRatio(*maxmip));
     if (pom32)
-        md += maxmipLod ? fmt::format("- footprint-limited maxmip ({}{}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x\n",
+        md += maxmipLod ? fmt::format("- footprint-limited maxmip ({}{}) / POM with 32 steps: time {:.2f}x, fetches {:.2f}x{}\n",
                                       maxmipLod->setting.key(),
                                       maxmipLod->worstBandP99 >= 0.0
                                           ? fmt::format(", worst elevation band p99 {:.3g}", maxmipLod->worstBandP99)
                                           : std::string(),
-                                      maxmipLod->meanRatio / pom32->meanRatio, maxmipLod->meanFetches / pom32->meanFetches)
+                                      maxmipLod->meanRatio / pom32->meanRatio, maxmipLod->meanFetches / pom32->meanFetches,
+                                      groupRatio(*maxmipLod))
                         : std::string("- footprint-limited maxmip: none within the target everywhere\n");
     return md;
 }

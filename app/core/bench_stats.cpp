@@ -48,6 +48,29 @@ ErrorSummary summarizeErrors(std::vector<double> errors, const std::vector<doubl
     return s;
 }
 
+double groupMaxMean(const std::vector<double>& values, int width, int height, int groupW, int groupH) {
+    if (width <= 0 || height <= 0 || groupW <= 0 || groupH <= 0 || values.size() != size_t(width) * size_t(height))
+        return 0.0;
+    double sum = 0.0;
+    long long covered = 0;
+    for (int gy = 0; gy < height; gy += groupH)
+        for (int gx = 0; gx < width; gx += groupW) {
+            double most = -INFINITY;
+            long long n = 0;
+            for (int y = gy; y < std::min(gy + groupH, height); ++y)
+                for (int x = gx; x < std::min(gx + groupW, width); ++x) {
+                    const double v = values[size_t(y) * size_t(width) + size_t(x)];
+                    if (std::isnan(v)) continue;
+                    most = std::max(most, v);
+                    ++n;
+                }
+            if (n == 0) continue;
+            sum += most * double(n);
+            covered += n;
+        }
+    return covered ? sum / double(covered) : 0.0;
+}
+
 std::vector<FrontierCandidate> paretoFrontier(std::vector<FrontierCandidate> candidates) {
     std::sort(candidates.begin(), candidates.end(), [](const FrontierCandidate& a, const FrontierCandidate& b) {
         return a.timeRatio != b.timeRatio ? a.timeRatio < b.timeRatio : a.p99 < b.p99;

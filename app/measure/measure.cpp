@@ -134,10 +134,14 @@ RenderTargets countedReadback(Renderer& r) {
 
 // [SECTION] accuracy ------------------------------------------------------------------------------
 namespace {
-CountSummary summarizeCounts(bool counted, std::vector<double>& values) {
+// `grid`: the same counts, row-major over the frame (glm::ivec2 size), NaN where not covered.
+CountSummary summarizeCounts(bool counted, std::vector<double>& values, const std::vector<double>& grid,
+                             glm::ivec2 size) {
     CountSummary c;
     c.counted = counted;
     if (!counted || values.empty()) return c;
+    c.groupMax8 = groupMaxMean(grid, size.x, size.y, 4, 2);
+    c.groupMax32 = groupMaxMean(grid, size.x, size.y, 8, 4);
     double sum = 0;
     for (double v : values) sum += v;
     c.mean = sum / double(values.size());
@@ -275,6 +279,11 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
     std::vector<double> errors, signedErrors, fetches, iterations, errorsPx;
     long long undefinedPx = 0;
     const bool counted = t.cost.width == size.x && t.cost.height == size.y;
+    std::vector<double> fetchGrid, iterationGrid;  // for the group figures (CountSummary)
+    if (counted) {
+        fetchGrid.assign(size_t(size.x) * size_t(size.y), NAN);
+        iterationGrid = fetchGrid;
+    }
     long long undefinedPixels = 0, capped = 0;
     for (int y = 0; y < size.y; ++y)
         for (int x = 0; x < size.x; ++x) {
@@ -286,6 +295,8 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             if (counted) {
                 fetches.push_back(double(t.cost.at(x, y, 0)));
                 iterations.push_back(double(t.cost.at(x, y, 1)));
+                fetchGrid[size_t(y) * size_t(size.x) + size_t(x)] = fetches.back();
+                iterationGrid[size_t(y) * size_t(size.x) + size_t(x)] = iterations.back();
             }
             const ExactHit& b = exact.at(size, {x, y}, To, E);
             if (!b.found()) {
@@ -308,8 +319,8 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
     a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
     a.errorsPx = summarizePixelErrors(std::move(errorsPx), undefinedPx);
     a.capFraction = a.coveredPixels ? double(capped) / double(a.coveredPixels) : 0.0;
-    a.fetches = summarizeCounts(counted, fetches);
-    a.iterations = summarizeCounts(counted, iterations);
+    a.fetches = summarizeCounts(counted, fetches, fetchGrid, size);
+    a.iterations = summarizeCounts(counted, iterations, iterationGrid, size);
     return a;
 }
 

@@ -115,6 +115,9 @@ struct PixelError {  // one pixel spelled out, for `plab probe` to reproduce
 struct CountSummary {
     bool counted = false;  // false: the frame was rendered without Renderer::setCountCost
     double mean = 0, p99 = 0, max = 0;
+    // Each pixel charged its group's slowest (core/bench_stats.h groupMaxMean): 4 x 2 pixels
+    // (llvmpipe's 8 lanes) and 8 x 4 (a 32-lane warp). 0 where not measured.
+    double groupMax8 = 0, groupMax32 = 0;
 };
 
 struct Accuracy {

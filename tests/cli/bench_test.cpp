@@ -84,6 +84,13 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
             EXPECT_GE(max, p99) << k;
             EXPECT_GE(max, mean) << k;
             EXPECT_GE(p99, 0.0) << k;
+            // Each pixel charged its group's slowest (core/bench_stats.h groupMaxMean): no less
+            // than the mean, and an 8 x 4 group (four 4 x 2 groups) no less than a 4 x 2 one; no
+            // more than the max.
+            const double g8 = r[k]["group_max_8"], g32 = r[k]["group_max_32"];
+            EXPECT_GE(g8, mean - 1e-9) << k;
+            EXPECT_GE(g32, g8 - 1e-9) << k;
+            EXPECT_LE(g32, max + 1e-9) << k;
         }
         const double fetches = r["fetches_per_pixel"]["mean"];
         if (r["technique"] == "flat") EXPECT_EQ(fetches, 0.0);

@@ -18,6 +18,31 @@ TEST(BenchStats, PercentileInterpolates) {
     EXPECT_DOUBLE_EQ(percentile(empty, 0.5), 0.0);
 }
 
+// A 6 x 3 frame in 4 x 2 groups: groups (0,0) (4 x 2 pixels), (4,0) (2 x 2, cut by the frame's
+// edge), (0,2) and (4,2) (one row each, cut). NaN: not covered, neither charged nor counted.
+TEST(BenchStats, GroupMaxChargesEachCoveredPixelItsGroupsSlowest) {
+    const double n = NAN;
+    const std::vector<double> v{1, 2, 3, 9,   5, n,   // row 0
+                                1, 1, n, 1,   7, n,   // row 1
+                                2, 2, 2, 2,   n, n};  // row 2
+    // group (0,0): 7 covered, max 9; (4,0): 2 covered, max 7; (0,2): 4 covered, max 2; (4,2): none.
+    EXPECT_DOUBLE_EQ(groupMaxMean(v, 6, 3, 4, 2), (7 * 9.0 + 2 * 7.0 + 4 * 2.0) / 13.0);
+    // 1 x 1 groups: the plain mean over covered pixels.
+    double sum = 0;
+    int covered = 0;
+    for (double x : v)
+        if (!std::isnan(x)) sum += x, ++covered;
+    EXPECT_DOUBLE_EQ(groupMaxMean(v, 6, 3, 1, 1), sum / covered);
+    // One group over everything: the frame's max.
+    EXPECT_DOUBLE_EQ(groupMaxMean(v, 6, 3, 8, 4), 9.0);
+    // Uniform values: no divergence, the mean whatever the groups.
+    EXPECT_DOUBLE_EQ(groupMaxMean(std::vector<double>(12, 3.0), 4, 3, 4, 2), 3.0);
+    // Nothing covered, a size that does not match, or empty groups: 0.
+    EXPECT_DOUBLE_EQ(groupMaxMean(std::vector<double>(4, n), 2, 2, 4, 2), 0.0);
+    EXPECT_DOUBLE_EQ(groupMaxMean(v, 5, 3, 4, 2), 0.0);
+    EXPECT_DOUBLE_EQ(groupMaxMean(v, 6, 3, 0, 2), 0.0);
+}
+
 TEST(BenchStats, ErrorClassesUseTheDocumentedThresholds) {
     const ErrorSummary s = summarizeErrors({0.0, 0.04, 0.5, 2.0}, {0.0, -0.04, 0.5, -2.0}, 3);
     EXPECT_EQ(s.pixels, 4);
