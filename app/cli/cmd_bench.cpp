@@ -73,9 +73,9 @@ static void from_json(const BenchJson& j, CountSummary& c) {
     c.mean = numberAt(j, "mean");
     c.p99 = numberAt(j, "p99");
     c.max = numberAt(j, "max");
-    // Sweeps from before the group figures have none: 0, and the Markdown leaves them out.
-    c.groupMax8 = j.is_object() && j.contains("group_max_8") ? numberAt(j, "group_max_8") : 0.0;
-    c.groupMax32 = j.is_object() && j.contains("group_max_32") ? numberAt(j, "group_max_32") : 0.0;
+    // Sweeps from before the group figures have none: 0 (numberAt), and the Markdown leaves them out.
+    c.groupMax8 = numberAt(j, "group_max_8");
+    c.groupMax32 = numberAt(j, "group_max_32");
 }
 
 static void to_json(BenchJson& j, const ElevationBand& b) {
@@ -169,7 +169,7 @@ struct Candidate {
     double worstP99 = 0, meanRatio = 0;
     double worstBandP99 = -1;  // --view preset: the worst p99 over its runs' elevation bands (-1: none)
     double meanFetches = 0, meanIterations = 0;  // means over elevations of the per-pixel means
-    double meanGroupFetches8 = 0;  // the same of CountSummary::groupMax8 (0: a sweep without it)
+    double meanGroupFetches8 = 0;  // the same of CountSummary::groupMax8 (0: a run without it)
     double cost(Cost c) const { return c == Cost::Time ? meanRatio : meanFetches; }
 };
 
@@ -181,6 +181,7 @@ std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vecto
     for (const Setting& s : settings) {
         Candidate c{s};
         int n = 0;
+        bool grouped = true;  // every run has the group figure (a merge may mix older shards)
         for (const Run& r : runs)
             if (r.setting.key() == s.key() && r.setting.kind == s.kind && (preset.empty() || r.preset == preset)) {
                 c.worstP99 = std::max(c.worstP99, p99Of(r, measure));
@@ -194,13 +195,14 @@ std::vector<Candidate> candidates(const std::vector<Run>& runs, const std::vecto
                 c.meanFetches += r.fetches.mean;
                 c.meanIterations += r.iterations.mean;
                 c.meanGroupFetches8 += r.fetches.groupMax8;
+                grouped = grouped && r.fetches.counted && r.fetches.groupMax8 > 0;
                 ++n;
             }
         if (n) {
             c.meanRatio /= n;
             c.meanFetches /= n;
             c.meanIterations /= n;
-            c.meanGroupFetches8 /= n;
+            c.meanGroupFetches8 = grouped ? c.meanGroupFetches8 / n : 0.0;
             out.push_back(c);
         }
     }

@@ -279,7 +279,9 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
     std::vector<double> errors, signedErrors, fetches, iterations, errorsPx;
     long long undefinedPx = 0;
     const bool counted = t.cost.width == size.x && t.cost.height == size.y;
-    std::vector<double> fetchGrid, iterationGrid;  // for the group figures (CountSummary)
+    // For the group figures (CountSummary), in GL's row order: the targets are read back top row
+    // first, while quads and llvmpipe's tiles start at GL's (0, 0), the bottom-left corner.
+    std::vector<double> fetchGrid, iterationGrid;
     if (counted) {
         fetchGrid.assign(size_t(size.x) * size_t(size.y), NAN);
         iterationGrid = fetchGrid;
@@ -295,8 +297,9 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             if (counted) {
                 fetches.push_back(double(t.cost.at(x, y, 0)));
                 iterations.push_back(double(t.cost.at(x, y, 1)));
-                fetchGrid[size_t(y) * size_t(size.x) + size_t(x)] = fetches.back();
-                iterationGrid[size_t(y) * size_t(size.x) + size_t(x)] = iterations.back();
+                const size_t g = size_t(size.y - 1 - y) * size_t(size.x) + size_t(x);
+                fetchGrid[g] = fetches.back();
+                iterationGrid[g] = iterations.back();
             }
             const ExactHit& b = exact.at(size, {x, y}, To, E);
             if (!b.found()) {

@@ -87,6 +87,7 @@ TEST(Bench, JsonHasEveryDocumentedKey) {
             // Each pixel charged its group's slowest (core/bench_stats.h groupMaxMean): no less
             // than the mean, and an 8 x 4 group (four 4 x 2 groups) no less than a 4 x 2 one; no
             // more than the max.
+            ASSERT_TRUE(r[k].contains("group_max_8") && r[k].contains("group_max_32")) << k;
             const double g8 = r[k]["group_max_8"], g32 = r[k]["group_max_32"];
             EXPECT_GE(g8, mean - 1e-9) << k;
             EXPECT_GE(g32, g8 - 1e-9) << k;
