@@ -41,11 +41,11 @@ ErrorSummary summarizeErrors(std::vector<double> errors, const std::vector<doubl
 // pixel charged with the most that any covered pixel of its group spent (fetches or iterations),
 // averaged over the covered pixels; `values` row-major, width x height, NaN where not covered.
 // Groups are groupW x groupH pixels from (0, 0) (measure/measure.cpp passes the frame in GL's
-// row order, bottom row first, so that (0, 0) is where quads and llvmpipe's tiles start). A loop in a shader runs while any pixel of the
-// group still needs it, so where the per-pixel mean is what a scalar machine pays, this is what
-// llvmpipe (8 lanes with 256-bit vectors: two 2 x 2 quads, 4 x 2) or a 32-lane GPU warp (eight
-// quads, 8 x 4 here) pays. At least the mean; equal to it where each group's pixels agree. 0 when
-// nothing is covered.
+// row order, bottom row first, so that (0, 0) is where quads and llvmpipe's tiles start). A loop
+// in a shader runs while any pixel of the group still needs it, so where the per-pixel mean is
+// what a scalar machine pays, this is what llvmpipe (8 lanes with 256-bit vectors: two 2 x 2
+// quads, 4 x 2) or a 32-lane GPU warp (eight quads, 8 x 4 here) pays. At least the mean; equal to
+// it where each group's pixels agree. 0 when nothing is covered.
 double groupMaxMean(const std::vector<double>& values, int width, int height, int groupW, int groupH);
 
 struct FrontierCandidate {
