@@ -134,11 +134,13 @@ RenderTargets countedReadback(Renderer& r) {
 
 // [SECTION] accuracy ------------------------------------------------------------------------------
 namespace {
-// `grid`: the same counts, row-major over the frame (glm::ivec2 size), NaN where not covered.
-CountSummary summarizeCounts(bool counted, std::vector<double>& values, const std::vector<double>& grid,
-                             glm::ivec2 size) {
+// `grid`: a count per pixel, row-major over the frame (glm::ivec2 size), NaN where not covered.
+CountSummary summarizeCounts(bool counted, const std::vector<double>& grid, glm::ivec2 size) {
     CountSummary c;
     c.counted = counted;
+    std::vector<double> values;
+    for (double v : grid)
+        if (!std::isnan(v)) values.push_back(v);
     if (!counted || values.empty()) return c;
     c.groupMax8 = groupMaxMean(grid, size.x, size.y, 4, 2);
     c.groupMax32 = groupMaxMean(grid, size.x, size.y, 8, 4);
@@ -276,7 +278,7 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
                          bool recordSamples) {
     Accuracy a;
     const glm::ivec2 size(t.uvTo.width, t.uvTo.height);
-    std::vector<double> errors, signedErrors, fetches, iterations, errorsPx;
+    std::vector<double> errors, signedErrors, errorsPx;
     long long undefinedPx = 0;
     const bool counted = t.cost.width == size.x && t.cost.height == size.y;
     // For the group figures (CountSummary), in GL's row order: the targets are read back top row
@@ -295,11 +297,9 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
             const glm::vec2 To(t.uvTo.at(x, y, 2), t.uvTo.at(x, y, 3));
             const glm::vec3 E(t.eyeSteps.at(x, y, 0), t.eyeSteps.at(x, y, 1), t.eyeSteps.at(x, y, 2));
             if (counted) {
-                fetches.push_back(double(t.cost.at(x, y, 0)));
-                iterations.push_back(double(t.cost.at(x, y, 1)));
                 const size_t g = size_t(size.y - 1 - y) * size_t(size.x) + size_t(x);
-                fetchGrid[g] = fetches.back();
-                iterationGrid[g] = iterations.back();
+                fetchGrid[g] = double(t.cost.at(x, y, 0));
+                iterationGrid[g] = double(t.cost.at(x, y, 1));
             }
             const ExactHit& b = exact.at(size, {x, y}, To, E);
             if (!b.found()) {
@@ -322,8 +322,8 @@ Accuracy measureAccuracy(const RenderTargets& t, ExactHits& exact, glm::ivec2 ma
     a.errors = summarizeErrors(std::move(errors), signedErrors, undefinedPixels);
     a.errorsPx = summarizePixelErrors(std::move(errorsPx), undefinedPx);
     a.capFraction = a.coveredPixels ? double(capped) / double(a.coveredPixels) : 0.0;
-    a.fetches = summarizeCounts(counted, fetches, fetchGrid, size);
-    a.iterations = summarizeCounts(counted, iterations, iterationGrid, size);
+    a.fetches = summarizeCounts(counted, fetchGrid, size);
+    a.iterations = summarizeCounts(counted, iterationGrid, size);
     return a;
 }
 
