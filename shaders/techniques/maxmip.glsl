@@ -104,16 +104,11 @@ bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, floa
     return !above && (node.x == node.y || (level <= lodLevel && min(s * (1.0f - node.y), s) <= tExit));
 }
 
-// Level `level` of a 2^a x 2^b map's pyramid is (W >> level) x (H >> level) texels, each side at least 1.
-int plabMaxmipPow2LevelTexels(int W, int H, int level) { return max(W >> level, 1) * max(H >> level, 1); }
-
 // The move of plabMaxmipWalkPow2 (plabMaxmipMove without the cells, in the walk's mirrored indices,
 // where the ray moves towards +x and +y) to the ray's point at tNew from the level-`level` node
-// whose exit is tx, ty through edges ex, ey; keeps the level's first texel `base` and texel count
-// `levelTexels`, and returns the level to test next.
+// whose exit is tx, ty through edges ex, ey; returns the level to test next.
 int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
-                       bool above, int level, int top, int W, int H, PLAB_INOUT(int) px,
-                       PLAB_INOUT(int) py, PLAB_INOUT(int) base, PLAB_INOUT(int) levelTexels) {
+                       bool above, int level, int top, int W, int H, PLAB_INOUT(int) px, PLAB_INOUT(int) py) {
     int nx = int(floor(x0 + gx * tNew));
     int ny = int(floor(y0 + gy * tNew));
     if (above && tx <= ty) nx = ex;
@@ -128,26 +123,17 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     bool sameParent = ((((nx ^ px) & (W - 1)) | ((ny ^ py) & (H - 1))) >> up) == 0;
     px = nx;
     py = ny;
-    int next = above ? (sameParent ? level : up) : level - 1;
-    int nextTexels = plabMaxmipPow2LevelTexels(W, H, next);
-    base += next > level ? levelTexels : (next < level ? -nextTexels : 0);
-    levelTexels = nextTexels;
-    return next;
+    return above ? (sameParent ? level : up) : level - 1;
 }
 
-// The first texel of level `level` of a 2^lw x 2^lh map's pyramid (plabMaxmipLevelTexels summed
-// over the finer levels), in closed form: level k is 2^(lw + lh - 2k) texels while k <= min(lw, lh),
-// then 2^(max(lw, lh) - k), so the sum is two geometric series (the first over powers of 4, whose
-// differences 3 divides exactly). No loop: llvmpipe would run as many bodies as the deepest start
-// of an 8-pixel group.
-int plabMaxmipPow2Base(int lw, int lh, int level) {
-    int m = min(lw, lh);
-    int n = lw + lh;
-    int l1 = min(level, m + 1);
-    int square = ((1 << (n + 2)) - (1 << (n + 2 - 2 * l1))) / 3;
-    int big = max(lw, lh);
-    int rest = level > m + 1 ? (1 << (big - m)) - (1 << (big - level + 1)) : 0;
-    return square + rest;
+// The first texel of level `level` of a 2^lw x 2^lh map's pyramid (core/max_pyramid.h: every level
+// row-major, finest first), for level <= m = min(lw, lh), the highest level either walk visits
+// (plabMaxmipTrace's `top`). Level k <= m is 2^(lw - k) x 2^(lh - k) = 2^d 4^(m - k) texels (d = |lw - lh|),
+// so the levels below k sum to 2^d (Q(m + 1) - Q(m + 1 - k)) with Q(i) = (4^i - 1) / 3, whose bits are
+// i pairs 01: 0x55555555 >> (32 - 2i) for 1 <= i <= 16. `shift0` = 30 - 2m and `q0` = Q(m + 1) are the
+// walk's constants, so a step pays three operations for its level's start (and carries none).
+int plabMaxmipPow2Base(int q0, int shift0, int d, int level) {
+    return (q0 - (0x55555555 >> (shift0 + 2 * level))) << d;
 }
 
 // True where the walk may take plabMaxmipWalkPow2: a repeat-wrapped map whose sides are both
@@ -159,10 +145,11 @@ bool plabMaxmipPow2(TechniqueParams p) {
 
 // The walk of plabMaxmipTrace for plabMaxmipPow2 maps: the same nodes in the same order, so the
 // same answer and counts, with less arithmetic a step. A repeat tile of W = 2^lw cells is whole
-// level-k nodes, so a node's patches in the ray's own (unwrapped) patch indices are those with the
-// same index >> min(k, lw), its edges multiples of 2^min(k, lw), its cell the index & (W - 1): no
-// cell indices to carry and wrap, and a level's size is (W >> k) x (H >> k), at least 1. (Whether
-// a move leaves the parent is still read from the cells: plabMaxmipMovePow2.) Each axis the ray
+// level-k nodes (k <= top <= min(lw, lh)), so a node's patches in the ray's own (unwrapped) patch
+// indices are those with the same index >> k, its edges multiples of 2^k, its cell the index &
+// (W - 1): no cell indices to carry and wrap, a level's size is (W >> k) x (H >> k) and its first
+// texel is closed-form (plabMaxmipPow2Base). (Whether a move leaves the parent is still read from
+// the cells: plabMaxmipMovePow2.) Each axis the ray
 // descends along towards -x (or -y) is mirrored, x' = -x: patch p, which holds [p, p + 1), becomes
 // p' = ~p = -p - 1, which holds [p', p' + 1) again, and its cell is p' & (W - 1) with every bit
 // flipped. Negation is exact, so every edge, exit and index is the one the unmirrored walk
@@ -177,8 +164,9 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
     capReached = false;
     int lw = plabFloorLog2(float(W));  // the sides' log2 (powers of two; GLSL ES 3.00 has no findMSB)
     int lh = plabFloorLog2(float(H));
-    int base = plabMaxmipPow2Base(lw, lh, level);
-    int levelTexels = plabMaxmipPow2LevelTexels(W, H, level);
+    int d = abs(lw - lh);
+    int shift0 = 30 - 2 * min(lw, lh);
+    int q0 = 0x55555555 >> shift0;
     bool flipX = gx < 0.0f;
     bool flipY = gy < 0.0f;
     int flipCellX = flipX ? W - 1 : 0;  // a mirrored index's cell is (p' & (W - 1)) ^ flipCellX
@@ -199,10 +187,9 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         for (int k = 0; k < PLAB_MAXMIP_CAP; ++k) {
             if (steps >= cap) break;
             plabIterationCount += 1;
-            int kx = min(level, lw);
-            int ky = min(level, lh);
-            int ex = ((mpx >> kx) + 1) << kx;  // the first patch past the node (plabMaxmipEdge)
-            int ey = ((mpy >> ky) + 1) << ky;
+            // level <= top <= min(lw, lh): a node is 2^level patches a side
+            int ex = ((mpx >> level) + 1) << level;  // the first patch past the node (plabMaxmipEdge)
+            int ey = ((mpy >> level) + 1) << level;
             float tx = (float(ex) - mx0) * invGx;
             float ty = (float(ey) - my0) * invGy;
             float tExit = max(min(tx, ty), t);
@@ -210,7 +197,8 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
             PLAB_RECORD(To + dir * (z0 - t), z0 - t);
             int cellX = (mpx & (W - 1)) ^ flipCellX;
             int cellY = (mpy & (H - 1)) ^ flipCellY;
-            vec2 node = maxMinAt(level, base + ((cellY >> ky) << (lw - kx)) + (cellX >> kx));
+            vec2 node = maxMinAt(level, plabMaxmipPow2Base(q0, shift0, d, level) + ((cellY >> level) << (lw - level)) +
+                                            (cellX >> level));
             float maxH = node.x;
             bool above;
             if (plabMaxmipAnswersHere(node, tExit, level, lodLevel, s, r, z0, above))
@@ -220,8 +208,7 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
                 break;
             }
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tNew, ex, ey, above, level, top, W, H, mpx, mpy,
-                                       base, levelTexels);
+            level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tNew, ex, ey, above, level, top, W, H, mpx, mpy);
             t = tNew;
         }
         if (!candidate || steps >= cap) break;
@@ -242,8 +229,7 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, flipX ? ~mpx : mpx, flipY ? ~mpy : mpy, cx, cy,
                                    W, H, true, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tExit, ex, ey, true, 0, top, W, H, mpx, mpy, base,
-                                   levelTexels);
+        level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tExit, ex, ey, true, 0, top, W, H, mpx, mpy);
         t = tExit;
     }
     capReached = true;
@@ -303,7 +289,10 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
         capReached = true;
         return To;
     }
-    int top = p.pyramidLevels - 1;
+    // The walk climbs no higher than the level where the shorter side is one node (for a square map,
+    // the root): above it every node spans that whole side, and plabMaxmipPow2Base's arithmetic holds
+    // up to there. Both walks stop there, so they visit the same nodes.
+    int top = min(p.pyramidLevels - 1, plabCeilLog2(float(min(repeat ? W : W + 1, repeat ? H : H + 1))));
     int cap = min(max(p.maxmipSteps, 1), PLAB_MAXMIP_CAP);
 
     // No relief above the map's max: start where the ray comes down to it.
