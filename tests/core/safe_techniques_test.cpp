@@ -117,11 +117,14 @@ TEST(MaxPyramid, LevelsHalveRoundingUpAndBoundEachPatchAboveAndBelow) {
 
 // ---- maxmip --------------------------------------------------------------------------------------
 // Every generator the presets use, square, non-square and 1x1, both wraps, random rays down to 3 deg.
+// The power-of-two sides of different lengths (64x16, 8x128, 2x1) take the power-of-two walk under
+// repeat, whose level starts are closed-form for level <= min(log2 W, log2 H) (plabMaxmipPow2Base).
 TEST(Maxmip, EqualsTheExactHitWhereverTheCapIsNotReached) {
     int rays = 0, capped = 0;
     double worst = 0.0;
     for (const GeneratorInfo& gen : generators())
-        for (auto [w, h] : {std::pair{64, 64}, std::pair{40, 24}, std::pair{1, 1}})
+        for (auto [w, h] : {std::pair{64, 64}, std::pair{40, 24}, std::pair{1, 1}, std::pair{64, 16}, std::pair{8, 128},
+                            std::pair{2, 1}})
             for (Wrap wrap : {Wrap::Repeat, Wrap::Clamp}) {
                 const HeightMap map = makeMap(gen.name, w, h);
                 const ExactHitSolver exact(map, wrap);
