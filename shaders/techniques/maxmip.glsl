@@ -292,7 +292,9 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
     // The walk climbs no higher than the level where the shorter side is one node (for a square map,
     // the root): above it every node spans that whole side, and plabMaxmipPow2Base's arithmetic holds
     // up to there. Both walks stop there, so they visit the same nodes.
-    int top = min(p.pyramidLevels - 1, plabCeilLog2(float(min(repeat ? W : W + 1, repeat ? H : H + 1))));
+    int cellsX = repeat ? W : W + 1;  // level-0 cells a side (core/max_pyramid.h)
+    int cellsY = repeat ? H : H + 1;
+    int top = min(p.pyramidLevels - 1, plabCeilLog2(float(min(cellsX, cellsY))));
     int cap = min(max(p.maxmipSteps, 1), PLAB_MAXMIP_CAP);
 
     // No relief above the map's max: start where the ray comes down to it.
@@ -320,8 +322,6 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
 #if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
     float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
     float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
-    int cellsX = repeat ? W : W + 1;
-    int cellsY = repeat ? H : H + 1;
     int cx = plabMaxmipCell(px, W, repeat);
     int cy = plabMaxmipCell(py, H, repeat);
     int base = 0;
