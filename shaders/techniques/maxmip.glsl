@@ -58,13 +58,16 @@ int plabMaxmipEdge(int pIdx, int c, int level, int n, bool repeat, float g, PLAB
 // through edges ex, ey (plabMaxmipEdge), to the ray's point at tNew; returns the level to test
 // next. `above`: the ray left the node above its max and tNew is that exit: step into the next
 // node along the ray (the exiting axis moves past the node's edge, the other follows the ray but
-// never backwards) and ascend only when that leaves the parent (Tevs et al. 2008 go up one level
-// after every advance: inside the same parent, that parent's exit is still below its max, so
-// testing it again would only send the walk back down). Else tNew is where the ray comes down to
-// the node's max, inside the node: descend into the child holding that point. Indices never move
-// backwards, so rounding cannot undo progress.
+// never backwards) and ascend only when that leaves the parent and the ray is `clear`
+// (plabMaxmipClear). Tevs et al. 2008 go up one level after every advance; inside the same parent,
+// that parent's exit is still below its max, so testing it again would only send the walk back
+// down; and a ray that leaves the node only just above its max mostly finds the next parent's max
+// above it too, so the climb would cost a step to come back down. Else tNew is where the ray comes
+// down to the node's max, inside the node: descend into the child holding that point. Indices
+// never move backwards, so rounding cannot undo progress. Any choice of level gives the same
+// answer; these choices only save steps.
 int plabMaxmipMove(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
-                   bool above, int level, int top, int W, int H, bool repeat, PLAB_INOUT(int) cx,
+                   bool above, bool clear, int level, int top, int W, int H, bool repeat, PLAB_INOUT(int) cx,
                    PLAB_INOUT(int) cy, PLAB_INOUT(int) px, PLAB_INOUT(int) py) {
     int nx = plabDirFloor(x0 + gx * tNew, gx);
     int ny = plabDirFloor(y0 + gy * tNew, gy);
@@ -80,7 +83,24 @@ int plabMaxmipMove(float x0, float y0, float gx, float gy, float tx, float ty, f
     cy = ncy;
     px = nx;
     py = ny;
-    return above ? (sameParent ? level : up) : level - 1;
+    return above ? (sameParent || !clear ? level : up) : level - 1;
+}
+
+// Whether a ray that leaves a level-`level` node above its max (margin: how far above, in the
+// slab's height units, at the exit) is clear enough to climb: it stays above that height across
+// one parent's width at least, the parent being 2^(level+1) patches wide and the ray descending
+// one unit of t per gMax = max(|gx|, |gy|) patches along its major axis. On the four perspective
+// bench scenes this cut the fetches at each 4 x 2 group's slowest pixel from 7.99 to 7.19 a
+// pixel (exact maxmip) and maxmip's time from 2.30x flat to 2.19x (llvmpipe, three alternated
+// runs); on eight other maps (four of them real texture sets, orthographic views) from 11.77 to
+// 10.85; the answers are the same. In a CPU simulation of the walk (sine, bumps, bricks, pillars
+// and pits maps of 256, 1024 and 2048 texels, orthographic views from 60 to 5 degrees) it saved
+// steps on every map and size (1.5-10% of each group's slowest pixel's). Rules by level alone did
+// less: climbing only where the move also leaves the grandparent, 7.57 on the scenes above; from
+// level L only where it leaves the level-(2L + 2) node, 7.34, but more steps than before on the
+// larger simulated maps (pillars at 2048: 32.8 against 21.5), where it climbs too seldom.
+bool plabMaxmipClear(float margin, float gMax, int level) {
+    return margin * gMax > float(2 << level);
 }
 
 // Level k of the pyramid is ceil(cells / 2^k) = ((cells - 1) >> k) + 1 nodes a side
@@ -108,7 +128,8 @@ bool plabMaxmipAnswersHere(vec2 node, float tExit, int level, int lodLevel, floa
 // where the ray moves towards +x and +y) to the ray's point at tNew from the level-`level` node
 // whose exit is tx, ty through edges ex, ey; returns the level to test next.
 int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float ty, float tNew, int ex, int ey,
-                       bool above, int level, int top, int W, int H, PLAB_INOUT(int) px, PLAB_INOUT(int) py) {
+                       bool above, bool clear, int level, int top, int W, int H, PLAB_INOUT(int) px,
+                       PLAB_INOUT(int) py) {
     int nx = int(floor(x0 + gx * tNew));
     int ny = int(floor(y0 + gy * tNew));
     if (above && tx <= ty) nx = ex;
@@ -123,7 +144,7 @@ int plabMaxmipMovePow2(float x0, float y0, float gx, float gy, float tx, float t
     bool sameParent = ((((nx ^ px) & (W - 1)) | ((ny ^ py) & (H - 1))) >> up) == 0;
     px = nx;
     py = ny;
-    return above ? (sameParent ? level : up) : level - 1;
+    return above ? (sameParent || !clear ? level : up) : level - 1;
 }
 
 // The first texel of level `level` of a 2^lw x 2^lh map's pyramid (core/max_pyramid.h: every level
@@ -179,6 +200,7 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
     // least 3e38 (or +inf) by the factor, so the other axis's always comes first.
     float invGx = mgx > 0.0f ? 1.0f / mgx : 3.0e38f;
     float invGy = mgy > 0.0f ? 1.0f / mgy : 3.0e38f;
+    float gMax = max(mgx, mgy);
     int mpx = flipX ? ~px : px;
     int mpy = flipY ? ~py : py;
     for (int pass = 0; pass < PLAB_MAXMIP_CAP; ++pass) {
@@ -208,7 +230,9 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
                 break;
             }
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tNew, ex, ey, above, level, top, W, H, mpx, mpy);
+            bool clear = plabMaxmipClear((z0 - tExit) - s * (maxH - r), gMax, level);
+            level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tNew, ex, ey, above, clear, level, top, W, H, mpx,
+                                       mpy);
             t = tNew;
         }
         if (!candidate || steps >= cap) break;
@@ -229,7 +253,8 @@ vec2 plabMaxmipWalkPow2(vec2 To, vec2 dir, float z0, float s, float r, float x0,
         float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, flipX ? ~mpx : mpx, flipY ? ~mpy : mpy, cx, cy,
                                    W, H, true, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tExit, ex, ey, true, 0, top, W, H, mpx, mpy);
+        // A candidate's ray leaves the patch no higher than its max, so it is never clear: no climb.
+        level = plabMaxmipMovePow2(mx0, my0, mgx, mgy, tx, ty, tExit, ex, ey, true, false, 0, top, W, H, mpx, mpy);
         t = tExit;
     }
     capReached = true;
@@ -322,6 +347,7 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
 #if !defined(PLAB_POW2_REPEAT) || !PLAB_POW2_REPEAT
     float invGx = gx != 0.0f ? 1.0f / gx : 0.0f;
     float invGy = gy != 0.0f ? 1.0f / gy : 0.0f;
+    float gMax = max(abs(gx), abs(gy));
     int cx = plabMaxmipCell(px, W, repeat);
     int cy = plabMaxmipCell(py, H, repeat);
     int base = 0;
@@ -364,8 +390,9 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
             // it, so the ray meets nothing here before it comes down to that height: t moves there
             // before the descent (Tevs et al. intersect the node's top plane likewise).
             float tNew = above ? tExit : max(t, s * (1.0f - maxH));
-            int next = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, level, top, W, H, repeat, cx,
-                                      cy, px, py);
+            bool clear = plabMaxmipClear((z0 - tExit) - s * (maxH - r), gMax, level);
+            int next = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tNew, ex, ey, above, clear, level, top, W, H, repeat,
+                                      cx, cy, px, py);
             base += next > level ? plabMaxmipLevelTexels(cellsX, cellsY, level)
                                  : (next < level ? -plabMaxmipLevelTexels(cellsX, cellsY, next) : 0);
             level = next;
@@ -380,7 +407,8 @@ vec2 plabMaxmipTrace(vec2 To, vec3 E, vec4 pixelFootprint, TechniqueParams p, PL
         vec4 corners = patchCornersAt(ivec2(cx, cy), repeat);
         float sigma = plabPatchHit(corners, x0, y0, gx, gy, t, tOut, px, py, cx, cy, W, H, repeat, z0, s, r);
         if (sigma >= 0.0f) return To + dir * (z0 - min(t + sigma * (tOut - t), s));
-        level = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, 0, top, W, H, repeat, cx, cy, px, py);
+        level = plabMaxmipMove(x0, y0, gx, gy, tx, ty, tExit, ex, ey, true, false, 0, top, W, H, repeat, cx, cy, px,
+                               py);  // never clear after a candidate (the power-of-two walk says why)
         base += level > 0 ? plabMaxmipLevelTexels(cellsX, cellsY, 0) : 0;
         t = tExit;
     }
