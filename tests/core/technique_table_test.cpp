@@ -163,7 +163,8 @@ TEST(TechniqueTable, EachTechniqueReadsExactlyTheSettingsItLists) {
         if (key == "height_scale") t.heightScale = 0.09f;
         else if (key == "reference_plane") t.referencePlane = 0.4f;
         else if (key == "distance_layers") t.distanceLayers = 4;
-        else if (key == "maxmip_steps") t.maxmipSteps = 4;  // under what some of these rays need (9 was not, once the walk climbed less)
+        // maxmip_steps: fewer than some of these rays need (9 no longer was once the walk climbed less)
+        else if (key == "maxmip_steps") t.maxmipSteps = 4;
         else s.set(t, s.key == std::string("refine_steps") ? 1 : 3);
         return t;
     };
